@@ -1,0 +1,1 @@
+"""Contacts and keyframes, pose features and frame distance, measurements."""

@@ -1,0 +1,1 @@
+"""Subcommands of the `motionmodel` CLI: each module defines register(subparsers)."""

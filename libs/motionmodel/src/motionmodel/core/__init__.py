@@ -1,0 +1,1 @@
+"""Skeletons, motions (struct of arrays), rotations and kinematics."""

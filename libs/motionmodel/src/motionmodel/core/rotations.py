@@ -1,0 +1,171 @@
+"""Rotation conversions on whole arrays of frames.
+
+Quaternions are (x, y, z, w), scipy's order. scipy's ``Rotation`` is the reference for
+correctness; the closed forms here exist because converting a whole clip through ``Rotation``
+costs ten times more (see MEASURED.md), and they are tested against it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
+
+
+def _axis_quats(axis: str, angles: np.ndarray) -> np.ndarray:
+    half = 0.5 * angles
+    q = np.zeros((*angles.shape, 4))
+    q[..., _AXIS_INDEX[axis]] = np.sin(half)
+    q[..., 3] = np.cos(half)
+    return q
+
+
+def quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Hamilton product ``a * b`` (apply b, then a), broadcasting over leading axes."""
+    ax, ay, az, aw = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
+    bx, by, bz, bw = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = aw * bx + ax * bw + ay * bz - az * by
+    out[..., 1] = aw * by - ax * bz + ay * bw + az * bx
+    out[..., 2] = aw * bz + ax * by - ay * bx + az * bw
+    out[..., 3] = aw * bw - ax * bx - ay * by - az * bz
+    return out
+
+
+def quat_conjugate(q: np.ndarray) -> np.ndarray:
+    """Inverse of unit quaternions."""
+    out = q.copy()
+    out[..., :3] *= -1.0
+    return out
+
+
+def quat_rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Rotate vectors ``v (..., 3)`` by unit quaternions ``q (..., 4)``."""
+    qv = q[..., :3]
+    t = 2.0 * np.cross(qv, v)
+    return v + q[..., 3:4] * t + np.cross(qv, t)
+
+
+def quat_normalize(q: np.ndarray) -> np.ndarray:
+    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+
+
+def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:
+    """Intrinsic Euler angles to quaternions, as BVH channels compose them.
+
+    Parameters
+    ----------
+    angles : array, shape (..., 3), one angle per letter of ``order``, in that order
+    order : three letters of XYZ, e.g. "ZXY": rotate about Z, then the new X, then the new Y
+        (equal to scipy's upper-case ``from_euler(order, ...)``)
+
+    Returns
+    -------
+    array, shape (..., 4), unit quaternions (x, y, z, w)
+    """
+    a = np.radians(angles) if degrees else np.asarray(angles, dtype=np.float64)
+    q = _axis_quats(order[0], a[..., 0])
+    q = quat_multiply(q, _axis_quats(order[1], a[..., 1]))
+    return quat_multiply(q, _axis_quats(order[2], a[..., 2]))
+
+
+def euler_from_quats(quats: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:
+    """Quaternions to intrinsic Euler angles in ``order`` (scipy's convention and ranges)."""
+    from scipy.spatial.transform import Rotation
+
+    flat = quats.reshape(-1, 4)
+    e = Rotation.from_quat(flat).as_euler(order.upper(), degrees=degrees)
+    return e.reshape(*quats.shape[:-1], 3)
+
+
+def make_continuous(quats: np.ndarray, axis: int = 0) -> np.ndarray:
+    """Flip q to -q wherever its dot product with the previous frame is negative.
+
+    ``axis`` is the time axis. Returns a new array; the rotations are unchanged.
+    """
+    q = np.moveaxis(np.array(quats, dtype=np.float64, copy=True), axis, 0)
+    if len(q) > 1:
+        dots = np.sum(q[1:] * q[:-1], axis=-1)
+        # The cumulative parity of sign flips along time gives each frame's final sign.
+        flips = np.cumsum(dots < 0, axis=0) % 2
+        q[1:] *= np.where(flips[..., None] == 1, -1.0, 1.0)
+    return np.moveaxis(q, 0, axis)
+
+
+def expmap_from_quats(quats: np.ndarray) -> np.ndarray:
+    """Log map: unit quaternions (..., 4) to rotation vectors (..., 3), angle in [0, pi]."""
+    q = np.where(quats[..., 3:4] < 0, -quats, quats)
+    v = q[..., :3]
+    s = np.linalg.norm(v, axis=-1)
+    angle = 2.0 * np.arctan2(s, q[..., 3])
+    scale = np.where(s > 1e-12, angle / np.maximum(s, 1e-300), 2.0)
+    return v * scale[..., None]
+
+
+def quats_from_expmap(vectors: np.ndarray) -> np.ndarray:
+    """Exp map: rotation vectors (..., 3) to unit quaternions (..., 4)."""
+    angle = np.linalg.norm(vectors, axis=-1)
+    half = 0.5 * angle
+    # sin(half)/angle -> 0.5 as angle -> 0
+    k = np.where(angle > 1e-12, np.sin(half) / np.maximum(angle, 1e-300), 0.5 - angle**2 / 48.0)
+    q = np.empty((*vectors.shape[:-1], 4))
+    q[..., :3] = vectors * k[..., None]
+    q[..., 3] = np.cos(half)
+    return q
+
+
+def matrices_from_quats(quats: np.ndarray) -> np.ndarray:
+    """Unit quaternions (..., 4) to rotation matrices (..., 3, 3)."""
+    x, y, z, w = quats[..., 0], quats[..., 1], quats[..., 2], quats[..., 3]
+    m = np.empty((*quats.shape[:-1], 3, 3))
+    m[..., 0, 0] = 1 - 2 * (y * y + z * z)
+    m[..., 0, 1] = 2 * (x * y - z * w)
+    m[..., 0, 2] = 2 * (x * z + y * w)
+    m[..., 1, 0] = 2 * (x * y + z * w)
+    m[..., 1, 1] = 1 - 2 * (x * x + z * z)
+    m[..., 1, 2] = 2 * (y * z - x * w)
+    m[..., 2, 0] = 2 * (x * z - y * w)
+    m[..., 2, 1] = 2 * (y * z + x * w)
+    m[..., 2, 2] = 1 - 2 * (x * x + y * y)
+    return m
+
+
+def quats_from_matrices(matrices: np.ndarray) -> np.ndarray:
+    """Rotation matrices (..., 3, 3) to unit quaternions (..., 4)."""
+    from scipy.spatial.transform import Rotation
+
+    flat = matrices.reshape(-1, 3, 3)
+    return Rotation.from_matrix(flat).as_quat().reshape(*matrices.shape[:-2], 4)
+
+
+def quat_slerp(a: np.ndarray, b: np.ndarray, t: np.ndarray | float) -> np.ndarray:
+    """Spherical interpolation between unit quaternions, the short way round.
+
+    ``t`` broadcasts against the leading axes of ``a`` and ``b`` (0 gives a, 1 gives b).
+    """
+    t = np.asarray(t, dtype=np.float64)
+    dot = np.sum(a * b, axis=-1)
+    b = np.where(dot[..., None] < 0, -b, b)
+    dot = np.abs(dot)
+    theta = np.arccos(np.clip(dot, -1.0, 1.0))
+    sin_theta = np.sin(theta)
+    small = sin_theta < 1e-6
+    safe = np.where(small, 1.0, sin_theta)
+    wa = np.where(small, 1.0 - t, np.sin((1.0 - t) * theta) / safe)
+    wb = np.where(small, t, np.sin(t * theta) / safe)
+    return quat_normalize(wa[..., None] * a + wb[..., None] * b)
+
+
+def heading_angles(quats: np.ndarray, forward: np.ndarray | None = None) -> np.ndarray:
+    """Yaw about +Y (radians) of the direction ``forward`` (default +Z) rotated by ``quats``.
+
+    0 faces +Z, pi/2 faces +X.
+    """
+    f = np.array([0.0, 0.0, 1.0]) if forward is None else np.asarray(forward, dtype=np.float64)
+    d = quat_rotate(quats, np.broadcast_to(f, (*quats.shape[:-1], 3)))
+    return np.arctan2(d[..., 0], d[..., 2])
+
+
+def quats_about_y(angles: np.ndarray) -> np.ndarray:
+    """Rotations about +Y by ``angles`` (radians)."""
+    return _axis_quats("Y", np.asarray(angles, dtype=np.float64))

@@ -1,0 +1,1 @@
+"""Readers and writers: BVH, ASF/AMC, glTF/GLB, trajectories."""

@@ -1,0 +1,1 @@
+"""Motion units, DTW, time warps, PCA, the deformable model, knobs, constraint solving."""

@@ -1,0 +1,1 @@
+"""Video, detection, multi-object tracking, ground plane, path units."""
