@@ -46,3 +46,7 @@ class ASFAMCParseError(MotionParseError):
 
 class ModelError(MotionModelError, ValueError):
     """A model cannot be trained, loaded or used with the given input."""
+
+
+class GLTFParseError(MotionParseError):
+    """A glTF/GLB file is malformed or uses a feature the reader does not support."""
