@@ -1,0 +1,57 @@
+"""Settings every service shares (database, broker, blob store); each service subclasses them.
+
+Environment variables carry the ``MOTIONMODEL_`` prefix, e.g. ``MOTIONMODEL_DATABASE_URL``.
+"""
+
+from __future__ import annotations
+
+from pydantic import Field, ValidationError, field_validator
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+ENV_PREFIX = "MOTIONMODEL_"
+
+
+class StoreSettings(BaseSettings):
+    """Where state lives. Defaults are the embedded mode: SQLite, files under ./var, local broker."""
+
+    model_config = SettingsConfigDict(env_prefix=ENV_PREFIX, extra="ignore")
+
+    database_url: str = Field(
+        default="sqlite:///var/motionmodel.sqlite3",
+        description="SQLAlchemy URL: sqlite:///path or postgresql+psycopg://user@host/db",
+    )
+    broker_url: str = Field(
+        default="sqla+sqlite:///var/broker.sqlite3",
+        description="Celery broker: redis://host:6379/0, or sqla+sqlite:///path for the embedded mode",
+    )
+    blob_store: str = Field(
+        default="file://var/blobs", description="file://<directory> or 'database' (blobs in Postgres)"
+    )
+    job_stale_after_s: float = Field(
+        default=300.0,
+        gt=0,
+        description="a running job whose worker on another host is silent this long is re-queued",
+    )
+
+    @field_validator("database_url")
+    @classmethod
+    def _known_database(cls, value: str) -> str:
+        if not value.startswith(("sqlite", "postgresql")):
+            raise ValueError("expected sqlite:///<path> or postgresql+psycopg://<user>@<host>/<db>")
+        return value
+
+    @field_validator("blob_store")
+    @classmethod
+    def _known_blob_store(cls, value: str) -> str:
+        if not (value.startswith("file://") or value == "database"):
+            raise ValueError("expected file://<directory> or database")
+        return value
+
+
+def describe_validation_error(exc: ValidationError) -> str:
+    """One line per bad setting, naming its environment variable and what was expected."""
+    lines = ["invalid settings:"]
+    for error in exc.errors():
+        field = ".".join(str(part) for part in error["loc"])
+        lines.append(f"  {ENV_PREFIX}{field.upper()}: {error['msg']}")
+    return "\n".join(lines)

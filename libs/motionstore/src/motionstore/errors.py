@@ -1,0 +1,76 @@
+"""Domain errors raised by repositories and services; the API maps each to one HTTP status."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+
+class DomainError(Exception):
+    """Base of the errors a service raises on purpose. ``code`` is stable and machine-readable."""
+
+    code = "error"
+
+    def __init__(self, detail: str, **extra: Any) -> None:
+        super().__init__(detail)
+        self.detail = detail
+        self.extra = extra
+
+
+class NotFound(DomainError):
+    """The resource does not exist, or belongs to another tenant (the two are indistinguishable)."""
+
+    code = "not-found"
+
+
+class Conflict(DomainError):
+    """The request is valid but clashes with the resource's current state."""
+
+    code = "conflict"
+
+
+class LimitExceeded(DomainError):
+    """A size or count limit was exceeded (body size, files in a zip, uncompressed bytes)."""
+
+    code = "limit-exceeded"
+
+
+class Unauthorized(DomainError):
+    """No API key, or one that does not match a live key."""
+
+    code = "unauthorized"
+
+
+class UnsupportedMediaType(DomainError):
+    """The upload's content type is not one the operation accepts."""
+
+    code = "unsupported-media-type"
+
+
+class Unavailable(DomainError):
+    """A dependency (database, broker) cannot be reached right now."""
+
+    code = "unavailable"
+
+
+@dataclass(frozen=True)
+class FileProblem:
+    """What is wrong with one uploaded file: its name, and the line/column when known."""
+
+    file: str
+    reason: str
+    line: int | None = None
+    column: int | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"file": self.file, "line": self.line, "column": self.column, "reason": self.reason}
+
+
+class InvalidInput(DomainError):
+    """Bad input in one or more files; each :class:`FileProblem` names the file, line and reason."""
+
+    code = "invalid-input"
+
+    def __init__(self, detail: str, problems: list[FileProblem] | None = None) -> None:
+        super().__init__(detail)
+        self.problems = list(problems or [])
