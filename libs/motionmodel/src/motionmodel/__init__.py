@@ -31,7 +31,25 @@ _PUBLIC = {
     "ModelError": "motionmodel.errors",
 }
 
-__all__ = sorted(_PUBLIC)
+__all__ = [
+    "ASFAMCParseError",
+    "BVHParseError",
+    "EndSite",
+    "ModelError",
+    "Motion",
+    "MotionModelError",
+    "MotionParseError",
+    "MotionShapeError",
+    "Scene",
+    "Skeleton",
+    "format_bvh",
+    "forward_kinematics",
+    "forward_kinematics_full",
+    "read_asf_amc",
+    "read_bvh",
+    "read_motion",
+    "write_bvh",
+]
 
 if TYPE_CHECKING:
     from motionmodel.core.kinematics import forward_kinematics, forward_kinematics_full

@@ -48,5 +48,25 @@ class ModelError(MotionModelError, ValueError):
     """A model cannot be trained, loaded or used with the given input."""
 
 
+class VideoError(MotionModelError, ValueError):
+    """A video cannot be opened or decoded (not a video, truncated, no frames, too large)."""
+
+
+class TrackingError(MotionModelError, ValueError):
+    """Detection or tracking cannot run with the given input or options."""
+
+
+class HomographyError(MotionModelError, ValueError):
+    """An image-to-ground mapping is missing, malformed or degenerate."""
+
+
+class TrajectoryParseError(MotionParseError):
+    """A trajectory or tracks file (ETH/UCY, ``frame id x y``, MOTChallenge, tracks JSON) is malformed."""
+
+
 class GLTFParseError(MotionParseError):
     """A glTF/GLB file is malformed or uses a feature the reader does not support."""
+
+
+class ContactError(MotionModelError, ValueError):
+    """A skeleton's feet cannot be found, or contacts cannot be computed for a motion."""

@@ -27,6 +27,11 @@ class Motion:
         joints below the root that move (the Bandai ``Hips``). Joints not listed sit at their
         rest offset.
     name : free text, usually the source file's stem
+    source_euler : array, shape (T, J, 3), degrees, or None: each joint's rotation channels
+        as its file held them (in the joint's own channel order). Euler angles are ambiguous
+        (two branches, any number of turns) and files differ in which they write; keeping the
+        read values lets an unchanged motion be written back exactly. Writers use a frame's
+        values only where they still match ``rotations``, so edits never write stale angles.
     """
 
     skeleton: Skeleton
@@ -35,6 +40,7 @@ class Motion:
     rotations: np.ndarray
     joint_translations: Mapping[int, np.ndarray] = field(default_factory=dict)
     name: str = ""
+    source_euler: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.root_pos = np.asarray(self.root_pos, dtype=np.float64)
@@ -55,6 +61,8 @@ class Motion:
                 raise MotionShapeError(f"joint_translations[{joint}] must be ({n}, 3), got {arr.shape}")
             translations[int(joint)] = arr
         self.joint_translations = translations
+        if self.source_euler is not None and self.source_euler.shape != (n, j, 3):
+            raise MotionShapeError(f"source_euler must be ({n}, {j}, 3), got {self.source_euler.shape}")
 
     # -- sizes ---------------------------------------------------------------------------
     @property
@@ -102,6 +110,7 @@ class Motion:
             fn(self.rotations),
             {j: fn(v) for j, v in self.joint_translations.items()},
             self.name,
+            None if self.source_euler is None else fn(self.source_euler),
         )
 
     def copy(self) -> Motion:
@@ -124,6 +133,7 @@ class Motion:
             self.rotations if rotations is None else rotations,
             self.joint_translations if joint_translations is None else joint_translations,
             self.name if name is None else name,
+            self.source_euler if fps is None and skeleton is None else None,
         )
 
     def made_continuous(self) -> Motion:
@@ -137,10 +147,7 @@ class Motion:
         return self.map_frames(lambda a: a[frames].copy())
 
     def __repr__(self) -> str:
-        return (
-            f"Motion(name={self.name!r}, frames={self.n_frames}, joints={self.n_joints}, "
-            f"fps={self.fps:g})"
-        )
+        return f"Motion(name={self.name!r}, frames={self.n_frames}, joints={self.n_joints}, fps={self.fps:g})"
 
 
 @dataclass(eq=False)

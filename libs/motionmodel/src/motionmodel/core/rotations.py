@@ -7,6 +7,9 @@ costs ten times more (see MEASURED.md), and they are tested against it.
 
 from __future__ import annotations
 
+import warnings
+from typing import Any
+
 import numpy as np
 
 _AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
@@ -50,6 +53,38 @@ def quat_normalize(q: np.ndarray) -> np.ndarray:
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
+def _hamilton(a: list, b: list) -> list:
+    """Hamilton product on component lists [x, y, z, w]; None stands for a zero component.
+
+    Euler conversion multiplies single-axis quaternions, which are mostly zeros: skipping
+    them and keeping each component a contiguous array makes the whole-clip conversion several
+    times faster than a product over a trailing axis of 4.
+    """
+
+    def term(sign: float, u: Any, v: Any) -> Any:
+        if u is None or v is None:
+            return None
+        return u * v if sign > 0 else -(u * v)
+
+    def total(*terms: Any) -> Any:
+        present = [t for t in terms if t is not None]
+        if not present:
+            return None
+        out = present[0]
+        for t in present[1:]:
+            out = out + t
+        return out
+
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return [
+        total(term(1, aw, bx), term(1, ax, bw), term(1, ay, bz), term(-1, az, by)),
+        total(term(1, aw, by), term(-1, ax, bz), term(1, ay, bw), term(1, az, bx)),
+        total(term(1, aw, bz), term(1, ax, by), term(-1, ay, bx), term(1, az, bw)),
+        total(term(1, aw, bw), term(-1, ax, bx), term(-1, ay, by), term(-1, az, bz)),
+    ]
+
+
 def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:
     """Intrinsic Euler angles to quaternions, as BVH channels compose them.
 
@@ -63,10 +98,17 @@ def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) ->
     -------
     array, shape (..., 4), unit quaternions (x, y, z, w)
     """
-    a = np.radians(angles) if degrees else np.asarray(angles, dtype=np.float64)
-    q = _axis_quats(order[0], a[..., 0])
-    q = quat_multiply(q, _axis_quats(order[1], a[..., 1]))
-    return quat_multiply(q, _axis_quats(order[2], a[..., 2]))
+    a = np.asarray(angles, dtype=np.float64)
+    half = np.ascontiguousarray(np.moveaxis(a, -1, 0)) * (np.pi / 360.0 if degrees else 0.5)
+    cos, sin = np.cos(half), np.sin(half)
+    q: list = [None, None, None, cos[0]]
+    q[_AXIS_INDEX[order[0]]] = sin[0]
+    for k in (1, 2):
+        b: list = [None, None, None, cos[k]]
+        b[_AXIS_INDEX[order[k]]] = sin[k]
+        q = _hamilton(q, b)
+    comps = [np.zeros(a.shape[:-1]) if c is None else c for c in q]
+    return np.stack(comps, axis=-1)
 
 
 def euler_from_quats(quats: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:
@@ -74,21 +116,27 @@ def euler_from_quats(quats: np.ndarray, order: str, *, degrees: bool = True) -> 
     from scipy.spatial.transform import Rotation
 
     flat = quats.reshape(-1, 4)
-    e = Rotation.from_quat(flat).as_euler(order.upper(), degrees=degrees)
+    with warnings.catch_warnings():
+        # At gimbal lock scipy sets the third angle to zero and warns; either answer is exact.
+        warnings.simplefilter("ignore", UserWarning)
+        e = Rotation.from_quat(flat).as_euler(order.upper(), degrees=degrees)
     return e.reshape(*quats.shape[:-1], 3)
 
 
-def make_continuous(quats: np.ndarray, axis: int = 0) -> np.ndarray:
+def make_continuous(quats: np.ndarray, axis: int = 0, *, inplace: bool = False) -> np.ndarray:
     """Flip q to -q wherever its dot product with the previous frame is negative.
 
-    ``axis`` is the time axis. Returns a new array; the rotations are unchanged.
+    ``axis`` is the time axis. Returns a new array (or ``quats`` itself when ``inplace``);
+    the rotations are unchanged.
     """
-    q = np.moveaxis(np.array(quats, dtype=np.float64, copy=True), axis, 0)
+    q = quats if inplace else np.array(quats, dtype=np.float64, copy=True)
+    q = np.moveaxis(q, axis, 0)
     if len(q) > 1:
-        dots = np.sum(q[1:] * q[:-1], axis=-1)
-        # The cumulative parity of sign flips along time gives each frame's final sign.
-        flips = np.cumsum(dots < 0, axis=0) % 2
-        q[1:] *= np.where(flips[..., None] == 1, -1.0, 1.0)
+        negative = np.einsum("...i,...i->...", q[1:], q[:-1]) < 0
+        if negative.any():
+            # The parity of the flips so far decides each frame's final sign.
+            odd = np.logical_xor.accumulate(negative, axis=0)
+            q[1:][odd] *= -1.0
     return np.moveaxis(q, 0, axis)
 
 
@@ -164,6 +212,12 @@ def heading_angles(quats: np.ndarray, forward: np.ndarray | None = None) -> np.n
     f = np.array([0.0, 0.0, 1.0]) if forward is None else np.asarray(forward, dtype=np.float64)
     d = quat_rotate(quats, np.broadcast_to(f, (*quats.shape[:-1], 3)))
     return np.arctan2(d[..., 0], d[..., 2])
+
+
+def quats_about_axis(axis: str, angles: np.ndarray, *, degrees: bool = False) -> np.ndarray:
+    """Rotations about the coordinate axis ``axis`` ("X", "Y" or "Z") by ``angles``."""
+    a = np.radians(angles) if degrees else np.asarray(angles, dtype=np.float64)
+    return _axis_quats(axis.upper(), a)
 
 
 def quats_about_y(angles: np.ndarray) -> np.ndarray:

@@ -42,6 +42,9 @@ class Skeleton:
     unit : the length unit of the source file ("cm", "inch/0.45" for CMU, "m", ...)
     metres_per_unit : scale from file units to metres
     position_mode : what position channels meant in the source file
+    file_offsets : array, shape (J, 3), metres, or None: the OFFSETs as the source file wrote
+        them, where they differ from ``offsets`` (files whose constant position channels
+        override their OFFSETs); kept so that writing reproduces the file
     """
 
     names: tuple[str, ...]
@@ -53,6 +56,7 @@ class Skeleton:
     unit: str = "m"
     metres_per_unit: float = 1.0
     position_mode: PositionMode = "replace"
+    file_offsets: np.ndarray | None = None
     _index: dict[str, int] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -133,6 +137,7 @@ class Skeleton:
             "unit": self.unit,
             "metres_per_unit": self.metres_per_unit,
             "position_mode": self.position_mode,
+            "file_offsets": self.file_offsets,
         }
         fields.update(changes)
         return Skeleton(**fields)  # type: ignore[arg-type]

@@ -1,0 +1,739 @@
+"""BVH read and write.
+
+Reading converts once to the library's conventions: metres, quaternions, every joint's actual
+local translation. Two things differ between real files and are detected per file (and can be
+overridden): the length unit, and what position channels mean ("replace" the OFFSET, as the
+Bandai files do, or "add" to it, as the iClone files do). Writing goes back to the file's own
+units, channel layout and position convention, so a read -> write round trip reproduces the
+channel values.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import re
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import IO
+
+import numpy as np
+
+from motionmodel.core.kinematics import end_site_positions, global_transforms
+from motionmodel.core.motion import Motion
+from motionmodel.core.rotations import (
+    euler_from_quats,
+    make_continuous,
+    quat_multiply,
+    quats_about_axis,
+    quats_from_euler,
+)
+from motionmodel.core.skeleton import (
+    POSITION_CHANNELS,
+    ROTATION_CHANNELS,
+    EndSite,
+    PositionMode,
+    Skeleton,
+)
+from motionmodel.errors import BVHParseError
+
+Source = str | os.PathLike[str] | IO[bytes] | IO[str] | bytes
+
+# Length units a BVH may use, with metres per unit and the plausible standing height of an
+# adult in that unit. Detection picks the unit whose range holds the skeleton's height.
+UNITS: dict[str, float] = {
+    "m": 1.0,
+    "cm": 0.01,
+    "mm": 0.001,
+    "inch": 0.0254,
+    "inch/0.45": 0.0254 / 0.45,  # CMU's ASF/BVH unit: 1/0.45 inch
+}
+_HEIGHT_RANGES: list[tuple[str, float, float]] = [
+    ("m", 0.3, 3.0),
+    ("inch/0.45", 12.0, 45.0),
+    ("inch", 45.0, 100.0),
+    ("cm", 100.0, 300.0),
+    ("mm", 1000.0, 3000.0),
+]
+_CHANNEL_NAMES = {c.lower(): c for c in POSITION_CHANNELS + ROTATION_CHANNELS}
+_MAX_JOINTS = 10_000
+_TOKEN = re.compile(r"\S+")
+
+
+# --------------------------------------------------------------------------- header parsing
+@dataclass
+class _Token:
+    text: str
+    line: int
+    column: int
+
+
+@dataclass
+class _Header:
+    names: list[str] = field(default_factory=list)
+    parents: list[int] = field(default_factory=list)
+    offsets: list[tuple[float, float, float]] = field(default_factory=list)
+    channels: list[tuple[str, ...]] = field(default_factory=list)
+    end_sites: list[tuple[int, tuple[float, float, float]]] = field(default_factory=list)
+    n_frames: int = 0
+    frame_time: float = 0.0
+    data_line: int = 0  # 0-based index of the first MOTION data line
+
+
+class _Tokens:
+    """Header tokens with their 1-based line and column, for precise errors."""
+
+    def __init__(self, lines: list[str], source: str | None) -> None:
+        self.lines = lines
+        self.source = source
+        self._iter = self._scan()
+        self._peeked: _Token | None = None
+        self.last_line = 1
+
+    def _scan(self) -> Iterator[_Token]:
+        for i, line in enumerate(self.lines):
+            for m in _TOKEN.finditer(line):
+                yield _Token(m.group(), i + 1, m.start() + 1)
+                if m.group().upper() == "MOTION":
+                    return
+
+    def error(self, message: str, token: _Token | None = None) -> BVHParseError:
+        line = token.line if token else self.last_line
+        column = token.column if token else None
+        return BVHParseError(message, line=line, column=column, source=self.source)
+
+    def next(self, expected: str) -> _Token:
+        tok: _Token | None
+        if self._peeked is not None:
+            tok, self._peeked = self._peeked, None
+        else:
+            tok = next(self._iter, None)
+        if tok is None:
+            raise self.error(f"file ends early: expected {expected}")
+        self.last_line = tok.line
+        return tok
+
+    def peek(self) -> _Token | None:
+        if self._peeked is None:
+            self._peeked = next(self._iter, None)
+        return self._peeked
+
+    def expect(self, keyword: str) -> _Token:
+        tok = self.next(repr(keyword))
+        if tok.text.upper() != keyword.upper():
+            raise self.error(f"expected {keyword!r}, found {tok.text!r}", tok)
+        return tok
+
+    def number(self, what: str) -> float:
+        tok = self.next(what)
+        try:
+            value = float(tok.text)
+        except ValueError:
+            raise self.error(f"expected {what} (a number), found {tok.text!r}", tok) from None
+        if not np.isfinite(value):
+            raise self.error(f"{what} must be finite, found {tok.text!r}", tok)
+        return value
+
+    def name_from(self, first: _Token) -> str:
+        """A joint name starting at ``first``: the tokens up to the end of its line or a '{'."""
+        parts = [first.text]
+        while (nxt := self.peek()) is not None and nxt.line == first.line and nxt.text != "{":
+            parts.append(self.next("name").text)
+        return " ".join(parts)
+
+
+def _parse_offset(tokens: _Tokens) -> tuple[float, float, float]:
+    tokens.expect("OFFSET")
+    return (tokens.number("OFFSET x"), tokens.number("OFFSET y"), tokens.number("OFFSET z"))
+
+
+def _parse_channels(tokens: _Tokens) -> tuple[str, ...]:
+    tokens.expect("CHANNELS")
+    count_tok = tokens.next("channel count")
+    if not count_tok.text.isdigit() or int(count_tok.text) > 6:
+        raise tokens.error(f"expected a channel count from 0 to 6, found {count_tok.text!r}", count_tok)
+    names = []
+    for _ in range(int(count_tok.text)):
+        tok = tokens.next("a channel name")
+        name = _CHANNEL_NAMES.get(tok.text.lower())
+        if name is None:
+            raise tokens.error(
+                f"unknown channel {tok.text!r}; expected one of "
+                f"{', '.join(POSITION_CHANNELS + ROTATION_CHANNELS)}",
+                tok,
+            )
+        names.append(name)
+    if len(set(names)) != len(names):
+        raise tokens.error(f"repeated channel in {' '.join(names)}", count_tok)
+    return tuple(names)
+
+
+def _parse_joint(tokens: _Tokens, header: _Header, parent: int, name_token: _Token) -> None:
+    if len(header.names) >= _MAX_JOINTS:
+        raise tokens.error(f"more than {_MAX_JOINTS} joints", name_token)
+    index = len(header.names)
+    header.names.append(tokens.name_from(name_token))
+    header.parents.append(parent)
+    tokens.expect("{")
+    header.offsets.append(_parse_offset(tokens))
+    nxt = tokens.peek()
+    header.channels.append(_parse_channels(tokens) if nxt and nxt.text.upper() == "CHANNELS" else ())
+    while True:
+        tok = tokens.next("JOINT, End Site or '}'")
+        word = tok.text.upper()
+        if word == "}":
+            return
+        if word == "JOINT":
+            _parse_joint(tokens, header, index, tokens.next("a joint name"))
+        elif word == "END":
+            tokens.expect("Site")
+            tokens.expect("{")
+            header.end_sites.append((index, _parse_offset(tokens)))
+            tokens.expect("}")
+        else:
+            raise tokens.error(f"expected JOINT, End Site or '}}', found {tok.text!r}", tok)
+
+
+def _parse_header(lines: list[str], source: str | None) -> _Header:
+    tokens = _Tokens(lines, source)
+    first = tokens.next("HIERARCHY")
+    if first.text.upper() != "HIERARCHY":
+        raise tokens.error(f"not a BVH file: expected 'HIERARCHY', found {first.text[:40]!r}", first)
+    header = _Header()
+    tokens.expect("ROOT")
+    _parse_joint(tokens, header, -1, tokens.next("the root joint's name"))
+    tok = tokens.next("MOTION")
+    if tok.text.upper() == "ROOT":
+        raise tokens.error("files with several ROOT hierarchies are not supported", tok)
+    if tok.text.upper() != "MOTION":
+        raise tokens.error(f"expected 'MOTION' after the hierarchy, found {tok.text!r}", tok)
+    motion_line = tok.line  # 1-based
+    header.n_frames, header.frame_time, header.data_line = _parse_motion_header(lines, motion_line, source)
+    return header
+
+
+def _parse_motion_header(lines: list[str], motion_line: int, source: str | None) -> tuple[int, float, int]:
+    """Read 'Frames: N' and 'Frame Time: dt' after MOTION; return them and the data start."""
+    words: list[tuple[str, int]] = []
+    i = motion_line  # 0-based index of the line after MOTION
+    while i < len(lines) and len(words) < 5:
+        words.extend((w, i + 1) for w in lines[i].replace(":", ": ").split())
+        i += 1
+
+    def fail(message: str, line: int) -> BVHParseError:
+        return BVHParseError(message, line=line, source=source)
+
+    if len(words) < 2 or words[0][0].lower() != "frames:":
+        line = words[0][1] if words else motion_line + 1
+        raise fail("expected 'Frames: N' after MOTION", line)
+    frames_text, frames_line = words[1]
+    if not frames_text.isdigit():
+        raise fail(f"expected a whole number of frames, found {frames_text!r}", frames_line)
+    if len(words) < 5 or words[2][0].lower() != "frame" or words[3][0].lower() != "time:":
+        raise fail("expected 'Frame Time: seconds' after the frame count", words[-1][1])
+    time_text, time_line = words[4]
+    try:
+        frame_time = float(time_text)
+    except ValueError:
+        raise fail(f"expected the frame time in seconds, found {time_text!r}", time_line) from None
+    if not (np.isfinite(frame_time) and frame_time > 0):
+        raise fail(f"frame time must be a positive number of seconds, found {time_text!r}", time_line)
+    return int(frames_text), frame_time, time_line  # data starts on the line after Frame Time
+
+
+# --------------------------------------------------------------------------- motion block
+def _parse_values(lines: list[str], header: _Header, source: str | None) -> np.ndarray:
+    """The MOTION rows as a (frames, channels) array, checked row by row on failure."""
+    n_channels = sum(len(c) for c in header.channels)
+    data_lines = lines[header.data_line :]
+    # Trailing blank lines are common; interior ones are not, and are errors below.
+    end = len(data_lines)
+    while end > 0 and not data_lines[end - 1].strip():
+        end -= 1
+    data_lines = data_lines[:end]
+    if len(data_lines) != header.n_frames:
+        _raise_row_error(data_lines, header, n_channels, source)
+    if header.n_frames == 0:
+        return np.zeros((0, n_channels))
+    try:
+        values = np.loadtxt(data_lines, dtype=np.float64, ndmin=2, comments=None)
+    except ValueError:
+        _raise_row_error(data_lines, header, n_channels, source)
+    if values.shape != (header.n_frames, n_channels):
+        _raise_row_error(data_lines, header, n_channels, source)
+    if not np.isfinite(values).all():
+        row, col = np.argwhere(~np.isfinite(values))[0]
+        raise BVHParseError(
+            f"channel value {values[row, col]} is not finite (frame {row}, channel {col + 1})",
+            line=header.data_line + int(row) + 1,
+            column=_column_of_value(data_lines[row], int(col)),
+            source=source,
+        )
+    return values
+
+
+def _column_of_value(line: str, index: int) -> int | None:
+    for i, m in enumerate(_TOKEN.finditer(line)):
+        if i == index:
+            return m.start() + 1
+    return None
+
+
+def _raise_row_error(data_lines: list[str], header: _Header, n_channels: int, source: str | None) -> None:
+    """Find the first offending MOTION row (slow path, only on error) and raise."""
+    first = header.data_line + 1  # 1-based line of the first data row
+    for i, line in enumerate(data_lines[: header.n_frames]):
+        fields = line.split()
+        if len(fields) != n_channels:
+            raise BVHParseError(
+                f"frame {i} has {len(fields)} values, expected {n_channels} (one per channel)",
+                line=first + i,
+                source=source,
+            )
+        for k, text in enumerate(fields):
+            try:
+                value = float(text)
+            except ValueError:
+                raise BVHParseError(
+                    f"expected a number, found {text[:40]!r}",
+                    line=first + i,
+                    column=_column_of_value(line, k),
+                    source=source,
+                ) from None
+            if not np.isfinite(value):
+                raise BVHParseError(
+                    f"channel value {text!r} is not finite",
+                    line=first + i,
+                    column=_column_of_value(line, k),
+                    source=source,
+                )
+    n = len(data_lines)
+    if n < header.n_frames:
+        raise BVHParseError(
+            f"the header says Frames: {header.n_frames} but the file holds {n} frame rows (truncated file?)",
+            line=first + n,
+            source=source,
+        )
+    raise BVHParseError(
+        f"the header says Frames: {header.n_frames} but the file holds {n} frame rows",
+        line=first + header.n_frames,
+        source=source,
+    )
+
+
+# --------------------------------------------------------------------------- conventions
+def _chain_height(parents: np.ndarray, offsets: np.ndarray, leaves: list[tuple[int, np.ndarray]]) -> float:
+    """Body height from bone lengths alone: longest leaf chain up plus down from the branch point.
+
+    Orientation-free (rest poses lie along any axis), so it serves unit detection before we
+    know what the channels mean.
+    """
+    n = len(parents)
+    lengths = np.linalg.norm(offsets, axis=1)
+    dist = np.zeros(n)
+    for j in range(1, n):
+        dist[j] = dist[parents[j]] + lengths[j]
+    leaf_dist = [dist[p] + float(np.linalg.norm(o)) for p, o in leaves]
+    children = [0] * n
+    for j in range(1, n):
+        children[parents[j]] += 1
+    if not leaf_dist:
+        return float(dist.max(initial=0.0))
+    # Two longest chains through different children of the first branching joint.
+    branch = 0
+    while branch < n and children[branch] == 1:
+        branch += 1
+    if branch >= n:
+        return float(max(leaf_dist))
+    base = dist[branch]
+    best: dict[int, float] = {}
+    for (p, _), d in zip(leaves, leaf_dist, strict=True):
+        j = p
+        while j != -1 and parents[j] != branch and j != branch:
+            j = int(parents[j])
+        if j == branch or j == -1:
+            continue
+        best[j] = max(best.get(j, 0.0), d - base)
+    top = sorted(best.values(), reverse=True)
+    return float(sum(top[:2])) if top else float(max(leaf_dist))
+
+
+def detect_unit(height_in_file_units: float) -> str:
+    """The length unit whose plausible human height range holds ``height_in_file_units``."""
+    for name, lo, hi in _HEIGHT_RANGES:
+        if lo <= height_in_file_units <= hi:
+            return name
+    # Out of every range (a child, a giant, a prop): take the nearest range.
+    logs = [
+        min(abs(np.log(height_in_file_units / lo)), abs(np.log(height_in_file_units / hi)))
+        for _, lo, hi in _HEIGHT_RANGES
+    ]
+    return _HEIGHT_RANGES[int(np.argmin(logs))][0]
+
+
+def _find_pelvis(parents: np.ndarray) -> int:
+    """The joint where the body branches (legs and spine): first joint with 2+ children."""
+    counts = np.bincount(parents[1:], minlength=len(parents))
+    j = 0
+    while j < len(parents) and counts[j] == 1:
+        j = int(np.flatnonzero(parents == j)[0])
+    return j if j < len(parents) else 0
+
+
+# --------------------------------------------------------------------------- public API
+def _read_text(source: Source) -> tuple[str, str | None]:
+    name: str | None
+    if isinstance(source, bytes):
+        raw, name = source, None
+    elif isinstance(source, str | os.PathLike):
+        path = Path(source)
+        name = str(path)
+        raw = path.read_bytes()
+    else:
+        name = getattr(source, "name", None)
+        data = source.read()
+        if isinstance(data, str):
+            return data, str(name) if name else None
+        raw = data
+    if b"\x00" in raw[:65536]:
+        raise BVHParseError("not a BVH file: binary data (NUL bytes)", line=1, source=name)
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        text = raw.decode("latin-1")
+    return text, name
+
+
+def read_bvh(
+    source: Source,
+    *,
+    unit: str | None = None,
+    position_mode: PositionMode | None = None,
+    name: str | None = None,
+) -> Motion:
+    """Read a BVH file into a :class:`Motion` (metres, quaternions).
+
+    Parameters
+    ----------
+    source : a path, an open file (text or binary) or the file's bytes
+    unit : the file's length unit, one of ``UNITS`` ("cm", "inch/0.45", "m", ...); detected
+        from the skeleton's height when None
+    position_mode : "replace" (position channels are the joint's translation) or "add" (they
+        displace it from its OFFSET); detected when None from where the feet land
+    name : the motion's name; the file's stem by default
+
+    Raises
+    ------
+    BVHParseError
+        naming the line (and column) and what was expected.
+    """
+    text, source_name = _read_text(source)
+    lines = text.splitlines()
+    header = _parse_header(lines, source_name)
+    values = _parse_values(lines, header, source_name)
+
+    parents = np.asarray(header.parents, dtype=np.int64)
+    offsets_file = np.asarray(header.offsets, dtype=np.float64)
+    leaves = [(p, np.asarray(o)) for p, o in header.end_sites]
+    if unit is None:
+        unit = detect_unit(_chain_height(parents, offsets_file, leaves))
+    if unit not in UNITS:
+        raise BVHParseError(f"unknown unit {unit!r}; expected one of {', '.join(UNITS)}", source=source_name)
+    scale = UNITS[unit]
+
+    channels = tuple(header.channels)
+    n_frames, n_joints = header.n_frames, len(header.names)
+    rotations = np.empty((n_frames, n_joints, 4))
+    rotations[:] = (0.0, 0.0, 0.0, 1.0)
+    source_euler = np.zeros((n_frames, n_joints, 3))
+    _fill_rotations(values, channels, rotations, source_euler)
+    positions: dict[int, np.ndarray] = {}  # joint -> raw position channel values (T, 3), file units
+    col = 0
+    for j, chans in enumerate(channels):
+        pos_idx = [i for i, c in enumerate(chans) if c in POSITION_CHANNELS]
+        if pos_idx:
+            pos = np.zeros((n_frames, 3))
+            for i in pos_idx:
+                pos[:, "XYZ".index(chans[i][0])] = values[:, col + i]
+            positions[j] = pos
+        col += len(chans)
+
+    if position_mode is None:
+        position_mode = _detect_position_mode(header, parents, offsets_file, rotations, positions, channels)
+    local = _local_translations(offsets_file, positions, channels, position_mode, n_frames)
+
+    # A joint whose translation never changes is a bone, whatever its channels say: fold it
+    # into the skeleton's offsets so that only truly moving joints (the Bandai Hips) remain.
+    effective = offsets_file.copy()
+    moving: dict[int, np.ndarray] = {}
+    for j, t in local.items():
+        if j == 0:
+            continue
+        if n_frames and np.all(t == t[0]):
+            effective[j] = t[0]
+        elif n_frames:
+            moving[j] = t * scale
+    skeleton = Skeleton(
+        names=tuple(header.names),
+        parents=parents,
+        offsets=effective * scale,
+        channels=channels,
+        end_sites=tuple(EndSite(p, np.asarray(o) * scale) for p, o in header.end_sites),
+        pelvis=_find_pelvis(parents),
+        unit=unit,
+        metres_per_unit=scale,
+        position_mode=position_mode,
+        file_offsets=None if np.array_equal(effective, offsets_file) else offsets_file * scale,
+    )
+    root_pos = local[0] * scale if 0 in local else np.broadcast_to(offsets_file[0] * scale, (n_frames, 3))
+    if name is None:
+        name = Path(source_name).stem if source_name else ""
+    return Motion(
+        skeleton,
+        1.0 / header.frame_time,
+        root_pos,
+        make_continuous(rotations, inplace=True),
+        moving,
+        name,
+        source_euler,
+    )
+
+
+def _fill_rotations(
+    values: np.ndarray, channels: tuple[tuple[str, ...], ...], rotations: np.ndarray, source_euler: np.ndarray
+) -> None:
+    """Convert every joint's rotation channels to quaternions, one call per Euler order."""
+    by_order: dict[str, tuple[list[int], list[int]]] = {}
+    col = 0
+    for j, chans in enumerate(channels):
+        rot_idx = [col + i for i, c in enumerate(chans) if c in ROTATION_CHANNELS]
+        col += len(chans)
+        if not rot_idx:
+            continue
+        order = "".join(c[0] for c in chans if c in ROTATION_CHANNELS)
+        if len(order) < 3:
+            # Fewer than three rotation channels (hand-made files): compose the axes given.
+            for axis, i in zip(order, rot_idx, strict=True):
+                rotations[:, j] = quat_multiply(
+                    rotations[:, j], quats_about_axis(axis, values[:, i], degrees=True)
+                )
+            continue
+        joints, cols = by_order.setdefault(order, ([], []))
+        joints.append(j)
+        cols.extend(rot_idx)
+    for order, (joints, cols) in by_order.items():
+        angles = values[:, cols].reshape(len(values), len(joints), 3)
+        source_euler[:, joints] = angles
+        rotations[:, joints] = quats_from_euler(angles, order)
+
+
+def _local_translations(
+    offsets: np.ndarray,
+    positions: dict[int, np.ndarray],
+    channels: tuple[tuple[str, ...], ...],
+    mode: PositionMode,
+    n_frames: int,
+) -> dict[int, np.ndarray]:
+    """Each joint-with-position-channels' local translation per frame, file units."""
+    local = {}
+    for j, pos in positions.items():
+        given = [("XYZ".index(c[0])) for c in channels[j] if c in POSITION_CHANNELS]
+        base = np.broadcast_to(offsets[j], (n_frames, 3)).copy()
+        if mode == "replace":
+            base[:, given] = pos[:, given]
+        else:
+            base[:, given] += pos[:, given]
+        local[j] = base
+    return local
+
+
+def _detect_position_mode(
+    header: _Header,
+    parents: np.ndarray,
+    offsets: np.ndarray,
+    rotations: np.ndarray,
+    positions: dict[int, np.ndarray],
+    channels: tuple[tuple[str, ...], ...],
+) -> PositionMode:
+    """Pick the reading that puts the character's lowest point nearest the ground.
+
+    The two readings differ only where a joint with position channels has a nonzero OFFSET.
+    Each is scored by how far the lowest joint or end site sits from y = 0, relative to the
+    skeleton's height, over a sample of frames. "replace" wins ties: it is the common reading,
+    and the one under which a file whose channels merely repeat their OFFSETs stays correct.
+    """
+    if not any(np.any(offsets[j] != 0) for j in positions) or rotations.shape[0] == 0:
+        return "replace"
+    frames = np.unique(np.linspace(0, rotations.shape[0] - 1, num=min(rotations.shape[0], 16)).astype(int))
+    skeleton = Skeleton(
+        tuple(header.names),
+        parents,
+        offsets,
+        channels,
+        tuple(EndSite(p, np.asarray(o)) for p, o in header.end_sites),
+    )
+    scores = {}
+    for mode in ("replace", "add"):
+        local_map = _local_translations(
+            offsets, {j: p[frames] for j, p in positions.items()}, channels, mode, len(frames)
+        )
+        local = np.broadcast_to(offsets, (len(frames), *offsets.shape)).copy()
+        for j, t in local_map.items():
+            local[:, j] = t
+        pos, quats = global_transforms(skeleton, local, rotations[frames])
+        probe = Motion(skeleton, 1.0, local[:, 0], rotations[frames])
+        ends = end_site_positions(probe, pos, quats)
+        points = np.concatenate([pos, ends], axis=1)
+        height = np.median(np.ptp(points[..., 1], axis=1))
+        lowest = np.median(points[..., 1].min(axis=1))
+        scores[mode] = abs(lowest) / max(height, 1e-9)
+    return "add" if scores["add"] < 0.5 * scores["replace"] and scores["replace"] > 0.1 else "replace"
+
+
+# --------------------------------------------------------------------------- writing
+def _wrap(angles: np.ndarray) -> np.ndarray:
+    """Angles in degrees wrapped to [-180, 180)."""
+    return (angles + 180.0) % 360.0 - 180.0
+
+
+def _continuous_euler(quats: np.ndarray, order: str) -> np.ndarray:
+    """Euler angles (T, 3), degrees in [-180, 180), on a branch that changes smoothly.
+
+    Every rotation has two Tait-Bryan solutions, (a, b, c) and (a + 180, 180 - b, c + 180).
+    Per frame take the one nearer the previous frame's angles, as capture software does; so
+    a joint that passes the middle angle's +-90 degrees keeps its branch instead of jumping.
+    """
+    e = euler_from_quats(quats, order)
+    if len(e) < 2:
+        return e
+    alt = _wrap(np.stack([e[:, 0] + 180.0, 180.0 - e[:, 1], e[:, 2] + 180.0], axis=1))
+    out = e.copy()
+    for t in range(1, len(e)):
+        prev = out[t - 1]
+        if np.abs(_wrap(alt[t] - prev)).sum() + 1e-9 < np.abs(_wrap(e[t] - prev)).sum():
+            out[t] = alt[t]
+    return out
+
+
+def _prefer_source_angles(euler: np.ndarray, source: np.ndarray, quats: np.ndarray, order: str) -> np.ndarray:
+    """The source file's angles on every frame where they still give the motion's rotation."""
+    same = np.abs(np.sum(quats_from_euler(source, order) * quats, axis=-1)) > 1.0 - 1e-12
+    out = euler.copy()
+    out[same] = source[same]
+    return out
+
+
+def _channel_values(
+    motion: Motion, rotation_order: str | None
+) -> tuple[tuple[tuple[str, ...], ...], np.ndarray]:
+    sk = motion.skeleton
+    scale = sk.metres_per_unit
+    local = motion.local_translations() / scale
+    offsets = (sk.offsets if sk.file_offsets is None else sk.file_offsets) / scale
+    layout: list[tuple[str, ...]] = []
+    columns: list[np.ndarray] = []
+    for j in range(sk.n_joints):
+        chans = sk.channels[j]
+        if rotation_order is not None and (any(c in ROTATION_CHANNELS for c in chans) or not chans):
+            positions = [c for c in chans if c in POSITION_CHANNELS]
+            if not chans and j == 0:
+                positions = list(POSITION_CHANNELS)
+            chans = (*positions, *(f"{a}rotation" for a in rotation_order.upper()))
+        layout.append(chans)
+        rot = [c for c in chans if c in ROTATION_CHANNELS]
+        euler = None
+        if rot:
+            order = "".join(c[0] for c in rot)
+            if len(order) < 3:
+                order = order + "".join(a for a in "XYZ" if a not in order)
+            euler = _continuous_euler(motion.rotations[:, j], order)
+            if motion.source_euler is not None and chans == sk.channels[j] and len(rot) == 3:
+                euler = _prefer_source_angles(euler, motion.source_euler[:, j], motion.rotations[:, j], order)
+        for c in chans:
+            axis = "XYZ".index(c[0])
+            if c in POSITION_CHANNELS:
+                value = local[:, j, axis]
+                if sk.position_mode == "add":
+                    value = value - offsets[j, axis]
+                columns.append(value)
+            else:
+                assert euler is not None
+                columns.append(euler[:, rot.index(c)])
+    values = np.stack(columns, axis=1) if columns else np.zeros((motion.n_frames, 0))
+    return tuple(layout), values
+
+
+def _fmt(x: float) -> str:
+    text = f"{x:.10g}"
+    return "0" if text == "-0" else text
+
+
+def format_bvh(motion: Motion, *, rotation_order: str | None = None, fps: float | None = None) -> str:
+    """The motion as BVH text, in its skeleton's units, channel layout and position convention.
+
+    Parameters
+    ----------
+    rotation_order : write every joint's rotations in this Euler order ("ZXY", ...) instead of
+        the order each joint was read with
+    fps : resample to this frame rate first
+    """
+    if rotation_order is not None:
+        rotation_order = rotation_order.upper()
+        if sorted(rotation_order) != ["X", "Y", "Z"]:
+            raise ValueError(f"rotation_order must be a permutation of XYZ, got {rotation_order!r}")
+    if fps is not None and abs(fps - motion.fps) > 1e-9:
+        from motionmodel.core.ops import resample
+
+        motion = resample(motion, fps)
+    sk = motion.skeleton
+    layout, values = _channel_values(motion, rotation_order)
+    out = io.StringIO()
+    write = out.write
+    write("HIERARCHY\n")
+    children: list[list[int]] = [[] for _ in range(sk.n_joints)]
+    for j in range(1, sk.n_joints):
+        children[int(sk.parents[j])].append(j)
+    sites: dict[int, list[np.ndarray]] = {}
+    for s in sk.end_sites:
+        sites.setdefault(s.parent, []).append(s.offset)
+    scale = sk.metres_per_unit
+
+    def joint(j: int, depth: int) -> None:
+        pad = "\t" * depth
+        write(f"{pad}{'ROOT' if j == 0 else 'JOINT'} {sk.names[j]}\n{pad}{{\n")
+        o = (sk.offsets if sk.file_offsets is None else sk.file_offsets)[j] / scale
+        write(f"{pad}\tOFFSET {_fmt(o[0])} {_fmt(o[1])} {_fmt(o[2])}\n")
+        if layout[j]:
+            write(f"{pad}\tCHANNELS {len(layout[j])} {' '.join(layout[j])}\n")
+        for c in children[j]:
+            joint(c, depth + 1)
+        for site in sites.get(j, []):
+            e = site / scale
+            write(f"{pad}\tEnd Site\n{pad}\t{{\n")
+            write(f"{pad}\t\tOFFSET {_fmt(e[0])} {_fmt(e[1])} {_fmt(e[2])}\n{pad}\t}}\n")
+        write(f"{pad}}}\n")
+
+    joint(0, 0)
+    write(f"MOTION\nFrames: {motion.n_frames}\nFrame Time: {1.0 / motion.fps:.8g}\n")
+    if values.size:
+        # One template over the flattened array: the fastest pure-numpy way to format rows.
+        row = " ".join(["%.6f"] * values.shape[1]) + "\n"
+        template = row * values.shape[0]
+        write(template % tuple(values.ravel().tolist()))
+    return out.getvalue()
+
+
+def write_bvh(
+    motion: Motion,
+    path: str | os.PathLike[str] | IO[str],
+    *,
+    rotation_order: str | None = None,
+    fps: float | None = None,
+) -> None:
+    """Write ``motion`` as BVH to ``path`` (a path or a text file). See :func:`format_bvh`."""
+    text = format_bvh(motion, rotation_order=rotation_order, fps=fps)
+    if isinstance(path, str | os.PathLike):
+        Path(path).write_text(text)
+    else:
+        path.write(text)
