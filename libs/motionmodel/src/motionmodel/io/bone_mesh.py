@@ -63,12 +63,29 @@ def _perpendicular_frames(directions: np.ndarray) -> tuple[np.ndarray, np.ndarra
     return u, v
 
 
+def body_joints(skeleton: Skeleton) -> np.ndarray:
+    """The joints that move with the body: the pelvis and everything below it, shape (B,).
+
+    Joints above the pelvis (a Bandai ``joint_Root`` left at the origin) are not part of the
+    figure, and the "bone" from them to the pelvis is the character's position, not a limb.
+    """
+    inside = np.zeros(skeleton.n_joints, dtype=bool)
+    inside[skeleton.pelvis] = True
+    for j in range(skeleton.pelvis + 1, skeleton.n_joints):
+        inside[j] = inside[skeleton.parents[j]]
+    return np.flatnonzero(inside)
+
+
 def _segments(skeleton: Skeleton, rest: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Every bone as (owner joint, start, end): joint -> child and joint -> end site."""
-    owners = [int(p) for p in skeleton.parents[1:]]
+    """Every bone of the body as (owner joint, start, end): joint -> child, joint -> end site."""
+    body = set(body_joints(skeleton).tolist())
+    children = [j for j in range(1, skeleton.n_joints) if j in body and j != skeleton.pelvis]
+    owners = [int(skeleton.parents[j]) for j in children]
     starts = [rest[p] for p in owners]
-    ends = list(rest[1:])
+    ends = [rest[j] for j in children]
     for site in skeleton.end_sites:
+        if site.parent not in body:
+            continue
         owners.append(site.parent)
         starts.append(rest[site.parent])
         ends.append(rest[site.parent] + np.asarray(site.offset, dtype=np.float64))
@@ -78,14 +95,15 @@ def _segments(skeleton: Skeleton, rest: np.ndarray) -> tuple[np.ndarray, np.ndar
 
 
 def bone_mesh(skeleton: Skeleton, rest_positions: np.ndarray | None = None) -> BoneMesh:
-    """A box along every bone of ``skeleton`` in its rest pose, and a cube on bone-less joints.
+    """A box along every bone of the body in its rest pose, and a cube on bone-less joints.
 
     Each box belongs to the bone's parent joint, so binding every vertex with weight 1 to that
     joint makes the box follow the bone exactly (rigid skinning).
 
     Parameters
     ----------
-    skeleton : the joint hierarchy; end sites count as bones
+    skeleton : the joint hierarchy; end sites count as bones; joints above the pelvis (see
+        :func:`body_joints`) get no geometry
     rest_positions : array, shape (J, 3), metres, the pose to build in
         (default ``skeleton.rest_positions()``)
 
@@ -101,9 +119,9 @@ def bone_mesh(skeleton: Skeleton, rest_positions: np.ndarray | None = None) -> B
     owners, starts, vectors, lengths = owners[keep], starts[keep], vectors[keep], lengths[keep]
     widths = np.clip(WIDTH_FRACTION * lengths, MIN_WIDTH, MAX_WIDTH)
 
-    # Zero-length bones (a joint sitting on its parent, e.g. a Bandai root at the hips) get a
-    # small cube so every joint is still visible and has geometry bound to it.
-    bare = np.setdiff1d(np.arange(skeleton.n_joints), owners)
+    # A body joint whose bones all have zero length (a joint sitting on its parent) gets a small
+    # cube, so every joint of the figure is visible and has geometry bound to it.
+    bare = np.setdiff1d(body_joints(skeleton), owners)
     cube_len = np.full(bare.size, JOINT_CUBE_SIZE)
     owners = np.concatenate([owners, bare])
     starts = np.concatenate([starts, rest[bare] - [JOINT_CUBE_SIZE / 2, 0.0, 0.0]])
