@@ -78,7 +78,7 @@ class Measurements:
         return asdict(self)
 
 
-def _planar_speeds(path: np.ndarray, fps: float) -> np.ndarray:
+def planar_speeds(path: np.ndarray, fps: float) -> np.ndarray:
     """Per-step ground-plane speeds (T-1,), m/s, of a path (T, 3)."""
     return np.linalg.norm(np.diff(path[:, [0, 2]], axis=0), axis=1) * fps
 
@@ -181,6 +181,7 @@ def measure(
     *,
     feet: Mapping[str, FootJoints] | None = None,
     contacts: Mapping[str, FootContact] | None = None,
+    kinematics: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> Measurements:
     """Speed, steps, stride, cadence, arm swing, turn, root height range and skating of a clip.
 
@@ -189,16 +190,18 @@ def measure(
     motion : the clip
     feet : foot joints (`contacts.find_feet` if omitted)
     contacts : foot contacts (`contacts.detect_contacts` if omitted)
+    kinematics : (positions (T, J, 3), orientations (T, J, 4)) from `forward_kinematics_full`,
+        if the caller already has them
     """
     feet = find_feet(motion.skeleton) if feet is None else feet
-    positions, orientations = forward_kinematics_full(motion)
+    positions, orientations = forward_kinematics_full(motion) if kinematics is None else kinematics
     contacts = detect_contacts(motion, feet=feet, positions=positions) if contacts is None else contacts
     points = foot_points(motion, feet, positions)
     pelvis = motion.skeleton.pelvis
     path = positions[:, pelvis]
     axis = pelvis_forward_axis(motion, positions=positions, orientations=orientations)
     heading = heading_angles(orientations[:, pelvis], axis)
-    speeds = _planar_speeds(path, motion.fps)
+    speeds = planar_speeds(path, motion.fps)
     distance = float(speeds.sum() / motion.fps)
     return Measurements(
         frames=motion.n_frames,
