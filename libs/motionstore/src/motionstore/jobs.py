@@ -96,10 +96,16 @@ def create_job(
     kind: str,
     params: dict[str, Any],
     callback_url: str | None = None,
+    job_id: uuid.UUID | None = None,
 ) -> Job:
     """A new queued job, committed (so a worker can see it before the task is sent)."""
     job = Job(
-        tenant_id=tenant_id, kind=kind, state=str(JobState.QUEUED), params=params, callback_url=callback_url
+        id=job_id or uuid.uuid4(),
+        tenant_id=tenant_id,
+        kind=kind,
+        state=str(JobState.QUEUED),
+        params=params,
+        callback_url=callback_url,
     )
     session.add(job)
     session.commit()

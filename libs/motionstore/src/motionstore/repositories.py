@@ -6,7 +6,7 @@ import hashlib
 import uuid
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, BinaryIO
 
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
@@ -73,13 +73,16 @@ class BlobRepository:
     def __init__(self, session: Session) -> None:
         self.session = session
 
-    def record(self, *, key: str, tenant_id: uuid.UUID, data: bytes, content_type: str) -> Blob:
+    def record(self, *, key: str, tenant_id: uuid.UUID, stream: BinaryIO, content_type: str) -> Blob:
+        """Record a blob's size and SHA-256, read from ``stream`` in chunks (then rewound)."""
+        digest = hashlib.sha256()
+        size = 0
+        while chunk := stream.read(1 << 20):
+            digest.update(chunk)
+            size += len(chunk)
+        stream.seek(0)
         blob = Blob(
-            key=key,
-            tenant_id=tenant_id,
-            size=len(data),
-            sha256=hashlib.sha256(data).hexdigest(),
-            content_type=content_type,
+            key=key, tenant_id=tenant_id, size=size, sha256=digest.hexdigest(), content_type=content_type
         )
         self.session.merge(blob)
         return blob

@@ -62,11 +62,38 @@ class TaskQueue(Protocol):
         ...
 
 
+def celery_config(broker_url: str) -> dict[str, object]:
+    """Celery settings both sides must agree on (plain dict: this package does not import Celery).
+
+    ``acks_late`` + ``reject_on_worker_lost``: a message is acknowledged only after its task
+    returns, so a worker that dies mid-task leaves it to be redelivered; prefetch 1 so a busy
+    worker does not hoard messages another could run.
+    """
+    config: dict[str, object] = {
+        "broker_url": broker_url,
+        "task_default_queue": "default",
+        "task_serializer": "json",
+        "accept_content": ["json"],
+        "task_ignore_result": True,
+        "task_acks_late": True,
+        "task_reject_on_worker_lost": True,
+        "worker_prefetch_multiplier": 1,
+        "broker_connection_retry_on_startup": True,
+        "worker_hijack_root_logger": False,
+    }
+    if broker_url.startswith(("redis://", "rediss://")):
+        # Unacknowledged messages come back after this long; the job state machine makes the
+        # late duplicate harmless, and the worker's start-up reaper usually gets there first.
+        config["broker_transport_options"] = {"visibility_timeout": 3600}
+    return config
+
+
 class ImportMotionsParams(BaseModel):
     """Params of a batch import: the zip's blob and the labels to give every imported clip."""
 
     archive_blob_key: str
     archive_name: str = Field(description="the uploaded file name, for error messages")
+    members: list[str] = Field(description="the clip files to import, checked safe by the API, in order")
     labels: list[str] = Field(default_factory=list)
 
 

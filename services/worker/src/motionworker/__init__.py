@@ -1,1 +1,4 @@
-"""The Celery worker."""
+"""The Celery worker: tasks (by name, from motionstore.tasks) -> pipelines -> motionmodel + motionstore.
+
+Run it with ``celery -A motionworker.app worker``.
+"""

@@ -1,0 +1,89 @@
+"""The FastAPI application: ``create_app(settings)`` wires routers, errors, limits, metrics, docs."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import AsyncIterator, Callable
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI
+
+from motionapi import docs, problems
+from motionapi.limits import BodyLimitMiddleware
+from motionapi.metrics import Metrics, MetricsMiddleware
+from motionapi.routers import ROUTERS, TAGS
+from motionapi.runtime import Runtime
+from motionapi.services import tenants
+from motionapi.settings import ApiSettings
+from motionstore.repositories import count_jobs_by_state
+from motionstore.tasks import TaskQueue
+
+log = logging.getLogger(__name__)
+
+DESCRIPTION = """\
+Motion-capture clips in, statistical motion models and new motion out.
+
+Authenticate every `/v1` call with `Authorization: Bearer <API key>`. Errors are
+`application/problem+json` (RFC 9457); for bad files `errors` names the file, line and reason.
+Long work runs as a job: the response is `202` with `Location: /v1/jobs/{id}`; poll it.
+"""
+
+# Multipart framing around a file is a few hundred bytes; this margin keeps a file of exactly
+# the limit acceptable.
+MULTIPART_MARGIN = 64 * 1024
+SMALL_BODY = 1 << 20
+
+
+def _limits(settings: ApiSettings) -> Callable[[str], int]:
+    def limit_for(path: str) -> int:
+        if path == "/v1/motions:batch":
+            return settings.max_batch_bytes + MULTIPART_MARGIN
+        if path == "/v1/motions":
+            return settings.max_upload_bytes + MULTIPART_MARGIN
+        return SMALL_BODY
+
+    return limit_for
+
+
+def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> FastAPI:
+    """The app for ``settings``; ``queue`` replaces the Celery producer (tests)."""
+    runtime = Runtime.from_settings(settings, queue=queue)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        yield
+        runtime.close()
+
+    if settings.auto_migrate:
+        from motionapi.migrate import upgrade_head
+
+        upgrade_head(settings.database_url)
+    if settings.bootstrap_api_key is not None:
+        with runtime.sessions() as session:
+            tenants.ensure_bootstrap_key(
+                session=session, plaintext=settings.bootstrap_api_key.get_secret_value()
+            )
+
+    app = FastAPI(
+        title="motionmodel",
+        version="0.1.0",
+        description=DESCRIPTION,
+        openapi_tags=TAGS,
+        docs_url=None,
+        redoc_url=None,
+        lifespan=lifespan,
+    )
+    app.state.runtime = runtime
+
+    def count_jobs() -> dict[str, int]:
+        with runtime.sessions() as session:
+            return count_jobs_by_state(session)
+
+    app.state.metrics = Metrics(count_jobs)
+    problems.install(app)
+    for router in ROUTERS:
+        app.include_router(router)
+    docs.install(app)
+    app.add_middleware(BodyLimitMiddleware, limit_for=_limits(settings))
+    app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
+    return app

@@ -1,0 +1,120 @@
+"""The one place where errors become HTTP: RFC 9457 ``application/problem+json`` responses.
+
+Each domain error has a stable ``type`` (``/problems/<code>``), a ``title`` and a ``status``;
+bad input adds ``errors``: one entry per file with ``file``, ``line``, ``column`` and ``reason``.
+Nothing here leaks a stack trace; unexpected errors are logged and answered with a bare 500.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from starlette.exceptions import HTTPException as StarletteHTTPException
+
+from motionstore.errors import (
+    Conflict,
+    DomainError,
+    InvalidInput,
+    LimitExceeded,
+    NotFound,
+    Unauthorized,
+    Unavailable,
+    UnsupportedMediaType,
+)
+
+log = logging.getLogger(__name__)
+
+PROBLEM_JSON = "application/problem+json"
+
+STATUS: dict[type[DomainError], tuple[int, str]] = {
+    NotFound: (404, "Not found"),
+    Conflict: (409, "Conflict"),
+    LimitExceeded: (413, "Content too large"),
+    Unauthorized: (401, "Unauthorized"),
+    UnsupportedMediaType: (415, "Unsupported media type"),
+    InvalidInput: (422, "Invalid input"),
+    Unavailable: (503, "Service unavailable"),
+}
+
+HTTP_CODES = {401: "unauthorized", 404: "not-found", 405: "method-not-allowed", 413: "limit-exceeded"}
+
+
+def problem(
+    status: int,
+    code: str,
+    title: str,
+    detail: str,
+    *,
+    instance: str | None = None,
+    headers: Mapping[str, str] | None = None,
+    **extra: Any,
+) -> JSONResponse:
+    """A problem+json response."""
+    body: dict[str, Any] = {"type": f"/problems/{code}", "title": title, "status": status, "detail": detail}
+    if instance:
+        body["instance"] = instance
+    body.update({k: v for k, v in extra.items() if v is not None})
+    return JSONResponse(body, status_code=status, media_type=PROBLEM_JSON, headers=headers)
+
+
+def domain_error_response(exc: DomainError, instance: str | None = None) -> JSONResponse:
+    status, title = next(
+        (value for cls, value in STATUS.items() if isinstance(exc, cls)), (400, "Bad request")
+    )
+    headers = {"WWW-Authenticate": 'Bearer realm="motionmodel"'} if isinstance(exc, Unauthorized) else None
+    extra = dict(exc.extra)
+    if isinstance(exc, InvalidInput):
+        extra["errors"] = [p.to_dict() for p in exc.problems]
+    return problem(status, exc.code, title, exc.detail, instance=instance, headers=headers, **extra)
+
+
+async def _domain(request: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, DomainError)
+    return domain_error_response(exc, request.url.path)
+
+
+async def _http(request: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, StarletteHTTPException)
+    code = HTTP_CODES.get(exc.status_code, "http-error")
+    title = code.replace("-", " ").capitalize()
+    return problem(
+        exc.status_code, code, title, str(exc.detail), instance=request.url.path, headers=exc.headers
+    )
+
+
+async def _validation(request: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, RequestValidationError)
+    errors = [{"field": ".".join(str(p) for p in err["loc"]), "reason": err["msg"]} for err in exc.errors()]
+    fields = ", ".join(e["field"] for e in errors)
+    return problem(
+        422,
+        "invalid-request",
+        "Invalid request",
+        f"invalid or missing: {fields}",
+        instance=request.url.path,
+        errors=errors,
+    )
+
+
+async def _unexpected(request: Request, exc: Exception) -> JSONResponse:
+    log.exception("unhandled error on %s %s", request.method, request.url.path)
+    return problem(500, "internal", "Internal server error", "an unexpected error occurred; it was logged")
+
+
+def install(app: FastAPI) -> None:
+    """Register the handlers on ``app``."""
+    app.add_exception_handler(DomainError, _domain)
+    app.add_exception_handler(StarletteHTTPException, _http)
+    app.add_exception_handler(RequestValidationError, _validation)
+    app.add_exception_handler(Exception, _unexpected)
+
+
+PROBLEM_RESPONSES: dict[int | str, dict[str, Any]] = {
+    401: {"description": "missing or wrong API key", "content": {PROBLEM_JSON: {}}},
+    404: {"description": "no such resource for this tenant", "content": {PROBLEM_JSON: {}}},
+}

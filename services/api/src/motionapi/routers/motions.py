@@ -1,0 +1,213 @@
+"""/v1/motions: upload, list, get, download BVH, relabel, delete, batch import."""
+
+from __future__ import annotations
+
+import uuid
+from typing import Annotated
+
+from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile, status
+
+from motionapi.deps import BlobsDep, QueueDep, SessionDep, SettingsDep, TenantDep
+from motionapi.routers.openapi import example, problems
+from motionapi.schemas.jobs import JOB_EXAMPLE, JobOut
+from motionapi.schemas.motions import MOTION_EXAMPLE, MotionOut, MotionPage, MotionPatch
+from motionapi.services import motions as service
+from motionapi.services.clips import Upload
+from motionstore.errors import FileProblem, InvalidInput, UnsupportedMediaType
+
+router = APIRouter(prefix="/v1/motions", tags=["motions"])
+
+
+def _upload(file: UploadFile | None) -> Upload | None:
+    if file is None:
+        return None
+    return Upload(filename=file.filename or "upload", content_type=file.content_type, file=file.file)
+
+
+def _require_multipart(request: Request) -> None:
+    if not request.headers.get("content-type", "").startswith("multipart/form-data"):
+        raise UnsupportedMediaType("send the file as multipart/form-data (curl -F file=@clip.bvh)")
+
+
+@router.post(
+    "",
+    status_code=status.HTTP_201_CREATED,
+    response_model=MotionOut,
+    summary="Upload a motion clip",
+    responses={
+        **example(201, "the stored motion and its summary", MOTION_EXAMPLE),
+        **problems(401, 413, 415, 422),
+    },
+)
+def upload_motion(
+    request: Request,
+    response: Response,
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    file: Annotated[UploadFile | None, File(description="a BVH file")] = None,
+    asf: Annotated[UploadFile | None, File(description="an ASF skeleton (with `amc`)")] = None,
+    amc: Annotated[UploadFile | None, File(description="an AMC motion (with `asf`)")] = None,
+    labels: Annotated[list[str], Form(description="labels, e.g. the action name; repeat the field")] = [],  # noqa: B006
+    name: Annotated[str | None, Form(description="the motion's name; the file's stem by default")] = None,
+) -> MotionOut:
+    """Upload one BVH file (part `file`), or an ASF skeleton with its AMC motion (parts `asf` and
+    `amc`). The clip is parsed and validated; a bad file gets a 422 naming the line and the
+    reason, and nothing is stored. `curl -H "Authorization: Bearer $KEY" -F file=@walk.bvh .../v1/motions`
+    """
+    _require_multipart(request)
+    motion = service.upload_motion(
+        session=session,
+        blobs=blobs,
+        tenant=tenant,
+        bvh=_upload(file),
+        asf=_upload(asf),
+        amc=_upload(amc),
+        labels=labels,
+        name=name,
+    )
+    response.headers["Location"] = f"/v1/motions/{motion.id}"
+    return MotionOut.of(motion)
+
+
+@router.post(
+    ":batch",
+    status_code=status.HTTP_202_ACCEPTED,
+    response_model=JobOut,
+    summary="Import a zip of clips in the background",
+    responses={
+        **example(202, "the queued import job", {**JOB_EXAMPLE, "state": "queued", "progress": 0.0}),
+        **problems(401, 413, 415, 422, 503),
+    },
+)
+def batch_import(
+    request: Request,
+    response: Response,
+    session: SessionDep,
+    blobs: BlobsDep,
+    queue: QueueDep,
+    tenant: TenantDep,
+    settings: SettingsDep,
+    archive: Annotated[UploadFile, File(description="a zip of .bvh files")],
+    labels: Annotated[list[str], Form(description="labels given to every imported clip")] = [],  # noqa: B006
+    callback_url: Annotated[
+        str | None, Form(description="POSTed a signed JSON body when the job ends")
+    ] = None,
+) -> JobOut:
+    """Upload a zip of BVH clips; a job imports them in the worker. Poll `GET /v1/jobs/{id}`
+    (the `Location` header) for progress; the result lists each file's motion id or error.
+    Member paths that could escape the archive (`../x`, `/etc/x`) reject the whole upload."""
+    _require_multipart(request)
+    if callback_url is not None and not callback_url.startswith(("http://", "https://")):
+        raise InvalidInput(
+            "callback_url must be an http(s) URL", [FileProblem(file="callback_url", reason="not http(s)")]
+        )
+    job = service.start_batch_import(
+        session=session,
+        blobs=blobs,
+        queue=queue,
+        tenant=tenant,
+        archive=_upload(archive),  # type: ignore[arg-type]
+        labels=labels,
+        callback_url=callback_url,
+        max_files=settings.max_batch_files,
+        max_uncompressed_bytes=settings.max_batch_uncompressed_bytes,
+    )
+    response.headers["Location"] = f"/v1/jobs/{job.id}"
+    return JobOut.of(job)
+
+
+@router.get(
+    "",
+    response_model=MotionPage,
+    summary="List motions",
+    responses={
+        **example(
+            200, "a page of motions", {"items": [MOTION_EXAMPLE], "total": 1, "offset": 0, "limit": 50}
+        ),
+        **problems(401),
+    },
+)
+def list_motions(
+    session: SessionDep,
+    tenant: TenantDep,
+    offset: Annotated[int, Query(ge=0)] = 0,
+    limit: Annotated[int, Query(ge=1, le=500)] = 50,
+    label: Annotated[str | None, Query(description="only motions with this label")] = None,
+    skeleton: Annotated[str | None, Query(description="only motions with this skeleton fingerprint")] = None,
+    job_id: Annotated[uuid.UUID | None, Query(description="only motions imported by this job")] = None,
+) -> MotionPage:
+    """The tenant's motions, oldest first, filtered by label, skeleton or importing job."""
+    page = service.list_motions(
+        session=session,
+        tenant=tenant,
+        offset=offset,
+        limit=limit,
+        label=label,
+        skeleton=skeleton,
+        job_id=job_id,
+    )
+    return MotionPage(
+        items=[MotionOut.of(m) for m in page.items], total=page.total, offset=offset, limit=limit
+    )
+
+
+@router.get(
+    "/{motion_id}",
+    response_model=MotionOut,
+    summary="Get a motion",
+    responses={**example(200, "the motion", MOTION_EXAMPLE), **problems(401, 404)},
+)
+def get_motion(motion_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> MotionOut:
+    """One motion with its summary. Another tenant's id is a 404."""
+    return MotionOut.of(service.get_motion(session=session, tenant=tenant, motion_id=motion_id))
+
+
+@router.get(
+    "/{motion_id}/bvh",
+    response_class=Response,
+    summary="Download a motion as BVH",
+    responses={
+        **example(200, "the BVH text", "HIERARCHY\nROOT joint_Root\n{\n...", "application/x-bvh"),
+        **problems(401, 404),
+    },
+)
+def download_bvh(motion_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, tenant: TenantDep) -> Response:
+    """The clip as BVH: the uploaded bytes as they were (ASF/AMC uploads as converted BVH)."""
+    motion, data = service.motion_bvh(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id)
+    filename = "".join(c if c.isalnum() or c in "-_." else "_" for c in motion.name) or "motion"
+    return Response(
+        data,
+        media_type="application/x-bvh",
+        headers={"Content-Disposition": f'attachment; filename="{filename}.bvh"'},
+    )
+
+
+@router.patch(
+    "/{motion_id}",
+    response_model=MotionOut,
+    summary="Rename or relabel a motion",
+    responses={**example(200, "the updated motion", MOTION_EXAMPLE), **problems(401, 404, 422)},
+)
+def patch_motion(
+    motion_id: uuid.UUID, body: MotionPatch, session: SessionDep, tenant: TenantDep
+) -> MotionOut:
+    """Set the name and/or replace the labels (e.g. the action name)."""
+    return MotionOut.of(
+        service.update_motion(
+            session=session, tenant=tenant, motion_id=motion_id, name=body.name, labels=body.labels
+        )
+    )
+
+
+@router.delete(
+    "/{motion_id}",
+    status_code=status.HTTP_204_NO_CONTENT,
+    response_class=Response,
+    summary="Delete a motion",
+    responses={**example(204, "deleted", None), **problems(401, 404)},
+)
+def delete_motion(motion_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, tenant: TenantDep) -> Response:
+    """Delete the motion and its stored BVH."""
+    service.delete_motion(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id)
+    return Response(status_code=204)

@@ -1,0 +1,37 @@
+"""The process-wide objects a request needs: engine, sessions, blob store, task queue."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from sqlalchemy.engine import Engine
+from sqlalchemy.orm import Session, sessionmaker
+
+from motionapi.queue import CeleryQueue
+from motionapi.settings import ApiSettings
+from motionstore.blobs import BlobStore, blob_store_from_url
+from motionstore.db import make_engine, make_sessionmaker
+from motionstore.tasks import TaskQueue
+
+
+@dataclass
+class Runtime:
+    settings: ApiSettings
+    engine: Engine
+    sessions: sessionmaker[Session]
+    blobs: BlobStore
+    queue: TaskQueue
+
+    @classmethod
+    def from_settings(cls, settings: ApiSettings, *, queue: TaskQueue | None = None) -> Runtime:
+        engine = make_engine(settings.database_url)
+        return cls(
+            settings=settings,
+            engine=engine,
+            sessions=make_sessionmaker(engine),
+            blobs=blob_store_from_url(settings.blob_store, engine=engine),
+            queue=queue or CeleryQueue(settings.broker_url),
+        )
+
+    def close(self) -> None:
+        self.engine.dispose()

@@ -1,0 +1,125 @@
+"""Uploaded bytes -> a validated, summarised clip, using motionmodel; errors name file and line."""
+
+from __future__ import annotations
+
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path, PurePosixPath
+from typing import Any, BinaryIO
+
+import motionmodel
+from motionmodel.errors import MotionModelError, MotionParseError
+from motionstore.errors import FileProblem, InvalidInput, UnsupportedMediaType
+from motionstore.ingest import ParsedClip
+
+BVH_TYPES = frozenset(
+    {
+        "application/octet-stream",
+        "text/plain",
+        "application/x-bvh",
+        "text/x-bvh",
+        "model/bvh",
+        "biovision/bvh",
+    }
+)
+TEXT_TYPES = frozenset({"application/octet-stream", "text/plain"})
+
+
+@dataclass(frozen=True)
+class Upload:
+    """One uploaded file, as the framework handed it over."""
+
+    filename: str
+    content_type: str | None
+    file: BinaryIO
+
+
+def check_content_type(upload: Upload, allowed: frozenset[str], what: str) -> None:
+    media = (upload.content_type or "application/octet-stream").split(";")[0].strip().lower()
+    if media not in allowed:
+        raise UnsupportedMediaType(
+            f"{upload.filename}: content type {media!r} is not accepted for {what}; "
+            f"send one of {', '.join(sorted(allowed))}",
+            file=upload.filename,
+        )
+
+
+def summarize(motion: motionmodel.Motion) -> dict[str, Any]:
+    """The fields ``motionmodel inspect`` prints (joints, frames, fps, duration_s, unit, height_m,
+    steps, speed_mps, skating_ratio, keyframes)."""
+    from motionmodel.analysis.summary import summarize_motion
+
+    return dict(summarize_motion(motion).to_dict())
+
+
+def _problem(filename: str, exc: MotionModelError) -> InvalidInput:
+    line = column = None
+    reason = str(exc)
+    if isinstance(exc, MotionParseError):
+        line, column, reason = exc.line, exc.column, exc.message
+    return InvalidInput(
+        f"{filename}: {reason}" + (f" (line {line})" if line else ""),
+        [FileProblem(file=filename, line=line, column=column, reason=reason)],
+    )
+
+
+def stem(filename: str) -> str:
+    return PurePosixPath(filename.replace("\\", "/")).stem or "motion"
+
+
+def parse_bvh(filename: str, data: bytes, *, name: str | None = None) -> ParsedClip:
+    """Validate a BVH file's bytes; :class:`InvalidInput` naming the file and line if it is bad."""
+    if not data.strip():
+        raise InvalidInput(
+            f"{filename}: the file is empty", [FileProblem(file=filename, reason="empty file")]
+        )
+    try:
+        motion = motionmodel.read_bvh(data, name=name or stem(filename))
+        if motion.n_frames == 0:
+            raise MotionParseError("the MOTION section has no frames", source=filename)
+        summary = summarize(motion)
+    except MotionModelError as exc:
+        raise _problem(filename, exc) from None
+    return ParsedClip(
+        name=motion.name,
+        bvh=data,
+        source_format="bvh",
+        joint_names=motion.skeleton.names,
+        joint_parents=[int(p) for p in motion.skeleton.parents],
+        n_frames=motion.n_frames,
+        fps=float(motion.fps),
+        summary=summary,
+    )
+
+
+def parse_asf_amc(asf: Upload, amc: Upload, *, name: str | None = None) -> ParsedClip:
+    """Validate an ASF skeleton with its AMC motion; the stored form is the BVH motionmodel writes."""
+    with tempfile.TemporaryDirectory(prefix="motionmodel-upload-") as tmp:
+        paths = {}
+        for upload, suffix in ((asf, ".asf"), (amc, ".amc")):
+            data = upload.file.read()
+            if not data.strip():
+                raise InvalidInput(
+                    f"{upload.filename}: the file is empty",
+                    [FileProblem(file=upload.filename, reason="empty file")],
+                )
+            paths[suffix] = Path(tmp) / f"upload{suffix}"
+            paths[suffix].write_bytes(data)
+        try:
+            motion = motionmodel.read_asf_amc(paths[".asf"], paths[".amc"], name=name or stem(amc.filename))
+            summary = summarize(motion)
+            bvh = motionmodel.format_bvh(motion).encode()
+        except MotionModelError as exc:
+            source = getattr(exc, "source", None) or ""
+            filename = asf.filename if str(source).endswith(".asf") else amc.filename
+            raise _problem(filename, exc) from None
+    return ParsedClip(
+        name=motion.name,
+        bvh=bvh,
+        source_format="asf+amc",
+        joint_names=motion.skeleton.names,
+        joint_parents=[int(p) for p in motion.skeleton.parents],
+        n_frames=motion.n_frames,
+        fps=float(motion.fps),
+        summary=summary,
+    )

@@ -1,0 +1,39 @@
+"""Jobs: read, list and cancel (state changes go through motionstore.jobs)."""
+
+from __future__ import annotations
+
+import uuid
+
+from sqlalchemy.orm import Session
+
+from motionstore import jobs
+from motionstore.errors import Conflict
+from motionstore.models import Job, Tenant
+from motionstore.repositories import JobRepository, Page
+
+
+def get_job(*, session: Session, tenant: Tenant, job_id: uuid.UUID) -> Job:
+    return JobRepository(session, tenant.id).get(job_id)
+
+
+def list_jobs(
+    *,
+    session: Session,
+    tenant: Tenant,
+    offset: int,
+    limit: int,
+    state: str | None = None,
+    kind: str | None = None,
+) -> Page:
+    return JobRepository(session, tenant.id).list(offset=offset, limit=limit, state=state, kind=kind)
+
+
+def cancel_job(*, session: Session, tenant: Tenant, job_id: uuid.UUID) -> Job:
+    """Cancel a queued or running job; a finished one is a 409."""
+    repo = JobRepository(session, tenant.id)
+    job = repo.get(job_id)
+    if not jobs.cancel(session, job.id):
+        raise Conflict(
+            f"job {job_id} already {repo.get(job_id).state}; only queued or running jobs can be cancelled"
+        )
+    return repo.get(job_id)

@@ -1,0 +1,156 @@
+"""Motions: upload, list, read, relabel, delete, and batch import (which queues a job)."""
+
+from __future__ import annotations
+
+import uuid
+from collections.abc import Sequence
+
+from sqlalchemy.orm import Session
+
+from motionapi.services import archives, clips
+from motionapi.services.clips import Upload
+from motionstore import ingest, jobs
+from motionstore.blobs import BlobStore
+from motionstore.errors import FileProblem, InvalidInput, Unavailable
+from motionstore.models import Job, Motion, Tenant
+from motionstore.repositories import BlobRepository, MotionRepository, Page
+from motionstore.tasks import IMPORT_MOTIONS, ImportMotionsParams, JobMessage, TaskQueue
+
+ZIP_TYPES = frozenset({"application/zip", "application/x-zip-compressed", "application/octet-stream"})
+
+
+def _clean_labels(labels: Sequence[str]) -> list[str]:
+    cleaned = [label.strip() for label in labels if label.strip()]
+    for label in cleaned:
+        if len(label) > 100:
+            raise InvalidInput(
+                "labels are at most 100 characters",
+                [FileProblem(file="labels", reason=f"too long: {label[:20]}...")],
+            )
+    return cleaned
+
+
+def upload_motion(
+    *,
+    session: Session,
+    blobs: BlobStore,
+    tenant: Tenant,
+    bvh: Upload | None = None,
+    asf: Upload | None = None,
+    amc: Upload | None = None,
+    labels: Sequence[str] = (),
+    name: str | None = None,
+) -> Motion:
+    """Validate one clip (a BVH, or an ASF with its AMC) and store it. Nothing is stored if invalid."""
+    labels = _clean_labels(labels)
+    if bvh is not None and asf is None and amc is None:
+        clips.check_content_type(bvh, clips.BVH_TYPES, "a BVH file")
+        clip = clips.parse_bvh(bvh.filename, bvh.file.read(), name=name)
+    elif bvh is None and asf is not None and amc is not None:
+        for upload in (asf, amc):
+            clips.check_content_type(upload, clips.TEXT_TYPES, "an ASF/AMC file")
+        clip = clips.parse_asf_amc(asf, amc, name=name)
+    else:
+        raise InvalidInput(
+            "send either a 'file' part (BVH) or both 'asf' and 'amc' parts",
+            [FileProblem(file="(form)", reason="expected 'file', or 'asf' and 'amc'")],
+        )
+    return ingest.store_clip(session, blobs, tenant_id=tenant.id, clip=clip, labels=labels)
+
+
+def get_motion(*, session: Session, tenant: Tenant, motion_id: uuid.UUID) -> Motion:
+    return MotionRepository(session, tenant.id).get(motion_id)
+
+
+def motion_bvh(
+    *, session: Session, blobs: BlobStore, tenant: Tenant, motion_id: uuid.UUID
+) -> tuple[Motion, bytes]:
+    motion = MotionRepository(session, tenant.id).get(motion_id)
+    return motion, blobs.get(motion.blob_key)
+
+
+def list_motions(
+    *,
+    session: Session,
+    tenant: Tenant,
+    offset: int,
+    limit: int,
+    label: str | None = None,
+    skeleton: str | None = None,
+    job_id: uuid.UUID | None = None,
+) -> Page:
+    return MotionRepository(session, tenant.id).list(
+        offset=offset, limit=limit, label=label, skeleton=skeleton, source_job_id=job_id
+    )
+
+
+def update_motion(
+    *,
+    session: Session,
+    tenant: Tenant,
+    motion_id: uuid.UUID,
+    name: str | None = None,
+    labels: Sequence[str] | None = None,
+) -> Motion:
+    repo = MotionRepository(session, tenant.id)
+    motion = repo.get(motion_id)
+    if name is not None:
+        motion.name = name
+    if labels is not None:
+        repo.set_labels(motion, _clean_labels(labels))
+    session.commit()
+    session.refresh(motion)
+    return motion
+
+
+def delete_motion(*, session: Session, blobs: BlobStore, tenant: Tenant, motion_id: uuid.UUID) -> None:
+    ingest.delete_motion(session, blobs, MotionRepository(session, tenant.id).get(motion_id))
+
+
+def start_batch_import(
+    *,
+    session: Session,
+    blobs: BlobStore,
+    queue: TaskQueue,
+    tenant: Tenant,
+    archive: Upload,
+    labels: Sequence[str] = (),
+    callback_url: str | None = None,
+    max_files: int,
+    max_uncompressed_bytes: int,
+) -> Job:
+    """Check the zip, store it, commit a queued job and send its task. 503 if the broker is down
+    (the job is then marked failed, and the zip deleted)."""
+    clips.check_content_type(archive, ZIP_TYPES, "a zip archive")
+    members = archives.check_archive(
+        archive.filename, archive.file, max_files=max_files, max_uncompressed_bytes=max_uncompressed_bytes
+    )
+    job_id = uuid.uuid4()
+    key = f"uploads/{tenant.id}/{job_id}.zip"
+    blobs.put(key, archive.file)
+    archive.file.seek(0)
+    try:
+        BlobRepository(session).record(
+            key=key, tenant_id=tenant.id, stream=archive.file, content_type="application/zip"
+        )
+        params = ImportMotionsParams(
+            archive_blob_key=key, archive_name=archive.filename, members=members, labels=_clean_labels(labels)
+        )
+        job = jobs.create_job(
+            session,
+            job_id=job_id,
+            tenant_id=tenant.id,
+            kind=IMPORT_MOTIONS.kind,
+            params=params.model_dump(mode="json"),
+            callback_url=callback_url,
+        )
+    except BaseException:
+        session.rollback()
+        blobs.delete(key)
+        raise
+    try:
+        queue.send(IMPORT_MOTIONS, JobMessage(job_id=job.id))
+    except Exception as exc:
+        jobs.fail(session, job.id, code="broker-unavailable", message=f"could not queue the job: {exc}")
+        raise Unavailable(f"the job queue is unreachable: {exc}") from exc
+    return job

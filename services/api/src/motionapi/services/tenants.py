@@ -1,0 +1,37 @@
+"""Tenants and API keys: the admin command and the bootstrap key use these."""
+
+from __future__ import annotations
+
+from sqlalchemy.orm import Session
+
+from motionstore import keys
+from motionstore.models import Tenant
+from motionstore.repositories import TenantRepository
+
+DEFAULT_TENANT = "default"
+
+
+def create_tenant(*, session: Session, name: str) -> Tenant:
+    tenant = TenantRepository(session).create(name)
+    session.commit()
+    return tenant
+
+
+def create_key(*, session: Session, tenant_name: str, key_name: str = "") -> str:
+    """A new key for an existing tenant (created if missing); returns the plaintext, shown once."""
+    repo = TenantRepository(session)
+    tenant = repo.by_name(tenant_name) or repo.create(tenant_name)
+    new = keys.generate_key()
+    repo.add_key(tenant, new, name=key_name)
+    session.commit()
+    return new.plaintext
+
+
+def ensure_bootstrap_key(*, session: Session, plaintext: str) -> Tenant:
+    """Tenant ``default`` holding ``plaintext`` as a key (idempotent: safe at every start)."""
+    repo = TenantRepository(session)
+    tenant = repo.by_name(DEFAULT_TENANT) or repo.create(DEFAULT_TENANT)
+    if repo.authenticate(plaintext) is None:
+        repo.add_key(tenant, keys.key_from_plaintext(plaintext), name="bootstrap")
+    session.commit()
+    return tenant

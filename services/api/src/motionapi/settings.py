@@ -1,0 +1,46 @@
+"""The API's settings (environment variables ``MOTIONMODEL_*``), read once and validated at start."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+from pydantic import Field, SecretStr, ValidationError
+
+from motionstore.config import StoreSettings, describe_validation_error
+
+MIB = 1 << 20
+
+
+class ApiSettings(StoreSettings):
+    """Everything the API reads from its environment. See ``StoreSettings`` for the shared part."""
+
+    host: str = Field(default="127.0.0.1", description="interface to listen on")
+    port: int = Field(default=8000, ge=1, le=65535, description="TCP port (MOTIONMODEL_PORT)")
+    max_upload_bytes: int = Field(default=32 * MIB, gt=0, description="largest single-clip upload")
+    max_batch_bytes: int = Field(default=512 * MIB, gt=0, description="largest zip upload")
+    max_batch_files: int = Field(default=5000, gt=0, description="most entries in one zip")
+    max_batch_uncompressed_bytes: int = Field(
+        default=4096 * MIB, gt=0, description="most bytes a zip may expand to (zip bombs)"
+    )
+    bootstrap_api_key: SecretStr | None = Field(
+        default=None, description="when set, tenant 'default' is created with this key at start"
+    )
+    auto_migrate: bool = Field(default=False, description="run Alembic upgrade head at start (embedded mode)")
+    log_level: str = Field(default="info", pattern="^(critical|error|warning|info|debug)$")
+
+
+class SettingsError(SystemExit):
+    """Raised at start-up with one line per bad environment variable."""
+
+
+def load_settings() -> ApiSettings:
+    """Read and validate the settings; a bad value exits with a message naming the variable."""
+    try:
+        return ApiSettings()
+    except ValidationError as exc:
+        raise SettingsError(describe_validation_error(exc)) from None
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> ApiSettings:
+    return load_settings()

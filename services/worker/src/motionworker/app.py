@@ -1,0 +1,77 @@
+"""The Celery app: ``celery -A motionworker.app worker --concurrency 1``.
+
+On start the worker re-queues the jobs of workers that died (the job row is the truth; the
+broker may or may not still hold their message), then consumes one message at a time.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import logging
+import uuid
+from typing import Any
+
+from celery import Celery
+from celery.signals import worker_ready
+
+from motionstore import jobs
+from motionstore.blobs import blob_store_from_url
+from motionstore.db import make_engine, make_sessionmaker
+from motionstore.models import Job
+from motionstore.tasks import JobMessage, celery_config, spec_for_kind
+from motionworker import webhooks
+from motionworker.runner import Pipeline, run_job
+from motionworker.settings import WorkerSettings, load_settings
+from motionworker.tasks import register_tasks
+
+log = logging.getLogger(__name__)
+
+
+class Worker:
+    """Process-wide state: engine, sessions, blob store, the Celery app."""
+
+    def __init__(self, settings: WorkerSettings) -> None:
+        self.settings = settings
+        self.engine = make_engine(settings.database_url)
+        self.sessions = make_sessionmaker(self.engine)
+        self.blobs = blob_store_from_url(settings.blob_store, engine=self.engine)
+        self.celery = Celery("motionworker", set_as_current=True)
+        self.celery.conf.update(celery_config(settings.broker_url))
+        register_tasks(self.celery, self.run)
+
+    def run(self, job_id: uuid.UUID, pipeline: Pipeline) -> str:
+        return run_job(job_id, pipeline, sessions=self.sessions, blobs=self.blobs, on_finished=self.notify)
+
+    def notify(self, job: Job) -> None:
+        secret = self.settings.webhook_secret
+        webhooks.send_callback(
+            job,
+            secret=secret.get_secret_value().encode() if secret else None,
+            timeout_s=self.settings.webhook_timeout_s,
+        )
+
+    def resend(self, job: Job) -> None:
+        spec = spec_for_kind(job.kind)
+        self.celery.send_task(
+            spec.name, kwargs=JobMessage(job_id=job.id).model_dump(mode="json"), queue=spec.queue
+        )
+
+    def reap(self) -> list[uuid.UUID]:
+        """Re-queue jobs whose worker died and re-send their tasks."""
+        with self.sessions() as session:
+            sent = jobs.requeue_abandoned(
+                session, stale_after=dt.timedelta(seconds=self.settings.job_stale_after_s), resend=self.resend
+            )
+        if sent:
+            log.warning("re-queued %d abandoned job(s): %s", len(sent), ", ".join(map(str, sent)))
+        return sent
+
+
+worker = Worker(load_settings())
+app = worker.celery
+
+
+@worker_ready.connect
+def _reap_on_start(**_: Any) -> None:
+    if worker.settings.reap_on_start:
+        worker.reap()

@@ -1,0 +1,34 @@
+"""BVH bytes -> a validated, summarised clip for the store, or the file's problem (line, reason)."""
+
+from __future__ import annotations
+
+import motionmodel
+from motionmodel.analysis.summary import summarize_motion
+from motionmodel.errors import MotionModelError, MotionParseError
+from motionstore.errors import FileProblem
+from motionstore.ingest import ParsedClip
+
+
+def parse_clip(member: str, data: bytes, *, name: str) -> ParsedClip | FileProblem:
+    """The clip, or a :class:`FileProblem` naming ``member`` and the line when parsing fails."""
+    if not data.strip():
+        return FileProblem(file=member, reason="empty file")
+    try:
+        motion = motionmodel.read_bvh(data, name=name)
+        if motion.n_frames == 0:
+            return FileProblem(file=member, reason="the MOTION section has no frames")
+        summary = dict(summarize_motion(motion).to_dict())
+    except MotionParseError as exc:
+        return FileProblem(file=member, line=exc.line, column=exc.column, reason=exc.message)
+    except MotionModelError as exc:
+        return FileProblem(file=member, reason=str(exc))
+    return ParsedClip(
+        name=motion.name,
+        bvh=data,
+        source_format="bvh",
+        joint_names=motion.skeleton.names,
+        joint_parents=[int(p) for p in motion.skeleton.parents],
+        n_frames=motion.n_frames,
+        fps=float(motion.fps),
+        summary=summary,
+    )

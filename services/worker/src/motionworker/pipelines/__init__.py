@@ -1,0 +1,1 @@
+"""One module per job kind: ``run(context) -> result dict``; they never touch job state."""

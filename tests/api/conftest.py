@@ -1,0 +1,95 @@
+"""An API app on a fresh SQLite database and blob folder, a recording queue, and two tenants."""
+
+from __future__ import annotations
+
+import uuid
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+
+from motionapi.app import create_app
+from motionapi.runtime import Runtime
+from motionapi.services import tenants
+from motionapi.settings import ApiSettings
+from motionstore.db import Base
+from motionstore.tasks import JobMessage, TaskSpec
+from motionworker.pipelines import import_motions
+from motionworker.runner import run_job
+
+BANDAI2 = ("walk", "bandai2")
+
+
+@dataclass
+class RecordingQueue:
+    """A TaskQueue that keeps what was sent; ``broken`` makes send and ping fail like a dead broker."""
+
+    sent: list[tuple[str, uuid.UUID]] = field(default_factory=list)
+    broken: bool = False
+
+    def send(self, spec: TaskSpec, message: JobMessage) -> None:
+        if self.broken:
+            raise ConnectionError("broker down")
+        self.sent.append((spec.name, message.job_id))
+
+    def ping(self) -> None:
+        if self.broken:
+            raise ConnectionError("broker down")
+
+
+@dataclass
+class Api:
+    client: TestClient
+    runtime: Runtime
+    queue: RecordingQueue
+    key: str
+    other_key: str
+    blob_root: Path
+
+    def auth(self, key: str | None = None) -> dict[str, str]:
+        return {"Authorization": f"Bearer {key or self.key}"}
+
+    def run_queued_jobs(self) -> list[str]:
+        """Run every sent task in-process, as the worker would (same pipeline, same runner)."""
+        outcomes = []
+        while self.queue.sent:
+            _, job_id = self.queue.sent.pop(0)
+            outcomes.append(
+                run_job(job_id, import_motions.run, sessions=self.runtime.sessions, blobs=self.runtime.blobs)
+            )
+        return outcomes
+
+    def stored_blobs(self) -> list[Path]:
+        return sorted(p for p in self.blob_root.rglob("*") if p.is_file())
+
+
+def make_settings(tmp_path: Path, **overrides: object) -> ApiSettings:
+    return ApiSettings(
+        database_url=f"sqlite:///{tmp_path / 'api.sqlite3'}",
+        blob_store=f"file://{tmp_path / 'blobs'}",
+        broker_url="memory://",
+        **overrides,  # type: ignore[arg-type]
+    )
+
+
+@pytest.fixture
+def api(tmp_path: Path) -> Iterator[Api]:
+    settings = make_settings(tmp_path, max_upload_bytes=400_000)
+    queue = RecordingQueue()
+    app = create_app(settings, queue=queue)
+    runtime: Runtime = app.state.runtime
+    Base.metadata.create_all(runtime.engine)
+    with runtime.sessions() as session:
+        key = tenants.create_key(session=session, tenant_name="acme")
+        other = tenants.create_key(session=session, tenant_name="globex")
+    with TestClient(app) as client:
+        yield Api(client, runtime, queue, key, other, tmp_path / "blobs")
+
+
+@pytest.fixture(scope="session")
+def bandai2_clips(mocap_dir: Path) -> list[Path]:
+    clips = sorted((mocap_dir.joinpath(*BANDAI2)).glob("*.bvh"))
+    assert len(clips) >= 20
+    return clips
