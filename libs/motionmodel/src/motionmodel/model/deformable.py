@@ -1,0 +1,203 @@
+"""The deformable motion model ``M(alpha, beta) = G(alpha) (x) T(beta)`` of one motion unit.
+
+Geometry: the unit's pose vectors on the reference time axis, all frames and characters
+stacked, ``S = g_0 + A alpha`` (PCA in weighted columns, see ``encoding``). Timing: the log
+increments of the time warp, ``Z = t_0 + B beta``, ``W(t) = sum_{i<=t} exp(Z(i))``. The
+per-component variances are the Gaussian prior on alpha and beta (METHOD.md section 5).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from motionmodel.analysis.keyframes import Keyframe
+from motionmodel.errors import ModelError
+from motionmodel.model.encoding import SceneLayout
+from motionmodel.model.warps import warp_from_log_increments
+
+FORMAT_VERSION = 1
+
+
+@dataclass(frozen=True, eq=False)
+class Subspace:
+    """A PCA subspace as stored: ``x = mean + coefficients @ components`` (weighted units).
+
+    Attributes
+    ----------
+    mean : array (D,)
+    components : array (m, D), orthonormal rows
+    variance : array (m,), prior variance of each coefficient
+    variance_ratio : array (r,), every component's share of the total variance (the curve)
+    """
+
+    mean: np.ndarray
+    components: np.ndarray
+    variance: np.ndarray
+    variance_ratio: np.ndarray
+
+    @property
+    def n(self) -> int:
+        return int(self.components.shape[0])
+
+    def coefficients(self, x: np.ndarray) -> np.ndarray:
+        return (x - self.mean) @ self.components.T
+
+    def point(self, coefficients: np.ndarray) -> np.ndarray:
+        return self.mean + coefficients @ self.components
+
+
+@dataclass(frozen=True)
+class FootPlan:
+    """Which foot is planted at each reference frame, for the clean-up after synthesis.
+
+    Attributes
+    ----------
+    legs : per side, (hip, knee, ankle) joints
+    toes : per side, toe joint or None
+    planted, toe_down : per side, array (n_ref,) bool
+    """
+
+    legs: dict[str, tuple[int, int, int]]
+    toes: dict[str, int | None]
+    planted: dict[str, np.ndarray]
+    toe_down: dict[str, np.ndarray]
+
+
+@dataclass(frozen=True, eq=False)
+class DeformableModel:
+    """A trained unit model. Build with ``model.training.train_model``, save with ``model.io``.
+
+    Attributes
+    ----------
+    action : the unit's action ("walk", "run", ...)
+    fps : frame rate of the training clips and of every synthesised motion
+    layout : the pose-vector layout (skeleton, mean rotations, column weights), K characters
+    n_ref : frames on the reference time axis
+    keyframes : the unit's keyframes on the reference axis, first and last included
+    split_frame : the reference frame where a cycle divides into its two steps, or None
+    geometry, timing : the two subspaces
+    reference_poses : array (n_ref, width), the reference instance's pose vectors, which new
+        clips are aligned to when projected
+    feet : the foot plan, or None for a skeleton without feet
+    knobs : the named knobs (``model.knobs.KnobSet``), or None
+    info : JSON-able training facts (clip names, takes, counts, errors)
+    """
+
+    action: str
+    fps: float
+    layout: SceneLayout
+    n_ref: int
+    keyframes: tuple[Keyframe, ...]
+    split_frame: int | None
+    geometry: Subspace
+    timing: Subspace
+    reference_poses: np.ndarray
+    feet: FootPlan | None = None
+    knobs: Any = None
+    info: dict[str, Any] = field(default_factory=dict)
+
+    # -- sizes -------------------------------------------------------------------------------
+    @property
+    def m(self) -> int:
+        """Number of geometry components."""
+        return self.geometry.n
+
+    @property
+    def n(self) -> int:
+        """Number of timing components."""
+        return self.timing.n
+
+    @property
+    def n_parameters(self) -> int:
+        return self.m + self.n
+
+    @property
+    def n_characters(self) -> int:
+        return self.layout.n_characters
+
+    @property
+    def sigma(self) -> np.ndarray:
+        """Prior standard deviation of every parameter, [alpha, beta], shape (m + n,)."""
+        return np.sqrt(np.concatenate([self.geometry.variance, self.timing.variance]))
+
+    @property
+    def column_weights(self) -> np.ndarray:
+        """Weight of every entry of a stacked shape vector, shape (n_ref * width,)."""
+        return np.tile(self.layout.weights, self.n_ref)
+
+    # -- parameters --------------------------------------------------------------------------
+    def split(self, params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """[alpha, beta] -> (alpha, beta), checking the length."""
+        p = np.asarray(params, dtype=np.float64)
+        if p.shape[-1] != self.n_parameters:
+            raise ModelError(
+                f"parameters must have {self.n_parameters} entries ({self.m} alpha + {self.n} beta), "
+                f"got {p.shape[-1]}"
+            )
+        return p[..., : self.m], p[..., self.m :]
+
+    def check_alpha_beta(
+        self, alpha: np.ndarray | None, beta: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        a = np.zeros(self.m) if alpha is None else np.asarray(alpha, dtype=np.float64)
+        b = np.zeros(self.n) if beta is None else np.asarray(beta, dtype=np.float64)
+        if a.shape != (self.m,):
+            raise ModelError(
+                f"alpha must have {self.m} entries (this model's geometry components), got {a.shape}"
+            )
+        if b.shape != (self.n,):
+            raise ModelError(
+                f"beta must have {self.n} entries (this model's timing components), got {b.shape}"
+            )
+        if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+            raise ModelError("alpha and beta must be finite")
+        return a, b
+
+    # -- G(alpha) and T(beta) ----------------------------------------------------------------
+    def shape(self, alpha: np.ndarray | None = None) -> np.ndarray:
+        """Pose vectors on the reference axis, shape (n_ref, width), unweighted units."""
+        a, _ = self.check_alpha_beta(alpha, None)
+        flat = self.geometry.point(a) / self.column_weights
+        return flat.reshape(self.n_ref, self.layout.width)
+
+    def log_increments(self, beta: np.ndarray | None = None) -> np.ndarray:
+        """``Z = t_0 + B beta``, shape (n_ref - 1,)."""
+        _, b = self.check_alpha_beta(None, beta)
+        return self.timing.point(b)
+
+    def warp(self, beta: np.ndarray | None = None) -> np.ndarray:
+        """``W(t)``: clip frame played at each reference frame, shape (n_ref,), W[0] = 0."""
+        return warp_from_log_increments(self.log_increments(beta))
+
+    def duration(self, beta: np.ndarray | None = None) -> float:
+        """Seconds from the unit's first to its last keyframe."""
+        return float(self.warp(beta)[-1] / self.fps)
+
+    def encode_shape(self, poses: np.ndarray) -> np.ndarray:
+        """Geometry coefficients alpha of pose vectors (n_ref, width)."""
+        return self.geometry.coefficients(poses.reshape(-1) * self.column_weights)
+
+    # -- the prior ---------------------------------------------------------------------------
+    def sample(
+        self, rng: np.random.Generator, *, truncate: float | None = 3.0
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(alpha, beta) drawn from the prior; entries beyond ``truncate`` sigma are redrawn."""
+        if not isinstance(rng, np.random.Generator):
+            raise ModelError("sample needs a numpy Generator, e.g. np.random.default_rng(seed)")
+        z = rng.standard_normal(self.n_parameters)
+        if truncate is not None:
+            bad = np.abs(z) > truncate
+            while np.any(bad):
+                z[bad] = rng.standard_normal(int(bad.sum()))
+                bad = np.abs(z) > truncate
+        p = z * self.sigma
+        return p[: self.m], p[self.m :]
+
+    def mahalanobis(self, alpha: np.ndarray, beta: np.ndarray) -> float:
+        """``sqrt(alpha' Sa^-1 alpha + beta' Sb^-1 beta)``: distance from the mean under the prior."""
+        a, b = self.check_alpha_beta(alpha, beta)
+        z = np.concatenate([a, b]) / np.maximum(self.sigma, 1e-300)
+        return float(np.sqrt(z @ z))

@@ -1,0 +1,158 @@
+"""Foot-plant clean-up after synthesis: planted feet pinned on the ground plane by two-bone leg IK.
+
+Blending, path bending and PCA truncation all let a planted foot slide a little. Per foot, the
+planted point (the toe joint once the toe is down, else the heel/ankle) is held still on the
+ground plane by moving the ankle target against the point's horizontal motion; during the swing
+the accumulated correction fades back to zero, so every plant starts uncorrected. Hip and knee
+rotations are solved analytically (law of cosines, then one swing of the whole leg); the foot
+keeps its world orientation.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+
+from motionmodel.core.kinematics import forward_kinematics_full
+from motionmodel.core.motion import Motion
+from motionmodel.core.rotations import quat_conjugate, quat_multiply, quat_normalize, quat_rotate
+from motionmodel.errors import ModelError
+
+_EPS = 1e-9
+
+
+def _axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    n = axis / np.maximum(np.linalg.norm(axis, axis=-1, keepdims=True), _EPS)
+    half = 0.5 * angle[..., None]
+    return np.concatenate((n * np.sin(half), np.cos(half)), axis=-1)
+
+
+def _arc(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Shortest rotation taking directions u to v (..., 3), as unit quaternions."""
+    u = u / np.maximum(np.linalg.norm(u, axis=-1, keepdims=True), _EPS)
+    v = v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), _EPS)
+    q = np.concatenate((np.cross(u, v), 1.0 + np.sum(u * v, axis=-1, keepdims=True)), axis=-1)
+    return quat_normalize(q)
+
+
+def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    nu = np.linalg.norm(u, axis=-1) * np.linalg.norm(v, axis=-1)
+    return np.arccos(np.clip(np.sum(u * v, axis=-1) / np.maximum(nu, _EPS), -1.0, 1.0))
+
+
+def two_bone_ik(
+    motion: Motion,
+    chain: tuple[int, int, int],
+    targets: np.ndarray,
+    frames: np.ndarray,
+    positions: np.ndarray,
+    orientations: np.ndarray,
+) -> np.ndarray:
+    """Local rotations (T, J, 4) with the chain's end joint moved to ``targets`` on ``frames``.
+
+    Parameters
+    ----------
+    chain : (hip, knee, ankle) joint indices, each the parent of the next
+    targets : array, shape (F, 3), metres, world ankle positions for ``frames`` (F,)
+    positions, orientations : the motion's forward kinematics, (T, J, 3) and (T, J, 4)
+    """
+    hip, knee, ankle = chain
+    sk = motion.skeleton
+    if sk.parents[ankle] != knee or sk.parents[knee] != hip:
+        raise ModelError(f"joints {[sk.names[j] for j in chain]} are not a hip-knee-ankle chain")
+    rot = motion.rotations.copy()
+    if len(frames) == 0:
+        return rot
+    a, b, c = positions[frames, hip], positions[frames, knee], positions[frames, ankle]
+    ga, gb, gc = orientations[frames, hip], orientations[frames, knee], orientations[frames, ankle]
+    gp = orientations[frames, sk.parents[hip]]
+    lab = np.linalg.norm(b - a, axis=-1)
+    lbc = np.linalg.norm(c - b, axis=-1)
+    # Keep the leg a hair short of straight so the knee direction stays defined.
+    reach = np.clip(np.linalg.norm(targets - a, axis=-1), np.abs(lab - lbc) + 1e-4, (lab + lbc) * 0.9999)
+    knee_now = _angle(a - b, c - b)
+    cos_knee = (lab**2 + lbc**2 - reach**2) / np.maximum(2.0 * lab * lbc, _EPS)
+    knee_new = np.arccos(np.clip(cos_knee, -1.0, 1.0))
+    bend_axis = np.cross(a - b, c - b)
+    # A straight leg has no bend plane: bend it forward about the hip's own x axis.
+    straight = np.linalg.norm(bend_axis, axis=-1) < 1e-8
+    if np.any(straight):
+        bend_axis[straight] = quat_rotate(ga[straight], np.array([1.0, 0.0, 0.0]))
+    r1 = _axis_angle(bend_axis, knee_new - knee_now)
+    c_bent = b + quat_rotate(r1, c - b)
+    r2 = _arc(c_bent - a, targets - a)
+    ga_new = quat_multiply(r2, ga)
+    gb_new = quat_multiply(r2, quat_multiply(r1, gb))
+    rot[frames, hip] = quat_multiply(quat_conjugate(gp), ga_new)
+    rot[frames, knee] = quat_multiply(quat_conjugate(ga_new), gb_new)
+    rot[frames, ankle] = quat_multiply(quat_conjugate(gb_new), gc)
+    return rot
+
+
+def _corrections(points: np.ndarray, planted: np.ndarray, toe_down: np.ndarray) -> np.ndarray:
+    """Horizontal ankle offsets (T, 3) that hold each plant's contact point still.
+
+    ``points`` is (T, 2, 3): heel and toe positions per frame.
+    """
+    n = len(points)
+    corr = np.zeros((n, 3))
+    t = 1
+    while t < n:
+        if planted[t] and planted[t - 1]:
+            k = 1 if (toe_down[t] and toe_down[t - 1]) else 0
+            step = points[t, k] - points[t - 1, k]
+            corr[t] = corr[t - 1] - np.array([step[0], 0.0, step[2]])
+            t += 1
+            continue
+        if not planted[t] and planted[t - 1]:
+            # Fade the correction out over the swing, reaching zero when the next plant begins.
+            end = t
+            while end < n and not planted[end]:
+                end += 1
+            span = end - t + 1
+            ramp = 1.0 - np.arange(1, end - t + 1) / span
+            corr[t:end] = corr[t - 1] * ramp[:, None]
+            t = end
+            continue
+        t += 1
+    return corr
+
+
+def pin_feet(
+    motion: Motion,
+    legs: Mapping[str, tuple[int, int, int]],
+    toes: Mapping[str, int | None],
+    planted: Mapping[str, np.ndarray],
+    toe_down: Mapping[str, np.ndarray] | None = None,
+) -> Motion:
+    """The motion with each planted foot held still on the ground plane.
+
+    Parameters
+    ----------
+    legs : per side, the (hip, knee, ankle) joints
+    toes : per side, the toe joint or None
+    planted : per side, array (T,) bool, the foot is planted
+    toe_down : per side, array (T,) bool, the toe carries the plant (heel lifted); default never
+
+    Returns
+    -------
+    Motion, the same skeleton and frames, leg rotations changed
+    """
+    positions, orientations = forward_kinematics_full(motion)
+    rotations = motion.rotations
+    for side, chain in legs.items():
+        toe = toes.get(side)
+        mask = np.asarray(planted[side], dtype=bool)
+        down = np.zeros_like(mask) if toe_down is None else np.asarray(toe_down[side], dtype=bool) & mask
+        ankle = chain[2]
+        pts = np.stack([positions[:, ankle], positions[:, toe if toe is not None else ankle]], axis=1)
+        corr = _corrections(pts, mask, down)
+        frames = np.flatnonzero(np.linalg.norm(corr, axis=-1) > 1e-6)
+        if len(frames) == 0:
+            continue
+        current = motion.with_arrays(rotations=rotations)
+        rotations = two_bone_ik(
+            current, chain, positions[frames, ankle] + corr[frames], frames, positions, orientations
+        )
+    return motion.with_arrays(rotations=rotations)

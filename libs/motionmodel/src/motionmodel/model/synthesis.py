@@ -1,0 +1,197 @@
+"""Playing a model: ``M(alpha, beta)`` as frames at the model's rate, one piece or a chain.
+
+A piece is one unit instance (its alpha, beta), optionally only one of a cycle's two steps,
+optionally bent by an extra heading change spread over it (the trajectory knob of METHOD.md
+section 9). Pieces chain end to start: each is placed so its first frame's root position and
+heading equal the previous piece's last, and the rest of the pose eases from the previous
+piece's last pose over its first frames. The output frame at time tau reads the shape at
+``W^-1(tau)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from motionmodel.core.motion import Motion
+from motionmodel.errors import ModelError
+from motionmodel.model.alignment import sample_rows
+from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.footplant import pin_feet
+
+Span = Literal["cycle", "first", "second"]
+BLEND_FRACTION = 0.3
+"""Share of a piece over which the previous piece's last pose fades out."""
+
+
+@dataclass(frozen=True)
+class Piece:
+    """One unit instance in a chain.
+
+    Attributes
+    ----------
+    alpha, beta : the instance's parameters
+    span : "cycle" (the whole unit), "first" (first keyframe to the split frame: for a walk,
+        left landing to right landing, the right step) or "second" (split to end, the left step)
+    turn : extra heading change over the piece, radians (positive turns left, towards +X from +Z)
+    """
+
+    alpha: np.ndarray
+    beta: np.ndarray
+    span: Span = "cycle"
+    turn: float = 0.0
+
+
+@dataclass(frozen=True, eq=False)
+class Played:
+    """A synthesised chain before it becomes motions.
+
+    Attributes
+    ----------
+    poses : array (F, width), world-frame pose vectors at the output frames
+    ref_frames : array (F,), fractional reference frame of each output frame
+    piece_of : array (F,), int, the piece each output frame belongs to
+    """
+
+    poses: np.ndarray
+    ref_frames: np.ndarray
+    piece_of: np.ndarray
+
+
+def _span_range(model: DeformableModel, span: Span) -> tuple[int, int]:
+    if span == "cycle":
+        return 0, model.n_ref - 1
+    if model.split_frame is None:
+        raise ModelError(f"this {model.action} model has no split keyframe, so it cannot play half a unit")
+    if span == "first":
+        return 0, model.split_frame
+    if span == "second":
+        return model.split_frame, model.n_ref - 1
+    raise ModelError(f"span must be 'cycle', 'first' or 'second', got {span!r}")
+
+
+def _rot(yaw: float | np.ndarray, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(x, z) turned by ``yaw`` about +Y (the same sense as ``quats_about_y``)."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return c * x + s * z, -s * x + c * z
+
+
+def _bend(poses: np.ndarray, offsets: np.ndarray, turn: float) -> np.ndarray:
+    """Spread an extra heading change ``turn`` over the frames: the heading gains a ramp and the
+    ground-plane path is re-integrated with each step turned by the ramp (every character
+    turns about character 1's path)."""
+    if turn == 0.0:
+        return poses
+    out = poses.copy()
+    n = len(poses)
+    ramp = turn * np.arange(n) / max(n - 1, 1)
+    x0, z0 = poses[:, 0], poses[:, 1]
+    dx, dz = np.diff(x0), np.diff(z0)
+    mid = 0.5 * (ramp[1:] + ramp[:-1])
+    bx, bz = _rot(mid, dx, dz)
+    new_x = np.concatenate(([x0[0]], x0[0] + np.cumsum(bx)))
+    new_z = np.concatenate(([z0[0]], z0[0] + np.cumsum(bz)))
+    for start in offsets[:-1]:
+        # Others keep their offset from character 1, turned with it.
+        rx, rz = poses[:, start] - x0, poses[:, start + 1] - z0
+        tx, tz = _rot(ramp, rx, rz)
+        out[:, start], out[:, start + 1] = new_x + tx, new_z + tz
+        out[:, start + 3] = poses[:, start + 3] + ramp
+    return out
+
+
+def play(
+    model: DeformableModel,
+    pieces: Sequence[Piece],
+    *,
+    start: tuple[float, float] = (0.0, 0.0),
+    heading: float = 0.0,
+) -> Played:
+    """World-frame pose vectors of a chain of pieces at the model's frame rate.
+
+    Parameters
+    ----------
+    start : (x, z) metres where character 1's root stands at the first frame
+    heading : radians, the first piece's mean heading (0 faces +Z)
+    """
+    if not pieces:
+        raise ModelError("nothing to play: no pieces")
+    offsets = model.layout.offsets
+    tracks, times, refs, owner = [], [], [], []
+    pos = np.asarray(start, dtype=np.float64)
+    yaw = float(heading)
+    clock = 0.0
+    previous_last: np.ndarray | None = None
+    previous_yaw_end = yaw
+    for k, piece in enumerate(pieces):
+        lo, hi = _span_range(model, piece.span)
+        poses = model.shape(piece.alpha)[lo : hi + 1]
+        warp = model.warp(piece.beta)[lo : hi + 1]
+        poses = _bend(poses, offsets, piece.turn)
+        # Re-base so the piece starts at character 1's first-frame ground position.
+        base_x, base_z = poses[0, 0].copy(), poses[0, 1].copy()
+        if k > 0:
+            # Continue the previous piece's heading: its last heading becomes this one's first.
+            yaw = previous_yaw_end - poses[0, 3]
+        world = poses.copy()
+        for s in offsets[:-1]:
+            wx, wz = _rot(yaw, poses[:, s] - base_x, poses[:, s + 1] - base_z)
+            world[:, s], world[:, s + 1] = wx + pos[0], wz + pos[1]
+            world[:, s + 3] = poses[:, s + 3] + yaw
+        if previous_last is not None:
+            # Ease the rest of the pose (height, orientation, joints) out of the previous end.
+            # Character 1's position and heading already match (delta zero there); the other
+            # characters' placement eases like the rest of the pose.
+            delta = previous_last - world[0]
+            n_blend = max(2, int(BLEND_FRACTION * len(world)))
+            fade = np.clip(1.0 - np.arange(len(world)) / n_blend, 0.0, 1.0)
+            fade = fade * fade * (3.0 - 2.0 * fade)
+            world += fade[:, None] * delta
+        t = clock + warp - warp[0]
+        keep = slice(1, None) if k > 0 else slice(None)
+        tracks.append(world[keep])
+        times.append(t[keep])
+        refs.append(np.arange(lo, hi + 1, dtype=np.float64)[keep])
+        owner.append(np.full(len(t[keep]), k))
+        clock = float(t[-1])
+        pos = world[-1, :2].copy()
+        previous_yaw_end = float(world[-1, 3])
+        previous_last = world[-1]
+    track, time_axis = np.concatenate(tracks), np.concatenate(times)
+    ref_axis, owners = np.concatenate(refs), np.concatenate(owner)
+    out_t = np.arange(int(np.floor(clock + 1e-9)) + 1, dtype=np.float64)
+    # Fractional index into the concatenated samples of each output time: the inverse warp.
+    u = np.interp(out_t, time_axis, np.arange(len(time_axis), dtype=np.float64))
+    nearest = np.clip(np.round(u).astype(np.int64), 0, len(owners) - 1)
+    return Played(sample_rows(track, u), sample_rows(ref_axis[:, None], u)[:, 0], owners[nearest])
+
+
+def motions_from_played(model: DeformableModel, played: Played, *, clean_feet: bool = True) -> list[Motion]:
+    """The K characters' motions of a played chain, feet pinned where the unit plants them."""
+    motions = model.layout.decode(played.poses, np.zeros(2), 0.0, model.fps)
+    if not clean_feet or model.feet is None:
+        return motions
+    plan = model.feet
+    ref = np.clip(np.round(played.ref_frames).astype(np.int64), 0, model.n_ref - 1)
+    planted = {side: mask[ref] for side, mask in plan.planted.items()}
+    toe_down = {side: mask[ref] for side, mask in plan.toe_down.items()}
+    return [pin_feet(m, plan.legs, plan.toes, planted, toe_down) for m in motions]
+
+
+def synthesize_chain(
+    model: DeformableModel,
+    pieces: Sequence[Piece],
+    *,
+    start: tuple[float, float] = (0.0, 0.0),
+    heading: float = 0.0,
+    clean_feet: bool = True,
+    name: str = "",
+) -> list[Motion]:
+    """The K characters' motions of a chain of pieces (see ``play``)."""
+    played = play(model, pieces, start=start, heading=heading)
+    motions = motions_from_played(model, played, clean_feet=clean_feet)
+    label = name or f"{model.action}_synth"
+    return [m.with_arrays(name=label if k == 0 else f"{label}_{k + 1}") for k, m in enumerate(motions)]

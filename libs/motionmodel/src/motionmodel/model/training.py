@@ -1,0 +1,244 @@
+"""Training a unit model from clips: units -> alignment -> geometry and timing PCA -> knobs."""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from motionmodel.analysis.contacts import detect_contacts, find_feet
+from motionmodel.core import ops
+from motionmodel.core.motion import Motion, Scene
+from motionmodel.errors import ContactError, ModelError
+from motionmodel.model.alignment import Alignment, align_units
+from motionmodel.model.deformable import DeformableModel, FootPlan, Subspace
+from motionmodel.model.encoding import PoseLayout, SceneLayout
+from motionmodel.model.pca import PCA
+from motionmodel.model.units import GAIT_ACTIONS, STEP_SPLIT, MotionUnit, gait_cycles, largest_group
+from motionmodel.model.warps import log_increments_from_warp
+
+logger = logging.getLogger(__name__)
+
+MIN_UNITS = 3
+"""Fewest unit instances a model is trained from: two give a single direction of variation
+and no way to tell signal from noise."""
+
+Progress = Callable[[str, float], None]
+
+
+@dataclass
+class StageTimer:
+    """Wall-clock seconds per training stage, reported to an optional progress callback."""
+
+    progress: Progress | None = None
+    seconds: dict[str, float] = field(default_factory=dict)
+    _t: float = field(default_factory=time.perf_counter)
+
+    def done(self, stage: str, fraction: float) -> None:
+        now = time.perf_counter()
+        self.seconds[stage] = self.seconds.get(stage, 0.0) + now - self._t
+        self._t = now
+        logger.info("train: %s done (%.3f s)", stage, self.seconds[stage])
+        if self.progress is not None:
+            self.progress(stage, fraction)
+
+
+def _characters(clip: Motion | Scene) -> tuple[Motion, ...]:
+    return (clip,) if isinstance(clip, Motion) else tuple(clip.motions)
+
+
+def check_clips(clips: Sequence[Motion | Scene]) -> None:
+    """One skeleton, one frame rate and one character count across all clips, or ModelError."""
+    if not clips:
+        raise ModelError("no clips given: a model needs at least one clip")
+    first = _characters(clips[0])
+    for clip in clips[1:]:
+        chars = _characters(clip)
+        if len(chars) != len(first):
+            raise ModelError(
+                f"clip {chars[0].name!r} has {len(chars)} characters, {first[0].name!r} {len(first)}; "
+                "a model needs the same number of characters in every clip"
+            )
+        for a, b in zip(first, chars, strict=True):
+            if not a.skeleton.same_topology(b.skeleton):
+                raise ModelError(
+                    f"clips of different skeletons: {b.name!r} has {b.n_joints} joints "
+                    f"({', '.join(b.skeleton.names[:4])}, ...), {a.name!r} has {a.n_joints} "
+                    f"({', '.join(a.skeleton.names[:4])}, ...); train one model per skeleton"
+                )
+            if abs(a.fps - b.fps) > 1e-6 * a.fps:
+                raise ModelError(
+                    f"clip {b.name!r} runs at {b.fps:g} fps, {a.name!r} at {a.fps:g}; resample "
+                    "the clips to one frame rate first (core.ops.resample)"
+                )
+
+
+def collect_units(clips: Sequence[Motion | Scene], action: str) -> list[MotionUnit]:
+    """Gait cycles of every clip (walk and run), the commonest label sequence kept."""
+    if action not in GAIT_ACTIONS:
+        raise ModelError(
+            f"automatic units exist for {', '.join(GAIT_ACTIONS)}; for {action!r} cut units from "
+            "labelled keyframes (model.units.cut_units) and pass them to train_units"
+        )
+    units: list[MotionUnit] = []
+    for clip in clips:
+        units += gait_cycles(_characters(clip), action=action)
+    return largest_group(units)
+
+
+def foot_plan(reference: MotionUnit) -> FootPlan | None:
+    """Where the reference instance plants each foot, and the leg chains to pin them with."""
+    motion = reference.motions[0]
+    sk = motion.skeleton
+    try:
+        feet = find_feet(sk)
+    except ContactError:
+        return None
+    contacts = detect_contacts(motion, feet=feet)
+    legs: dict[str, tuple[int, int, int]] = {}
+    for side, f in feet.items():
+        knee = int(sk.parents[f.heel])
+        hip = int(sk.parents[knee]) if knee >= 0 else -1
+        if hip <= 0:  # the hip's parent must exist: IK composes the hip in it
+            return None
+        legs[side] = (hip, knee, f.heel)
+    return FootPlan(
+        legs=legs,
+        toes={side: f.toe for side, f in feet.items()},
+        planted={side: c.planted.copy() for side, c in contacts.items()},
+        toe_down={side: (c.toe & ~c.heel) for side, c in contacts.items()},
+    )
+
+
+def fit_subspaces(
+    alignment: Alignment, weights: np.ndarray, variance: float
+) -> tuple[Subspace, Subspace, PCA, PCA]:
+    """Geometry PCA on weighted stacked shapes, timing PCA on the warps' log increments."""
+    n, n_ref, _ = alignment.shapes.shape
+    X = alignment.shapes.reshape(n, -1) * np.tile(weights, n_ref)
+    Z = np.stack([log_increments_from_warp(w) for w in alignment.warps])
+    g = PCA(variance).fit(X)
+    t = PCA(variance).fit(Z)
+    geometry = Subspace(g.mean_, g.components_, g.explained_variance_, g.explained_variance_ratio_)
+    timing = Subspace(t.mean_, t.components_, t.explained_variance_, t.explained_variance_ratio_)
+    return geometry, timing, g, t
+
+
+def train_units(
+    units: Sequence[MotionUnit],
+    *,
+    action: str | None = None,
+    variance: float = 0.95,
+    reference: int | None = None,
+    knobs: bool = True,
+    progress: Progress | None = None,
+) -> DeformableModel:
+    """A model from unit instances of one label sequence (see ``units.cut_units``).
+
+    Parameters
+    ----------
+    units : at least ``MIN_UNITS`` instances, one skeleton, K characters each
+    action : the unit's action (default: the units')
+    variance : kept-variance fraction for both PCAs
+    reference : index of the reference instance, or None for the DTW medoid
+    knobs : fit the named knobs (needs ``analysis.measurements``-style attributes)
+    progress : called with (stage, fraction done) after each stage
+
+    Raises
+    ------
+    ModelError
+        too few units, mixed label sequences, skeletons or frame rates
+    """
+    timer = StageTimer(progress)
+    if len(units) < MIN_UNITS:
+        raise ModelError(
+            f"too few units to train: got {len(units)}, need at least {MIN_UNITS} (for a walk or run, "
+            "each clip gives one unit per complete left-to-left gait cycle)"
+        )
+    labels = {u.labels for u in units}
+    if len(labels) > 1:
+        raise ModelError(f"units of {len(labels)} label sequences; train one model per sequence")
+    check_clips([Scene.of(u.motions) if len(u.motions) > 1 else u.motions[0] for u in units])
+    k = len(units[0].motions)
+    layout = SceneLayout(tuple(PoseLayout.from_motions([u.motions[c] for u in units]) for c in range(k)))
+    timer.done("layout", 0.2)
+    alignment = align_units(units, layout, reference=reference)
+    timer.done("alignment", 0.6)
+    geometry, timing, _, _ = fit_subspaces(alignment, layout.weights, variance)
+    timer.done("pca", 0.8)
+    ref = units[alignment.reference]
+    split = next((kf.frame for kf in ref.keyframes if kf.label == STEP_SPLIT), None)
+    model = DeformableModel(
+        action=action or units[0].action,
+        fps=float(units[0].motions[0].fps),
+        layout=layout,
+        n_ref=ref.n_frames,
+        keyframes=tuple(ref.keyframes),
+        split_frame=split,
+        geometry=geometry,
+        timing=timing,
+        reference_poses=layout.encode(ref.motions),
+        feet=foot_plan(ref),
+        info={
+            "units": len(units),
+            "characters": k,
+            "reference": {"source": ref.source, "start": ref.start, "frames": ref.n_frames},
+            "sources": sorted({u.source for u in units}),
+            "unit_sources": [u.source for u in units],
+            "unit_starts": [u.start for u in units],
+            "variance": variance,
+            "label_sequence": list(ref.labels),
+        },
+    )
+    if knobs:
+        from motionmodel.model.knobs import fit_knobs
+
+        params = np.concatenate(
+            [
+                np.stack([model.encode_shape(s) for s in alignment.shapes]),
+                np.stack([timing.coefficients(log_increments_from_warp(w)) for w in alignment.warps]),
+            ],
+            axis=1,
+        )
+        model = fit_knobs(model, units, params)
+        timer.done("knobs", 0.95)
+    model.info["timings_s"] = dict(timer.seconds)
+    return model
+
+
+def train_model(
+    clips: Sequence[Motion | Scene],
+    *,
+    action: str = "walk",
+    variance: float = 0.95,
+    reference: int | None = None,
+    knobs: bool = True,
+    progress: Progress | None = None,
+) -> DeformableModel:
+    """A walk or run model from whole takes: cycles cut at left foot landings, then ``train_units``.
+
+    Parameters
+    ----------
+    clips : takes of one skeleton and frame rate; a Scene is K characters on one time axis
+        (cycles are cut at character 1's landings)
+    action : "walk" or "run"
+    variance : kept-variance fraction (default 0.95)
+    """
+    check_clips(clips)
+    t0 = time.perf_counter()
+    units = collect_units(clips, action)
+    cut = time.perf_counter() - t0
+    model = train_units(
+        units, action=action, variance=variance, reference=reference, knobs=knobs, progress=progress
+    )
+    model.info["timings_s"] = {"units": cut, **model.info["timings_s"]}
+    model.info["clips"] = [_characters(c)[0].name for c in clips]
+    return model
+
+
+def mirrored(clips: Sequence[Motion]) -> list[Motion]:
+    """The clips reflected left to right (more training data: a left turn becomes a right one)."""
+    return [ops.mirror(c).with_arrays(name=f"{c.name}_mirrored") for c in clips]
