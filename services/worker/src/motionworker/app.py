@@ -12,7 +12,7 @@ import uuid
 from typing import Any
 
 from celery import Celery
-from celery.signals import worker_ready
+from celery.signals import worker_process_init, worker_ready
 
 from motionstore import jobs
 from motionstore.blobs import blob_store_from_url
@@ -69,6 +69,12 @@ class Worker:
 
 worker = Worker(load_settings())
 app = worker.celery
+
+
+@worker_process_init.connect
+def _fresh_connections_after_fork(**_: Any) -> None:
+    # A forked pool process must not share the parent's database connections.
+    worker.engine.dispose(close=False)
 
 
 @worker_ready.connect

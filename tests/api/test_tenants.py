@@ -1,0 +1,78 @@
+"""API keys: 401 without or with a wrong key, another tenant's resources are 404, keys hashed."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import sqlalchemy
+from sqlalchemy import text
+
+from tests.api.conftest import Api
+
+
+def test_missing_and_wrong_keys_are_401(api: Api) -> None:
+    for headers in ({}, {"Authorization": "Bearer wrong"}, {"Authorization": f"Bearer {api.key}x"}):
+        response = api.client.get("/v1/motions", headers=headers)
+        assert response.status_code == 401, headers
+        assert response.headers["content-type"] == "application/problem+json"
+        assert response.headers["www-authenticate"].startswith("Bearer")
+
+
+def test_other_tenants_motion_and_job_are_404(api: Api, bandai2_clips: list[Path]) -> None:
+    motion = api.client.post(
+        "/v1/motions", headers=api.auth(), files={"file": ("a.bvh", bandai2_clips[0].read_bytes())}
+    ).json()
+    job = api.client.post(
+        "/v1/motions:batch",
+        headers=api.auth(),
+        files={"archive": ("a.zip", _zip(bandai2_clips[0]), "application/zip")},
+    ).json()
+    other = api.auth(api.other_key)
+    for method, url in [
+        ("GET", f"/v1/motions/{motion['id']}"),
+        ("GET", f"/v1/motions/{motion['id']}/bvh"),
+        ("PATCH", f"/v1/motions/{motion['id']}"),
+        ("DELETE", f"/v1/motions/{motion['id']}"),
+        ("GET", f"/v1/jobs/{job['id']}"),
+        ("DELETE", f"/v1/jobs/{job['id']}"),
+    ]:
+        response = api.client.request(method, url, headers=other, json={} if method == "PATCH" else None)
+        assert response.status_code == 404, (method, url)
+        assert response.json()["type"] == "/problems/not-found"
+    assert api.client.get("/v1/motions", headers=other).json()["total"] == 0
+    assert api.client.get("/v1/jobs", headers=other).json()["total"] == 0
+    assert api.client.get(f"/v1/motions/{motion['id']}", headers=api.auth()).status_code == 200
+
+
+def test_keys_are_not_stored_in_clear(api: Api) -> None:
+    with api.runtime.engine.connect() as conn:
+        dump = "\n".join(str(row) for row in conn.execute(text("SELECT * FROM api_keys")))
+    assert api.key not in dump and api.key.split("_")[2] not in dump
+    assert api.other_key not in dump
+
+
+def test_bootstrap_key_makes_tenant_default(tmp_path: Path) -> None:
+    from fastapi.testclient import TestClient
+
+    from motionapi.app import create_app
+    from motionstore.db import Base
+    from tests.api.conftest import RecordingQueue, make_settings
+
+    settings = make_settings(tmp_path, bootstrap_api_key="script-key", auto_migrate=True)
+    for _ in range(2):  # idempotent across restarts
+        app = create_app(settings, queue=RecordingQueue())
+        with TestClient(app) as client:
+            assert (
+                client.get("/v1/motions", headers={"Authorization": "Bearer script-key"}).status_code == 200
+            )
+    assert set(Base.metadata.tables) <= set(sqlalchemy.inspect(app.state.runtime.engine).get_table_names())
+
+
+def _zip(path: Path) -> bytes:
+    import io
+    import zipfile
+
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as archive:
+        archive.write(path, path.name)
+    return buffer.getvalue()
