@@ -4,16 +4,21 @@ from __future__ import annotations
 
 import io
 import zipfile
+from collections.abc import Iterator
 from pathlib import Path
 
+import httpx
 import pytest
 
 from tests.api.conftest import Api
 
 PROBLEM = "application/problem+json"
+OCTETS = "application/octet-stream"
 
 
-def post_clip(api: Api, name: str, data: bytes, content_type: str = "application/octet-stream"):  # type: ignore[no-untyped-def]
+def post_clip(
+    api: Api, name: str, data: bytes, content_type: str = "application/octet-stream"
+) -> httpx.Response:
     return api.client.post("/v1/motions", headers=api.auth(), files={"file": (name, data, content_type)})
 
 
@@ -69,7 +74,7 @@ def test_over_the_limit_is_413(api: Api, bandai2_clips: list[Path]) -> None:
 
 
 def test_over_the_limit_while_streaming_is_413(api: Api) -> None:
-    def chunks():  # type: ignore[no-untyped-def]
+    def chunks() -> Iterator[bytes]:
         yield b'--b\r\nContent-Disposition: form-data; name="file"; filename="x.bvh"\r\n\r\n'
         for _ in range(60):
             yield b"0" * 10_000
