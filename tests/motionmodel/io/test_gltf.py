@@ -11,9 +11,11 @@ import pytest
 
 from motionmodel.core.kinematics import forward_kinematics, forward_kinematics_full
 from motionmodel.core.motion import Motion, Scene
+from motionmodel.core.ops import resample
 from motionmodel.core.rotations import quat_rotate
 from motionmodel.errors import GLTFParseError
 from motionmodel.io.bone_mesh import bone_mesh
+from motionmodel.io.bvh import format_bvh, read_bvh
 from motionmodel.io.glb_read import (
     animation_times,
     node_world_matrices,
@@ -164,3 +166,82 @@ def test_synthetic_exports_pass_the_khronos_validator(rng: np.random.Generator, 
     assert len(reports) == len(files)
     for file, report in reports.items():
         assert (report["numErrors"], report["numWarnings"]) == (0, 0), (file, report["messages"])
+
+
+# -- every shared clip -------------------------------------------------------------------------
+
+ROUND_TRIP_CLIPS = (
+    "walk/bandai2/dataset-2_walk_normal_001.bvh",
+    "run/bandai1/dataset-1_run_normal_001.bvh",  # its joint_Root moves too
+    "walk/cmu_cgspeed/02_01.bvh",
+    "jump/cmu/131_03_3dsmax.bvh",
+    "walk/cmu07_iclone/007_01.bvh",  # the extra RL_BoneRoot above the hips
+    "run/cmu/002_03_iclone.bvh",
+    "walk/xia/neutral_01_000.bvh",
+)
+
+
+@pytest.fixture(scope="module")
+def exported(mocap_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> list[tuple[str, Motion, Path]]:
+    """Every shared BVH clip (Bandai, CMU, Xia, iClone and the rest), read and written as GLB."""
+    out = tmp_path_factory.mktemp("glb")
+    clips = sorted(mocap_dir.rglob("*.bvh"))
+    assert len(clips) >= 130, f"expected the shared mocap clips under {mocap_dir}"
+    result = []
+    for k, clip in enumerate(clips):
+        motion = read_bvh(clip)
+        path = out / f"{k:03d}_{clip.stem}.glb"
+        write_glb(motion, path)
+        result.append((clip.relative_to(mocap_dir).as_posix(), motion, path))
+    return result
+
+
+def test_every_shared_clip_passes_the_khronos_validator(exported: list[tuple[str, Motion, Path]]) -> None:
+    reports = validate([path for _, _, path in exported])
+    assert len(reports) == len(exported)
+    bad = {
+        clip: reports[str(path)]["messages"]
+        for clip, _, path in exported
+        if reports[str(path)]["numErrors"] or reports[str(path)]["numWarnings"]
+    }
+    assert not bad
+
+
+def test_every_shared_clip_reads_back_to_its_forward_kinematics(
+    exported: list[tuple[str, Motion, Path]],
+) -> None:
+    errors = {}
+    for clip, motion, path in exported:
+        asset = read_glb(path)
+        positions = skin_world_positions(asset, animation_times(asset))
+        errors[clip] = float(np.abs(positions - forward_kinematics(motion)).max())
+    worst = max(errors, key=errors.__getitem__)
+    assert errors[worst] < MM, (worst, errors[worst])
+
+
+@pytest.mark.parametrize("clip", ROUND_TRIP_CLIPS)
+def test_glb_to_bvh_to_glb_keeps_positions(mocap_dir: Path, clip: str) -> None:
+    motion = read_bvh(mocap_dir / clip)
+    from_glb = scene_from_glb(glb_bytes(motion)).motions[0]
+    bvh_text = format_bvh(from_glb)
+    again = read_bvh(bvh_text.encode(), name=motion.name)
+    asset = read_glb(glb_bytes(again))
+    positions = skin_world_positions(asset, animation_times(asset))
+    assert positions.shape == (motion.n_frames, motion.n_joints, 3)
+    assert np.abs(positions - forward_kinematics(motion)).max() < MM
+
+
+def test_two_real_characters_with_different_skeletons(mocap_dir: Path, tmp_path: Path) -> None:
+    bandai = read_bvh(mocap_dir / "walk/bandai1/dataset-1_walk_normal_001.bvh")
+    cmu = resample(read_bvh(mocap_dir / "walk/cmu_cgspeed/02_01.bvh"), bandai.fps)
+    n = min(bandai.n_frames, cmu.n_frames)
+    cmu = cmu[:n].with_arrays(root_pos=cmu.root_pos[:n] + np.array([1.0, 0.0, 0.0]))
+    scene = Scene.of([bandai[:n], cmu], ["bandai walker", "cmu walker"])
+    write_glb(scene, tmp_path / "two.glb")
+    asset = read_glb(tmp_path / "two.glb")
+    times = animation_times(asset)
+    for k, motion in enumerate(scene.motions):
+        positions = skin_world_positions(asset, times, skin=k)
+        assert np.abs(positions - forward_kinematics(motion)).max() < MM
+    report = validate([tmp_path / "two.glb"])[str(tmp_path / "two.glb")]
+    assert (report["numErrors"], report["numWarnings"]) == (0, 0), report["messages"]

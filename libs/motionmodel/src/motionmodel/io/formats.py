@@ -8,8 +8,8 @@ from pathlib import Path
 from motionmodel.core.motion import Motion
 from motionmodel.errors import MotionParseError
 
-READ_SUFFIXES = (".bvh", ".amc")
-WRITE_SUFFIXES = (".bvh",)
+READ_SUFFIXES = (".bvh", ".amc", ".glb")
+WRITE_SUFFIXES = (".bvh", ".glb")
 
 
 def read_motion(path: str | os.PathLike[str], *, asf: str | os.PathLike[str] | None = None) -> Motion:
@@ -37,6 +37,10 @@ def read_motion(path: str | os.PathLike[str], *, asf: str | os.PathLike[str] | N
                 )
             asf = candidates[0]
         return read_asf_amc(asf, p)
+    if suffix == ".glb":
+        from motionmodel.io.glb_read import read_glb_motion
+
+        return read_glb_motion(p)
     raise MotionParseError(
         f"{p}: unsupported motion file type {suffix or '(none)'}; expected one of {', '.join(READ_SUFFIXES)}",
         source=str(p),
@@ -57,6 +61,13 @@ def write_motion(
         from motionmodel.io.bvh import write_bvh
 
         write_bvh(motion, p, rotation_order=rotation_order, fps=fps)
+        return
+    if suffix == ".glb":
+        from motionmodel.core.ops import resample
+        from motionmodel.io.gltf import write_glb
+
+        # glTF keeps each joint's rotation as a quaternion: rotation_order has nothing to change.
+        write_glb(motion if fps is None else resample(motion, fps), p)
         return
     raise MotionParseError(
         f"{p}: cannot write {suffix or '(no suffix)'} files; expected one of {', '.join(WRITE_SUFFIXES)}",

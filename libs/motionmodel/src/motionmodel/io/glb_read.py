@@ -274,6 +274,9 @@ def _skeleton_from_skin(
         EndSite(int(e[0]), np.asarray(e[1:4], dtype=np.float64)) for e in meta.get("end_sites", [])
     )
     default_pelvis = moving[0] if len(moving) == 1 and moving[0] != 0 else 0
+    file_offsets = meta.get("file_offsets")
+    if file_offsets is not None and np.shape(file_offsets) != offsets.shape:
+        file_offsets = None
     return Skeleton(
         names,
         parents,
@@ -284,6 +287,7 @@ def _skeleton_from_skin(
         unit=str(meta.get("unit", "m")),
         metres_per_unit=float(meta.get("metres_per_unit", 1.0)),
         position_mode=meta.get("position_mode", "replace"),
+        file_offsets=None if file_offsets is None else np.asarray(file_offsets, dtype=np.float64),
     )
 
 

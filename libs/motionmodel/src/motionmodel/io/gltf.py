@@ -130,16 +130,17 @@ def _unit_quats32(q: np.ndarray) -> np.ndarray:
 
 def _skin_extras(motion: Motion) -> dict[str, Any]:
     sk = motion.skeleton
-    return {
-        EXTRAS_KEY: {
-            "channels": [list(c) for c in sk.channels],
-            "end_sites": [[s.parent, *np.asarray(s.offset, float).tolist()] for s in sk.end_sites],
-            "pelvis": sk.pelvis,
-            "unit": sk.unit,
-            "metres_per_unit": sk.metres_per_unit,
-            "position_mode": sk.position_mode,
-        }
+    meta: dict[str, Any] = {
+        "channels": [list(c) for c in sk.channels],
+        "end_sites": [[s.parent, *np.asarray(s.offset, float).tolist()] for s in sk.end_sites],
+        "pelvis": sk.pelvis,
+        "unit": sk.unit,
+        "metres_per_unit": sk.metres_per_unit,
+        "position_mode": sk.position_mode,
     }
+    if sk.file_offsets is not None:
+        meta["file_offsets"] = np.asarray(sk.file_offsets, float).tolist()
+    return {EXTRAS_KEY: meta}
 
 
 def _add_character(

@@ -25,6 +25,7 @@ from motionmodel.render.figures import (
 )
 
 TITLE_HEIGHT = 26  # pixels
+GROUND_MARGIN = 0.08  # share of a key-pose panel's height left under the floor
 
 
 def key_frames(n_frames: int, n_poses: int) -> np.ndarray:
@@ -63,12 +64,14 @@ def render_key_poses(
         centres.append(0.5 * (u.min() + u.max()))
         half = max(half, 0.5 * float(u.max() - u.min()))
     strip = blank(panel_width * len(frames), panel_height)
+    view_h = panel_height - 18  # below the time labels
     for k, (t, c) in enumerate(zip(frames, centres, strict=True)):
-        base = Camera.fit(
-            np.array([c - half, lo_v]), np.array([c + half, hi_v]), panel_width, panel_height - 18
-        )
-        camera = Camera(base.centre, base.pixels_per_metre, panel_width, panel_height - 18)
-        panel = blank(panel_width, panel_height - 18)
+        fitted = Camera.fit(np.array([c - half, lo_v]), np.array([c + half, hi_v]), panel_width, view_h)
+        # Stand the figures on the panel's lower margin rather than centring them vertically.
+        scale = fitted.pixels_per_metre
+        floor_centre = lo_v + (0.5 - GROUND_MARGIN) * view_h / scale
+        camera = Camera((fitted.centre[0], floor_centre), scale, panel_width, view_h)
+        panel = blank(panel_width, view_h)
         draw_grid(panel, camera)
         draw_ground(panel, camera)
         for i, f in enumerate(figures):
