@@ -503,7 +503,11 @@ def read_bvh(
 def _fill_rotations(
     values: np.ndarray, channels: tuple[tuple[str, ...], ...], rotations: np.ndarray, source_euler: np.ndarray
 ) -> None:
-    """Convert every joint's rotation channels to quaternions, one call per Euler order."""
+    """Convert every joint's rotation channels to quaternions, one call per Euler order.
+
+    ``source_euler`` receives the raw angles. When every joint shares one order (the usual
+    case) the conversion runs once over all joints with no scatter copies.
+    """
     by_order: dict[str, tuple[list[int], list[int]]] = {}
     col = 0
     for j, chans in enumerate(channels):
@@ -522,10 +526,15 @@ def _fill_rotations(
         joints, cols = by_order.setdefault(order, ([], []))
         joints.append(j)
         cols.extend(rot_idx)
+    n_frames, n_joints = rotations.shape[:2]
     for order, (joints, cols) in by_order.items():
-        angles = values[:, cols].reshape(len(values), len(joints), 3)
-        source_euler[:, joints] = angles
-        rotations[:, joints] = quats_from_euler(angles, order)
+        angles = values[:, cols].reshape(n_frames, len(joints), 3)
+        if len(joints) == n_joints:
+            source_euler[:] = angles
+            rotations[:] = quats_from_euler(angles, order)
+        else:
+            source_euler[:, joints] = angles
+            rotations[:, joints] = quats_from_euler(angles, order)
 
 
 def _local_translations(

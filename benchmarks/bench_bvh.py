@@ -1,0 +1,191 @@
+"""BVH load and forward kinematics: motionmodel beside pybvh, bvhsdk, bvhio, bvh and np.loadtxt.
+
+For each file: the median load time (to rotations as quaternions, or the peer's own
+structure), the median forward-kinematics time, and whether the result is correct (joint and
+frame counts, and world positions against motionmodel's within 1e-4 of the file's unit, which
+the test suite checks against an independent matrix chain). Ratios are against the floor: a
+bare ``np.loadtxt`` of the MOTION block.
+
+    python benchmarks/bench_bvh.py [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import json
+import os
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import motionmodel as mm
+from motionmodel.core.kinematics import forward_kinematics
+
+DATA = Path(os.environ.get("MOTIONMODEL_DATA_DIR", Path(__file__).resolve().parents[2] / "shared" / "data"))
+FILES = {
+    "CMU 01_01 (2752 f x 31 j)": "mocap/jump/cmu/01_01_cgspeed.bvh",
+    "Bandai walk (22 j x 6 ch)": "mocap/walk/bandai2/dataset-2_walk_normal_001.bvh",
+    "iClone walk (100 j)": "mocap/walk/cmu07_iclone/007_03.bvh",
+}
+RESULTS = Path(__file__).resolve().parent / "results"
+
+
+def median_ms(fn: Callable[[], Any], repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times) * 1e3
+
+
+@contextlib.contextmanager
+def quiet() -> Any:
+    with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+        yield
+
+
+def floor_load(path: Path) -> Any:
+    lines = path.read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.strip().startswith("Frame Time")) + 1
+    return np.loadtxt(lines[start:])
+
+
+# -- peers: (load, fk or None, positions-in-file-units or None) -----------------------------
+def pybvh_peer() -> tuple[Callable[[Path], Any], Callable[[Any], Any], Callable[[Any], np.ndarray]]:
+    import pybvh
+
+    return (
+        lambda p: pybvh.read_bvh_file(p, warn_on_world_up_disagreement=False),
+        lambda b: b.joint_positions(),
+        lambda b: np.asarray(b.joint_positions()),
+    )
+
+
+def bvhsdk_peer() -> tuple[Callable[[Path], Any], Callable[[Any], Any], Callable[[Any], np.ndarray]]:
+    import bvhsdk
+
+    def positions(anim: Any) -> np.ndarray:
+        joints = anim.getlistofjoints()
+        return np.stack([[j.getPosition(f) for j in joints] for f in range(len(anim.frames))])
+
+    return (lambda p: bvhsdk.ReadFile(str(p)), positions, positions)
+
+
+def bvhio_peer() -> tuple[Callable[[Path], Any], Callable[[Any], Any], Callable[[Any], np.ndarray]]:
+    import bvhio
+
+    def positions(root: Any) -> np.ndarray:
+        # bvhio poses one frame at a time; world positions of every joint at every frame.
+        joints = [j for j, _, _ in root.layout()]
+        out = []
+        for frame in range(root.getKeyframeRange()[1] + 1):
+            root.loadPose(frame)
+            out.append([tuple(j.PositionWorld) for j in joints])
+        return np.array(out)
+
+    return (lambda p: bvhio.readAsHierarchy(str(p)), positions, positions)
+
+
+def bvh_peer() -> tuple[Callable[[Path], Any], None, None]:
+    from bvh import Bvh
+
+    def load(p: Path) -> Any:
+        mocap = Bvh(p.read_text())
+        # The package keeps strings; converting to numbers is part of loading a motion.
+        return np.array(mocap.frames, dtype=np.float64)
+
+    return (load, None, None)
+
+
+PEERS: dict[str, Callable[[], tuple[Any, Any, Any]]] = {
+    "pybvh 0.9": pybvh_peer,
+    "bvhsdk 0.2.1": bvhsdk_peer,
+    "bvhio 1.5.4": bvhio_peer,
+    "bvh 0.3": bvh_peer,
+}
+
+
+def check(reference: mm.Motion, loaded: Any, positions_of: Callable[[Any], np.ndarray] | None) -> str:
+    if positions_of is None:
+        return "no FK to check"
+    try:
+        with quiet():
+            pos = np.asarray(positions_of(loaded), dtype=np.float64)
+    except Exception as exc:  # a peer failing is a result, not a crash of the benchmark
+        return f"FK failed: {type(exc).__name__}"
+    expected = forward_kinematics(reference) / reference.skeleton.metres_per_unit
+    if pos.shape != expected.shape:
+        return f"wrong shape {pos.shape}, expected {expected.shape}"
+    err = float(np.abs(pos - expected).max())
+    return "correct" if err < 1e-4 else f"wrong: positions off by {err:.3g} file units"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=9)
+    args = parser.parse_args()
+    rows = []
+    print(f"cores: {os.cpu_count()}, repeat: {args.repeat}, numpy {np.__version__}")
+    for label, relative in FILES.items():
+        path = DATA / relative
+        floor = median_ms(lambda path=path: floor_load(path), args.repeat)
+        ours = mm.read_bvh(path)
+        load = median_ms(lambda path=path: mm.read_bvh(path), args.repeat)
+        fk = median_ms(lambda ours=ours: forward_kinematics(ours), args.repeat)
+        rows.append(
+            {"file": label, "library": "np.loadtxt (floor)", "load_ms": floor, "fk_ms": None, "status": "-"}
+        )
+        rows.append(
+            {"file": label, "library": "motionmodel", "load_ms": load, "fk_ms": fk, "status": "correct"}
+        )
+        for name, make in PEERS.items():
+            row: dict[str, Any] = {"file": label, "library": name, "load_ms": None, "fk_ms": None}
+            try:
+                load_fn, fk_fn, positions_of = make()
+                with quiet():
+                    loaded = load_fn(path)
+                row["load_ms"] = median_ms(
+                    lambda load_fn=load_fn, path=path: _quietly(load_fn, path), max(3, args.repeat // 3)
+                )
+                row["status"] = check(ours, loaded, positions_of)
+                if fk_fn is not None and not row["status"].startswith(("FK failed", "wrong shape")):
+                    reps = 1 if name.startswith("bvhio") else max(3, args.repeat // 3)
+                    row["fk_ms"] = median_ms(lambda fk_fn=fk_fn, loaded=loaded: _quietly(fk_fn, loaded), reps)
+            except Exception as exc:
+                row["status"] = f"refused: {type(exc).__name__}: {str(exc)[:60]}"
+            rows.append(row)
+        for row in rows[-(len(PEERS) + 2) :]:
+            row["load_vs_floor"] = None if row["load_ms"] is None else row["load_ms"] / floor
+    _report(rows)
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "bench_bvh.json").write_text(json.dumps({"cores": os.cpu_count(), "rows": rows}, indent=2))
+    return 0
+
+
+def _quietly(fn: Callable[[Any], Any], arg: Any) -> Any:
+    with quiet():
+        return fn(arg)
+
+
+def _report(rows: list[dict[str, Any]]) -> None:
+    def fmt(v: float | None, suffix: str = "") -> str:
+        return "-" if v is None else f"{v:.1f}{suffix}"
+
+    print(f"{'file':28s} {'library':20s} {'load ms':>9s} {'x floor':>8s} {'FK ms':>8s}  result")
+    for r in rows:
+        print(
+            f"{r['file']:28s} {r['library']:20s} {fmt(r['load_ms']):>9s} "
+            f"{fmt(r.get('load_vs_floor'), 'x'):>8s} {fmt(r['fk_ms']):>8s}  {r['status']}"
+        )
+
+
+if __name__ == "__main__":
+    sys.exit(main())
