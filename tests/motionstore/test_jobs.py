@@ -110,3 +110,14 @@ def test_concurrent_sessions_see_one_claim(engine: Engine, tenant: Tenant) -> No
         job = new_job(a, tenant)
         results = [jobs.claim(a, job.id, worker="h:1"), jobs.claim(b, job.id, worker="h:2")]
     assert results == [True, False]
+
+
+def test_redelivery_takes_over_the_job_of_a_dead_worker(session: Session, tenant: Tenant) -> None:
+    import socket
+
+    job = new_job(session, tenant)
+    jobs.claim(session, job.id, worker=f"{socket.gethostname()}:{dead_pid()}")
+    assert not jobs.claim(session, job.id, worker="h:2")
+    assert jobs.claim(session, job.id, worker="h:2", stale_after=STALE)
+    job = session.get_one(Job, job.id)
+    assert (job.state, job.worker, job.attempts) == ("running", "h:2", 2)

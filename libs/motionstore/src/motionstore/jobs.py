@@ -112,12 +112,25 @@ def create_job(
     return job
 
 
-def claim(session: Session, job_id: uuid.UUID, *, worker: str) -> bool:
-    """Take a queued job for ``worker`` (running, attempts + 1). False if someone else has it."""
+def claim(
+    session: Session, job_id: uuid.UUID, *, worker: str, stale_after: dt.timedelta | None = None
+) -> bool:
+    """Take a queued job for ``worker`` (running, attempts + 1). False if someone else has it.
+
+    With ``stale_after``, a running job whose worker is gone (see :func:`is_abandoned`) is taken
+    over too: that is the redelivery Celery makes after a pool process was killed mid-task.
+    """
     now = utcnow()
     job = session.get(Job, job_id, populate_existing=True)
     if job is None:
         return False
+    if (
+        stale_after is not None
+        and job.worker is not None
+        and is_abandoned(job, now=now, stale_after=stale_after)
+        and requeue(session, job_id, worker=job.worker)
+    ):
+        job = session.get_one(Job, job_id, populate_existing=True)
     return _transition(
         session,
         job_id,

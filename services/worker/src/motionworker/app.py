@@ -40,7 +40,14 @@ class Worker:
         register_tasks(self.celery, self.run)
 
     def run(self, job_id: uuid.UUID, pipeline: Pipeline) -> str:
-        return run_job(job_id, pipeline, sessions=self.sessions, blobs=self.blobs, on_finished=self.notify)
+        return run_job(
+            job_id,
+            pipeline,
+            sessions=self.sessions,
+            blobs=self.blobs,
+            on_finished=self.notify,
+            stale_after=dt.timedelta(seconds=self.settings.job_stale_after_s),
+        )
 
     def notify(self, job: Job) -> None:
         secret = self.settings.webhook_secret

@@ -6,6 +6,7 @@ queued (a duplicate, or one already finished) returns at once, so re-delivery do
 
 from __future__ import annotations
 
+import datetime as dt
 import logging
 import uuid
 from collections.abc import Callable
@@ -64,12 +65,13 @@ def run_job(
     blobs: BlobStore,
     on_finished: Callable[[Job], None] | None = None,
     worker: str | None = None,
+    stale_after: dt.timedelta = dt.timedelta(minutes=5),
 ) -> str:
     """Run ``pipeline`` for ``job_id`` once; returns what happened (for logs and tests):
     ``skipped`` (not queued), ``lost``, ``succeeded`` or ``failed``."""
     worker = worker or jobs.worker_identity()
     with sessions() as session:
-        if not jobs.claim(session, job_id, worker=worker):
+        if not jobs.claim(session, job_id, worker=worker, stale_after=stale_after):
             job = session.get(Job, job_id)
             log.info("job %s not claimable (%s): skipping delivery", job_id, job.state if job else "missing")
             return "skipped"
