@@ -99,20 +99,29 @@ def _chain_to(skeleton: Skeleton, joint: int) -> list[int]:
     return chain[::-1]
 
 
+def _parent_chain_transform(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
+    """World position (T, 3) and orientation (T, 4) of the pelvis's parent frame (the world
+    frame itself when the pelvis is the file root)."""
+    n = motion.n_frames
+    pos, quat = np.zeros((n, 3)), np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
+    for j in _chain_to(motion.skeleton, motion.skeleton.pelvis)[:-1]:
+        local = motion.root_pos if j == 0 else motion.joint_translations.get(j, motion.skeleton.offsets[j])
+        pos = pos + quat_rotate(quat, np.broadcast_to(local, (n, 3)))
+        quat = quat_multiply(quat, motion.rotations[:, j])
+    return pos, quat
+
+
 def pelvis_transforms(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
     """World position (T, 3), metres, and orientation (T, 4) of the pelvis.
 
     Only the chain from the file root to the pelvis is composed, so this is much cheaper
     than full forward kinematics.
     """
-    translations = motion.local_translations()
-    chain = _chain_to(motion.skeleton, motion.skeleton.pelvis)
-    pos = translations[:, chain[0]].copy()
-    quat = motion.rotations[:, chain[0]].copy()
-    for j in chain[1:]:
-        pos = pos + quat_rotate(quat, translations[:, j])
-        quat = quat_multiply(quat, motion.rotations[:, j])
-    return pos, quat
+    pos, quat = _parent_chain_transform(motion)
+    p = motion.skeleton.pelvis
+    return pos + quat_rotate(quat, motion.pelvis_local_translation()), quat_multiply(
+        quat, motion.rotations[:, p]
+    )
 
 
 def planar_root_path(motion: Motion) -> np.ndarray:
@@ -261,12 +270,28 @@ def resample(motion: Motion, fps: float) -> Motion:
 
 def transform_motion(motion: Motion, yaw: float, pivot: np.ndarray, target: np.ndarray) -> Motion:
     """The whole motion turned by ``yaw`` (radians about +Y) around the world point ``pivot``
-    (3,), then moved so the pivot lands on ``target`` (3,): x -> R (x - pivot) + target."""
+    (3,), then moved so the pivot lands on ``target`` (3,): x -> R (x - pivot) + target.
+
+    The change goes into the pelvis (the moving root), not the file root: a Bandai clip keeps
+    its ``joint_Root`` at the origin, so two clips stay blendable joint by joint.
+    """
     q = quats_about_y(np.array(yaw))
+    pivot, target = np.asarray(pivot, float), np.asarray(target, float)
     rotations = motion.rotations.copy()
-    rotations[:, 0] = quat_multiply(q, rotations[:, 0])
-    root_pos = quat_rotate(q, motion.root_pos - np.asarray(pivot, float)) + np.asarray(target, float)
-    return motion.with_arrays(root_pos=root_pos, rotations=make_continuous(rotations, axis=0))
+    p = motion.skeleton.pelvis
+    if p == 0:
+        rotations[:, 0] = quat_multiply(q, rotations[:, 0])
+        root_pos = quat_rotate(q, motion.root_pos - pivot) + target
+        return motion.with_arrays(root_pos=root_pos, rotations=make_continuous(rotations, axis=0))
+    # Pelvis world transform W = C L (C: its parent frame); the new local L' = C^-1 G C L.
+    c_pos, c_quat = _parent_chain_transform(motion)
+    world_pos, world_quat = pelvis_transforms(motion)
+    c_inv = quat_conjugate(c_quat)
+    new_pos = quat_rotate(q, world_pos - pivot) + target
+    translations = dict(motion.joint_translations)
+    translations[p] = quat_rotate(c_inv, new_pos - c_pos)
+    rotations[:, p] = quat_multiply(c_inv, quat_multiply(np.broadcast_to(q, world_quat.shape), world_quat))
+    return motion.with_arrays(joint_translations=translations, rotations=make_continuous(rotations, axis=0))
 
 
 def _check_joinable(a: Motion, b: Motion) -> None:
@@ -284,9 +309,11 @@ def _check_joinable(a: Motion, b: Motion) -> None:
 def align_to(b: Motion, a: Motion, frame: int) -> Motion:
     """``b`` moved and yaw-rotated so its first frame's pelvis stands on ``a``'s pelvis at
     ``frame`` (ground plane only; heights are kept) facing the same way."""
-    forward = pelvis_forward_axis(a)
     pos_a, quat_a = pelvis_transforms(a[frame : frame + 1])
     pos_b, quat_b = pelvis_transforms(b[0:1])
+    # One forward axis for both (they share a skeleton; per-clip estimates differ by noise),
+    # so two pieces of one clip join without any turn.
+    forward = pelvis_forward_axis(a)
     yaw = float(heading_angles(quat_a, forward)[0] - heading_angles(quat_b, forward)[0])
     pivot = pos_b[0] * np.array([1.0, 0.0, 1.0])
     target = pos_a[0] * np.array([1.0, 0.0, 1.0])
