@@ -20,6 +20,7 @@ import statistics
 import sys
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -128,42 +129,44 @@ def check(reference: mm.Motion, loaded: Any, positions_of: Callable[[Any], np.nd
     return "correct" if err < 1e-4 else f"wrong: positions off by {err:.3g} file units"
 
 
+def measure_file(label: str, path: Path, repeat: int) -> list[dict[str, Any]]:
+    floor = median_ms(partial(floor_load, path), repeat)
+    ours = mm.read_bvh(path)
+    rows: list[dict[str, Any]] = [
+        {"file": label, "library": "np.loadtxt (floor)", "load_ms": floor, "fk_ms": None, "status": "-"},
+        {
+            "file": label,
+            "library": "motionmodel",
+            "load_ms": median_ms(partial(mm.read_bvh, path), repeat),
+            "fk_ms": median_ms(partial(forward_kinematics, ours), repeat),
+            "status": "correct",
+        },
+    ]
+    for name, make in PEERS.items():
+        row: dict[str, Any] = {"file": label, "library": name, "load_ms": None, "fk_ms": None}
+        try:
+            load_fn, fk_fn, positions_of = make()
+            with quiet():
+                loaded = load_fn(path)
+            row["load_ms"] = median_ms(partial(_quietly, load_fn, path), max(3, repeat // 3))
+            row["status"] = check(ours, loaded, positions_of)
+            if fk_fn is not None and not row["status"].startswith(("FK failed", "wrong shape")):
+                reps = 1 if name.startswith("bvhio") else max(3, repeat // 3)
+                row["fk_ms"] = median_ms(partial(_quietly, fk_fn, loaded), reps)
+        except Exception as exc:  # a peer refusing a file is a result
+            row["status"] = f"refused: {type(exc).__name__}: {str(exc)[:60]}"
+        rows.append(row)
+    for row in rows:
+        row["load_vs_floor"] = None if row["load_ms"] is None else row["load_ms"] / floor
+    return rows
+
+
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--repeat", type=int, default=9)
     args = parser.parse_args()
-    rows = []
     print(f"cores: {os.cpu_count()}, repeat: {args.repeat}, numpy {np.__version__}")
-    for label, relative in FILES.items():
-        path = DATA / relative
-        floor = median_ms(lambda path=path: floor_load(path), args.repeat)
-        ours = mm.read_bvh(path)
-        load = median_ms(lambda path=path: mm.read_bvh(path), args.repeat)
-        fk = median_ms(lambda ours=ours: forward_kinematics(ours), args.repeat)
-        rows.append(
-            {"file": label, "library": "np.loadtxt (floor)", "load_ms": floor, "fk_ms": None, "status": "-"}
-        )
-        rows.append(
-            {"file": label, "library": "motionmodel", "load_ms": load, "fk_ms": fk, "status": "correct"}
-        )
-        for name, make in PEERS.items():
-            row: dict[str, Any] = {"file": label, "library": name, "load_ms": None, "fk_ms": None}
-            try:
-                load_fn, fk_fn, positions_of = make()
-                with quiet():
-                    loaded = load_fn(path)
-                row["load_ms"] = median_ms(
-                    lambda load_fn=load_fn, path=path: _quietly(load_fn, path), max(3, args.repeat // 3)
-                )
-                row["status"] = check(ours, loaded, positions_of)
-                if fk_fn is not None and not row["status"].startswith(("FK failed", "wrong shape")):
-                    reps = 1 if name.startswith("bvhio") else max(3, args.repeat // 3)
-                    row["fk_ms"] = median_ms(lambda fk_fn=fk_fn, loaded=loaded: _quietly(fk_fn, loaded), reps)
-            except Exception as exc:
-                row["status"] = f"refused: {type(exc).__name__}: {str(exc)[:60]}"
-            rows.append(row)
-        for row in rows[-(len(PEERS) + 2) :]:
-            row["load_vs_floor"] = None if row["load_ms"] is None else row["load_ms"] / floor
+    rows = [row for label, rel in FILES.items() for row in measure_file(label, DATA / rel, args.repeat)]
     _report(rows)
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "bench_bvh.json").write_text(json.dumps({"cores": os.cpu_count(), "rows": rows}, indent=2))
