@@ -36,3 +36,18 @@ bench: setup
 
 clean:
 	rm -rf $(VENV) $(TOOLS) node_modules
+
+# The embedded service: API + one worker on 127.0.0.1, SQLite, blobs and broker under ./var.
+# Same code as production; MOTIONMODEL_* variables override any setting (services/api/README.md).
+run: setup
+	@mkdir -p var
+	$(RUN)/python -m motionapi.admin migrate
+	@export MOTIONMODEL_BOOTSTRAP_API_KEY="$${MOTIONMODEL_BOOTSTRAP_API_KEY:-local-dev-key}"; \
+	$(RUN)/celery -A motionworker.app worker --concurrency 1 --loglevel warning & worker=$$!; \
+	trap 'kill $$worker 2>/dev/null; wait $$worker 2>/dev/null' EXIT; \
+	echo "motionmodel: http://127.0.0.1:$${MOTIONMODEL_PORT:-8000}/docs  API key: $$MOTIONMODEL_BOOTSTRAP_API_KEY"; \
+	$(RUN)/python -m motionapi
+
+# Tenants and keys: make admin ARGS="create-key acme"  (also: migrate, create-tenant NAME)
+admin: setup
+	$(RUN)/python -m motionapi.admin $(ARGS)
