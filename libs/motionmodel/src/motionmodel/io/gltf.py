@@ -122,10 +122,16 @@ class _Builder:
         return [self.accessor(b, view=view, byte_offset=k * step) for k, b in enumerate(blocks)]
 
 
-def _unit_quats32(q: np.ndarray) -> np.ndarray:
-    """Unit quaternions as float32, normalised after the cast so the validator sees unit length."""
-    q32 = (q / np.linalg.norm(q, axis=-1, keepdims=True)).astype(np.float32)
-    return q32 / np.linalg.norm(q32, axis=-1, keepdims=True)
+def _joint_major_unit_quats32(q: np.ndarray) -> np.ndarray:
+    """Rotations (T, J, 4) as unit float32 quaternions laid out (J, T, 4), in one pass.
+
+    Normalised in float64 before the cast, which leaves lengths within 1e-7 of one, far inside
+    the validator's tolerance; joint-major so each joint's keys are one contiguous block.
+    """
+    norms = np.sqrt(np.einsum("tji,tji->jt", q, q))
+    out = np.empty((q.shape[1], q.shape[0], 4), dtype=np.float32)
+    np.divide(q.transpose(1, 0, 2), norms[..., None], out=out, casting="unsafe")
+    return out
 
 
 def _skin_extras(motion: Motion) -> dict[str, Any]:
@@ -222,8 +228,7 @@ def _add_character(
     nodes.append({"name": f"{name}/body", "mesh": len(doc["meshes"]) - 1, "skin": skin_index})
     doc["scenes"][0]["nodes"] += [first - 1, len(nodes) - 1]
 
-    # Rotations of all joints in one view: (J, T, 4) so each joint's keys are contiguous.
-    rotations = _unit_quats32(motion.rotations).transpose(1, 0, 2)
+    rotations = _joint_major_unit_quats32(motion.rotations)
     moving = {0: motion.root_pos, **motion.joint_translations}
     moving_joints = sorted(moving)
     translations = np.stack([moving[j] for j in moving_joints]).astype(np.float32)
