@@ -162,7 +162,11 @@ def play(
         previous_last = world[-1]
     track, time_axis = np.concatenate(tracks), np.concatenate(times)
     ref_axis, owners = np.concatenate(refs), np.concatenate(owner)
-    out_t = np.arange(int(np.floor(clock + 1e-9)) + 1, dtype=np.float64)
+    # Stretch time by under half a frame so the chain lasts a whole number of frames and its
+    # last frame is its end pose (where a constraint put the root).
+    n_frames = max(round(clock), 1)
+    time_axis = time_axis * (n_frames / clock) if clock > 0 else time_axis
+    out_t = np.arange(n_frames + 1, dtype=np.float64)
     # Fractional index into the concatenated samples of each output time: the inverse warp.
     u = np.interp(out_t, time_axis, np.arange(len(time_axis), dtype=np.float64))
     nearest = np.clip(np.round(u).astype(np.int64), 0, len(owners) - 1)

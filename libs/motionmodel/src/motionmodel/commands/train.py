@@ -1,0 +1,103 @@
+"""`motionmodel train --action walk FILES... -o MODEL [--variance 0.95] [--report REPORT.json]`."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+from pathlib import Path
+from typing import Any
+
+logger = logging.getLogger(__name__)
+
+
+def _variance(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--variance must be a number in (0, 1], got {text!r}") from None
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f"--variance must be in (0, 1], got {text!r}")
+    return value
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "train",
+        help="train a deformable motion model (walk or run) from motion files",
+        description="Cut the clips into gait cycles (left foot landing to left foot landing), align "
+        "them to a reference by segment-wise DTW, and fit the geometry and timing PCA and the "
+        "named knobs. Writes one model file (.npz).",
+    )
+    parser.add_argument(
+        "files", nargs="+", metavar="FILES", help="motion files (.bvh, or .amc with one .asf beside it)"
+    )
+    parser.add_argument(
+        "--action", default="walk", choices=("walk", "run"), help="the unit's action (default walk)"
+    )
+    parser.add_argument(
+        "-o", "--output", required=True, metavar="MODEL", help="model file to write, e.g. walk.npz"
+    )
+    parser.add_argument(
+        "--variance", type=_variance, default=0.95, help="kept-variance fraction (default 0.95)"
+    )
+    parser.add_argument(
+        "--report",
+        metavar="REPORT.json",
+        help="write a report: units, m and n, variance curves, knobs (R^2, ranges), training-set and "
+        "leave-one-take-out reconstruction error (cm); the latter retrains once per take",
+    )
+    parser.set_defaults(func=run)
+
+
+def training_report(model: Any, units: Any, variance: float) -> dict[str, Any]:
+    """What `--report` writes (JSON-able)."""
+    from motionmodel.model.evaluation import error_report
+
+    errors = error_report(units, variance=variance)
+    return {
+        "action": model.action,
+        "units": len(units),
+        "takes": len({u.source for u in units}),
+        "m": model.m,
+        "n": model.n,
+        "variance": variance,
+        "geometry_variance_curve": [float(v) for v in model.geometry.variance_ratio.cumsum()],
+        "timing_variance_curve": [float(v) for v in model.timing.variance_ratio.cumsum()],
+        "knobs": model.knobs.describe() if model.knobs is not None else [],
+        "reconstruction_error_cm": errors,
+        "timings_s": model.info.get("timings_s", {}),
+        "reference": model.info.get("reference"),
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    from motionmodel.io.formats import read_motion
+    from motionmodel.model.storage import save_model
+    from motionmodel.model.training import check_clips, collect_units, train_units
+
+    clips = [read_motion(f) for f in args.files]
+    check_clips(clips)
+    units = collect_units(clips, args.action)
+    model = train_units(units, action=args.action, variance=args.variance)
+    model.info["clips"] = [Path(f).name for f in args.files]
+    save_model(model, args.output)
+    print(
+        f"{args.output}: {args.action} model from {len(units)} cycles of {len(clips)} clips, "
+        f"m={model.m} geometry and n={model.n} timing components at {args.variance:.0%} variance"
+    )
+    if args.report:
+        logger.info("computing the leave-one-take-out error (one retraining per take)")
+        report = training_report(model, units, args.variance)
+        Path(args.report).write_text(json.dumps(report, indent=2))
+        loto = report["reconstruction_error_cm"]["leave_one_take_out"]
+        train = report["reconstruction_error_cm"]["train"]["at_m"]
+        print(
+            f"{args.report}: training-set error {train['aligned_cm']:.2f} cm at m; leave-one-take-out "
+            + (
+                f"{loto['at_m']['aligned_cm']:.2f} cm at m, {loto['all']['aligned_cm']:.2f} cm with all"
+                if loto
+                else "n/a"
+            )
+        )
+    return 0

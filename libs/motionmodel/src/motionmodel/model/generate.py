@@ -1,0 +1,161 @@
+"""One call from a request to motion: knobs, raw parameters or a prior sample, a number of
+cycles or steps, and optional constraints (where to end, facing where, in how long)."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from motionmodel.core.motion import Motion
+from motionmodel.errors import ModelError
+from motionmodel.model.constraints import Constraints, Solution, solve, suggested_cycles
+from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.knobs import parameters_for
+from motionmodel.model.synthesis import Piece, Span, synthesize_chain
+
+MAX_PIECES = 200
+
+
+@dataclass(frozen=True, eq=False)
+class Generated:
+    """A synthesised result: the K characters' motions and how they were made."""
+
+    motions: list[Motion]
+    pieces: list[Piece]
+    solution: Solution | None = None
+    meta: dict[str, object] = field(default_factory=dict)
+
+
+def step_spans(steps: int, *, lead: str = "right") -> list[Span]:
+    """Pieces for ``steps`` steps, the ``lead`` foot swinging first.
+
+    A cycle opens with the left foot landing, so its first half is the right foot's step and
+    its second half the left's; whole cycles replace first+second pairs.
+    """
+    if steps < 1:
+        raise ModelError(f"steps must be at least 1, got {steps}")
+    if lead not in ("left", "right"):
+        raise ModelError(f"lead must be 'left' or 'right', got {lead!r}")
+    halves: list[Span] = []
+    half: Span = "first" if lead == "right" else "second"
+    for _ in range(steps):
+        halves.append(half)
+        half = "second" if half == "first" else "first"
+    spans: list[Span] = []
+    i = 0
+    while i < len(halves):
+        if halves[i] == "first" and i + 1 < len(halves):
+            spans.append("cycle")
+            i += 2
+        else:
+            spans.append(halves[i])
+            i += 1
+    return spans
+
+
+def base_parameters(
+    model: DeformableModel,
+    *,
+    knobs: Mapping[str, float] | None = None,
+    alpha: Sequence[float] | None = None,
+    beta: Sequence[float] | None = None,
+    rng: np.random.Generator | None = None,
+) -> tuple[np.ndarray, float]:
+    """[alpha, beta] and the extra turn per piece: knobs first, then explicit alpha / beta
+    entries (a shorter list sets the leading components), else a prior draw when ``rng`` is
+    given, else the mean."""
+    p, turn = (np.zeros(model.n_parameters), 0.0)
+    if knobs:
+        p, turn = parameters_for(model, knobs)
+    elif rng is not None and alpha is None and beta is None:
+        a, b = model.sample(rng)
+        p = np.concatenate([a, b])
+    for values, offset, size, name in ((alpha, 0, model.m, "alpha"), (beta, model.m, model.n, "beta")):
+        if values is None:
+            continue
+        v = np.asarray(values, dtype=np.float64).ravel()
+        if len(v) > size:
+            raise ModelError(f"{name} has {len(v)} entries; this model has {size} {name} components")
+        p[offset : offset + len(v)] = v
+    model.check_alpha_beta(p[: model.m], p[model.m :])
+    return p, turn
+
+
+def generate(
+    model: DeformableModel,
+    *,
+    knobs: Mapping[str, float] | None = None,
+    alpha: Sequence[float] | None = None,
+    beta: Sequence[float] | None = None,
+    rng: np.random.Generator | None = None,
+    cycles: int | None = None,
+    steps: int | None = None,
+    lead: str = "right",
+    to: tuple[float, float] | None = None,
+    end_heading_deg: float | None = None,
+    duration: float | None = None,
+    start: tuple[float, float] = (0.0, 0.0),
+    start_heading_deg: float = 0.0,
+    constraints: Constraints | None = None,
+    clean_feet: bool = True,
+) -> Generated:
+    """Synthesise a chain from a model.
+
+    Parameters
+    ----------
+    knobs : named attributes, e.g. {"speed": 1.2, "stride": 1.3}
+    alpha, beta : raw parameters (override the knobs' values component by component)
+    rng : draw the parameters from the prior (when neither knobs nor alpha/beta are given)
+    cycles, steps : how much to play (one of them; default one cycle, or enough cycles of the
+        mean stride to reach ``to``)
+    lead : with ``steps``, the foot that swings first
+    to : (x, z) metres, world ground point where the root ends
+    end_heading_deg : walking direction at the end (0 faces +Z, 90 faces +X)
+    duration : total seconds
+    start, start_heading_deg : where the root starts and which way the first cycle heads
+    constraints : further constraints (foot plants, hand targets); merged with the above
+
+    Returns
+    -------
+    Generated
+    """
+    if cycles is not None and steps is not None:
+        raise ModelError("give cycles or steps, not both")
+    heading = math.radians(start_heading_deg)
+    if steps is not None:
+        spans = step_spans(int(steps), lead=lead)
+    else:
+        if cycles is None:
+            cycles = suggested_cycles(model, to, start=start, heading=heading) if to is not None else 1
+        if cycles < 1:
+            raise ModelError(f"cycles must be at least 1, got {cycles}")
+        spans = ["cycle"] * int(cycles)
+    if len(spans) > MAX_PIECES:
+        raise ModelError(f"at most {MAX_PIECES} pieces per request, got {len(spans)}")
+    p, turn = base_parameters(model, knobs=knobs, alpha=alpha, beta=beta, rng=rng)
+    c = constraints or Constraints()
+    c = Constraints(
+        end_position=tuple(to) if to is not None else c.end_position,  # type: ignore[arg-type]
+        end_heading=math.radians(end_heading_deg) if end_heading_deg is not None else c.end_heading,
+        duration=duration if duration is not None else c.duration,
+        foot_plants=c.foot_plants,
+        hand_targets=c.hand_targets,
+    )
+    solution = None
+    if c.is_empty():
+        a, b = model.split(p)
+        pieces = [Piece(a, b, s, turn) for s in spans]
+    else:
+        solution = solve(model, spans, c, start=start, heading=heading, prior_center=p)
+        pieces = solution.pieces
+    motions = synthesize_chain(model, pieces, start=start, heading=heading, clean_feet=clean_feet)
+    meta: dict[str, object] = {"pieces": len(pieces), "spans": list(spans), "frames": motions[0].n_frames}
+    if solution is not None:
+        meta["constraint_errors"] = solution.errors
+        meta["mahalanobis"] = solution.mahalanobis
+    else:
+        meta["mahalanobis"] = model.mahalanobis(*model.split(p))
+    return Generated(motions, pieces, solution, meta)
