@@ -225,7 +225,7 @@ class ContactThresholds:
     height_on: float = 0.04
     height_off: float = 0.07
     speed_on: float = 0.5
-    speed_off: float = 0.8
+    speed_off: float = 1.2
     min_duration: float = 0.05
     min_gap: float = 0.05
     max_offset: float = 0.05
