@@ -16,6 +16,7 @@ from motionmodel.core.rotations import quat_rotate
 from motionmodel.errors import GLTFParseError
 from motionmodel.io.bone_mesh import bone_mesh
 from motionmodel.io.bvh import format_bvh, read_bvh
+from motionmodel.io.formats import read_motion, write_motion
 from motionmodel.io.glb_read import (
     animation_times,
     node_world_matrices,
@@ -245,3 +246,21 @@ def test_two_real_characters_with_different_skeletons(mocap_dir: Path, tmp_path:
         assert np.abs(positions - forward_kinematics(motion)).max() < MM
     report = validate([tmp_path / "two.glb"])[str(tmp_path / "two.glb")]
     assert (report["numErrors"], report["numWarnings"]) == (0, 0), report["messages"]
+
+
+def test_no_geometry_on_joints_above_the_moving_pelvis(rng: np.random.Generator) -> None:
+    """The root-to-pelvis offset is where the character stands, not a bone: no box for it."""
+    motion = moving_pelvis_motion(rng)
+    mesh = bone_mesh(motion.skeleton)
+    assert 0 not in set(mesh.joints.tolist())
+    assert set(mesh.joints.tolist()) == set(range(1, motion.n_joints))
+
+
+def test_write_and_read_motion_dispatch_glb_by_suffix(rng: np.random.Generator, tmp_path: Path) -> None:
+    motion = moving_pelvis_motion(rng)
+    write_motion(motion, tmp_path / "m.glb")
+    assert (tmp_path / "m.glb").read_bytes() == glb_bytes(motion)
+    back = read_motion(tmp_path / "m.glb")
+    assert np.abs(forward_kinematics(back) - forward_kinematics(motion)).max() < MM
+    write_motion(motion, tmp_path / "half.glb", fps=15.0)
+    assert read_motion(tmp_path / "half.glb").n_frames == (motion.n_frames - 1) // 2 + 1
