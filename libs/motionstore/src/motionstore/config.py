@@ -12,9 +12,12 @@ ENV_PREFIX = "MOTIONMODEL_"
 
 
 class StoreSettings(BaseSettings):
-    """Where state lives. Defaults are the embedded mode: SQLite, files under ./var, local broker."""
+    """Where state lives. Defaults are the embedded mode: SQLite, files under ./var, local broker.
 
-    model_config = SettingsConfigDict(env_prefix=ENV_PREFIX, extra="ignore")
+    An empty variable counts as unset (compose passes ``${X:-}`` through as "").
+    """
+
+    model_config = SettingsConfigDict(env_prefix=ENV_PREFIX, extra="ignore", env_ignore_empty=True)
 
     database_url: str = Field(
         default="sqlite:///var/motionmodel.sqlite3",

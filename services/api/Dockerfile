@@ -1,0 +1,15 @@
+# The API image (also runs the one-shot `migrate` service). Build from the repository root:
+#   docker build -f services/api/Dockerfile .
+FROM python:3.11-slim-bookworm
+ENV PYTHONUNBUFFERED=1 UV_LINK_MODE=copy UV_PROJECT_ENVIRONMENT=/opt/venv PATH=/opt/venv/bin:$PATH
+RUN pip install --no-cache-dir "uv==0.13.14"
+WORKDIR /app
+COPY pyproject.toml uv.lock alembic.ini ./
+COPY libs libs
+COPY services services
+COPY migrations migrations
+RUN uv sync --frozen --no-dev --package motionapi
+ENV MOTIONMODEL_HOST=0.0.0.0 MOTIONMODEL_PORT=8000 MOTIONMODEL_ALEMBIC_INI=/app/alembic.ini
+EXPOSE 8000
+USER nobody
+CMD ["python", "-m", "motionapi"]

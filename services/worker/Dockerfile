@@ -1,0 +1,11 @@
+# The worker image. Build from the repository root: docker build -f services/worker/Dockerfile .
+FROM python:3.11-slim-bookworm
+ENV PYTHONUNBUFFERED=1 UV_LINK_MODE=copy UV_PROJECT_ENVIRONMENT=/opt/venv PATH=/opt/venv/bin:$PATH
+RUN pip install --no-cache-dir "uv==0.13.14"
+WORKDIR /app
+COPY pyproject.toml uv.lock ./
+COPY libs libs
+COPY services services
+RUN uv sync --frozen --no-dev --package motionworker
+USER nobody
+CMD ["celery", "-A", "motionworker.app", "worker", "--concurrency", "1", "--loglevel", "info"]
