@@ -1,0 +1,213 @@
+"""The offline pass over a whole video's tracklets: link broken ones, fill short gaps, smooth, drop stubs.
+
+A tracker that sees one frame at a time loses people behind a pole and starts them again on the
+other side. With the whole video at hand, a tracklet that ends can be joined to one that starts
+soon after where the first was heading, looking alike; the frames between are filled in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import gaussian_filter1d
+from scipy.optimize import linear_sum_assignment
+
+from motionmodel.io.trajectories import Trajectory
+from motionmodel.tracking.appearance import appearance_distance
+from motionmodel.tracking.boxes import feet_points
+from motionmodel.tracking.tracker import Tracklet
+
+_INFEASIBLE = 1e6
+
+
+@dataclass(frozen=True)
+class OfflineConfig:
+    """Tuning of :func:`refine_tracks`.
+
+    Attributes
+    ----------
+    max_gap : longest gap (frames) bridged when linking and filled by interpolation.
+    max_link_distance : largest gap between where a tracklet was heading and where the next one
+        starts, in person heights (the mean of both predictions' misses).
+    appearance_weight : weight of the appearance distance in the link cost.
+    max_appearance : appearance distance above which two tracklets are never linked.
+    min_length : tracks with fewer detected frames than this are dropped.
+    min_mean_score : tracks whose mean detection score is below this are dropped.
+    smooth_sigma : Gaussian smoothing of box centres, frames (0 = none).
+    size_sigma : Gaussian smoothing of box width and height, frames.
+    velocity_frames : frames at each end used to estimate the heading for linking.
+    """
+
+    max_gap: int = 20
+    max_link_distance: float = 1.0
+    appearance_weight: float = 0.5
+    max_appearance: float = 0.5
+    min_length: int = 5
+    min_mean_score: float = 0.3
+    smooth_sigma: float = 1.0
+    size_sigma: float = 3.0
+    velocity_frames: int = 8
+
+
+@dataclass
+class _Piece:
+    frames: np.ndarray
+    boxes: np.ndarray
+    scores: np.ndarray
+    feature_start: np.ndarray
+    feature_end: np.ndarray
+
+
+def _piece(tr: Tracklet) -> _Piece:
+    k = 10
+    start = Tracklet(tr.id, features=tr.features[:k]).mean_feature()
+    end = Tracklet(tr.id, features=tr.features[-k:]).mean_feature()
+    return _Piece(np.asarray(tr.frames), np.asarray(tr.boxes), np.asarray(tr.scores), start, end)
+
+
+def _end_state(p: _Piece, at_end: bool, n: int) -> tuple[np.ndarray, np.ndarray, float, int]:
+    """Centre, velocity (px/frame), height and frame at one end of a piece, from its last/first n frames."""
+    sel = slice(-n, None) if at_end else slice(0, n)
+    f = p.frames[sel].astype(np.float64)
+    c = p.boxes[sel, :2] + p.boxes[sel, 2:] / 2.0
+    vel = np.polyfit(f, c, 1)[0] if len(f) >= 2 and np.ptp(f) > 0 else np.zeros(2)
+    idx = -1 if at_end else 0
+    centre = p.boxes[idx, :2] + p.boxes[idx, 2:] / 2.0
+    return centre, vel, float(np.median(p.boxes[sel, 3])), int(p.frames[idx])
+
+
+def _link_costs(pieces: list[_Piece], cfg: OfflineConfig) -> np.ndarray:
+    """Cost of appending piece j after piece i (INFEASIBLE where not allowed)."""
+    n = len(pieces)
+    cost = np.full((n, n), _INFEASIBLE)
+    ends = [_end_state(p, True, cfg.velocity_frames) for p in pieces]
+    starts = [_end_state(p, False, cfg.velocity_frames) for p in pieces]
+    feats_end = np.stack([p.feature_end for p in pieces])
+    feats_start = np.stack([p.feature_start for p in pieces])
+    app = appearance_distance(feats_end, feats_start)
+    for i in range(n):
+        c_end, v_end, h_end, f_end = ends[i]
+        for j in range(n):
+            if i == j:
+                continue
+            c_start, v_start, h_start, f_start = starts[j]
+            gap = f_start - f_end
+            if gap < 1 or gap > cfg.max_gap:
+                continue
+            if not 0.67 < h_start / max(h_end, 1.0) < 1.5:
+                continue
+            forward = np.linalg.norm(c_end + v_end * gap - c_start)
+            backward = np.linalg.norm(c_start - v_start * gap - c_end)
+            # A longer gap allows a larger miss: people change pace while hidden.
+            scale = 0.5 * (h_end + h_start) * (1.0 + gap / cfg.max_gap)
+            dist = 0.5 * (forward + backward) / scale
+            if dist > cfg.max_link_distance:
+                continue
+            a = app[i, j] if np.any(feats_end[i] > 0) and np.any(feats_start[j] > 0) else 0.0
+            if a > cfg.max_appearance:
+                continue
+            cost[i, j] = dist + cfg.appearance_weight * a + 0.1 * gap / cfg.max_gap
+    return cost
+
+
+def link_tracklets(tracklets: list[Tracklet], config: OfflineConfig | None = None) -> list[list[int]]:
+    """Chains of tracklet indices, each one person, joined where a tracklet plausibly continues another.
+
+    Solves one assignment of ends to starts (each tracklet gets at most one successor and one
+    predecessor) over all pairs, so the best links win rather than the first found.
+    """
+    cfg = config or OfflineConfig()
+    if not tracklets:
+        return []
+    pieces = [_piece(t) for t in tracklets]
+    cost = _link_costs(pieces, cfg)
+    r, c = linear_sum_assignment(cost)
+    nxt = {int(i): int(j) for i, j in zip(r, c, strict=True) if cost[i, j] < _INFEASIBLE}
+    has_prev = set(nxt.values())
+    chains = []
+    for i in range(len(tracklets)):
+        if i in has_prev:
+            continue
+        chain = [i]
+        while chain[-1] in nxt:
+            chain.append(nxt[chain[-1]])
+        chains.append(chain)
+    return chains
+
+
+def _interpolate(
+    frames: np.ndarray, boxes: np.ndarray, scores: np.ndarray, max_gap: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Fill gaps up to ``max_gap`` frames by linear interpolation; longer gaps stay gaps."""
+    gaps = np.diff(frames)
+    pieces_f = [frames[:1]]
+    pieces_b = [boxes[:1]]
+    pieces_s = [scores[:1]]
+    pieces_i = [np.zeros(1, dtype=bool)]
+    for k, g in enumerate(gaps):
+        if 1 < g <= max_gap + 1:
+            fill = np.arange(frames[k] + 1, frames[k + 1])
+            t = (fill - frames[k]) / g
+            pieces_f.append(fill)
+            pieces_b.append(boxes[k] + t[:, None] * (boxes[k + 1] - boxes[k]))
+            pieces_s.append(np.full(len(fill), np.nan))
+            pieces_i.append(np.ones(len(fill), dtype=bool))
+        pieces_f.append(frames[k + 1 : k + 2])
+        pieces_b.append(boxes[k + 1 : k + 2])
+        pieces_s.append(scores[k + 1 : k + 2])
+        pieces_i.append(np.zeros(1, dtype=bool))
+    return (
+        np.concatenate(pieces_f),
+        np.concatenate(pieces_b),
+        np.concatenate(pieces_s),
+        np.concatenate(pieces_i),
+    )
+
+
+def _smooth(frames: np.ndarray, boxes: np.ndarray, sigma: float, size_sigma: float) -> np.ndarray:
+    """Gaussian smoothing of centres and sizes within each run of consecutive frames."""
+    if sigma <= 0 and size_sigma <= 0:
+        return boxes
+    centres = boxes[:, :2] + boxes[:, 2:] / 2.0
+    sizes = boxes[:, 2:].copy()
+    breaks = np.flatnonzero(np.diff(frames) > 1) + 1
+    for run in np.split(np.arange(len(frames)), breaks):
+        if len(run) < 3:
+            continue
+        if sigma > 0:
+            centres[run] = gaussian_filter1d(centres[run], sigma, axis=0, mode="nearest")
+        if size_sigma > 0:
+            sizes[run] = gaussian_filter1d(sizes[run], size_sigma, axis=0, mode="nearest")
+    return np.concatenate([centres - sizes / 2.0, sizes], axis=1)
+
+
+def refine_tracks(tracklets: list[Tracklet], config: OfflineConfig | None = None) -> list[Trajectory]:
+    """Link, fill, smooth and filter tracklets into final tracks with ids 1..K by first appearance.
+
+    Returns
+    -------
+    list of Trajectory with ``boxes`` (n, 4) and ``image`` = feet points (n, 2), pixels,
+    ``scores`` (NaN on filled frames) and ``interpolated``.
+    """
+    cfg = config or OfflineConfig()
+    chains = link_tracklets(tracklets, cfg)
+    merged = []
+    for chain in chains:
+        frames = np.concatenate([np.asarray(tracklets[i].frames) for i in chain])
+        boxes = np.concatenate([np.asarray(tracklets[i].boxes).reshape(-1, 4) for i in chain])
+        scores = np.concatenate([np.asarray(tracklets[i].scores) for i in chain])
+        order = np.argsort(frames, kind="stable")
+        frames, boxes, scores = frames[order], boxes[order], scores[order]
+        keep = np.concatenate([[True], np.diff(frames) > 0])
+        frames, boxes, scores = frames[keep], boxes[keep], scores[keep]
+        if len(frames) < cfg.min_length or float(np.mean(scores)) < cfg.min_mean_score:
+            continue
+        frames, boxes, scores, interp = _interpolate(frames, boxes, scores, cfg.max_gap)
+        boxes = _smooth(frames, boxes, cfg.smooth_sigma, cfg.size_sigma)
+        merged.append((frames, boxes, scores, interp))
+    merged.sort(key=lambda m: int(m[0][0]))
+    return [
+        Trajectory(k + 1, f, image=feet_points(b), boxes=b, scores=s, interpolated=i)
+        for k, (f, b, s, i) in enumerate(merged)
+    ]

@@ -1,0 +1,116 @@
+"""Online tracker and offline pass on exact synthetic detections."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+
+from motionmodel.errors import TrackingError
+from motionmodel.tracking.boxes import Detections, iou_matrix, non_max_suppression
+from motionmodel.tracking.offline import OfflineConfig, refine_tracks
+from motionmodel.tracking.pipeline import track_detections
+from motionmodel.tracking.tracker import OnlineTracker, TrackerConfig
+
+
+def test_iou_matrix_exact() -> None:
+    a = np.array([[0.0, 0.0, 10.0, 10.0]])
+    b = np.array([[5.0, 0.0, 10.0, 10.0], [20.0, 20.0, 5.0, 5.0], [0.0, 0.0, 10.0, 10.0]])
+    np.testing.assert_allclose(iou_matrix(a, b), [[50.0 / 150.0, 0.0, 1.0]])
+    assert iou_matrix(np.zeros((0, 4)), b).shape == (0, 3)
+
+
+def test_non_max_suppression_keeps_the_best_of_overlaps() -> None:
+    boxes = np.array([[0.0, 0.0, 10.0, 10.0], [1.0, 0.0, 10.0, 10.0], [50.0, 50.0, 10.0, 10.0]])
+    keep = non_max_suppression(boxes, np.array([0.5, 0.9, 0.7]), 0.5)
+    assert keep.tolist() == [1, 2]
+
+
+def _walk(start: tuple[float, float], velocity: tuple[float, float], n: int) -> np.ndarray:
+    t = np.arange(n)[:, None]
+    xy = np.asarray(start) + t * np.asarray(velocity)
+    return np.concatenate([xy, np.tile([20.0, 50.0], (n, 1))], axis=1)
+
+
+def _steps(
+    paths: list[np.ndarray],
+    scores: list[np.ndarray] | None = None,
+    drop: frozenset[tuple[int, int]] | set[tuple[int, int]] = frozenset(),
+) -> Iterator[tuple[int, Detections, None]]:
+    n = len(paths[0])
+    for f in range(n):
+        boxes = [p[f] for k, p in enumerate(paths) if (k, f) not in drop]
+        sc = [1.0 if scores is None else scores[k][f] for k, _ in enumerate(paths) if (k, f) not in drop]
+        yield f, Detections(np.array(boxes).reshape(-1, 4), np.array(sc)), None
+
+
+def test_two_crossing_walkers_keep_their_ids() -> None:
+    a = _walk((0.0, 100.0), (4.0, 0.0), 60)
+    b = _walk((240.0, 110.0), (-4.0, 0.0), 60)
+    tracks = track_detections(_steps([a, b]), offline=False)
+    assert len(tracks) == 2
+    for t in tracks:
+        assert t.boxes is not None
+        # Each track follows one walker all the way: its x keeps moving one way.
+        dx = np.diff(t.boxes[:, 0])
+        assert np.all(dx > 0) or np.all(dx < 0)
+        assert len(t) == 60
+
+
+def test_a_single_spurious_detection_starts_no_track() -> None:
+    a = _walk((0.0, 100.0), (3.0, 0.0), 20)
+    tracker = OnlineTracker()
+    for f, dets, _ in _steps([a]):
+        if f == 10:
+            dets = Detections(np.vstack([dets.boxes, [[300.0, 10.0, 20.0, 50.0]]]), np.array([1.0, 1.0]))
+        tracker.update(f, dets)
+    assert len(tracker.tracklets()) == 1
+
+
+def test_low_confidence_detections_extend_but_never_start_tracks() -> None:
+    a = _walk((0.0, 100.0), (3.0, 0.0), 30)
+    scores = np.ones(30)
+    scores[12:18] = 0.2  # half-hidden: weak detections
+    tracks = track_detections(_steps([a], [scores]), offline=False)
+    assert len(tracks) == 1 and len(tracks[0]) == 30
+    # The same weak detections alone make nothing.
+    assert track_detections(_steps([a], [np.full(30, 0.2)]), offline=False) == []
+    # Without the second pass the track would break there.
+    no_second = TrackerConfig(min_iou_low=1.1)
+    broken = track_detections(_steps([a], [scores]), tracker_config=no_second, offline=False)
+    assert sum(len(t) for t in broken) < 30
+
+
+def test_offline_pass_links_a_gap_and_fills_it() -> None:
+    a = _walk((0.0, 100.0), (3.0, 0.5), 60)
+    hidden = {(0, f) for f in range(25, 37)}  # behind a pole for 12 frames: the online track dies
+    cfg = TrackerConfig(max_age=5)
+    online = track_detections(_steps([a], drop=hidden), tracker_config=cfg, offline=False)
+    assert len(online) == 2
+    (track,) = track_detections(
+        _steps([a], drop=hidden), tracker_config=cfg, offline_config=OfflineConfig(max_gap=20)
+    )
+    assert track.frames.tolist() == list(range(60))
+    assert track.interpolated[25:37].all() and not track.interpolated[:25].any()
+    assert track.boxes is not None
+    np.testing.assert_allclose(track.boxes[30], a[30], atol=1.0)
+
+
+def test_offline_pass_does_not_link_far_apart_tracklets() -> None:
+    a = _walk((0.0, 100.0), (3.0, 0.0), 20)
+    b = _walk((200.0, 300.0), (3.0, 0.0), 20)
+    tracker = OnlineTracker()
+    for f in range(20):
+        tracker.update(f, Detections(a[f : f + 1], np.ones(1)))
+    for f in range(25, 45):
+        tracker.update(f, Detections(b[f - 25 : f - 24], np.ones(1)))
+    assert len(refine_tracks(tracker.tracklets())) == 2
+
+
+def test_bad_config_and_features() -> None:
+    with pytest.raises(TrackingError):
+        TrackerConfig(low_score=0.9, high_score=0.5)
+    tracker = OnlineTracker()
+    with pytest.raises(TrackingError, match="features"):
+        tracker.update(0, Detections(np.zeros((2, 4)) + 1, np.ones(2)), np.zeros((1, 64)))
