@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from motionapi.routers import health, jobs, motions
+from motionapi.routers import exports, health, jobs, motions
 
-ROUTERS: tuple[APIRouter, ...] = (health.router, motions.router, jobs.router)
+ROUTERS: tuple[APIRouter, ...] = (health.router, motions.router, exports.router, jobs.router)
 
 TAGS = [
     {
