@@ -13,7 +13,7 @@ from motionmodel.core.kinematics import forward_kinematics, forward_kinematics_f
 from motionmodel.core.motion import Motion, Scene
 from motionmodel.core.ops import resample
 from motionmodel.core.rotations import quat_rotate
-from motionmodel.errors import GLTFParseError
+from motionmodel.errors import GLTFParseError, MotionShapeError
 from motionmodel.io.bone_mesh import bone_mesh
 from motionmodel.io.bvh import format_bvh, read_bvh
 from motionmodel.io.formats import read_motion, write_motion
@@ -264,3 +264,8 @@ def test_write_and_read_motion_dispatch_glb_by_suffix(rng: np.random.Generator, 
     assert np.abs(forward_kinematics(back) - forward_kinematics(motion)).max() < MM
     write_motion(motion, tmp_path / "half.glb", fps=15.0)
     assert read_motion(tmp_path / "half.glb").n_frames == (motion.n_frames - 1) // 2 + 1
+
+
+def test_a_motion_without_frames_is_refused(rng: np.random.Generator) -> None:
+    with pytest.raises(MotionShapeError, match="at least one frame"):
+        glb_bytes(synthetic_motion(rng, n_frames=3)[0:0])

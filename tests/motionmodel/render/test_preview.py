@@ -142,13 +142,15 @@ def test_gif_frames_follow_a_single_walker() -> None:
         assert abs(0.5 * (cols.min() + cols.max()) - 100) < 20  # centred in the side view
 
 
-def test_gif_of_a_scene_shows_both_characters_with_a_fixed_camera(rng: np.random.Generator) -> None:
+@pytest.mark.parametrize("follow", [True, False])
+def test_gif_of_a_scene_shows_both_characters(follow: bool) -> None:
     a = standing_walker(n_frames=30)
     b = a.with_arrays(root_pos=a.root_pos + np.array([1.5, 0.0, 0.0]), name="b")
-    frames, _ = render_frames(Scene.of([a, b], ["a", "b"]), fps=30, size=200)
-    front = frames[0][:, 200:]
-    assert coloured(front, PALETTE[0], tol=60).sum() > 50
-    assert coloured(front, PALETTE[1], tol=60).sum() > 50
+    frames, _ = render_frames(Scene.of([a, b], ["a", "b"]), fps=30, size=200, follow=follow)
+    for image in (frames[0], frames[-1]):
+        front = image[24:, 200:]
+        assert coloured(front, PALETTE[0], tol=10).sum() > 30
+        assert coloured(front, PALETTE[1], tol=10).sum() > 30
 
 
 def test_gif_bytes_decode_to_the_rendered_frames(tmp_path: Path) -> None:

@@ -24,6 +24,7 @@ from typing import IO, Any
 import numpy as np
 
 from motionmodel.core.motion import Motion, Scene
+from motionmodel.errors import MotionShapeError
 from motionmodel.io.bone_mesh import bone_mesh
 from motionmodel.io.glb_container import (
     ARRAY_BUFFER,
@@ -254,6 +255,8 @@ def glb_bytes(source: Motion | Scene, *, animation_name: str | None = None) -> b
     bytes of a glTF 2.0 binary file: metres, +Y up, facing +Z, keys at frame / fps seconds
     """
     scene = source if isinstance(source, Scene) else Scene.of([source], [source.name or "character"])
+    if scene.n_frames < 1:
+        raise MotionShapeError("a GLB animation needs at least one frame, the motion has none")
     b = _Builder()
     times = (np.arange(scene.n_frames) / scene.fps).astype(np.float32)
     time_accessor = b.accessor(times, bounds=True)

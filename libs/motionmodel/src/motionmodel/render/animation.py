@@ -12,6 +12,7 @@ from motionmodel.core.motion import Motion, Scene
 from motionmodel.errors import MotionShapeError
 from motionmodel.render.figures import (
     GROUND,
+    GROUND_MARGIN,
     PALETTE,
     Camera,
     Figure,
@@ -29,23 +30,26 @@ MAX_FRAMES = 600  # a GIF longer than this is subsampled further: previews stay 
 
 
 def _cameras(figures: list[Figure], view: View, size: int, follow: bool) -> list[Camera]:
-    """One camera per frame: following the first character, or fixed on the whole scene."""
+    """One camera per frame, the floor near the bottom: following the characters' mean root
+    position, or fixed on everything the clip covers."""
     uv = [view.project(f.points) for f in figures]  # (T, P, 2) each
     lo_v = min(0.0, *(float(p[..., 1].min()) for p in uv))
     hi_v = max(float(p[..., 1].max()) for p in uv)
     n = figures[0].points.shape[0]
     if follow:
-        centre = view.project(figures[0].root)[:, 0]
-        half = max(0.5 * (hi_v - lo_v), float(np.abs(uv[0][..., 0] - centre[:, None]).max()))
-        fitted = Camera.fit(np.array([-half, lo_v]), np.array([half, hi_v]), size, size)
-        return [Camera((float(c), fitted.centre[1]), fitted.pixels_per_metre, size, size) for c in centre]
-    u = np.concatenate([p[..., 0].ravel() for p in uv])
-    fixed = Camera.fit(np.array([u.min(), lo_v]), np.array([u.max(), hi_v]), size, size)
-    return [fixed] * n
+        centre = np.mean([view.project(f.root)[:, 0] for f in figures], axis=0)
+    else:
+        u = np.concatenate([p[..., 0].ravel() for p in uv])
+        centre = np.full(n, 0.5 * (u.min() + u.max()))
+    # Wide enough for every character at every frame, and never narrower than the figure is tall.
+    half = max(0.5 * (hi_v - lo_v), *(float(np.abs(p[..., 0] - centre[:, None]).max()) for p in uv))
+    scale = Camera.fit(np.array([-half, lo_v]), np.array([half, hi_v]), size, size).pixels_per_metre
+    floor_centre = lo_v + (0.5 - GROUND_MARGIN) * size / scale
+    return [Camera((float(c), floor_centre), scale, size, size) for c in centre]
 
 
 def render_frames(
-    source: Motion | Scene, *, fps: float = 15.0, size: int = 320, follow: bool | None = None
+    source: Motion | Scene, *, fps: float = 15.0, size: int = 320, follow: bool = True
 ) -> tuple[list[np.ndarray], float]:
     """Animation frames: a side view and a front view side by side.
 
@@ -53,8 +57,8 @@ def render_frames(
     ----------
     fps : frames per second of the preview (frames of the motion are skipped to get there)
     size : pixels, each view is size x size
-    follow : keep the first character centred (default for a single motion); a scene is shown
-        whole by a fixed camera
+    follow : move the camera with the characters (their mean root position), the default;
+        False shows everything the clip covers from one fixed camera
 
     Returns
     -------
@@ -66,7 +70,6 @@ def render_frames(
     figures, _, motion_fps = figures_of(source)
     n = figures[0].points.shape[0]
     step = max(1, round(motion_fps / fps), -(-n // MAX_FRAMES))
-    follow = isinstance(source, Motion) if follow is None else follow
     views = travel_views(figures[0])
     cameras = [_cameras(figures, v, size, follow) for v in views]
     frames = []

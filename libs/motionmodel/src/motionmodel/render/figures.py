@@ -29,6 +29,7 @@ BACKGROUND = (255, 252, 252)
 GRID = (255, 216, 216)
 GROUND = (170, 144, 144)
 TEXT = (85, 72, 72)
+GROUND_MARGIN = 0.08  # share of a side or front view's height left under the floor
 
 _ASF_BONES = {"hipjoint", "femur", "tibia", "foot", "toes", "clavicle", "humerus", "radius", "wrist", "hand"}
 _ASF_BONES |= {"fingers", "thumb"}

@@ -11,6 +11,7 @@ from motionmodel.core.motion import Motion, Scene
 from motionmodel.errors import MotionShapeError
 from motionmodel.render.figures import (
     GROUND,
+    GROUND_MARGIN,
     PALETTE,
     TOP,
     Camera,
@@ -25,7 +26,6 @@ from motionmodel.render.figures import (
 )
 
 TITLE_HEIGHT = 26  # pixels
-GROUND_MARGIN = 0.08  # share of a key-pose panel's height left under the floor
 
 
 def key_frames(n_frames: int, n_poses: int) -> np.ndarray:
