@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from motionmodel.analysis.contacts import detect_contacts
+from motionmodel.analysis.contacts import detect_contacts, find_feet
 from motionmodel.core import ops
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.rotations import quat_conjugate, quat_multiply, quat_rotate, quats_about_y
@@ -202,6 +202,15 @@ def test_mirror_swaps_left_and_right_contacts() -> None:
 
 
 # -- heading and root path ----------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("family", sorted(FAMILY_CLIPS))
+def test_hip_joints_are_the_thighs_on_every_family(family: str) -> None:
+    """The hip line the heading is measured from joins the thighs (the feet's grandparents)."""
+    m = clip(FAMILY_CLIPS[family][0])
+    feet = find_feet(m.skeleton)
+    thighs = tuple(int(m.skeleton.parents[m.skeleton.parents[feet[s].heel]]) for s in ("left", "right"))
+    assert ops.hip_joints(m.skeleton, forward_kinematics(m)) == thighs
 
 
 def test_headings_follow_the_root_yaw_whatever_the_rig_faces() -> None:

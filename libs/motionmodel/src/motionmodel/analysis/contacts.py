@@ -319,13 +319,19 @@ def detect_contacts(
     feet = find_feet(motion.skeleton) if feet is None else feet
     th = ContactThresholds() if thresholds is None else thresholds
     pos = forward_kinematics(motion) if positions is None else positions
-    points = foot_points(motion, feet, pos, th)
-    none = np.zeros(motion.n_frames, dtype=bool)
+    return contacts_from_points(foot_points(motion, feet, pos, th), motion.n_frames, motion.fps, th)
+
+
+def contacts_from_points(
+    points: Mapping[tuple[str, str], FootPoint], n_frames: int, fps: float, thresholds: ContactThresholds
+) -> dict[str, FootContact]:
+    """`detect_contacts` from already computed `foot_points` (to share them with measurements)."""
+    none = np.zeros(n_frames, dtype=bool)
     out = {}
     for side in SIDES:
         masks = {}
         for kind in ("heel", "toe"):
             p = points.get((side, kind))
-            masks[kind] = none if p is None else _point_contact(p.height, p.speed, th, motion.fps)
+            masks[kind] = none if p is None else _point_contact(p.height, p.speed, thresholds, fps)
         out[side] = FootContact(heel=masks["heel"], toe=masks["toe"], planted=masks["heel"] | masks["toe"])
     return out

@@ -14,9 +14,11 @@ import numpy as np
 
 from motionmodel.analysis.contacts import (
     SIDES,
+    ContactThresholds,
     FootContact,
     FootJoints,
     FootPoint,
+    contacts_from_points,
     detect_contacts,
     find_feet,
     foot_points,
@@ -195,8 +197,9 @@ def measure(
     """
     feet = find_feet(motion.skeleton) if feet is None else feet
     positions, orientations = forward_kinematics_full(motion) if kinematics is None else kinematics
-    contacts = detect_contacts(motion, feet=feet, positions=positions) if contacts is None else contacts
     points = foot_points(motion, feet, positions)
+    if contacts is None:
+        contacts = contacts_from_points(points, motion.n_frames, motion.fps, ContactThresholds())
     pelvis = motion.skeleton.pelvis
     path = positions[:, pelvis]
     axis = pelvis_forward_axis(motion, positions=positions, orientations=orientations)

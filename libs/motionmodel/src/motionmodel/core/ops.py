@@ -129,33 +129,36 @@ def planar_root_path(motion: Motion) -> np.ndarray:
     return pelvis_transforms(motion)[0][:, [0, 2]]
 
 
-def hip_joints(skeleton: Skeleton) -> tuple[int, int] | None:
-    """The (left, right) hip joints: the shallowest mirrored pair of joints below the pelvis that
-    sit apart at rest and below it (so the clavicles never qualify), or None."""
+def hip_joints(skeleton: Skeleton, positions: np.ndarray | None = None) -> tuple[int, int] | None:
+    """The (left, right) hip joints, or None: the shallowest mirrored pair of joints below the
+    pelvis that sit apart and not above the pelvis (so the clavicles never qualify).
+
+    Parameters
+    ----------
+    positions : array, shape (T, J, 3), optional: world positions of a clip; "apart" and
+        "lower" are then judged on its frames. Without it, on the rest pose, which is not
+        upright in every family (the Bandai bones lie along x at rest).
+    """
     partners = mirror_partners(skeleton)
-    rest = skeleton.rest_positions()
-    depths = skeleton.depths()
+    pos = skeleton.rest_positions()[None] if positions is None else positions
+    size = float(np.ptp(pos[0], axis=0).max()) if skeleton.n_joints > 1 else 0.0
     pelvis = skeleton.pelvis
+    # Judged frame by frame, then the median: distances and heights do not care where the
+    # character walks or faces.
+    height = np.median(pos[:, :, 1] - pos[:, pelvis : pelvis + 1, 1], axis=0)
     below_pelvis = np.zeros(skeleton.n_joints, dtype=bool)
     below_pelvis[pelvis] = True
     for j in range(pelvis + 1, skeleton.n_joints):
         below_pelvis[j] = below_pelvis[skeleton.parents[j]]
-    best: tuple[int, int] | None = None
-    for j in np.argsort(depths, kind="stable"):
+    for j in np.argsort(skeleton.depths(), kind="stable"):
         k = int(partners[j])
         if k == j or not below_pelvis[j] or joint_side(skeleton, int(j)) != "left":
             continue
-        apart = np.linalg.norm(rest[j] - rest[k]) > 0.01 * max(_rest_extent(skeleton), 1e-9)
-        below = rest[j, 1] <= rest[pelvis, 1] + 1e-9 and rest[k, 1] <= rest[pelvis, 1] + 1e-9
-        if apart and below:
-            best = (int(j), k)
-            break
-    return best
-
-
-def _rest_extent(skeleton: Skeleton) -> float:
-    rest = skeleton.rest_positions()
-    return float(np.ptp(rest, axis=0).max()) if skeleton.n_joints > 1 else 0.0
+        apart = np.median(np.linalg.norm(pos[:, j] - pos[:, k], axis=-1)) > 0.01 * max(size, 1e-9)
+        # Some rigs put the thighs level with the pelvis; the clavicles sit far above it.
+        if apart and max(height[j], height[k]) < 0.05 * size:
+            return int(j), k
+    return None
 
 
 def pelvis_forward_axis(
@@ -173,11 +176,11 @@ def pelvis_forward_axis(
     positions, orientations : arrays (T, J, 3) and (T, J, 4), optional: the clip's forward
         kinematics (`forward_kinematics_full`), if the caller already has it
     """
-    hips = hip_joints(motion.skeleton)
-    if hips is None:
-        return np.array([0.0, 0.0, 1.0])
     if positions is None or orientations is None:
         positions, orientations = forward_kinematics_full(motion)
+    hips = hip_joints(motion.skeleton, positions)
+    if hips is None:
+        return np.array([0.0, 0.0, 1.0])
     across = positions[:, hips[0]] - positions[:, hips[1]]
     forward = np.cross(across, np.array([0.0, 1.0, 0.0]))
     local = quat_rotate(quat_conjugate(orientations[:, motion.skeleton.pelvis]), forward)
