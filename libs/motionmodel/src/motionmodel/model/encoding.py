@@ -133,7 +133,11 @@ class PoseLayout:
             fixed_root_pos = root_pos.mean(axis=0)
         else:
             fixed, fixed_root_pos = np.zeros((0, 4)), np.zeros(3)
-        forward = ops.pelvis_forward_axis(first)
+        # The forward axis is a body property; one clip's estimate wobbles by a few degrees with
+        # its pelvis tilt, so average it over (up to 32 of) the clips.
+        picks = motions[:: max(1, len(motions) // 32)]
+        axes = np.stack([ops.pelvis_forward_axis(m) for m in picks])
+        forward = axes.sum(axis=0) / np.linalg.norm(axes.sum(axis=0))
         free = np.array(
             [j for j in range(skeleton.n_joints) if j != skeleton.pelvis and j not in chain], dtype=np.int64
         )

@@ -14,12 +14,27 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from motionmodel.analysis.contacts import FootJoints, contact_intervals, foot_points
 from motionmodel.core.kinematics import forward_kinematics_full
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import quat_conjugate, quat_multiply, quat_normalize, quat_rotate
 from motionmodel.errors import ModelError
 
 _EPS = 1e-9
+CLEARANCE = 0.045
+"""Height (m) above the floor below which a heel or toe near its stance counts as down: just
+under the 5 cm of the skating measure, so a foot that low is either held or lifted clear."""
+STANCE_WINDOW = 0.15
+"""Seconds by which a synthesised foot may touch down before or lift off after its plan."""
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross product over the last axis (numpy's np.cross costs ten times more on small arrays)."""
+    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
+    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
+    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
+    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    return out
 
 
 def _axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
@@ -32,7 +47,7 @@ def _arc(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Shortest rotation taking directions u to v (..., 3), as unit quaternions."""
     u = u / np.maximum(np.linalg.norm(u, axis=-1, keepdims=True), _EPS)
     v = v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), _EPS)
-    q = np.concatenate((np.cross(u, v), 1.0 + np.sum(u * v, axis=-1, keepdims=True)), axis=-1)
+    q = np.concatenate((_cross(u, v), 1.0 + np.sum(u * v, axis=-1, keepdims=True)), axis=-1)
     return quat_normalize(q)
 
 
@@ -74,7 +89,7 @@ def two_bone_ik(
     knee_now = _angle(a - b, c - b)
     cos_knee = (lab**2 + lbc**2 - reach**2) / np.maximum(2.0 * lab * lbc, _EPS)
     knee_new = np.arccos(np.clip(cos_knee, -1.0, 1.0))
-    bend_axis = np.cross(a - b, c - b)
+    bend_axis = _cross(a - b, c - b)
     # A straight leg has no bend plane: bend it forward about the hip's own x axis.
     straight = np.linalg.norm(bend_axis, axis=-1) < 1e-8
     if np.any(straight):
@@ -93,47 +108,60 @@ def two_bone_ik(
 def _corrections(points: np.ndarray, planted: np.ndarray, toe_down: np.ndarray) -> np.ndarray:
     """Horizontal ankle offsets (T, 3) that hold each plant's contact point still.
 
-    ``points`` is (T, 2, 3): heel and toe positions per frame.
+    ``points`` is (T, 2, 3): heel and toe positions per frame. Within a plant the offset is
+    minus the contact point's accumulated ground-plane motion; over the following swing it
+    fades linearly to zero.
     """
     n = len(points)
     corr = np.zeros((n, 3))
-    t = 1
-    while t < n:
-        if planted[t] and planted[t - 1]:
-            k = 1 if (toe_down[t] and toe_down[t - 1]) else 0
-            step = points[t, k] - points[t - 1, k]
-            corr[t] = corr[t - 1] - np.array([step[0], 0.0, step[2]])
-            t += 1
-            continue
-        if not planted[t] and planted[t - 1]:
-            # Fade the correction out over the swing, reaching zero when the next plant begins.
-            end = t
-            while end < n and not planted[end]:
-                end += 1
-            span = end - t + 1
-            ramp = 1.0 - np.arange(1, end - t + 1) / span
-            corr[t:end] = corr[t - 1] * ramp[:, None]
-            t = end
-            continue
-        t += 1
+    if n < 2:
+        return corr
+    use_toe = toe_down[1:] & toe_down[:-1]
+    point = np.where(use_toe[:, None], points[1:, 1], points[1:, 0])
+    prev = np.where(use_toe[:, None], points[:-1, 1], points[:-1, 0])
+    steps = point - prev
+    steps[:, 1] = 0.0
+    for a, b in contact_intervals(planted):
+        if b - a > 1:
+            corr[a + 1 : b] = -np.cumsum(steps[a : b - 1], axis=0)
+        swing_end = b
+        while swing_end < n and not planted[swing_end]:
+            swing_end += 1
+        if b < n and swing_end > b:
+            ramp = 1.0 - np.arange(1, swing_end - b + 1) / (swing_end - b + 1)
+            corr[b:swing_end] = corr[b - 1] * ramp[:, None]
     return corr
+
+
+def _dilate(mask: np.ndarray, k: int) -> np.ndarray:
+    out = mask.copy()
+    for shift in range(1, k + 1):
+        out[shift:] |= mask[:-shift]
+        out[:-shift] |= mask[shift:]
+    return out
 
 
 def pin_feet(
     motion: Motion,
     legs: Mapping[str, tuple[int, int, int]],
     toes: Mapping[str, int | None],
-    planted: Mapping[str, np.ndarray],
-    toe_down: Mapping[str, np.ndarray] | None = None,
+    stance: Mapping[str, np.ndarray],
+    *,
+    window: float = STANCE_WINDOW,
+    clearance: float = CLEARANCE,
 ) -> Motion:
     """The motion with each planted foot held still on the ground plane.
+
+    A foot counts as planted where its heel or toe is within ``clearance`` of the floor (as
+    ``analysis.contacts.foot_points`` measures it) during its planned stance,
+    widened by ``window`` seconds each way: a synthesised foot may touch down a little before
+    or after the unit's reference did. The heel (ankle) is held while it is down, then the toe.
 
     Parameters
     ----------
     legs : per side, the (hip, knee, ankle) joints
     toes : per side, the toe joint or None
-    planted : per side, array (T,) bool, the foot is planted
-    toe_down : per side, array (T,) bool, the toe carries the plant (heel lifted); default never
+    stance : per side, array (T,) bool, the unit's planned stance of that foot
 
     Returns
     -------
@@ -141,13 +169,19 @@ def pin_feet(
     """
     positions, orientations = forward_kinematics_full(motion)
     rotations = motion.rotations
+    k = max(1, round(window * motion.fps))
+    feet = {side: FootJoints(heel=chain[2], toe=toes.get(side)) for side, chain in legs.items()}
+    # Heights above the floor exactly as the contact and skating measures see them.
+    points = foot_points(motion, feet, positions)
     for side, chain in legs.items():
-        toe = toes.get(side)
-        mask = np.asarray(planted[side], dtype=bool)
-        down = np.zeros_like(mask) if toe_down is None else np.asarray(toe_down[side], dtype=bool) & mask
         ankle = chain[2]
+        toe = toes.get(side)
+        heel_low = points[side, "heel"].height < clearance
+        toe_low = points[side, "toe"].height < clearance if toe is not None else np.zeros_like(heel_low)
+        near = _dilate(np.asarray(stance[side], dtype=bool), k)
+        down = near & (heel_low | toe_low)
         pts = np.stack([positions[:, ankle], positions[:, toe if toe is not None else ankle]], axis=1)
-        corr = _corrections(pts, mask, down)
+        corr = _corrections(pts, down, down & ~heel_low)
         frames = np.flatnonzero(np.linalg.norm(corr, axis=-1) > 1e-6)
         if len(frames) == 0:
             continue

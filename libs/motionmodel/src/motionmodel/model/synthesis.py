@@ -180,9 +180,8 @@ def motions_from_played(model: DeformableModel, played: Played, *, clean_feet: b
         return motions
     plan = model.feet
     ref = np.clip(np.round(played.ref_frames).astype(np.int64), 0, model.n_ref - 1)
-    planted = {side: mask[ref] for side, mask in plan.planted.items()}
-    toe_down = {side: mask[ref] for side, mask in plan.toe_down.items()}
-    return [pin_feet(m, plan.legs, plan.toes, planted, toe_down) for m in motions]
+    stance = {side: mask[ref] for side, mask in plan.planted.items()}
+    return [pin_feet(m, plan.legs, plan.toes, stance) for m in motions]
 
 
 def synthesize_chain(
