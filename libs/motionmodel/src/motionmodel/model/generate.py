@@ -60,8 +60,8 @@ def base_parameters(
     model: DeformableModel,
     *,
     knobs: Mapping[str, float] | None = None,
-    alpha: Sequence[float] | None = None,
-    beta: Sequence[float] | None = None,
+    alpha: Sequence[float] | np.ndarray | None = None,
+    beta: Sequence[float] | np.ndarray | None = None,
     rng: np.random.Generator | None = None,
 ) -> tuple[np.ndarray, float]:
     """[alpha, beta] and the extra turn per piece: knobs first, then explicit alpha / beta
@@ -88,8 +88,8 @@ def generate(
     model: DeformableModel,
     *,
     knobs: Mapping[str, float] | None = None,
-    alpha: Sequence[float] | None = None,
-    beta: Sequence[float] | None = None,
+    alpha: Sequence[float] | np.ndarray | None = None,
+    beta: Sequence[float] | np.ndarray | None = None,
     rng: np.random.Generator | None = None,
     cycles: int | None = None,
     steps: int | None = None,
