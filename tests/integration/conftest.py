@@ -7,6 +7,7 @@ them. Everything is removed afterwards.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import secrets
 import signal
@@ -128,30 +129,57 @@ class Stack:
                     proc.wait()
 
 
+@contextlib.contextmanager
+def launch(env: dict[str, str], logs: Path, key: str, port: int) -> Iterator[Stack]:
+    """Start the API and one worker with ``env``; stop both afterwards."""
+    stack = Stack(env=env, base_url=f"http://127.0.0.1:{port}", key=key, logs=logs)
+    try:
+        stack.start_api()
+        stack.start_worker()
+        yield stack
+    finally:
+        stack.stop()
+
+
+def service_env(key: str, port: int, **settings: str) -> dict[str, str]:
+    env = {
+        k: v for k, v in os.environ.items() if not k.startswith("MOTIONMODEL_") or k == "MOTIONMODEL_DATA_DIR"
+    }
+    env.update(
+        MOTIONMODEL_BOOTSTRAP_API_KEY=key,
+        MOTIONMODEL_HOST="127.0.0.1",
+        MOTIONMODEL_PORT=str(port),
+        MOTIONMODEL_LOG_LEVEL="warning",
+        **{f"MOTIONMODEL_{name.upper()}": value for name, value in settings.items()},
+    )
+    return env
+
+
 @pytest.fixture(scope="session")
 def stack(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Stack]:
+    """Production shape: Postgres (blobs in it too), Redis, Celery over Redis."""
     from motionapi.migrate import upgrade_head
 
     with temporary_database() as database_url, isolated_redis() as redis_url:
         upgrade_head(database_url)
-        port = free_port()
-        key = f"it-{secrets.token_hex(16)}"
-        env = {
-            **os.environ,
-            "MOTIONMODEL_DATABASE_URL": database_url,
-            "MOTIONMODEL_BROKER_URL": redis_url,
-            "MOTIONMODEL_BLOB_STORE": "database",
-            "MOTIONMODEL_BOOTSTRAP_API_KEY": key,
-            "MOTIONMODEL_HOST": "127.0.0.1",
-            "MOTIONMODEL_PORT": str(port),
-            "MOTIONMODEL_LOG_LEVEL": "warning",
-        }
-        stack = Stack(
-            env=env, base_url=f"http://127.0.0.1:{port}", key=key, logs=tmp_path_factory.mktemp("logs")
-        )
-        try:
-            stack.start_api()
-            stack.start_worker()
-            yield stack
-        finally:
-            stack.stop()
+        port, key = free_port(), f"it-{secrets.token_hex(16)}"
+        env = service_env(key, port, database_url=database_url, broker_url=redis_url, blob_store="database")
+        with launch(env, tmp_path_factory.mktemp("logs"), key, port) as running:
+            yield running
+
+
+@pytest.fixture(scope="module")
+def embedded_stack(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Stack]:
+    """``make run``'s shape: SQLite, blobs on disk, Celery over the SQLAlchemy transport."""
+    root = tmp_path_factory.mktemp("embedded")
+    port, key = free_port(), f"it-{secrets.token_hex(16)}"
+    env = service_env(
+        key,
+        port,
+        database_url=f"sqlite:///{root}/motionmodel.sqlite3",
+        broker_url=f"sqla+sqlite:///{root}/broker.sqlite3",
+        blob_store=f"file://{root}/blobs",
+        auto_migrate="true",
+    )
+    with launch(env, root, key, port) as running:
+        yield running

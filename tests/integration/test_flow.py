@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import io
+import os
+import signal
+import socket
 import subprocess
 import sys
 import time
@@ -121,3 +124,45 @@ def test_tenants_over_http(stack: Stack, mocap_dir: Path) -> None:
         assert theirs.get("/v1/motions").json()["total"] == 0
         assert theirs.post("/v1/motions", files={"file": (clip.name, clip.read_bytes())}).status_code == 201
         assert theirs.get("/v1/motions").json()["total"] == 1
+
+
+def test_killed_pool_process_is_redelivered_and_taken_over(stack: Stack, mocap_dir: Path) -> None:
+    """SIGKILL only the pool process running the task: Celery rejects the message back to the
+    queue (reject_on_worker_lost), a fresh pool process takes the job over, no clip twice."""
+    clips = (
+        sorted((mocap_dir / "walk").glob("bandai*/*.bvh")) + sorted((mocap_dir / "run").glob("bandai*/*.bvh"))
+    )[:60]
+    with stack.client() as client:
+        response = client.post(
+            "/v1/motions:batch", files={"archive": ("k.zip", zip_of(clips), "application/zip")}
+        )
+        assert response.status_code == 202, response.text
+        url = response.headers["location"]
+        job_id = response.json()["id"]
+        deadline = time.monotonic() + 120
+        while (job := client.get(url).json())["progress"] < 0.1 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert job["state"] == "running", job
+        pid = _running_pid(stack, job_id)
+        os.kill(pid, signal.SIGKILL)
+        final = poll(client, url, until={"succeeded", "failed", "cancelled"})[-1]
+        assert final["state"] == "succeeded" and final["attempts"] == 2, final
+        motions = client.get("/v1/motions", params={"job_id": job_id, "limit": 500}).json()["items"]
+        assert sorted(m["name"] for m in motions) == sorted(p.stem for p in clips)
+
+
+def _running_pid(stack: Stack, job_id: str) -> int:
+    """The pid recorded as the job's owner (``host:pid`` of the pool process running it)."""
+    import sqlalchemy as sa
+
+    engine = sa.create_engine(stack.env["MOTIONMODEL_DATABASE_URL"])
+    try:
+        with engine.connect() as conn:
+            owner = conn.execute(
+                sa.text("SELECT worker FROM jobs WHERE id = :id"), {"id": job_id}
+            ).scalar_one()
+    finally:
+        engine.dispose()
+    host, _, pid = owner.rpartition(":")
+    assert host == socket.gethostname(), owner
+    return int(pid)
