@@ -2,21 +2,26 @@
 
 from __future__ import annotations
 
+import copy
 import io
 import struct
 from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from motionmodel.core.kinematics import forward_kinematics, forward_kinematics_full
 from motionmodel.core.motion import Motion, Scene
 from motionmodel.core.ops import resample
 from motionmodel.core.rotations import quat_rotate
+from motionmodel.core.skeleton import skeleton_from_parents
 from motionmodel.errors import GLTFParseError, MotionShapeError
 from motionmodel.io.bone_mesh import bone_mesh
 from motionmodel.io.bvh import format_bvh, read_bvh
 from motionmodel.io.formats import read_motion, write_motion
+from motionmodel.io.glb_container import pack_glb
 from motionmodel.io.glb_read import (
     animation_times,
     node_world_matrices,
@@ -269,3 +274,55 @@ def test_write_and_read_motion_dispatch_glb_by_suffix(rng: np.random.Generator, 
 def test_a_motion_without_frames_is_refused(rng: np.random.Generator) -> None:
     with pytest.raises(MotionShapeError, match="at least one frame"):
         glb_bytes(synthetic_motion(rng, n_frames=3)[0:0])
+
+
+@pytest.mark.parametrize("as_matrix", [False, True])
+def test_transform_above_the_root_joint_is_folded_into_the_root(
+    rng: np.random.Generator, as_matrix: bool
+) -> None:
+    """Other exporters put the skeleton under a moved (or matrix) node: the motion read back
+    must still stand where the file's node hierarchy puts it."""
+    asset = read_glb(glb_bytes(synthetic_motion(rng)))
+    document = copy.deepcopy(asset.document)
+    group = document["skins"][0]["skeleton"]
+    angle = 0.7
+    rotation = [0.0, np.sin(angle / 2), 0.0, np.cos(angle / 2)]
+    if as_matrix:
+        c, s = np.cos(angle), np.sin(angle)
+        m = np.array([[c, 0, s, 1.0], [0, 1, 0, 0.0], [-s, 0, c, 2.0], [0, 0, 0, 1]])
+        document["nodes"][group]["matrix"] = m.T.reshape(-1).tolist()  # column-major
+    else:
+        document["nodes"][group].update(translation=[1.0, 0.0, 2.0], rotation=rotation)
+    moved = read_glb(pack_glb(document, asset.binary))
+    expected = skin_world_positions(moved, animation_times(moved))
+    back = scene_from_glb(moved).motions[0]
+    assert np.abs(forward_kinematics(back) - expected).max() < MM
+    assert np.abs(expected - skin_world_positions(asset, animation_times(asset))).max() > 0.5
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    parents_seed=st.lists(st.integers(min_value=0, max_value=1000), min_size=1, max_size=12),
+    seed=st.integers(min_value=0, max_value=2**32 - 1),
+    n_frames=st.integers(min_value=1, max_value=12),
+    fps=st.sampled_from([24.0, 30.0, 60.0, 120.0]),
+)
+def test_random_skeletons_round_trip_through_glb(
+    parents_seed: list[int], seed: int, n_frames: int, fps: float
+) -> None:
+    """Any tree, any rotations, any root path: joints read back where forward kinematics puts them."""
+    n = len(parents_seed) + 1
+    parents = [-1] + [v % (j + 1) for j, v in enumerate(parents_seed)]
+    g = np.random.default_rng(seed)
+    offsets = g.normal(scale=0.2, size=(n, 3))
+    offsets[g.random(n) < 0.2] = 0.0  # some zero-length bones
+    skeleton = skeleton_from_parents([f"j{k}" for k in range(n)], parents, offsets)
+    rotations = g.normal(size=(n_frames, n, 4))
+    rotations /= np.linalg.norm(rotations, axis=-1, keepdims=True)
+    motion = Motion(skeleton, fps, g.normal(size=(n_frames, 3)), rotations).made_continuous()
+    asset = read_glb(glb_bytes(motion))
+    positions = skin_world_positions(asset, animation_times(asset))
+    assert np.abs(positions - forward_kinematics(motion)).max() < MM
+    back = scene_from_glb(asset).motions[0]
+    assert back.n_frames == n_frames and back.skeleton.names == skeleton.names
+    assert np.abs(forward_kinematics(back) - forward_kinematics(motion)).max() < MM

@@ -186,13 +186,18 @@ def sample_node_trs(
     return out["translation"], out["rotation"], out["scale"]
 
 
-def node_world_matrices(asset: GltfAsset, times: np.ndarray, animation: int | None = 0) -> np.ndarray:
-    """Every node's world transform at ``times``, shape (T, N, 4, 4), row-major, metres."""
-    translation, rotation, scale = sample_node_trs(asset, times, animation)
-    local = np.zeros((*translation.shape[:2], 4, 4))
+def _local_matrices(translation: np.ndarray, rotation: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """TRS (..., 3), (..., 4), (..., 3) to 4x4 matrices (..., 4, 4), row-major."""
+    local = np.zeros((*translation.shape[:-1], 4, 4))
     local[..., :3, :3] = matrices_from_quats(rotation) * scale[..., None, :]
     local[..., :3, 3] = translation
     local[..., 3, 3] = 1.0
+    return local
+
+
+def node_world_matrices(asset: GltfAsset, times: np.ndarray, animation: int | None = 0) -> np.ndarray:
+    """Every node's world transform at ``times``, shape (T, N, 4, 4), row-major, metres."""
+    local = _local_matrices(*sample_node_trs(asset, times, animation))
     parents = node_parents(asset)
     world = np.empty_like(local)
     done = np.zeros(parents.size, dtype=bool)
@@ -302,6 +307,61 @@ def _uniform_times(asset: GltfAsset, animation: int) -> tuple[np.ndarray, float]
     return keys[0] + np.arange(n) / fps, float(fps)
 
 
+@dataclass(frozen=True)
+class _Frames:
+    """Every node's local TRS sampled on the animation's uniform frame grid."""
+
+    times: np.ndarray
+    fps: float
+    translation: np.ndarray
+    rotation: np.ndarray
+    scale: np.ndarray
+    translated: frozenset[int]
+
+    @classmethod
+    def of(cls, asset: GltfAsset, animation: int) -> _Frames:
+        times, fps = _uniform_times(asset, animation)
+        channels = asset._get("animations", animation).get("channels", [])
+        translated = frozenset(
+            c["target"]["node"] for c in channels if c.get("target", {}).get("path") == "translation"
+        )
+        return cls(times, fps, *sample_node_trs(asset, times, animation), translated)
+
+    def ancestors_frame(self, asset: GltfAsset, node: int) -> np.ndarray | None:
+        """The world transform (T, 4, 4) of ``node``'s parent, None when it has no parent."""
+        parents = node_parents(asset)
+        chain = []
+        p = int(parents[node])
+        while p >= 0:
+            chain.append(p)
+            p = int(parents[p])
+        if not chain:
+            return None
+        world = np.broadcast_to(np.eye(4), (self.times.size, 4, 4))
+        for a in reversed(chain):
+            world = world @ _local_matrices(self.translation[:, a], self.rotation[:, a], self.scale[:, a])
+        return world
+
+
+def _motion_from_skin(asset: GltfAsset, skin: int, frames: _Frames) -> Motion:
+    order, parents = _skin_topology(asset, skin)
+    moving = [k for k, n in enumerate(order) if n in frames.translated and k > 0]
+    skeleton = _skeleton_from_skin(asset, skin, order, parents, moving)
+    root_pos = frames.translation[:, order[0]].copy()
+    rotations = frames.rotation[:, order].copy()
+    above = frames.ancestors_frame(asset, order[0])
+    if above is not None and not np.allclose(above, np.eye(4), atol=1e-12):
+        scale = np.linalg.norm(above[:, :3, :3], axis=1)
+        rotations[:, 0] = quat_multiply(
+            quats_from_matrices(above[:, :3, :3] / scale[:, None, :]), rotations[:, 0]
+        )
+        root_pos = np.einsum("tij,tj->ti", above[:, :3, :3], root_pos) + above[:, :3, 3]
+    skin_obj = asset._get("skins", skin)
+    name = skin_obj.get("name") or asset.nodes[order[0]].get("name", f"character_{skin + 1}")
+    translations = {k: frames.translation[:, order[k]].copy() for k in moving}
+    return Motion(skeleton, frames.fps, root_pos, rotations, translations, name=name).made_continuous()
+
+
 def motion_from_glb(asset: GltfAsset, skin: int = 0, animation: int = 0) -> Motion:
     """The motion of one skinned character: its skeleton from the skin, its frames from the keys.
 
@@ -309,36 +369,7 @@ def motion_from_glb(asset: GltfAsset, skin: int = 0, animation: int = 0) -> Moti
     transform on nodes above the root joint is folded into the root. Frames are sampled at the
     animation's rate (``extras`` fps, else the median key spacing).
     """
-    order, parents = _skin_topology(asset, skin)
-    times, fps = _uniform_times(asset, animation)
-    translation, rotation, _ = sample_node_trs(asset, times, animation)
-    anim = asset._get("animations", animation)
-    translated = {
-        c["target"].get("node") for c in anim.get("channels", []) if c["target"].get("path") == "translation"
-    }
-    moving = [k for k, n in enumerate(order) if n in translated and k > 0]
-    skeleton = _skeleton_from_skin(asset, skin, order, parents, moving)
-    root_pos = translation[:, order[0]].copy()
-    rotations = rotation[:, order].copy()
-    above = node_parents(asset)[order[0]]
-    if above >= 0:
-        frame = node_world_matrices(asset, times, animation)[:, above]
-        if not np.allclose(frame, np.eye(4), atol=1e-12):
-            scale = np.linalg.norm(frame[:, :3, :3], axis=1)
-            rotations[:, 0] = quat_multiply(
-                quats_from_matrices(frame[:, :3, :3] / scale[:, None, :]), rotations[:, 0]
-            )
-            root_pos = np.einsum("tij,tj->ti", frame[:, :3, :3], root_pos) + frame[:, :3, 3]
-    skin_obj = asset._get("skins", skin)
-    name = skin_obj.get("name") or asset.nodes[order[0]].get("name", f"character_{skin + 1}")
-    return Motion(
-        skeleton,
-        fps,
-        root_pos,
-        rotations,
-        {k: translation[:, order[k]].copy() for k in moving},
-        name=name,
-    ).made_continuous()
+    return _motion_from_skin(asset, skin, _Frames.of(asset, animation))
 
 
 def scene_from_glb(source: str | PathLike[str] | IO[bytes] | bytes | GltfAsset, animation: int = 0) -> Scene:
@@ -349,7 +380,8 @@ def scene_from_glb(source: str | PathLike[str] | IO[bytes] | bytes | GltfAsset, 
         raise GLTFParseError("the file has no skins, so no characters to read", source=asset.source)
     if not asset.document.get("animations"):
         raise GLTFParseError("the file has no animation", source=asset.source)
-    motions = [motion_from_glb(asset, k, animation) for k in range(n_skins)]
+    frames = _Frames.of(asset, animation)  # sampled once for every character
+    motions = [_motion_from_skin(asset, k, frames) for k in range(n_skins)]
     names: list[str] = []
     for m in motions:
         name, k = m.name, 2
