@@ -36,6 +36,21 @@ class ParsedClip:
     fps: float
     summary: dict[str, Any]
 
+    @classmethod
+    def of(cls, motion: Any, *, bvh: bytes, source_format: str, summary: dict[str, Any]) -> ParsedClip:
+        """From a parsed ``motionmodel.Motion`` (read by attribute: name, n_frames, fps,
+        skeleton.names, skeleton.parents; this package does not import motionmodel)."""
+        return cls(
+            name=motion.name,
+            bvh=bvh,
+            source_format=source_format,
+            joint_names=tuple(motion.skeleton.names),
+            joint_parents=[int(p) for p in motion.skeleton.parents],
+            n_frames=int(motion.n_frames),
+            fps=float(motion.fps),
+            summary=summary,
+        )
+
 
 def json_safe(value: Any) -> Any:
     """``value`` with numpy scalars and arrays turned into plain JSON types (for JSON columns)."""

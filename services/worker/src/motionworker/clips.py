@@ -22,13 +22,4 @@ def parse_clip(member: str, data: bytes, *, name: str) -> ParsedClip | FileProbl
         return FileProblem(file=member, line=exc.line, column=exc.column, reason=exc.message)
     except MotionModelError as exc:
         return FileProblem(file=member, reason=str(exc))
-    return ParsedClip(
-        name=motion.name,
-        bvh=data,
-        source_format="bvh",
-        joint_names=motion.skeleton.names,
-        joint_parents=[int(p) for p in motion.skeleton.parents],
-        n_frames=motion.n_frames,
-        fps=float(motion.fps),
-        summary=summary,
-    )
+    return ParsedClip.of(motion, bvh=data, source_format="bvh", summary=summary)

@@ -80,16 +80,7 @@ def parse_bvh(filename: str, data: bytes, *, name: str | None = None) -> ParsedC
         summary = summarize(motion)
     except MotionModelError as exc:
         raise _problem(filename, exc) from None
-    return ParsedClip(
-        name=motion.name,
-        bvh=data,
-        source_format="bvh",
-        joint_names=motion.skeleton.names,
-        joint_parents=[int(p) for p in motion.skeleton.parents],
-        n_frames=motion.n_frames,
-        fps=float(motion.fps),
-        summary=summary,
-    )
+    return ParsedClip.of(motion, bvh=data, source_format="bvh", summary=summary)
 
 
 def parse_asf_amc(asf: Upload, amc: Upload, *, name: str | None = None) -> ParsedClip:
@@ -113,13 +104,4 @@ def parse_asf_amc(asf: Upload, amc: Upload, *, name: str | None = None) -> Parse
             source = getattr(exc, "source", None) or ""
             filename = asf.filename if str(source).endswith(".asf") else amc.filename
             raise _problem(filename, exc) from None
-    return ParsedClip(
-        name=motion.name,
-        bvh=bvh,
-        source_format="asf+amc",
-        joint_names=motion.skeleton.names,
-        joint_parents=[int(p) for p in motion.skeleton.parents],
-        n_frames=motion.n_frames,
-        fps=float(motion.fps),
-        summary=summary,
-    )
+    return ParsedClip.of(motion, bvh=bvh, source_format="asf+amc", summary=summary)
