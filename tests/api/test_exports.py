@@ -86,3 +86,23 @@ def test_negotiate_refuses_what_is_not_offered(requested: str | None, accept: st
     with pytest.raises(HTTPException) as info:
         negotiate(requested, accept, ("glb", "bvh", "gif"), "glb")
     assert info.value.status_code == 406
+
+
+def test_bvh_download_in_another_rotation_order_and_rate(api: Api, bandai2_clips: list[Path]) -> None:
+    body = upload(api, bandai2_clips[0])
+    original = motionmodel.read_bvh(bandai2_clips[0])
+    response = api.client.get(
+        f"/v1/motions/{body['id']}/bvh", headers=api.auth(), params={"rotation_order": "XYZ", "fps": 15}
+    )
+    assert response.status_code == 200 and response.headers["content-type"].startswith("application/x-bvh")
+    text = response.text
+    assert "Xrotation Yrotation Zrotation" in text and "Zrotation Xrotation Yrotation" not in text
+    back = motionmodel.read_bvh(response.content)
+    assert back.fps == 15 and back.n_frames == (original.n_frames - 1) // 2 + 1
+    np.testing.assert_allclose(
+        motionmodel.forward_kinematics(back), motionmodel.forward_kinematics(original)[::2], atol=1e-4
+    )
+    bad = api.client.get(
+        f"/v1/motions/{body['id']}/bvh", headers=api.auth(), params={"rotation_order": "XXY"}
+    )
+    assert bad.status_code == 422

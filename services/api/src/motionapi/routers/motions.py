@@ -172,8 +172,36 @@ def get_motion(motion_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> 
         **problems(401, 404),
     },
 )
-def download_bvh(motion_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, tenant: TenantDep) -> Response:
-    """The clip as BVH: the uploaded bytes as they were (ASF/AMC uploads as converted BVH)."""
+def download_bvh(
+    motion_id: uuid.UUID,
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    rotation_order: Annotated[
+        str | None,
+        Query(pattern="^(XYZ|XZY|YXZ|YZX|ZXY|ZYX)$", description="rewrite every joint in this Euler order"),
+    ] = None,
+    fps: Annotated[float | None, Query(gt=0, le=1000, description="resample to this frame rate")] = None,
+) -> Response:
+    """The clip as BVH: the uploaded bytes as they were (ASF/AMC uploads as converted BVH), or
+    rewritten in another rotation order and/or frame rate."""
+    if rotation_order is not None or fps is not None:
+        from motionapi.services.exports import FORMATS, export_motion
+
+        export = export_motion(
+            session=session,
+            blobs=blobs,
+            tenant=tenant,
+            motion_id=motion_id,
+            fmt=FORMATS["bvh"],
+            rotation_order=rotation_order,
+            bvh_fps=fps,
+        )
+        return Response(
+            export.data,
+            media_type="application/x-bvh",
+            headers={"Content-Disposition": f'attachment; filename="{export.filename}"'},
+        )
     motion, data = service.motion_bvh(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id)
     filename = "".join(c if c.isalnum() or c in "-_." else "_" for c in motion.name) or "motion"
     return Response(

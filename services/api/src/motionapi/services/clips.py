@@ -23,6 +23,9 @@ BVH_TYPES = frozenset(
     }
 )
 TEXT_TYPES = frozenset({"application/octet-stream", "text/plain"})
+# Clients guess a type from the suffix, and ".asf" is registered for Microsoft's Advanced
+# Systems Format video: accept that label for the skeleton part too.
+ASF_TYPES = TEXT_TYPES | {"application/vnd.ms-asf"}
 
 
 @dataclass(frozen=True)

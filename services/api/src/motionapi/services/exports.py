@@ -86,10 +86,16 @@ def export_motion(
     poses: int = 8,
     fps: float = 15.0,
     size: int = 320,
+    rotation_order: str | None = None,
+    bvh_fps: float | None = None,
 ) -> Export:
-    """A stored motion in ``fmt``. BVH is the uploaded file itself, byte for byte."""
+    """A stored motion in ``fmt``. BVH is the uploaded file itself, byte for byte, unless a
+    ``rotation_order`` or a frame rate (``bvh_fps``) asks for it rewritten."""
     row, data = motions.motion_bvh(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id)
-    if fmt.name != "bvh":
+    if fmt.name == "bvh" and (rotation_order is not None or bvh_fps is not None):
+        motion = motionmodel.read_bvh(data, name=row.name)
+        data = motionmodel.format_bvh(motion, rotation_order=rotation_order, fps=bvh_fps).encode()
+    elif fmt.name != "bvh":
         motion = motionmodel.read_bvh(data, name=row.name)
         data = encode(motion, fmt, poses=poses, fps=fps, size=size)
     return Export(data, fmt, safe_filename(row.name, fmt.suffix))

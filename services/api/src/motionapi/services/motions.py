@@ -47,8 +47,8 @@ def upload_motion(
         clips.check_content_type(bvh, clips.BVH_TYPES, "a BVH file")
         clip = clips.parse_bvh(bvh.filename, bvh.file.read(), name=name)
     elif bvh is None and asf is not None and amc is not None:
-        for upload in (asf, amc):
-            clips.check_content_type(upload, clips.TEXT_TYPES, "an ASF/AMC file")
+        clips.check_content_type(asf, clips.ASF_TYPES, "an ASF file")
+        clips.check_content_type(amc, clips.TEXT_TYPES, "an AMC file")
         clip = clips.parse_asf_amc(asf, amc, name=name)
     else:
         raise InvalidInput(
