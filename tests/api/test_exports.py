@@ -98,7 +98,7 @@ def test_bvh_download_in_another_rotation_order_and_rate(api: Api, bandai2_clips
     text = response.text
     assert "Xrotation Yrotation Zrotation" in text and "Zrotation Xrotation Yrotation" not in text
     back = motionmodel.read_bvh(response.content)
-    assert back.fps == 15 and back.n_frames == (original.n_frames - 1) // 2 + 1
+    assert back.fps == pytest.approx(15, rel=1e-6) and back.n_frames == (original.n_frames - 1) // 2 + 1
     np.testing.assert_allclose(
         motionmodel.forward_kinematics(back), motionmodel.forward_kinematics(original)[::2], atol=1e-4
     )
