@@ -25,6 +25,9 @@ CLEARANCE = 0.045
 """Height (m) above the floor below which a heel or toe near its stance counts as down: just
 under the 5 cm of the skating measure, so a foot that low is either held or lifted clear."""
 STANCE_WINDOW = 0.15
+ENTRY_SPEED = 0.5
+"""m/s: a foot is held from the first low frame it moves slower than this (the contact
+detector's entry speed)."""
 """Seconds by which a synthesised foot may touch down before or lift off after its plan."""
 
 
@@ -179,9 +182,26 @@ def pin_feet(
         heel_low = points[side, "heel"].height < clearance
         toe_low = points[side, "toe"].height < clearance if toe is not None else np.zeros_like(heel_low)
         near = _dilate(np.asarray(stance[side], dtype=bool), k)
-        down = near & (heel_low | toe_low)
+        low = near & (heel_low | toe_low)
+        speed = np.where(heel_low, points[side, "heel"].speed, np.inf)
+        if toe is not None:
+            speed = np.minimum(speed, np.where(toe_low, points[side, "toe"].speed, np.inf))
+        # Hold the foot from when it has come (nearly) to rest, not from the first low frame:
+        # a foot still sweeping forward would be frozen short of where it lands.
+        down = np.zeros_like(low)
+        for a, b in contact_intervals(low):
+            slow = np.flatnonzero(speed[a:b] < ENTRY_SPEED)
+            if len(slow):
+                down[a + slow[0] : b] = True
         pts = np.stack([positions[:, ankle], positions[:, toe if toe is not None else ankle]], axis=1)
-        corr = _corrections(pts, down, down & ~heel_low)
+        # Hold whichever point is down and moving least: the heel from heel strike, the toe
+        # once the heel starts to peel off (while it may still be under the clearance).
+        on_toe = (
+            toe_low & (~heel_low | (points[side, "toe"].speed < points[side, "heel"].speed))
+            if toe is not None
+            else toe_low
+        )
+        corr = _corrections(pts, down, down & on_toe)
         frames = np.flatnonzero(np.linalg.norm(corr, axis=-1) > 1e-6)
         if len(frames) == 0:
             continue

@@ -191,7 +191,6 @@ def _exact_values(
     model: DeformableModel, p: np.ndarray, names: Sequence[str]
 ) -> tuple[np.ndarray, np.ndarray]:
     """Exact attribute values at p and their Jacobian (rows d value / d p)."""
-    from motionmodel.model.synthesis import Piece, play
 
     alpha, beta = model.split(p)
     z = model.log_increments(beta)
@@ -226,10 +225,9 @@ def _exact_values(
             values.append(dist)
             rows.append(d_dist)
         elif name == "speed":
-            played = play(model, [Piece(alpha, beta)])
-            xz = played.poses[:, :2]
-            values.append(float(np.median(np.linalg.norm(np.diff(xz, axis=0), axis=1)) * model.fps))
-            # Median speed moves with the mean speed, distance over duration.
+            # Distance over duration: smooth in (alpha, beta). The frame-median speed that
+            # ``measure`` reports is met through the ratio of the two (see parameters_for).
+            values.append(dist / dur)
             rows.append(d_dist / dur - dist / dur**2 * d_dur)
     return np.array(values), np.array(rows)
 
@@ -249,21 +247,75 @@ def parameters_for(
     exact = [n for n in EXACT if n in targets]
     if exact:
         goal = np.array([targets[n] for n in exact])
-        var = model.sigma**2
-        for _ in range(iterations):
-            f, J = _exact_values(model, p, exact)
-            err = goal - f
-            if np.all(np.abs(err) <= 1e-3 * np.abs(goal)):
-                break
-            # Least-prior-norm step onto the linearised constraints.
-            JS = J * var
-            p = p + JS.T @ np.linalg.solve(J @ JS.T + 1e-12 * np.eye(len(exact)), err)
+        p = _meet_smooth(model, p, exact, goal, iterations)
+        if "speed" in exact:
+            p = _meet_median_speed(model, p, exact, goal, iterations)
     turn = 0.0
     if "turn" in targets:
         alpha, _ = model.split(p)
         natural = float(np.degrees(_heading_change(model, alpha)))
         turn = math.radians(targets["turn"] - natural)
     return p, turn
+
+
+def _meet_smooth(
+    model: DeformableModel, start: np.ndarray, names: Sequence[str], goal: np.ndarray, iterations: int
+) -> np.ndarray:
+    """Gauss-Newton steps of least prior norm from ``start`` onto the smooth attributes."""
+    var = model.sigma**2
+    p = start
+    for _ in range(iterations):
+        f, J = _exact_values(model, p, names)
+        err = goal - f
+        if np.all(np.abs(err) <= 1e-4 * np.abs(goal)):
+            break
+        JS = J * var
+        p = p + JS.T @ np.linalg.solve(J @ JS.T + 1e-12 * np.eye(len(names)), err)
+    return p
+
+
+def _meet_median_speed(
+    model: DeformableModel, start: np.ndarray, names: Sequence[str], goal: np.ndarray, iterations: int
+) -> np.ndarray:
+    """Secant search on the mean-speed target until the frame-median speed meets the goal.
+
+    The median of a cycle's frame speeds is continuous in the parameters but only piecewise
+    smooth, so it is met in one dimension (the mean speed aimed at), each trial an exact
+    solve of the smooth attributes.
+    """
+    k = list(names).index("speed")
+    want = float(goal[k])
+
+    def trial(mean_target: float) -> tuple[np.ndarray, float]:
+        g = goal.copy()
+        g[k] = mean_target
+        p = _meet_smooth(model, start, names, g, iterations)
+        return p, median_speed(model, p) - want
+
+    m0, (p0, h0) = want, (start, median_speed(model, start) - want)
+    best, best_h = p0, abs(h0)
+    m1 = want * want / max(want + h0, 1e-9)
+    for _ in range(iterations):
+        if best_h <= 1e-3 * want:
+            break
+        p1, h1 = trial(m1)
+        if abs(h1) < best_h:
+            best, best_h = p1, abs(h1)
+        if h1 == h0:
+            break
+        m0, m1, h0 = m1, m1 - h1 * (m1 - m0) / (h1 - h0), h1
+    return best
+
+
+def median_speed(model: DeformableModel, p: np.ndarray) -> float:
+    """Frame-median ground speed of the pelvis (m/s) over one played instance, as ``measure``."""
+    from motionmodel.model.synthesis import Piece, play
+
+    alpha, beta = model.split(p)
+    # Unrounded frame times: rounding one cycle to whole frames would move the median by
+    # up to half a frame's worth (2% of a run cycle), far more than in a chain of cycles.
+    xz = play(model, [Piece(alpha, beta)], whole_frames=False).poses[:, :2]
+    return float(np.median(np.linalg.norm(np.diff(xz, axis=0), axis=1)) * model.fps)
 
 
 def _heading_change(model: DeformableModel, alpha: np.ndarray) -> float:

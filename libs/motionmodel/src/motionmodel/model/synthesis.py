@@ -109,6 +109,7 @@ def play(
     *,
     start: tuple[float, float] = (0.0, 0.0),
     heading: float = 0.0,
+    whole_frames: bool = True,
 ) -> Played:
     """World-frame pose vectors of a chain of pieces at the model's frame rate.
 
@@ -116,6 +117,8 @@ def play(
     ----------
     start : (x, z) metres where character 1's root stands at the first frame
     heading : radians, the first piece's mean heading (0 faces +Z)
+    whole_frames : stretch time by under half a frame so the last frame is the chain's end
+        pose; without, frames stop at the last whole frame time (used for measuring)
     """
     if not pieces:
         raise ModelError("nothing to play: no pieces")
@@ -164,8 +167,11 @@ def play(
     ref_axis, owners = np.concatenate(refs), np.concatenate(owner)
     # Stretch time by under half a frame so the chain lasts a whole number of frames and its
     # last frame is its end pose (where a constraint put the root).
-    n_frames = max(round(clock), 1)
-    time_axis = time_axis * (n_frames / clock) if clock > 0 else time_axis
+    if whole_frames:
+        n_frames = max(round(clock), 1)
+        time_axis = time_axis * (n_frames / clock) if clock > 0 else time_axis
+    else:
+        n_frames = int(np.floor(clock + 1e-9))
     out_t = np.arange(n_frames + 1, dtype=np.float64)
     # Fractional index into the concatenated samples of each output time: the inverse warp.
     u = np.interp(out_t, time_axis, np.arange(len(time_axis), dtype=np.float64))

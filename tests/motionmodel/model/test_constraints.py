@@ -1,0 +1,81 @@
+"""Constraint-based synthesis: where a walk ends, which way it faces, how long it takes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from motionmodel.analysis.measurements import skating_ratio
+from motionmodel.core import ops
+from motionmodel.core.kinematics import forward_kinematics
+from motionmodel.errors import ModelError
+from motionmodel.model.constraints import Constraints, FootPlant, HandTarget, solve
+from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.generate import generate
+from motionmodel.model.synthesis import Span
+
+
+@pytest.mark.parametrize("bearing", range(0, 360, 45))
+def test_a_walk_ends_within_5_cm_of_a_point_3_to_8_m_away(walk_model: DeformableModel, bearing: int) -> None:
+    rng = np.random.default_rng(bearing)
+    distance = 3.0 + 5.0 * rng.random()
+    target = (distance * math.sin(math.radians(bearing)), distance * math.cos(math.radians(bearing)))
+    result = generate(walk_model, to=target)
+    motion = result.motions[0]
+    end = ops.pelvis_transforms(motion)[0][-1]
+    assert math.hypot(end[0] - target[0], end[2] - target[1]) < 0.05
+    start = ops.pelvis_transforms(motion)[0][0]
+    assert abs(start[0]) < 1e-9 and abs(start[2]) < 1e-9
+    assert skating_ratio(motion) <= 0.1
+
+
+@pytest.mark.parametrize("cycles", [3, 5, 8])
+def test_a_given_number_of_cycles_reaches_the_point(walk_model: DeformableModel, cycles: int) -> None:
+    target = (-2.0, 5.0)
+    result = generate(walk_model, to=target, cycles=cycles)
+    assert result.meta["pieces"] == cycles
+    end = ops.pelvis_transforms(result.motions[0])[0][-1]
+    assert math.hypot(end[0] - target[0], end[2] - target[1]) < 0.05
+
+
+def test_end_heading_and_duration(walk_model: DeformableModel) -> None:
+    result = generate(walk_model, to=(4.0, 4.0), end_heading_deg=90.0, duration=6.0)
+    errors = result.meta["constraint_errors"]
+    assert isinstance(errors, dict)
+    assert errors["end_position_m"] < 0.05 and errors["end_heading_deg"] < 3.0
+    assert result.motions[0].duration == pytest.approx(6.0, abs=1.0 / walk_model.fps)
+    assert skating_ratio(result.motions[0]) <= 0.1
+
+
+def test_a_foot_plant_lands_where_asked(walk_model: DeformableModel) -> None:
+    spans: list[Span] = ["cycle"] * 3
+    free = generate(walk_model, cycles=3)
+    assert walk_model.feet is not None
+    heel = walk_model.feet.legs["right"][2]
+    # Ask the right foot of the second cycle to land 15 cm to the side of where it would.
+    assert walk_model.split_frame is not None
+    frame = round(walk_model.warp()[-1] + walk_model.warp()[walk_model.split_frame])
+    natural = forward_kinematics(free.motions[0])[frame, heel]
+    point = (float(natural[0]) + 0.15, float(natural[2]))
+    sol = solve(walk_model, spans, Constraints(foot_plants=(FootPlant(1, "right", point),)))
+    assert sol.errors["foot_plant_0_m"] < 0.02
+    assert sol.meta["per_piece"] is True
+
+
+def test_a_hand_target_at_a_keyframe(walk_model: DeformableModel) -> None:
+    sk = walk_model.layout.characters[0].skeleton
+    hand = sk.names[sk.index("Hand_R")]
+    target = HandTarget(0, "right_foot_strike", hand, (-0.35, 1.0, 0.75))
+    sol = solve(walk_model, ["cycle"], Constraints(hand_targets=(target,)))
+    assert sol.errors["hand_target_0_m"] < 0.05
+
+
+def test_bad_constraints_are_refused(walk_model: DeformableModel) -> None:
+    with pytest.raises(ModelError, match="piece must be"):
+        solve(walk_model, ["cycle"], Constraints(foot_plants=(FootPlant(3, "left", (0.0, 0.0)),)))
+    with pytest.raises(ModelError, match="no keyframe 'wave'"):
+        solve(walk_model, ["cycle"], Constraints(hand_targets=(HandTarget(0, "wave", "Hand_R", (0, 1, 0)),)))
+    with pytest.raises(ModelError, match="cycles or steps"):
+        generate(walk_model, cycles=2, steps=3)
