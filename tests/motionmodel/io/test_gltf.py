@@ -60,12 +60,23 @@ def test_moving_pelvis_below_a_fixed_root_is_animated(rng: np.random.Generator) 
     assert np.abs(positions - forward_kinematics(motion)).max() < MM
 
 
-def test_bind_pose_times_inverse_bind_matrices_is_identity(rng: np.random.Generator) -> None:
-    asset = read_glb(glb_bytes(synthetic_motion(rng)))
-    skin = asset.document["skins"][0]
-    world = node_world_matrices(asset, np.zeros(1), animation=None)[0, skin["joints"]]
-    ibm = asset.accessor(skin["inverseBindMatrices"])
-    np.testing.assert_allclose(world @ ibm, np.broadcast_to(np.eye(4), world.shape), atol=1e-6)
+def test_inverse_bind_matrices_are_the_rest_pose(rng: np.random.Generator) -> None:
+    motion = moving_pelvis_motion(rng)
+    asset = read_glb(glb_bytes(motion))
+    bind = np.linalg.inv(asset.accessor(asset.document["skins"][0]["inverseBindMatrices"]))
+    np.testing.assert_allclose(
+        bind[:, :3, :3], np.broadcast_to(np.eye(3), (motion.n_joints, 3, 3)), atol=1e-6
+    )
+    np.testing.assert_allclose(bind[:, :3, 3], motion.skeleton.rest_positions(), atol=1e-6)
+
+
+def test_without_playing_the_nodes_show_the_first_frame(rng: np.random.Generator) -> None:
+    """A viewer that does not play the animation shows where the character starts, standing."""
+    motion = moving_pelvis_motion(rng)
+    asset = read_glb(glb_bytes(motion))
+    joints = asset.document["skins"][0]["joints"]
+    static = node_world_matrices(asset, np.zeros(1), animation=None)[0, joints, :3, 3]
+    np.testing.assert_allclose(static, forward_kinematics(motion)[0], atol=1e-6)
 
 
 def test_skinned_vertices_follow_their_bones(rng: np.random.Generator) -> None:

@@ -268,6 +268,9 @@ def _skeleton_from_skin(
     names = tuple(nodes[n].get("name", f"joint_{k}") for k, n in enumerate(order))
     offsets = np.array([nodes[n].get("translation", [0.0, 0.0, 0.0]) for n in order], dtype=np.float64)
     meta = asset._get("skins", skin).get("extras", {}).get(EXTRAS_KEY, {})
+    for j, *rest in meta.get("rest_translations", []):
+        if 0 <= j < len(order) and len(rest) == 3:
+            offsets[j] = rest  # our writer poses animated nodes at their first frame
     if "channels" in meta and len(meta["channels"]) == len(order):
         channels = tuple(tuple(c) for c in meta["channels"])
     else:

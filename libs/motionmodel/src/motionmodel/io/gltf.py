@@ -2,9 +2,10 @@
 
 Layout of a file, per character ``name`` (one scene, one animation shared by everyone):
 
-- a node ``name`` (identity transform) holding the joint hierarchy, one node per joint, each at
-  its rest offset with identity rotation: the bind pose;
-- a skin ``name`` over those joints with inverse bind matrices of the rest pose, and a scene-root
+- a node ``name`` (identity transform) holding the joint hierarchy, one node per joint, posed
+  as in the first frame (what a viewer shows before playing);
+- a skin ``name`` over those joints with inverse bind matrices of the rest pose (every rotation
+  zero, as the mesh is built), and a scene-root
   node ``name/body`` carrying the skinned box mesh (glTF ignores a skinned node's own transform,
   so it sits at the root with none, as the validator wants);
 - animation channels: every joint's rotation, the file root's translation and the translation
@@ -144,6 +145,8 @@ def _skin_extras(motion: Motion) -> dict[str, Any]:
         "unit": sk.unit,
         "metres_per_unit": sk.metres_per_unit,
         "position_mode": sk.position_mode,
+        # Animated joints' nodes hold their first-frame translation: keep their rest offsets.
+        "rest_translations": [[j, *sk.offsets[j].tolist()] for j in (0, *sorted(motion.joint_translations))],
     }
     if sk.file_offsets is not None:
         meta["file_offsets"] = np.asarray(sk.file_offsets, float).tolist()
@@ -168,10 +171,17 @@ def _add_character(
     for j in range(1, sk.n_joints):
         children[int(sk.parents[j])].append(first + j)
     nodes.append({"name": name, "children": [first]})
+    # The nodes' own transforms hold the first frame, so a viewer that does not play the
+    # animation still shows the character standing where it starts (a BVH rest pose can be
+    # anything: the Bandai one lies along x). The bind pose stays the rest pose (see the IBMs).
+    start = motion.local_translations()[0] if motion.n_frames else sk.offsets
+    first_rotations = motion.rotations[0] / np.linalg.norm(motion.rotations[0], axis=-1, keepdims=True)
     for j in range(sk.n_joints):
         node: dict[str, Any] = {"name": sk.names[j]}
-        if np.any(sk.offsets[j] != 0.0):
-            node["translation"] = sk.offsets[j].tolist()
+        if np.any(start[j] != 0.0):
+            node["translation"] = start[j].tolist()
+        if np.any(first_rotations[j, :3] != 0.0):
+            node["rotation"] = first_rotations[j].tolist()
         if children[j]:
             node["children"] = children[j]
         nodes.append(node)
