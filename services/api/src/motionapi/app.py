@@ -33,14 +33,19 @@ Long work runs as a job: the response is `202` with `Location: /v1/jobs/{id}`; p
 MULTIPART_MARGIN = 64 * 1024
 SMALL_BODY = 1 << 20
 
+# Body limits of the paths that take uploads (exact paths; any other body gets SMALL_BODY).
+# A new upload route adds its entry here, with its own setting.
+BODY_LIMITS: dict[str, Callable[[ApiSettings], int]] = {
+    "/v1/motions": lambda settings: settings.max_upload_bytes,
+    "/v1/motions:batch": lambda settings: settings.max_batch_bytes,
+}
+
 
 def _limits(settings: ApiSettings) -> Callable[[str], int]:
+    limits = {path: limit(settings) + MULTIPART_MARGIN for path, limit in BODY_LIMITS.items()}
+
     def limit_for(path: str) -> int:
-        if path == "/v1/motions:batch":
-            return settings.max_batch_bytes + MULTIPART_MARGIN
-        if path == "/v1/motions":
-            return settings.max_upload_bytes + MULTIPART_MARGIN
-        return SMALL_BODY
+        return limits.get(path, SMALL_BODY)
 
     return limit_for
 
