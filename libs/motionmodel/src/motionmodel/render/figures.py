@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from functools import lru_cache
 
 import cv2
 import numpy as np
@@ -149,8 +150,15 @@ class Camera:
 
 def blank(width: int, height: int) -> np.ndarray:
     """A white BGR canvas."""
+    return _blank(width, height).copy()
+
+
+@lru_cache(maxsize=8)
+def _blank(width: int, height: int) -> np.ndarray:
+    # Filling from a tuple costs ~25x a copy: an animation asks for hundreds of canvases.
     image = np.empty((height, width, 3), dtype=np.uint8)
     image[:] = BACKGROUND
+    image.setflags(write=False)
     return image
 
 
