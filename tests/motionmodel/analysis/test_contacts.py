@@ -109,6 +109,13 @@ def test_floor_envelope_follows_a_slow_slope_and_ignores_swings() -> None:
     np.testing.assert_allclose(env[inner], floor[inner], atol=0.011)
 
 
+def test_ground_height_per_clip() -> None:
+    """The floor under the lowest foot joint: Bandai's toe joints stand 4.2 cm above y = 0,
+    the Xia retargets put the feet about a centimetre below it."""
+    assert ct.ground_height(clip(FAMILY_CLIPS["bandai"][0])) == pytest.approx(0.042, abs=0.003)
+    assert ct.ground_height(clip(FAMILY_CLIPS["xia"][0])) == pytest.approx(-0.005, abs=0.01)
+
+
 @pytest.mark.parametrize("family", sorted(FAMILY_CLIPS))
 def test_detect_contacts_on_one_clip_per_family(family: str) -> None:
     m = clip(FAMILY_CLIPS[family][0])

@@ -8,7 +8,9 @@ import pytest
 from motionmodel.analysis.contacts import detect_contacts, find_feet
 from motionmodel.core import ops
 from motionmodel.core.kinematics import forward_kinematics
+from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import quat_conjugate, quat_multiply, quat_rotate, quats_about_y
+from motionmodel.core.skeleton import skeleton_from_parents
 from motionmodel.errors import MotionShapeError
 from tests.motionmodel.analysis.clips import FAMILY_CLIPS, clip, synthetic_rig
 
@@ -190,6 +192,14 @@ def test_mirror_twice_is_identity_and_reflects_forward_kinematics(relative: str)
     expected = forward_kinematics(m)[:, partners] * np.array([-1.0, 1.0, 1.0])
     np.testing.assert_allclose(forward_kinematics(mm), expected, atol=1e-9)
     np.testing.assert_allclose(ops.headings(mm), -ops.headings(m), atol=1e-9)
+
+
+def test_mirror_refuses_chains_that_do_not_mirror() -> None:
+    names = ["Hips", "LeftUpLeg", "RightUpLeg", "LeftFoot", "RightFoot"]
+    sk = skeleton_from_parents(names, [-1, 0, 0, 1, 1], np.ones((5, 3)))  # RightFoot hangs off the left leg
+    m = Motion(sk, 30.0, np.zeros((2, 3)), np.tile([0.0, 0.0, 0.0, 1.0], (2, 5, 1)))
+    with pytest.raises(MotionShapeError, match="do not form mirrored chains"):
+        ops.mirror(m)
 
 
 def test_mirror_swaps_left_and_right_contacts() -> None:

@@ -21,7 +21,7 @@ from motionmodel.errors import ContactError
 
 SIDES = ("left", "right")
 
-# Joint-name stems, sides and rig prefixes removed (see `_stem`), best first. "ankle" is the
+# Joint-name stems, sides and rig prefixes removed (see `name_stem`), best first. "ankle" is the
 # 3dsMax-friendly CMU and mocapbank name; "foot" everyone else's (Bandai, cgspeed, iClone,
 # ASF, Mixamo, Perception Neuron).
 HEEL_STEMS = ("heel", "foot", "ankle")
@@ -219,7 +219,15 @@ class ContactThresholds:
 
     ``height_on`` / ``speed_on`` must both hold to enter a contact; it lasts while
     ``height_off`` / ``speed_off`` both hold. Runs shorter than ``min_duration`` seconds are
-    dropped and gaps shorter than ``min_gap`` seconds closed.
+    dropped and gaps shorter than ``min_gap`` seconds closed. ``max_offset`` caps how far one
+    foot's planted height may sit above the other's (`point_floors`).
+
+    Why these values (measured on the shared clips): planted heels and toes move under
+    0.1 m/s, swinging ones at 2-5 m/s, while a walking toe passes only 1-2 cm above its
+    planted height mid-swing, so speed does the separating and the heights can be loose,
+    which the iClone retargets need (their stance heels sink and rise by 5 cm). ``speed_off``
+    sits well above the skating threshold (2.5 cm per 1/30 s = 0.75 m/s) so a sliding foot
+    stays planted and is counted by `measurements.skating_ratio`.
     """
 
     height_on: float = 0.04

@@ -62,8 +62,9 @@ def jump_apexes(
 
     A flight counts when it lasts at least ``min_flight`` seconds, is bounded by contact on
     both sides (a clip that starts or ends in the air has no take-off or landing to measure
-    from), and the pelvis rises at least ``min_rise`` metres above its height at take-off; the
-    brief flights of a run rarely pass both tests.
+    from), and the pelvis rises at least ``min_rise`` metres above its height at take-off.
+    In the shared clips running flights last 0.07-0.30 s with the pelvis rising 0-11 cm;
+    the jumps fly 0.40-0.63 s and rise 17-53 cm; the 3dsMax "hop" (0.32 s, 13 cm) stays below.
     """
     height = pelvis_transforms(motion)[0][:, 1] if pelvis_heights is None else pelvis_heights
     airborne = ~np.logical_or.reduce([contacts[s].planted for s in SIDES])
