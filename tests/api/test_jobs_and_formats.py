@@ -86,3 +86,19 @@ def test_bad_amc_names_the_amc_file(api: Api, mocap_dir: Path) -> None:
     (error,) = response.json()["errors"]
     assert error["file"] == "bad.amc" and error["reason"]
     assert api.stored_blobs() == []
+
+
+def test_callback_url_is_checked_and_kept(api: Api, bandai2_clips: list[Path]) -> None:
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as archive:
+        archive.write(bandai2_clips[0], bandai2_clips[0].name)
+    files = {"archive": ("a.zip", buffer.getvalue(), "application/zip")}
+    bad = api.client.post(
+        "/v1/motions:batch", headers=api.auth(), files=files, data={"callback_url": "ftp://x"}
+    )
+    assert bad.status_code == 422 and bad.json()["errors"][0]["file"] == "callback_url"
+    assert api.stored_blobs() == [] and api.queue.sent == []
+    good = api.client.post(
+        "/v1/motions:batch", headers=api.auth(), files=files, data={"callback_url": "http://127.0.0.1:9/hook"}
+    )
+    assert good.status_code == 202 and good.json()["callback_url"] == "http://127.0.0.1:9/hook"

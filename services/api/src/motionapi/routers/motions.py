@@ -13,15 +13,17 @@ from motionapi.schemas.jobs import JOB_EXAMPLE, JobOut
 from motionapi.schemas.motions import MOTION_EXAMPLE, MotionOut, MotionPage, MotionPatch
 from motionapi.services import motions as service
 from motionapi.services.clips import Upload
-from motionstore.errors import FileProblem, InvalidInput, UnsupportedMediaType
+from motionstore.errors import UnsupportedMediaType
 
 router = APIRouter(prefix="/v1/motions", tags=["motions"])
 
 
-def _upload(file: UploadFile | None) -> Upload | None:
-    if file is None:
-        return None
+def _upload(file: UploadFile) -> Upload:
     return Upload(filename=file.filename or "upload", content_type=file.content_type, file=file.file)
+
+
+def _optional_upload(file: UploadFile | None) -> Upload | None:
+    return None if file is None else _upload(file)
 
 
 def _require_multipart(request: Request) -> None:
@@ -60,9 +62,9 @@ def upload_motion(
         session=session,
         blobs=blobs,
         tenant=tenant,
-        bvh=_upload(file),
-        asf=_upload(asf),
-        amc=_upload(amc),
+        bvh=_optional_upload(file),
+        asf=_optional_upload(asf),
+        amc=_optional_upload(amc),
         labels=labels,
         name=name,
     )
@@ -98,16 +100,12 @@ def batch_import(
     (the `Location` header) for progress; the result lists each file's motion id or error.
     Member paths that could escape the archive (`../x`, `/etc/x`) reject the whole upload."""
     _require_multipart(request)
-    if callback_url is not None and not callback_url.startswith(("http://", "https://")):
-        raise InvalidInput(
-            "callback_url must be an http(s) URL", [FileProblem(file="callback_url", reason="not http(s)")]
-        )
     job = service.start_batch_import(
         session=session,
         blobs=blobs,
         queue=queue,
         tenant=tenant,
-        archive=_upload(archive),  # type: ignore[arg-type]
+        archive=_upload(archive),
         labels=labels,
         callback_url=callback_url,
         max_files=settings.max_batch_files,

@@ -121,6 +121,10 @@ def start_batch_import(
 ) -> Job:
     """Check the zip, store it, commit a queued job and send its task. 503 if the broker is down
     (the job is then marked failed, and the zip deleted)."""
+    if callback_url is not None and not callback_url.startswith(("http://", "https://")):
+        raise InvalidInput(
+            "callback_url must be an http(s) URL", [FileProblem(file="callback_url", reason="not http(s)")]
+        )
     clips.check_content_type(archive, ZIP_TYPES, "a zip archive")
     members = archives.check_archive(
         archive.filename, archive.file, max_files=max_files, max_uncompressed_bytes=max_uncompressed_bytes
