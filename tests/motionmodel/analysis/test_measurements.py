@@ -100,10 +100,10 @@ def test_still_clips_have_no_steps_and_no_speed() -> None:
 
 
 def test_skating_ratio_of_real_bandai_walks_is_small(mocap_dir: Path) -> None:
-    """Measured with this definition: median 0.006, mean 0.013, max 0.099 over the 49 walks."""
+    """Measured with this definition: median 0.000, mean 0.0044, max 0.025 over the 49 walks."""
     ratios = np.array([measure(clip(r)).skating_ratio for r in bandai_walk_speeds(mocap_dir)])
-    assert np.median(ratios) < 0.02
-    assert ratios.max() < 0.15
+    assert np.median(ratios) < 0.01
+    assert ratios.max() < 0.05
 
 
 @pytest.mark.parametrize("fps", [30.0, 120.0])

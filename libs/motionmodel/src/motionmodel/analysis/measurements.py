@@ -94,12 +94,13 @@ def _skating_from_points(
     skating = np.zeros(n - 1, dtype=bool)
     scale = fps / SKATE_FPS  # one frame's displacement, in 1/30 s frame steps
     for side in SIDES:
-        planted = contacts[side].planted
-        down = planted[1:] & planted[:-1]
         for kind in ("heel", "toe"):
             p = points.get((side, kind))
             if p is None:
                 continue
+            # The point itself must be down: a heel turning about a planted toe is not sliding.
+            contact = getattr(contacts[side], kind)
+            down = contact[1:] & contact[:-1]
             step = np.linalg.norm(np.diff(p.position[:, [0, 2]], axis=0), axis=1) * scale
             low = np.maximum(p.height[1:], p.height[:-1]) < SKATE_HEIGHT
             skating |= down & low & (step > SKATE_STEP)
@@ -114,15 +115,18 @@ def skating_ratio(
 ) -> float:
     """Share of frame steps in which a foot on the ground slides.
 
-    A step t -> t+1 skates when a foot is planted at both frames (`detect_contacts`) and one
-    of its heel or toe joints, within 5 cm of its planted height at both frames, moves more
-    than 2.5 cm along the ground, the displacement scaled to a 1/30 s step (times fps / 30)
-    so clips at 30 and 120 fps compare.
+    A step t -> t+1 skates when a heel or toe joint is in contact at both frames
+    (`detect_contacts`), within 5 cm of its planted height, and moves more than 2.5 cm along
+    the ground, the displacement scaled to a 1/30 s step (times fps / 30) so clips at 30 and
+    120 fps compare.
 
-    Whether a foot is down comes from the contact detector, not from height alone: a walking
+    Whether a point is down comes from the contact detector, not from height alone: a walking
     toe passes 1-2 cm above its planted height mid-swing at 3-4 m/s, and a height test alone
-    would call 40% of every real walk skating. The price: a foot sliding faster than the
-    detector's stay speed (0.8 m/s) reads as lifted, so gross sliding is under-counted.
+    would call 40% of every real walk skating; counting any low point of a planted foot, the
+    heel turning about the planted toe at push-off would count (mean 1.3%, up to 10% of the
+    Bandai walks' frames). The price: a point sliding
+    faster than the detector's stay speed (1.2 m/s) reads as lifted, so gross sliding is
+    under-counted.
     """
     feet = find_feet(motion.skeleton) if feet is None else feet
     pos, _ = forward_kinematics_full(motion)
