@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 
+import numpy as np
 import pytest
 
 from motionmodel.analysis.contacts import contact_intervals, detect_contacts
@@ -117,11 +118,28 @@ def test_one_jump_apex_between_take_off_and_landing() -> None:
     assert (first_strike - last_off) / m.fps > 0.3
 
 
+def test_jump_apexes_of_the_playground_jumps_match_a_hand_count() -> None:
+    """jump/cmu/01_01_cgspeed.bvh: 10 forward jumps, counted by hand.
+
+    How: printed the lower toe height and the pelvis height every 12th frame (0.1 s). Standing
+    and crouching the toes stay at 4-9 cm; in each jump they rise to 20-32 cm and the pelvis
+    from about 1.01 m to 1.20-1.29 m, around frames 250, 444, 612, 804, 1308, 1568, 1800,
+    2232, 2448 and 2652. Each apex must fall within 0.1 s of those.
+    """
+    m = clip("jump/cmu/01_01_cgspeed.bvh")
+    apexes = np.array([k.frame for k in detect_keyframes(m) if k.label == "jump_apex"])
+    by_hand = np.array([250, 444, 612, 804, 1308, 1568, 1800, 2232, 2448, 2652])
+    assert len(apexes) == len(by_hand)
+    assert np.abs(apexes - by_hand).max() <= 0.1 * m.fps
+
+
 @pytest.mark.parametrize(
     "relative",
     [
         "run/bandai2/dataset-2_run_normal_001.bvh",
         "run/bandai2/dataset-2_run_active_001.bvh",
+        "run/bandai2/dataset-2_run_active_003.bvh",
+        "run/bandai1/dataset-1_run_active_001.bvh",
         "run/bandai1/dataset-1_dash_happy_001.bvh",
         "run/xia/angry_13_000.bvh",
         "walk/bandai2/dataset-2_walk_normal_001.bvh",

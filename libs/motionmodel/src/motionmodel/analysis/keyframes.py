@@ -54,8 +54,8 @@ def jump_apexes(
     motion: Motion,
     contacts: Mapping[str, FootContact],
     *,
-    min_flight: float = 0.25,
-    min_rise: float = 0.15,
+    min_flight: float = 0.33,
+    min_rise: float = 0.10,
     pelvis_heights: np.ndarray | None = None,
 ) -> list[int]:
     """Frames of the pelvis's highest point in each flight (no foot planted).
@@ -63,8 +63,9 @@ def jump_apexes(
     A flight counts when it lasts at least ``min_flight`` seconds, is bounded by contact on
     both sides (a clip that starts or ends in the air has no take-off or landing to measure
     from), and the pelvis rises at least ``min_rise`` metres above its height at take-off.
-    In the shared clips running flights last 0.07-0.30 s with the pelvis rising 0-11 cm;
-    the jumps fly 0.40-0.63 s and rise 17-53 cm; the 3dsMax "hop" (0.32 s, 13 cm) stays below.
+    Flight time is what tells a jump from a running stride (a ballistic flight of t seconds
+    peaks g t^2 / 8 above take-off): in the shared clips running flights last 0.03-0.30 s,
+    the jumps 0.37-0.63 s (rising 13-53 cm); the 3dsMax "hop" (0.31 s) counts as a stride.
     """
     height = pelvis_transforms(motion)[0][:, 1] if pelvis_heights is None else pelvis_heights
     airborne = ~np.logical_or.reduce([contacts[s].planted for s in SIDES])
