@@ -1,7 +1,8 @@
 """The Celery app: ``celery -A motionworker.app worker --concurrency 1``.
 
-On start the worker re-queues the jobs of workers that died (the job row is the truth; the
-broker may or may not still hold their message), then consumes one message at a time.
+On start, and every ``MOTIONMODEL_REAP_INTERVAL_S`` after, the worker re-queues the jobs of
+workers that died (the job row is the truth; the broker may or may not still hold their
+message); it consumes one message at a time.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import uuid
 from typing import Any
 
 from celery import Celery
-from celery.signals import worker_process_init, worker_ready
+from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
 from motionstore import jobs
 from motionstore.blobs import blob_store_from_url
@@ -20,6 +21,7 @@ from motionstore.db import make_engine, make_sessionmaker
 from motionstore.models import Job
 from motionstore.tasks import JobMessage, celery_config, spec_for_kind
 from motionworker import webhooks
+from motionworker.reaper import PeriodicReaper
 from motionworker.runner import Pipeline, run_job
 from motionworker.settings import WorkerSettings, load_settings
 from motionworker.tasks import register_tasks
@@ -84,7 +86,16 @@ def _fresh_connections_after_fork(**_: Any) -> None:
     worker.engine.dispose(close=False)
 
 
+_reaper = PeriodicReaper(worker.reap, worker.settings.reap_interval_s)
+
+
 @worker_ready.connect
 def _reap_on_start(**_: Any) -> None:
     if worker.settings.reap_on_start:
         worker.reap()
+    _reaper.start()
+
+
+@worker_shutdown.connect
+def _stop_reaping(**_: Any) -> None:
+    _reaper.stop()

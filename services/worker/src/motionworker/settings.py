@@ -17,6 +17,9 @@ class WorkerSettings(StoreSettings):
     reap_on_start: bool = Field(
         default=True, description="re-queue jobs of dead workers when a worker starts"
     )
+    reap_interval_s: float = Field(
+        default=60.0, gt=0, description="how often a running worker looks for them"
+    )
 
 
 def load_settings() -> WorkerSettings:
