@@ -1,0 +1,111 @@
+"""Semi-automatic keyframe labelling (METHOD.md section 3): a user labels a few exemplar clips,
+the keyframes of the others are found with the Lee et al. (2002) frame distance.
+
+For every label, each clip frame's distance to the nearest labelled exemplar frame of that
+label is computed; the label is placed at the local minima of that distance that are close
+enough, closeness judged against how far the exemplars' own instances of the label lie from
+one another.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.signal import find_peaks
+
+from motionmodel.analysis.features import DEFAULT_NU, PoseFeatures, frame_distance_matrix, pose_features
+from motionmodel.analysis.keyframes import Keyframe
+from motionmodel.core.motion import Motion
+from motionmodel.errors import ModelError
+
+ACCEPT_FACTOR = 3.0
+"""A clip frame takes a label when its distance is within this many times the largest distance
+between an exemplar instance of the label and its nearest other instance."""
+MIN_GAP_S = 0.3
+"""Two instances of one label closer than this (seconds) are one, when the exemplars do not
+show a spacing of their own."""
+
+
+def _label_frames(exemplars: Sequence[tuple[Motion, Sequence[Keyframe]]]) -> dict[str, list[tuple[int, int]]]:
+    """label -> [(exemplar index, frame)]."""
+    out: dict[str, list[tuple[int, int]]] = {}
+    for i, (motion, keys) in enumerate(exemplars):
+        for k in keys:
+            if not 0 <= k.frame < motion.n_frames:
+                raise ModelError(
+                    f"exemplar {motion.name or i!r}: keyframe {k.label!r} at frame {k.frame} is outside "
+                    f"0..{motion.n_frames - 1}"
+                )
+            out.setdefault(k.label, []).append((i, k.frame))
+    return out
+
+
+def propagate_keyframes(
+    exemplars: Sequence[tuple[Motion, Sequence[Keyframe]]],
+    clip: Motion,
+    *,
+    nu: float = DEFAULT_NU,
+    accept: float = ACCEPT_FACTOR,
+) -> list[Keyframe]:
+    """Keyframes of ``clip`` found from labelled exemplars.
+
+    Parameters
+    ----------
+    exemplars : (motion, its labelled keyframes) pairs, the motions on the clip's skeleton
+    clip : the clip to label
+    nu : seconds squared, velocity weight of the frame distance
+    accept : see ``ACCEPT_FACTOR``
+
+    Returns
+    -------
+    list of Keyframe sorted by frame
+
+    Raises
+    ------
+    ModelError
+        no exemplar keyframes, a keyframe outside its clip, or a different skeleton
+    """
+    if not exemplars or not any(keys for _, keys in exemplars):
+        raise ModelError("need at least one exemplar with labelled keyframes")
+    for motion, _ in exemplars:
+        if not motion.skeleton.same_topology(clip.skeleton):
+            raise ModelError(
+                f"exemplar {motion.name!r} has a different skeleton ({motion.n_joints} joints) from "
+                f"{clip.name!r} ({clip.n_joints}); label clips of one skeleton"
+            )
+    by_label = _label_frames(exemplars)
+    first = pose_features(exemplars[0][0])
+    ref = first.reference_rotations
+    feats: list[PoseFeatures] = [first] + [
+        pose_features(m, reference_rotations=ref) for m, _ in exemplars[1:]
+    ]
+    target = pose_features(clip, reference_rotations=ref)
+    to_clip = [frame_distance_matrix(f, target, nu=nu) for f in feats]
+    out: list[Keyframe] = []
+    for label, frames in by_label.items():
+        d = np.min([to_clip[i][f] for i, f in frames], axis=0)
+        # How far apart the exemplars' own instances of this label are: the tolerance.
+        spread = 0.0
+        gaps = []
+        if len(frames) > 1:
+            for a, (i, f) in enumerate(frames):
+                others = [
+                    frame_distance_matrix(feats[i], feats[j], nu=nu)[f, g]
+                    for b, (j, g) in enumerate(frames)
+                    if b != a
+                ]
+                spread = max(spread, min(others))
+            for i in {i for i, _ in frames}:
+                mine = sorted(f for j, f in frames if j == i)
+                gaps += list(np.diff(mine))
+        if spread <= 0.0:
+            spread = float(np.percentile(d, 5.0))
+        min_gap = int(0.5 * np.median(gaps)) if gaps else round(MIN_GAP_S * clip.fps)
+        peaks, _ = find_peaks(-d, height=-accept * spread, distance=max(1, min_gap))
+        # find_peaks skips the ends; a clip may open or close on a keyframe.
+        for end in (0, clip.n_frames - 1):
+            if d[end] <= accept * spread and all(abs(end - p) >= min_gap for p in peaks):
+                peaks = np.append(peaks, end)
+        out += [Keyframe(int(p), label) for p in peaks]
+    return sorted(out)
