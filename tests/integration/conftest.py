@@ -43,6 +43,13 @@ def wait_for(predicate: object, *, timeout: float, what: str, interval: float = 
     raise AssertionError(f"timed out after {timeout}s waiting for {what}")
 
 
+def stop_group(proc: subprocess.Popen[bytes]) -> None:
+    """SIGKILL whatever is left of ``proc``'s process group (it was started in a session of its own)."""
+    with contextlib.suppress(ProcessLookupError):
+        os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+
+
 @dataclass
 class Stack:
     env: dict[str, str]
@@ -121,12 +128,12 @@ class Stack:
     def stop(self) -> None:
         for proc in [*self.workers, *([self.api] if self.api else [])]:
             if proc.poll() is None:
-                os.killpg(proc.pid, signal.SIGTERM)
-                try:
-                    proc.wait(timeout=15)
-                except subprocess.TimeoutExpired:
-                    os.killpg(proc.pid, signal.SIGKILL)
-                    proc.wait()
+                # SIGTERM to the main process only, as `docker stop` does: Celery then stops its
+                # own pool (a pool process signalled directly can wedge the warm shutdown).
+                proc.terminate()
+                with contextlib.suppress(subprocess.TimeoutExpired):
+                    proc.wait(timeout=20)
+            stop_group(proc)
 
 
 @contextlib.contextmanager
@@ -166,20 +173,3 @@ def stack(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Stack]:
         env = service_env(key, port, database_url=database_url, broker_url=redis_url, blob_store="database")
         with launch(env, tmp_path_factory.mktemp("logs"), key, port) as running:
             yield running
-
-
-@pytest.fixture(scope="module")
-def embedded_stack(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Stack]:
-    """``make run``'s shape: SQLite, blobs on disk, Celery over the SQLAlchemy transport."""
-    root = tmp_path_factory.mktemp("embedded")
-    port, key = free_port(), f"it-{secrets.token_hex(16)}"
-    env = service_env(
-        key,
-        port,
-        database_url=f"sqlite:///{root}/motionmodel.sqlite3",
-        broker_url=f"sqla+sqlite:///{root}/broker.sqlite3",
-        blob_store=f"file://{root}/blobs",
-        auto_migrate="true",
-    )
-    with launch(env, root, key, port) as running:
-        yield running
