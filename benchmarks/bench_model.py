@@ -1,0 +1,297 @@
+"""The deformable motion model: training time per stage, synthesis and constraint-solve latency,
+and reconstruction error beside DFKI's morphablegraphs.
+
+Peer: DFKI morphablegraphs (Motion Graphs++ style functional PCA on B-splines plus a GMM) was
+measured on this machine on 16 cycles cut from ``walk/bandai2`` normal walks (two per take):
+train 2.2-4.0 s, one sample 2.7-3.8 ms, 1.08 cm mean joint position error on its own training
+clips (root-relative, 95% variance, 7-10 spatial components); 14 cycles of 7 styles 1.52 cm.
+It is not on PyPI and its time-warp model needs a proprietary library, so it is not re-run here;
+its figures are set beside ours. Re-run in this process as the in-run peer: the same PCA with the
+cycles linearly time-normalised instead of DTW-aligned (what functional PCA without a warp
+model does), scored the same way.
+
+Runs on one core (BLAS threads pinned to 1 before numpy loads).
+
+    python benchmarks/bench_model.py [--repeat N]
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_var] = "1"
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import math  # noqa: E402
+import statistics  # noqa: E402
+import time  # noqa: E402
+from collections.abc import Callable, Sequence  # noqa: E402
+from functools import partial  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from motionmodel.core.motion import Motion  # noqa: E402
+from motionmodel.io.bvh import read_bvh  # noqa: E402
+from motionmodel.model.alignment import sample_rows  # noqa: E402
+from motionmodel.model.constraints import Constraints, solve, suggested_cycles  # noqa: E402
+from motionmodel.model.deformable import DeformableModel  # noqa: E402
+from motionmodel.model.evaluation import _root_relative, error_report  # noqa: E402
+from motionmodel.model.generate import generate  # noqa: E402
+from motionmodel.model.pca import PCA  # noqa: E402
+from motionmodel.model.storage import model_from_bytes, model_to_bytes  # noqa: E402
+from motionmodel.model.synthesis import Piece, synthesize_chain  # noqa: E402
+from motionmodel.model.training import collect_units, mirrored, train_units  # noqa: E402
+from motionmodel.model.units import MotionUnit  # noqa: E402
+
+DATA = Path(os.environ.get("MOTIONMODEL_DATA_DIR", Path(__file__).resolve().parents[2] / "shared" / "data"))
+RESULTS = Path(__file__).resolve().parent / "results"
+PEER = {
+    "name": "DFKI morphablegraphs (reported, not re-run)",
+    "train_s": [2.2, 4.0],
+    "sample_ms": [2.7, 3.8],
+    "train_error_16_cm": 1.08,
+    "train_error_14_styles_cm": 1.52,
+    "spatial_components": [7, 10],
+}
+STYLES = ("active", "elderly", "exhausted", "feminine", "masculine", "normal", "youthful")
+
+
+def _median_ms(fn: Callable[[], object], repeat: int) -> float:
+    fn()
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return 1000.0 * statistics.median(times)
+
+
+def _clips(folder: str) -> list[Motion]:
+    return [read_bvh(f) for f in sorted((DATA / "mocap" / folder).glob("*.bvh"))]
+
+
+def _two_per_take(
+    units: Sequence[MotionUnit], match: Callable[[str], bool], per_take: int = 2
+) -> list[MotionUnit]:
+    out: list[MotionUnit] = []
+    for take in sorted({u.source for u in units if match(u.source)}):
+        out += [u for u in units if u.source == take][1 : 1 + per_take]
+    return out
+
+
+def _is_take(marker: str, source: str) -> bool:
+    return marker in source
+
+
+def _linear_baseline(units: Sequence[MotionUnit], variance: float) -> dict[str, float]:
+    """Training-set and leave-one-take-out error of PCA on linearly time-normalised cycles."""
+    model = train_units(units, variance=1.0, knobs=False)
+    layout, n_ref = model.layout, model.n_ref
+    w = np.tile(layout.weights, n_ref)
+    shapes = []
+    for u in units:
+        poses = layout.encode(u.motions)
+        shapes.append(sample_rows(poses, np.linspace(0.0, len(poses) - 1.0, n_ref)))
+    X = np.stack(shapes).reshape(len(units), -1) * w
+    zero = (np.zeros(2), 0.0)
+
+    def error(rows: np.ndarray, pca: PCA) -> float:
+        rebuilt = pca.inverse_transform(pca.transform(rows))
+        errs = []
+        for a, b in zip(rows, rebuilt, strict=True):
+            ma = layout.decode((a / w).reshape(n_ref, -1), *zero, model.fps)
+            mb = layout.decode((b / w).reshape(n_ref, -1), *zero, model.fps)
+            errs.append(np.linalg.norm(_root_relative(model, ma) - _root_relative(model, mb), axis=-1).mean())
+        return 100.0 * float(np.mean(errs))
+
+    full = PCA(variance).fit(X)
+    out = {"train_at_m_cm": error(X, full), "m": float(full.n_components_)}
+    sources = np.array([u.source for u in units])
+    held = []
+    for take in sorted(set(sources)):
+        pca = PCA(variance).fit(X[sources != take])
+        held += [error(X[sources == take], pca)] * int(np.sum(sources == take))
+    out["loto_at_m_cm"] = float(np.mean(held))
+    return out
+
+
+def bench_training(walk: list[Motion], run: list[Motion]) -> dict[str, Any]:
+    """Per-stage training time on 100+ cycles: all walk and run cycles, mirrored."""
+    out: dict[str, Any] = {}
+    for action, clips in (("walk", walk), ("run", run)):
+        data = clips + mirrored(clips)
+        t = time.perf_counter()
+        units = collect_units(data, action)
+        cut = time.perf_counter() - t
+        t = time.perf_counter()
+        model = train_units(units, action=action)
+        total = time.perf_counter() - t
+        out[action] = {
+            "cycles": len(units),
+            "clips": len(data),
+            "stages_s": {"units": cut, **model.info["timings_s"]},
+            "total_s": cut + total,
+            "m": model.m,
+            "n": model.n,
+        }
+    # Exactly 100 cycles (walk, mirrored), the target's size.
+    units = collect_units(walk + mirrored(walk), "walk")[:100]
+    t = time.perf_counter()
+    model = train_units(units, action="walk")
+    out["walk_100"] = {"cycles": 100, "total_s": time.perf_counter() - t, "stages_s": model.info["timings_s"]}
+    return out
+
+
+def bench_synthesis(model: DeformableModel, repeat: int) -> dict[str, Any]:
+    rng = np.random.default_rng(0)
+    a, b = model.sample(rng)
+    out: dict[str, Any] = {}
+    for cycles in (1, 8):
+        pieces = [Piece(a, b)] * cycles
+        with_feet = _median_ms(partial(synthesize_chain, model, pieces), repeat)
+        raw = _median_ms(partial(synthesize_chain, model, pieces, clean_feet=False), repeat)
+        out[f"{cycles}_cycles"] = {
+            "ms": with_feet,
+            "ms_per_cycle": with_feet / cycles,
+            "ms_without_foot_cleanup": raw,
+        }
+    out["prior_sample_and_one_cycle_ms"] = _median_ms(lambda: generate(model, rng=rng, cycles=1), repeat)
+    out["knob_request_one_cycle_ms"] = _median_ms(
+        lambda: generate(model, knobs={"speed": 1.2}, cycles=1), repeat
+    )
+    data = model_to_bytes(model)
+    out["model_bytes"] = len(data)
+    out["model_load_ms"] = _median_ms(lambda: model_from_bytes(data), repeat)
+    return out
+
+
+def bench_constraints(model: DeformableModel) -> dict[str, Any]:
+    rng = np.random.default_rng(1)
+    times, errors, cycles = [], [], []
+    for bearing in range(0, 360, 30):
+        d = 3.0 + 5.0 * rng.random()
+        target = (d * math.sin(math.radians(bearing)), d * math.cos(math.radians(bearing)))
+        n = suggested_cycles(model, target)
+        solve(model, ["cycle"] * n, Constraints(end_position=target))  # warm
+        t = time.perf_counter()
+        sol = solve(model, ["cycle"] * n, Constraints(end_position=target))
+        times.append(1000.0 * (time.perf_counter() - t))
+        errors.append(sol.errors["end_position_m"])
+        cycles.append(n)
+    return {
+        "targets": len(times),
+        "cycles": cycles,
+        "solve_ms_median": statistics.median(times),
+        "solve_ms_max": max(times),
+        "end_error_cm_max": 100.0 * max(errors),
+    }
+
+
+def bench_peer_sets(walk_units: list[MotionUnit], repeat: int) -> dict[str, Any]:
+    """Our figures the way the peer was scored, on its two sets, and the linear baseline."""
+    sets = {
+        "16_normal": _two_per_take(walk_units, lambda s: "_walk_normal_" in s),
+        "14_styles": [
+            u for style in STYLES for u in _two_per_take(walk_units, partial(_is_take, f"_walk_{style}_001"))
+        ],
+    }
+    out: dict[str, Any] = {}
+    for name, units in sets.items():
+        t = time.perf_counter()
+        model = train_units(units, variance=0.95)
+        train_s = time.perf_counter() - t
+        rng = np.random.default_rng(0)
+        report = error_report(units, variance=0.95)
+        out[name] = {
+            "cycles": len(units),
+            "takes": report["takes"],
+            "train_s": train_s,
+            "sample_ms": _median_ms(partial(generate, model, rng=rng, cycles=1), repeat),
+            "m": report["m"],
+            "n": report["n"],
+            "errors_cm": {"train": report["train"], "leave_one_take_out": report["leave_one_take_out"]},
+            "linear_time_baseline": _linear_baseline(units, 0.95),
+        }
+    return out
+
+
+def _markdown(result: dict[str, Any]) -> str:
+    tr, sy, co, ps = result["training"], result["synthesis"], result["constraints"], result["peer_sets"]
+    lines = [
+        "# bench_model",
+        "",
+        "One core. Medians. Peer figures are DFKI morphablegraphs' as measured here before (not re-run).",
+        "",
+        "| what | ours | target / peer |",
+        "|---|---|---|",
+    ]
+    for action in ("walk", "run"):
+        t = tr[action]
+        stages = ", ".join(f"{k} {v:.2f}" for k, v in t["stages_s"].items())
+        lines.append(
+            f"| train {action}, {t['cycles']} cycles (mirrored) | {t['total_s']:.2f} s ({stages}) "
+            "| 100 cycles < 10 s |"
+        )
+    lines.append(f"| train walk, 100 cycles | {tr['walk_100']['total_s']:.2f} s | < 10 s |")
+    for k in ("1_cycles", "8_cycles"):
+        s = sy[k]
+        lines.append(
+            f"| synthesis {k.replace('_', ' ')} | {s['ms']:.2f} ms ({s['ms_per_cycle']:.2f} ms/cycle; "
+            f"{s['ms_without_foot_cleanup']:.2f} ms without foot clean-up) | < 1 ms per cycle |"
+        )
+    lines.append(
+        f"| constraint solve, end point 3-8 m | median {co['solve_ms_median']:.1f} ms, "
+        f"max {co['solve_ms_max']:.1f} ms, "
+        f"end error max {co['end_error_cm_max']:.3f} cm | < 100 ms |"
+    )
+    lines.append(
+        f"| model file | {sy['model_bytes'] / 1024:.0f} KiB, loads in {sy['model_load_ms']:.2f} ms | ms |"
+    )
+    for name, peer_err in (
+        ("16_normal", PEER["train_error_16_cm"]),
+        ("14_styles", PEER["train_error_14_styles_cm"]),
+    ):
+        p = ps[name]
+        e = p["errors_cm"]
+        base = p["linear_time_baseline"]
+        lines.append(
+            f"| {p['cycles']} cycles ({name}): train {p['train_s']:.2f} s, sample {p['sample_ms']:.2f} ms, "
+            f"m={p['m']}, n={p['n']} | training-set {e['train']['at_m']['aligned_cm']:.2f} cm at m "
+            f"(0 with all); leave-one-take-out {e['leave_one_take_out']['at_m']['aligned_cm']:.2f} cm at m, "
+            f"{e['leave_one_take_out']['all']['aligned_cm']:.2f} cm with all "
+            f"| DFKI {peer_err} cm training-set "
+            f"(train 2.2-4.0 s, sample 2.7-3.8 ms); linear-time PCA here {base['train_at_m_cm']:.2f} cm "
+            f"training-set, {base['loto_at_m_cm']:.2f} cm leave-one-take-out (m={base['m']:.0f}) |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=30)
+    args = parser.parse_args(argv)
+    walk, run = _clips("walk/bandai2"), _clips("run/bandai2")
+    training = bench_training(walk, run)
+    walk_units = collect_units(walk, "walk")
+    model = train_units(walk_units, action="walk")
+    result = {
+        "peer": PEER,
+        "training": training,
+        "synthesis": bench_synthesis(model, args.repeat),
+        "constraints": bench_constraints(model),
+        "peer_sets": bench_peer_sets(walk_units, args.repeat),
+    }
+    RESULTS.mkdir(exist_ok=True)
+    (RESULTS / "bench_model.json").write_text(json.dumps(result, indent=2, default=float))
+    md = _markdown(result)
+    (RESULTS / "bench_model.md").write_text(md)
+    print(md)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
