@@ -174,7 +174,10 @@ def _add_character(
     # The nodes' own transforms hold the first frame, so a viewer that does not play the
     # animation still shows the character standing where it starts (a BVH rest pose can be
     # anything: the Bandai one lies along x). The bind pose stays the rest pose (see the IBMs).
-    start = motion.local_translations()[0] if motion.n_frames else sk.offsets
+    start = sk.offsets.copy()
+    start[0] = motion.root_pos[0]
+    for j, values in motion.joint_translations.items():
+        start[j] = values[0]
     first_rotations = motion.rotations[0] / np.linalg.norm(motion.rotations[0], axis=-1, keepdims=True)
     for j in range(sk.n_joints):
         node: dict[str, Any] = {"name": sk.names[j]}
