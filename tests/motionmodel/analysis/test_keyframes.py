@@ -15,6 +15,7 @@ from motionmodel.analysis.keyframes import (
     detect_keyframes,
     foot_plants,
     jump_apexes,
+    squat_bottoms,
     step_count,
 )
 from tests.motionmodel.analysis.clips import FAMILY_CLIPS, clip
@@ -24,7 +25,7 @@ LABELS = {
     for side in ("left", "right")
     for point in ("heel", "toe")
     for event in ("strike", "off")
-} | {"jump_apex"}
+} | {"jump_apex", "squat_bottom"}
 
 
 def test_step_count_of_a_bandai_walk_matches_a_hand_count() -> None:
@@ -148,6 +149,39 @@ def test_jump_apexes_of_the_playground_jumps_match_a_hand_count() -> None:
 def test_running_flights_are_not_jumps(relative: str) -> None:
     m = clip(relative)
     assert jump_apexes(m, detect_contacts(m)) == []
+
+
+@pytest.mark.parametrize(
+    ("relative", "by_hand"),
+    [
+        # Pelvis heights printed every 0.2 s: 79 cm falling to 46 at frame ~75, then from 95
+        # to 47 at ~330 and to 50 at ~570 (125 fps); the clip starts mid-descent.
+        ("misc/squat/down_1Char00_neuron.bvh", [75, 330, 570]),
+        # Six times bend over and scoop up: the pelvis from 111 cm to 60-66 cm at frames ~72,
+        # ~240, ~396, ~564, ~732, ~888 (60 fps).
+        ("misc/pickup/002_06_iclone.bvh", [72, 240, 396, 564, 732, 888]),
+    ],
+)
+def test_squat_bottoms_match_a_hand_count(relative: str, by_hand: list[int]) -> None:
+    m = clip(relative)
+    bottoms = [k.frame for k in detect_keyframes(m) if k.label == "squat_bottom"]
+    assert len(bottoms) == len(by_hand)
+    assert np.abs(np.array(bottoms) - by_hand).max() <= 0.2 * m.fps
+
+
+@pytest.mark.parametrize(
+    "relative",
+    [
+        "jump/cmu/01_01_cgspeed.bvh",
+        "jump/xia/neutral_16_000.bvh",
+        "walk/bandai2/dataset-2_walk_elderly_001.bvh",
+        "run/bandai2/dataset-2_run_normal_001.bvh",
+        "misc/bow/dataset-1_bow_normal_001.bvh",
+    ],
+)
+def test_no_squats_in_jumps_walks_runs_and_bows(relative: str) -> None:
+    m = clip(relative)
+    assert squat_bottoms(m, detect_contacts(m)) == []
 
 
 def test_keyframe_is_a_frozen_ordered_value() -> None:

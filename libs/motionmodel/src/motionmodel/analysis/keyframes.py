@@ -2,7 +2,7 @@
 
 Labels are ``{side}_{point}_{event}``: ``left_heel_strike`` (the heel lands),
 ``left_heel_off``, ``left_toe_strike``, ``left_toe_off`` (the toe leaves, the foot is in the
-air), and ``jump_apex`` (METHOD.md section 3).
+air), and two semantic keyframes (METHOD.md section 3): ``jump_apex`` and ``squat_bottom``.
 """
 
 from __future__ import annotations
@@ -79,8 +79,37 @@ def jump_apexes(
     return apexes
 
 
+def squat_bottoms(
+    motion: Motion,
+    contacts: Mapping[str, FootContact],
+    *,
+    min_drop: float = 0.25,
+    pelvis_heights: np.ndarray | None = None,
+) -> list[int]:
+    """Frames of the pelvis's lowest point in each squat or crouch.
+
+    A squat is a stretch in which a foot is down and the pelvis is more than ``min_drop``
+    metres below its standing height (the 90th percentile of its height while a foot is
+    down), going down and coming back up within the clip. In the shared clips squats and
+    pick-ups drop the pelvis 35-50 cm (the mocapbank clip squats on one leg), walking a few
+    centimetres and most crouches before a jump about 20 cm; a deep one (iClone 02_04,
+    34 cm) counts as a squat.
+    """
+    height = pelvis_transforms(motion)[0][:, 1] if pelvis_heights is None else pelvis_heights
+    down = np.logical_or.reduce([contacts[s].planted for s in SIDES])
+    if not down.any():
+        return []
+    standing = float(np.percentile(height[down], 90.0))
+    bottoms = []
+    for a, b in contact_intervals(height < standing - min_drop):
+        # Only whole squats: a clip that ends (or starts) crouched has not shown its bottom.
+        if a > 0 and b < motion.n_frames and down[a:b].any():
+            bottoms.append(a + int(np.argmin(height[a:b])))
+    return bottoms
+
+
 def detect_keyframes(motion: Motion, contacts: Mapping[str, FootContact] | None = None) -> list[Keyframe]:
-    """Contact keyframes and jump apexes of a clip, sorted by frame.
+    """Contact keyframes, jump apexes and squat bottoms of a clip, sorted by frame.
 
     Parameters
     ----------
@@ -93,7 +122,9 @@ def detect_keyframes(motion: Motion, contacts: Mapping[str, FootContact] | None 
     """
     contacts = detect_contacts(motion) if contacts is None else contacts
     keys = contact_keyframes(contacts)
-    keys += [Keyframe(f, "jump_apex") for f in jump_apexes(motion, contacts)]
+    height = pelvis_transforms(motion)[0][:, 1]
+    keys += [Keyframe(f, "jump_apex") for f in jump_apexes(motion, contacts, pelvis_heights=height)]
+    keys += [Keyframe(f, "squat_bottom") for f in squat_bottoms(motion, contacts, pelvis_heights=height)]
     return sorted(keys)
 
 
