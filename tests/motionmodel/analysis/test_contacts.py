@@ -33,6 +33,32 @@ def test_find_feet_on_every_family(family: str) -> None:
         assert (None if found_toe is None else sk.names[found_toe]) == t
 
 
+@pytest.mark.parametrize(
+    ("left_leg", "right_leg"),
+    [
+        (("Bip01 L Thigh", "Bip01 L Calf", "Bip01 L Foot", "Bip01 L Toe0"), None),  # 3ds Max Biped
+        (("thigh.L", "shin.L", "foot.L", "toe.L"), None),  # Blender Rigify
+        (("L_Hip", "L_Knee", "L_Ankle", "L_Toe"), None),
+        (
+            ("LeftUpLeg", "LeftLeg", "LeftFoot", "LeftToe_End"),
+            ("RightUpLeg", "RightLeg", "RightFoot", "RightToe_End"),
+        ),
+    ],
+)
+def test_find_feet_on_other_rig_names(left_leg: tuple[str, ...], right_leg: tuple[str, ...] | None) -> None:
+    def twin(name: str) -> str:
+        return name.replace(" L ", " R ").replace(".L", ".R").replace("L_", "R_")
+
+    right = right_leg or tuple(twin(n) for n in left_leg)
+    names = ["pelvis", *left_leg, *right]
+    sk = skeleton_from_parents(names, [-1, 0, 1, 2, 3, 0, 5, 6, 7], np.ones((9, 3)))
+    feet = ct.find_feet(sk)
+    assert sk.names[feet["left"].heel] == left_leg[2] and sk.names[feet["right"].heel] == right[2]
+    expected_toe = None if left_leg[3].endswith("_End") else left_leg[3]
+    found = feet["left"].toe
+    assert (None if found is None else sk.names[found]) == expected_toe
+
+
 def test_find_feet_overrides() -> None:
     sk = clip(FAMILY_CLIPS["bandai"][0]).skeleton
     feet = ct.find_feet(sk, {"left": ("LowerLeg_L", None), "right": ct.FootJoints(sk.index("Foot_R"))})
