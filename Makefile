@@ -34,6 +34,9 @@ format: setup
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(RUN)/python $$b || exit 1; done
 
+figures: setup
+	$(RUN)/python scripts/figures.py --out benchmarks/results/figures
+
 clean:
 	rm -rf $(VENV) $(TOOLS) node_modules
 

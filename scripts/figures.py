@@ -1,0 +1,133 @@
+"""Figures of the walk and run models: explained-variance curves and a sweep of every knob.
+
+Trains on ``walk/bandai2`` and ``run/bandai2`` and writes PNGs:
+
+- ``variance_<action>.png``: cumulative explained variance of the geometry and timing PCA, with
+  the 95% line and m, n marked;
+- ``knob_<action>_<knob>.png``: the knob swept across its training range: asked against measured
+  (``analysis.measurements.measure`` on a four-cycle chain), and side views of the pose at the
+  unit's step split for five values.
+
+    python scripts/figures.py [--out benchmarks/results/figures]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+
+from motionmodel.analysis.measurements import measure
+from motionmodel.core.kinematics import forward_kinematics
+from motionmodel.io.bvh import read_bvh
+from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.generate import generate
+from motionmodel.model.training import train_model
+
+DATA = Path(os.environ.get("MOTIONMODEL_DATA_DIR", Path(__file__).resolve().parents[2] / "shared" / "data"))
+MEASURED = {
+    "speed": "speed_mps",
+    "stride": "stride_length_m",
+    "cadence": "cadence_spm",
+    "duration": None,
+    "arm_swing": "arm_swing_deg",
+    "turn": "turn_angle_deg",
+    "root_height_range": "root_height_range_m",
+}
+
+
+def variance_figure(model: DeformableModel, path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for sub, label, n in ((model.geometry, "geometry", model.m), (model.timing, "timing", model.n)):
+        curve = np.cumsum(sub.variance_ratio)
+        line = ax.plot(np.arange(1, len(curve) + 1), curve, marker=".", label=f"{label} ({n} at 95%)")[0]
+        ax.axvline(n, color=line.get_color(), ls=":", lw=1)
+    ax.axhline(0.95, color="grey", ls="--", lw=1)
+    ax.set_xlabel("components")
+    ax.set_ylabel("explained variance (cumulative)")
+    ax.set_title(f"{model.action}: {model.info.get('units', '?')} cycles")
+    ax.set_xlim(0, min(40, len(model.geometry.variance_ratio)) + 1)
+    ax.set_ylim(0.0, 1.02)
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _chain_value(model: DeformableModel, knob: str, value: float) -> tuple[float, np.ndarray]:
+    """Measured value of a four-cycle chain at the knob value, and the split-frame pose (J, 3)."""
+    result = generate(model, knobs={knob: value}, cycles=4)
+    motion = result.motions[0]
+    ms = measure(motion)
+    field = MEASURED.get(knob)
+    if knob == "duration":
+        got = motion.duration / 4.0
+    elif knob == "turn":
+        got = ms.turn_angle_deg / 4.0
+    else:
+        got = float(getattr(ms, field)) if field else float("nan")
+    cycle = round(model.warp(result.pieces[0].beta)[model.split_frame or 0])
+    pos = forward_kinematics(motion[cycle : cycle + 1])[0]
+    return got, pos - pos[motion.skeleton.pelvis] * np.array([1.0, 0.0, 1.0])
+
+
+def knob_figure(model: DeformableModel, knob: str, path: Path) -> None:
+    lo, hi = model.knobs.training_range(knob)
+    if knob == "turn":
+        lo, hi = -45.0, 45.0
+    values = np.linspace(lo, hi, 5)
+    results = [_chain_value(model, knob, float(v)) for v in values]
+    fig, (ax, ay) = plt.subplots(1, 2, figsize=(11, 4), gridspec_kw={"width_ratios": [1, 2]})
+    ax.plot(values, [r[0] for r in results], "o-", label="measured")
+    ax.plot(values, values, "k--", lw=1, label="asked")
+    ax.set_xlabel(f"{knob} asked")
+    ax.set_ylabel(f"{knob} measured" + (" (per cycle)" if knob in ("duration", "turn") else ""))
+    r2 = model.knobs.r2[model.knobs.index(knob)]
+    ax.set_title(f"{model.action}: {knob} (R^2 {r2:.2f})")
+    ax.legend()
+    skeleton = model.layout.characters[0].skeleton
+    body = set(model.layout.characters[0].free_joints.tolist())
+    for k, (value, (_, pose)) in enumerate(zip(values, results, strict=True)):
+        shift = 1.2 * k
+        for j, p in enumerate(skeleton.parents):
+            if j in body:  # bones of the body only, not the fixed link above the pelvis
+                ay.plot(
+                    [pose[p, 2] + shift, pose[j, 2] + shift], [pose[p, 1], pose[j, 1]], color=f"C{k}", lw=1.5
+                )
+        ay.text(shift, -0.1, f"{value:.3g}", ha="center", fontsize=8)
+    ay.set_aspect("equal")
+    ay.set_axis_off()
+    ay.set_title("side view at the step split (forward to the right)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--out",
+        default="benchmarks/results/figures",
+        help="folder for the PNGs (default benchmarks/results/figures)",
+    )
+    args = parser.parse_args()
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for action in ("walk", "run"):
+        clips = [read_bvh(f) for f in sorted((DATA / "mocap" / action / "bandai2").glob("*.bvh"))]
+        model = train_model(clips, action=action)
+        variance_figure(model, out / f"variance_{action}.png")
+        for knob in model.knobs.names:
+            knob_figure(model, knob, out / f"knob_{action}_{knob}.png")
+        print(f"{action}: wrote {out}/variance_{action}.png and {len(model.knobs.names)} knob sweeps")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
