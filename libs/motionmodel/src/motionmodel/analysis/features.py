@@ -40,9 +40,9 @@ from motionmodel.core.skeleton import Skeleton
 from motionmodel.errors import MotionShapeError
 
 DEFAULT_NU = 0.01
-"""Weight of velocity differences against position differences, seconds squared: joint
-angles of a walk differ by a few tenths of a radian between poses and move at a few radians per
-second, so 0.01 s^2 puts the two terms on a par."""
+"""Weight of velocity differences against pose differences, seconds squared. Over all frame
+pairs of a Bandai and a CMU walk the median of the joint-rotation d_pos is 0.016 s^2 times the
+median d_vel, so 0.01 s^2 gives the velocity term a little over half the pose term's weight."""
 
 
 @dataclass(frozen=True, eq=False)
