@@ -41,8 +41,8 @@ class OfflineConfig:
 
     max_gap: int = 20
     max_link_distance: float = 1.0
-    appearance_weight: float = 0.5
-    max_appearance: float = 0.5
+    appearance_weight: float = 2.0
+    max_appearance: float = 0.25
     min_length: int = 5
     min_mean_score: float = 0.3
     smooth_sigma: float = 1.0

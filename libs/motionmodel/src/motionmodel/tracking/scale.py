@@ -68,7 +68,10 @@ def fit_person_scale(boxes: np.ndarray, *, min_samples: int = 20) -> PersonScale
         )
     feet = boxes[:, 1] + boxes[:, 3]
     h = boxes[:, 3]
-    if np.ptp(feet) < 1.0:
+    # With feet on a narrow band of rows (a side view) the slope is not identifiable and a
+    # line through the noise would be wild: use one height for all rows instead.
+    spread = float(np.percentile(feet, 90) - np.percentile(feet, 10))
+    if spread < 0.5 * float(np.median(h)):
         slope, intercept = 0.0, float(np.median(h))
     else:
         res = stats.theilslopes(h, feet)

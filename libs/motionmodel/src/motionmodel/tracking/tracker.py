@@ -42,8 +42,11 @@ class TrackerConfig:
     low_score: float = 0.1
     min_iou: float = 0.2
     min_iou_low: float = 0.3
-    appearance_weight: float = 0.5
-    max_appearance: float = 0.6
+    # Same-person distances between frames stay under about 0.23 (99th percentile, PETS09 and
+    # TUD-Campus ground truth) while different people are 0.3 apart at the median: appearance
+    # gates at 0.25 and outweighs small differences of overlap.
+    appearance_weight: float = 2.0
+    max_appearance: float = 0.25
     n_init: int = 3
     max_age: int = 15
     appearance_momentum: float = 0.9

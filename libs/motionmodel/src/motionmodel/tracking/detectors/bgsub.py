@@ -106,7 +106,9 @@ class BackgroundSubtractionDetector:
         """Start the background model from the per-pixel median of sample frames.
 
         The median of frames spread over the video is the empty scene wherever people keep
-        moving, so people in the first frame do not leave "ghost" detections behind.
+        moving, so people in the first frame do not leave "ghost" detections behind. The same
+        frames, compared with the plate (without learning), give the first person-size samples,
+        so the scale is known from the first frame on.
         """
         if not frames:
             return
@@ -114,6 +116,16 @@ class BackgroundSubtractionDetector:
         plate = np.median(stack, axis=0).astype(np.uint8)
         self._subtractor = self._make_subtractor()
         self._subtractor.apply(plate, learningRate=1.0)
+        self._learning_rate = 0.0
+        for frame in frames:
+            fg = self.foreground(frame)
+            _, _, stats, _ = cv2.connectedComponentsWithStats(fg, connectivity=8)
+            for x, y, w, h, area in stats[1:]:
+                if area >= self.min_area * self.work_scale**2:
+                    self._maybe_sample(
+                        np.array([x, y, w, h], dtype=np.float64), int(area), fg.shape[1], fg.shape[0]
+                    )
+        self._maybe_refit(min_samples=min(self.learn_after, 12))
         # A young model learns at 1/frames-seen and would swallow the first people it sees;
         # after the plate it learns at the steady rate from the start.
         self._learning_rate = 1.0 / self.history
@@ -167,20 +179,23 @@ class BackgroundSubtractionDetector:
         x, y, w, h = box
         if x <= 1 or y <= 1 or x + w >= w_img - 1 or y + h >= h_img - 1:
             return
-        if not 1.8 <= h / max(w, 1.0) <= 4.5 or area < 0.45 * w * h:
+        if not 1.8 <= h / max(w, 1.0) <= 4.5 or area < 0.45 * w * h or h < self.min_person_height * h_img:
             return
-        if self.scale_ is not None and not 0.7 < h / float(self.scale_.height_at(y + h)) < 1.4:
-            return
+        if self.scale_ is not None:
+            expected = float(self.scale_.height_at((y + h) / self.work_scale)) * self.work_scale
+            if not 0.7 < h / expected < 1.4:
+                return
         self._samples.append(box / self.work_scale)
         self._since_fit += 1
 
-    def _maybe_refit(self) -> None:
-        if self._fixed_scale or len(self._samples) < self.learn_after:
+    def _maybe_refit(self, min_samples: int | None = None) -> None:
+        need = self.learn_after if min_samples is None else min_samples
+        if self._fixed_scale or len(self._samples) < need:
             return
         if self.scale_ is not None and self._since_fit < 200:
             return
         try:
-            self.scale_ = fit_person_scale(np.stack(list(self._samples)), min_samples=self.learn_after)
+            self.scale_ = fit_person_scale(np.stack(list(self._samples)), min_samples=need)
             self._since_fit = 0
             log.debug("person scale learnt from %d blobs: %s", len(self._samples), self.scale_)
         except TrackingError:

@@ -19,7 +19,10 @@ class HOGDetector:
     Parameters
     ----------
     upscale : resize factor applied to the frame first, so that people come out near 96 px tall
-        (people smaller than 128 px / upscale cannot be found at all).
+        (people smaller than 128 px / upscale cannot be found at all). ``None`` learns it from the
+        video: the first frames are searched at ``probe_upscale`` over the whole pyramid, and the
+        factor is then set so the smaller people found (20th percentile) are 128 px tall (at the
+        bare 96 px minimum, TUD-Campus' people were found less often).
     hit_threshold : SVM margin a window needs (OpenCV's ``hitThreshold``).
     win_stride : window step, pixels at the resized size.
     pyramid_scale : step between pyramid levels.
@@ -33,16 +36,22 @@ class HOGDetector:
     def __init__(
         self,
         *,
-        upscale: float = 2.0,
+        upscale: float | None = None,
+        probe_upscale: float = 2.0,
+        probe_frames: int = 3,
         hit_threshold: float = 0.0,
         win_stride: int = 8,
         pyramid_scale: float = 1.05,
         nms_iou: float = 0.4,
         box_shrink: tuple[float, float] = (0.55, 0.8),
     ) -> None:
-        if not upscale > 0:
+        if upscale is not None and not upscale > 0:
             raise TrackingError(f"upscale must be positive, got {upscale}")
         self.upscale = upscale
+        self.probe_upscale = probe_upscale
+        self.probe_frames = probe_frames
+        self._probe_heights: list[np.ndarray] = []
+        self._probed = 0
         self.hit_threshold = hit_threshold
         self.win_stride = win_stride
         self.pyramid_scale = pyramid_scale
@@ -57,7 +66,18 @@ class HOGDetector:
 
     def detect(self, frame: np.ndarray) -> Detections:
         frame = check_frame(frame)
-        return self.detect_region(frame, (0, 0, frame.shape[1], frame.shape[0]), self.upscale)
+        whole = (0, 0, frame.shape[1], frame.shape[0])
+        if self.upscale is not None:
+            return self.detect_region(frame, whole, self.upscale)
+        found = self.detect_region(frame, whole, self.probe_upscale)
+        self._probed += 1
+        if len(found):
+            self._probe_heights.append(found.boxes[:, 3])
+        if self._probed >= self.probe_frames:
+            heights = np.concatenate(self._probe_heights) if self._probe_heights else np.zeros(0)
+            small = float(np.percentile(heights, 20)) if heights.size else 128.0 / self.probe_upscale
+            self.upscale = float(np.clip(128.0 / small, 0.3, self.probe_upscale))
+        return found
 
     def detect_region(
         self,
