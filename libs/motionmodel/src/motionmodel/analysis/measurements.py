@@ -1,7 +1,7 @@
 """Gait and quality measurements of a clip: speed, stride, cadence, arm swing, turn, skating.
 
-One forward-kinematics pass feeds everything, so measuring a 2752-frame clip costs a few
-milliseconds.
+One forward-kinematics pass feeds everything: measuring the 2752-frame CMU 01_01 takes about
+11 ms on one core.
 """
 
 from __future__ import annotations
@@ -48,8 +48,11 @@ class Measurements:
     ----------
     frames, fps, duration_s : size and length (seconds from first to last frame)
     speed_mps : typical speed, the median over frames of the pelvis's ground-plane speed (m/s);
-        robust to the start and stop of a take
-    mean_speed_mps : ground-plane path length of the pelvis over the duration (m/s)
+        robust to the start and stop of a take. This is the figure SOURCES.md lists (within
+        0.7% on all 49 Bandai walks)
+    mean_speed_mps : ground-plane path length of the pelvis over the duration (m/s); the
+        pelvis sways and takes start and stop, so it overshoots ``speed_mps`` (by up to 8% on
+        the Bandai walks)
     distance_m : that path length (m)
     step_count : foot landings (`keyframes.foot_plants`)
     stride_length_m : median distance between successive footprints of the same foot (m)
