@@ -75,3 +75,11 @@ def test_bad_setting_exits_naming_the_variable(monkeypatch: pytest.MonkeyPatch) 
     message = str(info.value)
     assert "MOTIONMODEL_PORT" in message and "MOTIONMODEL_BLOB_STORE" in message
     assert "file://<directory> or database" in message
+
+
+def test_unknown_route_and_method_are_problems(api: Api) -> None:
+    missing = api.client.get("/v1/nothing-here", headers=api.auth())
+    assert missing.status_code == 404 and missing.headers["content-type"] == "application/problem+json"
+    assert missing.json()["type"] == "/problems/not-found"
+    wrong = api.client.put("/v1/motions", headers=api.auth())
+    assert wrong.status_code == 405 and wrong.json()["type"] == "/problems/method-not-allowed"

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 import sqlalchemy
 from sqlalchemy import text
 
+from motionstore.models import Tenant
+from motionstore.repositories import TenantRepository
 from tests.api.conftest import Api
 
 
@@ -76,3 +79,30 @@ def _zip(path: Path) -> bytes:
     with zipfile.ZipFile(buffer, "w") as archive:
         archive.write(path, path.name)
     return buffer.getvalue()
+
+
+def test_bootstrap_race_between_replicas(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Two replicas starting together: the second one's insert loses, it re-reads and succeeds."""
+    from motionapi.services import tenants
+    from motionstore.db import Base, make_engine, make_sessionmaker
+
+    engine = make_engine(f"sqlite:///{tmp_path / 'race.sqlite3'}")
+    Base.metadata.create_all(engine)
+    sessions = make_sessionmaker(engine)
+    original = TenantRepository.by_name
+    stale_reads: list[str] = []
+
+    def stale_by_name(self: TenantRepository, name: str) -> Tenant | None:
+        # The second replica looked before the first committed: its first read finds nothing.
+        if not stale_reads:
+            stale_reads.append(name)
+            return None
+        return original(self, name)
+
+    with sessions() as first, sessions() as second:
+        tenants.ensure_bootstrap_key(session=first, plaintext="shared-key")
+        monkeypatch.setattr(TenantRepository, "by_name", stale_by_name)
+        tenant = tenants.ensure_bootstrap_key(session=second, plaintext="shared-key")
+        assert stale_reads == ["default"] and tenant.name == "default"
+        assert TenantRepository(second).authenticate("shared-key") == tenant
+    engine.dispose()

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from motionstore import keys
+from motionstore.errors import Conflict
 from motionstore.models import Tenant
 from motionstore.repositories import TenantRepository
 
@@ -28,10 +30,18 @@ def create_key(*, session: Session, tenant_name: str, key_name: str = "") -> str
 
 
 def ensure_bootstrap_key(*, session: Session, plaintext: str) -> Tenant:
-    """Tenant ``default`` holding ``plaintext`` as a key (idempotent: safe at every start)."""
-    repo = TenantRepository(session)
-    tenant = repo.by_name(DEFAULT_TENANT) or repo.create(DEFAULT_TENANT)
-    if repo.authenticate(plaintext) is None:
-        repo.add_key(tenant, keys.key_from_plaintext(plaintext), name="bootstrap")
-    session.commit()
-    return tenant
+    """Tenant ``default`` holding ``plaintext`` as a key (idempotent: safe at every start, and
+    when several API replicas start at once: the loser of the insert race re-reads)."""
+    for attempt in range(2):
+        repo = TenantRepository(session)
+        try:
+            tenant = repo.by_name(DEFAULT_TENANT) or repo.create(DEFAULT_TENANT)
+            if repo.authenticate(plaintext) is None:
+                repo.add_key(tenant, keys.key_from_plaintext(plaintext), name="bootstrap")
+            session.commit()
+            return tenant
+        except (IntegrityError, Conflict):
+            session.rollback()
+            if attempt:
+                raise
+    raise AssertionError("unreachable")
