@@ -114,8 +114,10 @@ def test_cancel_stops_the_import(store: Store, clips: dict[str, bytes]) -> None:
         context.progress = progress  # type: ignore[method-assign]
         return import_motions.run(context)
 
-    assert run(store, job_id, cancel_after_two) == "lost"
+    notified: list[str] = []
+    assert run(store, job_id, cancel_after_two, on_finished=lambda job: notified.append(job.state)) == "lost"
     assert job_row(store, job_id).state == "cancelled"
+    assert notified == ["cancelled"]
     assert len(motion_names(store)) == 2
 
 

@@ -80,7 +80,11 @@ def run_job(
         try:
             result = pipeline(context)
         except JobLost:
-            log.info("job %s was cancelled or re-queued while running", job_id)
+            session.rollback()
+            job = session.get_one(Job, job_id, populate_existing=True)
+            log.info("job %s was %s while running", job_id, job.state)
+            if job.state == jobs.JobState.CANCELLED and on_finished is not None:
+                on_finished(job)  # cancelled under us: the callback still hears that it ended
             return "lost"
         except JobFailed as exc:
             session.rollback()
