@@ -375,3 +375,11 @@ def test_write_then_read_gives_the_same_motion(motion: mm.Motion) -> None:
     np.testing.assert_allclose(forward_kinematics(again), forward_kinematics(motion), atol=1e-6)
     dots = np.abs(np.sum(again.rotations * motion.rotations, axis=-1))
     np.testing.assert_allclose(dots, 1.0, atol=1e-9)
+
+
+def test_a_climber_off_the_ground_is_still_read_as_add(mocap_dir: Path) -> None:
+    """The climb spends much of its time on a structure; sinking counts more than floating."""
+    motion = mm.read_bvh(mocap_dir / "misc/climb/001_14_iclone.bvh")
+    assert motion.skeleton.position_mode == "add"
+    lowest = forward_kinematics(motion)[..., 1].min(axis=1)
+    assert lowest.min() > -0.1

@@ -568,13 +568,15 @@ def _detect_position_mode(
     """Pick the reading that puts the character's lowest point nearest the ground.
 
     The two readings differ only where a joint with position channels has a nonzero OFFSET.
-    Each is scored by how far the lowest joint or end site sits from y = 0, relative to the
-    skeleton's height, over a sample of frames. "replace" wins ties: it is the common reading,
-    and the one under which a file whose channels merely repeat their OFFSETs stays correct.
+    Each is scored by where the lowest joint or end site sits relative to y = 0, in units of
+    the skeleton's height, over a sample of frames. Sinking under the floor costs three times
+    what floating above it does: a climber may stand on a box, no one stands in the ground.
+    "replace" wins unless "add" is clearly better: it is the common reading, and the one under
+    which a file whose channels merely repeat their OFFSETs (Bandai) stays correct.
     """
     if not any(np.any(offsets[j] != 0) for j in positions) or rotations.shape[0] == 0:
         return "replace"
-    frames = np.unique(np.linspace(0, rotations.shape[0] - 1, num=min(rotations.shape[0], 16)).astype(int))
+    frames = np.unique(np.linspace(0, rotations.shape[0] - 1, num=min(rotations.shape[0], 32)).astype(int))
     skeleton = Skeleton(
         tuple(header.names),
         parents,
@@ -594,9 +596,9 @@ def _detect_position_mode(
         probe = Motion(skeleton, 1.0, local[:, 0], rotations[frames])
         ends = end_site_positions(probe, pos, quats)
         points = np.concatenate([pos, ends], axis=1)
-        height = np.median(np.ptp(points[..., 1], axis=1))
-        lowest = np.median(points[..., 1].min(axis=1))
-        scores[mode] = abs(lowest) / max(height, 1e-9)
+        height = max(float(np.median(np.ptp(points[..., 1], axis=1))), 1e-9)
+        lowest = float(np.percentile(points[..., 1].min(axis=1), 10)) / height
+        scores[mode] = 3.0 * max(-lowest, 0.0) + max(lowest, 0.0)
     return "add" if scores["add"] < 0.5 * scores["replace"] and scores["replace"] > 0.1 else "replace"
 
 
