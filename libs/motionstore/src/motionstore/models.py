@@ -153,3 +153,8 @@ class Job(Base):
     started_at: Mapped[dt.datetime | None] = mapped_column(UTCDateTime, nullable=True)
     finished_at: Mapped[dt.datetime | None] = mapped_column(UTCDateTime, nullable=True)
     heartbeat_at: Mapped[dt.datetime | None] = mapped_column(UTCDateTime, nullable=True)
+
+
+# The deformable-model tables live in their own module; importing it here registers them on the
+# same metadata (Alembic and create_all see every table through this module).
+from motionstore import model_tables  # noqa: E402, F401

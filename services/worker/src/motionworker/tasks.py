@@ -7,11 +7,12 @@ from collections.abc import Callable
 
 from celery import Celery
 
+from motionstore.model_tasks import TRAIN_MODEL
 from motionstore.tasks import IMPORT_MOTIONS, REGISTRY
-from motionworker.pipelines import import_motions
+from motionworker.pipelines import import_motions, train_model
 from motionworker.runner import Pipeline
 
-PIPELINES: dict[str, Pipeline] = {IMPORT_MOTIONS.name: import_motions.run}
+PIPELINES: dict[str, Pipeline] = {IMPORT_MOTIONS.name: import_motions.run, TRAIN_MODEL.name: train_model.run}
 
 RunFn = Callable[[uuid.UUID, Pipeline], str]
 

@@ -50,29 +50,9 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=run)
 
 
-def training_report(model: Any, units: Any, variance: float) -> dict[str, Any]:
-    """What `--report` writes (JSON-able)."""
-    from motionmodel.model.evaluation import error_report
-
-    errors = error_report(units, variance=variance)
-    return {
-        "action": model.action,
-        "units": len(units),
-        "takes": len({u.source for u in units}),
-        "m": model.m,
-        "n": model.n,
-        "variance": variance,
-        "geometry_variance_curve": [float(v) for v in model.geometry.variance_ratio.cumsum()],
-        "timing_variance_curve": [float(v) for v in model.timing.variance_ratio.cumsum()],
-        "knobs": model.knobs.describe() if model.knobs is not None else [],
-        "reconstruction_error_cm": errors,
-        "timings_s": model.info.get("timings_s", {}),
-        "reference": model.info.get("reference"),
-    }
-
-
 def run(args: argparse.Namespace) -> int:
     from motionmodel.io.formats import read_motion
+    from motionmodel.model.report import training_report
     from motionmodel.model.storage import save_model
     from motionmodel.model.training import check_clips, collect_units, train_units
 
@@ -88,7 +68,7 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.report:
         logger.info("computing the leave-one-take-out error (one retraining per take)")
-        report = training_report(model, units, args.variance)
+        report = training_report(model, units)
         Path(args.report).write_text(json.dumps(report, indent=2))
         loto = report["reconstruction_error_cm"]["leave_one_take_out"]
         train = report["reconstruction_error_cm"]["train"]["at_m"]

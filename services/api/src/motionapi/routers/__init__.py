@@ -4,9 +4,17 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from motionapi.routers import exports, health, jobs, motions
+from motionapi.routers import exports, health, jobs, models, motions
 
-ROUTERS: tuple[APIRouter, ...] = (health.router, motions.router, exports.router, jobs.router)
+ROUTERS: tuple[APIRouter, ...] = (
+    health.router,
+    motions.router,
+    exports.router,
+    jobs.router,
+    models.router,
+    models.units_router,
+    models.keyframes_router,
+)
 
 TAGS = [
     {
@@ -14,5 +22,9 @@ TAGS = [
         "description": "Motion clips: upload BVH or ASF/AMC, list, download, label, batch-import.",
     },
     {"name": "jobs", "description": "Background work: state, progress, result or error; cancel."},
+    {
+        "name": "models",
+        "description": "Deformable motion models: train (a job), list, report, synthesise BVH; units.",
+    },
     {"name": "operations", "description": "Liveness, readiness and Prometheus metrics."},
 ]

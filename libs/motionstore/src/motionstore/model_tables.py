@@ -1,0 +1,51 @@
+"""Tables of the deformable motion models: trained models (arrays as one blob) and the keyframes
+users label on exemplar motions."""
+
+from __future__ import annotations
+
+import datetime as dt
+import uuid
+from typing import Any
+
+from sqlalchemy import Float, ForeignKey, Index, Integer, LargeBinary, String, Uuid
+from sqlalchemy.orm import Mapped, mapped_column
+
+from motionstore.db import Base, JSONType, UTCDateTime, utcnow
+
+
+class MotionModelRow(Base):
+    """A trained deformable motion model: its report and its arrays (the versioned model file
+    of ``motionmodel.model.storage``, a few hundred kilobytes). ``job_id`` is unique, so a
+    re-delivered training job finds the model it already stored."""
+
+    __tablename__ = "motion_models"
+    __table_args__ = (Index(None, "tenant_id", "created_at"),)
+
+    id: Mapped[uuid.UUID] = mapped_column(Uuid, primary_key=True, default=uuid.uuid4)
+    tenant_id: Mapped[uuid.UUID] = mapped_column(ForeignKey("tenants.id", ondelete="CASCADE"))
+    job_id: Mapped[uuid.UUID | None] = mapped_column(
+        ForeignKey("jobs.id", ondelete="SET NULL"), nullable=True, unique=True
+    )
+    name: Mapped[str] = mapped_column(String(255), default="")
+    action: Mapped[str] = mapped_column(String(50), index=True)
+    variance: Mapped[float] = mapped_column(Float)
+    n_units: Mapped[int] = mapped_column(Integer)
+    m: Mapped[int] = mapped_column(Integer)
+    n: Mapped[int] = mapped_column(Integer)
+    format_version: Mapped[int] = mapped_column(Integer)
+    report: Mapped[dict[str, Any]] = mapped_column(JSONType)
+    data: Mapped[bytes] = mapped_column(LargeBinary, deferred=True)
+    created_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
+
+
+class MotionKeyframes(Base):
+    """Keyframes a user labelled on one motion (exemplars for semi-automatic labelling)."""
+
+    __tablename__ = "motion_keyframes"
+
+    motion_id: Mapped[uuid.UUID] = mapped_column(
+        ForeignKey("motions.id", ondelete="CASCADE"), primary_key=True
+    )
+    tenant_id: Mapped[uuid.UUID] = mapped_column(ForeignKey("tenants.id", ondelete="CASCADE"), index=True)
+    keyframes: Mapped[list[dict[str, Any]]] = mapped_column(JSONType)
+    updated_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow, onupdate=utcnow)

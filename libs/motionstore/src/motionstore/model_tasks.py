@@ -1,0 +1,27 @@
+"""Task contract of model training (see ``motionstore.tasks``): name, kind, params."""
+
+from __future__ import annotations
+
+import uuid
+from typing import Literal
+
+from pydantic import BaseModel, Field
+
+from motionstore.tasks import TaskSpec, register
+
+
+class TrainModelParams(BaseModel):
+    """Which clips to train on (ids, or every motion with a label), the unit's action, the
+    kept variance, and whether to compute the leave-one-take-out error (one retraining per take)."""
+
+    motion_ids: list[uuid.UUID] = Field(default_factory=list)
+    label: str | None = None
+    action: Literal["walk", "run"] = "walk"
+    variance: float = Field(0.95, gt=0.0, le=1.0)
+    name: str = ""
+    leave_one_take_out: bool = False
+
+
+TRAIN_MODEL = register(
+    TaskSpec(name="motionmodel.models.train", kind="models.train", params=TrainModelParams)
+)

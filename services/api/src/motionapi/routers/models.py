@@ -1,0 +1,160 @@
+"""/v1/models (train, list, report, synthesize), /v1/units, /v1/motions/{id}/keyframes."""
+
+from __future__ import annotations
+
+import json
+import uuid
+from typing import Annotated, Literal
+
+from fastapi import APIRouter, Query, Response, status
+
+from motionapi.deps import QueueDep, SessionDep, TenantDep
+from motionapi.routers.openapi import example, problems
+from motionapi.schemas.jobs import JOB_EXAMPLE, JobOut
+from motionapi.schemas.models import (
+    MODEL_EXAMPLE,
+    KeyframesBody,
+    ModelDetail,
+    ModelOut,
+    ModelPage,
+    SynthesizeRequest,
+    TrainRequest,
+    UnitList,
+    UnitOut,
+)
+from motionapi.services import models as service
+
+router = APIRouter(prefix="/v1/models", tags=["models"])
+units_router = APIRouter(prefix="/v1/units", tags=["models"])
+keyframes_router = APIRouter(prefix="/v1/motions", tags=["motions"])
+
+BVH_SAMPLE = "HIERARCHY\nROOT joint_Root\n{\n..."
+
+
+@router.post(
+    "",
+    status_code=status.HTTP_202_ACCEPTED,
+    response_model=JobOut,
+    summary="Train a deformable motion model in the background",
+    responses={
+        **example(202, "the queued training job", {**JOB_EXAMPLE, "kind": "models.train", "state": "queued"}),
+        **problems(401, 422, 503),
+    },
+)
+def start_training(
+    body: TrainRequest, response: Response, session: SessionDep, queue: QueueDep, tenant: TenantDep
+) -> JobOut:
+    """Train on the given motions (or every motion with a label): cut into gait cycles, align
+    by segment-wise DTW, geometry and timing PCA, named knobs. Poll `GET /v1/jobs/{id}` (the
+    `Location` header); its stages are units, layout, alignment, pca, knobs, report, and its
+    result holds the `model_id`."""
+    job = service.start_training(session=session, queue=queue, tenant=tenant, request=body)
+    response.headers["Location"] = f"/v1/jobs/{job.id}"
+    return JobOut.of(job)
+
+
+@router.get(
+    "",
+    response_model=ModelPage,
+    summary="List models",
+    responses={
+        **example(200, "a page of models", {"items": [MODEL_EXAMPLE], "total": 1, "offset": 0, "limit": 50}),
+        **problems(401),
+    },
+)
+def list_models(
+    session: SessionDep,
+    tenant: TenantDep,
+    offset: Annotated[int, Query(ge=0)] = 0,
+    limit: Annotated[int, Query(ge=1, le=500)] = 50,
+    action: Annotated[Literal["walk", "run"] | None, Query(description="only models of this action")] = None,
+) -> ModelPage:
+    """The tenant's trained models, newest first."""
+    page = service.list_models(session=session, tenant=tenant, offset=offset, limit=limit, action=action)
+    return ModelPage(items=[ModelOut.of(r) for r in page.items], total=page.total, offset=offset, limit=limit)
+
+
+@router.get(
+    "/{model_id}",
+    response_model=ModelDetail,
+    summary="Get a model and its training report",
+    responses={
+        **example(200, "the model", {**MODEL_EXAMPLE, "report": {"m": 9, "knobs": []}}),
+        **problems(401, 404),
+    },
+)
+def get_model(model_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> ModelDetail:
+    """The model's summary and report: unit count, m and n, explained-variance curves, knobs
+    with R^2 and training ranges, and the reconstruction error (cm) when computed."""
+    return ModelDetail.of(service.get_model(session=session, tenant=tenant, model_id=model_id))
+
+
+@router.post(
+    "/{model_id}/synthesize",
+    response_class=Response,
+    summary="Synthesise a motion as BVH",
+    responses={**example(200, "the BVH text", BVH_SAMPLE, "application/x-bvh"), **problems(401, 404, 422)},
+)
+def synthesize(
+    model_id: uuid.UUID, body: SynthesizeRequest, session: SessionDep, tenant: TenantDep
+) -> Response:
+    """Synchronously: knobs (`{"speed": 1.2}`), raw `alpha`/`beta`, or a prior draw (`seed`),
+    `cycles` or `steps`, and constraints (`to` [x, z] metres, end `heading` degrees,
+    `duration` seconds). The root starts above `start` facing `start_heading` (default the
+    origin, +Z). Unknown knobs and values outside a knob's range are a 422 naming what is
+    allowed. The header `X-MotionModel-Synthesis` carries frames, pieces, the Mahalanobis
+    distance and constraint errors as JSON."""
+    text, facts = service.synthesize(session=session, tenant=tenant, model_id=model_id, request=body)
+    return Response(
+        content=text,
+        media_type="application/x-bvh",
+        headers={"X-MotionModel-Synthesis": json.dumps(facts, separators=(",", ":"))},
+    )
+
+
+@units_router.get(
+    "",
+    response_model=UnitList,
+    summary="List motion units",
+    responses={
+        **example(
+            200,
+            "the units of the tenant's models",
+            {
+                "items": [
+                    {
+                        "action": "walk",
+                        "label_sequence": ["left_foot_strike"],
+                        "instances": 227,
+                        "takes": 34,
+                        "model_id": MODEL_EXAMPLE["id"],
+                    }
+                ]
+            },
+        ),
+        **problems(401),
+    },
+)
+def list_units(session: SessionDep, tenant: TenantDep) -> UnitList:
+    """Every unit a model was trained on: its action, keyframe-label sequence (for a walk,
+    left foot landing to left foot landing) and how many instances from how many takes."""
+    return UnitList(items=[UnitOut(**u) for u in service.list_units(session=session, tenant=tenant)])
+
+
+@keyframes_router.put(
+    "/{motion_id}/keyframes",
+    response_model=KeyframesBody,
+    summary="Label a motion's keyframes",
+    responses={
+        **example(200, "the stored keyframes", {"keyframes": [{"frame": 31, "label": "left_foot_strike"}]}),
+        **problems(401, 404, 422),
+    },
+)
+def put_keyframes(
+    motion_id: uuid.UUID, body: KeyframesBody, session: SessionDep, tenant: TenantDep
+) -> KeyframesBody:
+    """Replace the motion's labelled keyframes (exemplars for semi-automatic labelling: the
+    same labels are then found on other clips by the Lee et al. frame distance). Frames
+    beyond the clip are a 422."""
+    stored = service.put_keyframes(session=session, tenant=tenant, motion_id=motion_id, body=body)
+    return KeyframesBody.model_validate({"keyframes": stored})

@@ -1,0 +1,156 @@
+"""Bodies of /v1/models, /v1/units and /v1/motions/{id}/keyframes."""
+
+from __future__ import annotations
+
+import datetime as dt
+import uuid
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from motionstore.model_tables import MotionModelRow
+
+MODEL_EXAMPLE: dict[str, Any] = {
+    "id": "0b7c5d4e-1111-4a2b-9c3d-5e6f7a8b9c0d",
+    "name": "walk model",
+    "action": "walk",
+    "variance": 0.95,
+    "units": 227,
+    "m": 9,
+    "n": 10,
+    "format_version": 1,
+    "created_at": "2026-12-13T07:00:00Z",
+}
+
+
+class TrainRequest(BaseModel):
+    """Train on these motions, or on every motion with ``label`` (one of the two)."""
+
+    motion_ids: list[uuid.UUID] = Field(default_factory=list, max_length=500)
+    label: str | None = Field(None, max_length=100)
+    action: Literal["walk", "run"] = "walk"
+    variance: float = Field(0.95, gt=0.0, le=1.0, description="kept-variance fraction of both PCAs")
+    name: str = Field("", max_length=255)
+    leave_one_take_out: bool = Field(
+        False, description="also compute the leave-one-take-out error (retrains once per take: slow)"
+    )
+    callback_url: str | None = Field(None, max_length=2000)
+
+    model_config = ConfigDict(
+        json_schema_extra={"examples": [{"label": "walk", "action": "walk", "variance": 0.95}]}
+    )
+
+    @model_validator(mode="after")
+    def _one_selection(self) -> TrainRequest:
+        if bool(self.motion_ids) == (self.label is not None):
+            raise ValueError("give motion_ids or label, not both and not neither")
+        return self
+
+
+class ModelOut(BaseModel):
+    """A trained model's summary."""
+
+    id: uuid.UUID
+    name: str
+    action: str
+    variance: float
+    units: int
+    m: int = Field(description="geometry components")
+    n: int = Field(description="timing components")
+    format_version: int
+    created_at: dt.datetime
+
+    model_config = ConfigDict(json_schema_extra={"examples": [MODEL_EXAMPLE]})
+
+    @classmethod
+    def of(cls, row: MotionModelRow) -> ModelOut:
+        return cls(
+            id=row.id,
+            name=row.name,
+            action=row.action,
+            variance=row.variance,
+            units=row.n_units,
+            m=row.m,
+            n=row.n,
+            format_version=row.format_version,
+            created_at=row.created_at,
+        )
+
+
+class ModelDetail(ModelOut):
+    """A model with its training report: variance curves, knobs (R^2, ranges), errors (cm)."""
+
+    report: dict[str, Any]
+
+    @classmethod
+    def of(cls, row: MotionModelRow) -> ModelDetail:
+        return cls(**ModelOut.of(row).model_dump(), report=row.report)
+
+
+class ModelPage(BaseModel):
+    items: list[ModelOut]
+    total: int
+    offset: int
+    limit: int
+
+
+class SynthesizeRequest(BaseModel):
+    """What to synthesise. Knobs, then raw alpha/beta (leading components), else a prior draw
+    with ``seed``, else the mean; ``cycles`` or ``steps``; optional constraints."""
+
+    knobs: dict[str, float] = Field(default_factory=dict, description='e.g. {"speed": 1.2}')
+    alpha: list[float] | None = Field(None, max_length=500)
+    beta: list[float] | None = Field(None, max_length=500)
+    seed: int | None = None
+    cycles: int | None = Field(None, ge=1, le=200)
+    steps: int | None = Field(None, ge=1, le=400)
+    lead: Literal["left", "right"] = "right"
+    to: tuple[float, float] | None = Field(None, description="world (x, z) metres where the root ends")
+    heading: float | None = Field(None, description="walking direction at the end, degrees (0 = +Z)")
+    duration: float | None = Field(None, gt=0.0, le=600.0, description="seconds")
+    start: tuple[float, float] = (0.0, 0.0)
+    start_heading: float = 0.0
+
+    model_config = ConfigDict(
+        json_schema_extra={
+            "examples": [{"knobs": {"speed": 1.2}, "cycles": 3}, {"to": [3.0, 4.0], "seed": 7}]
+        }
+    )
+
+
+class UnitOut(BaseModel):
+    """A motion unit as trained: its action, keyframe-label sequence and instances."""
+
+    action: str
+    label_sequence: list[str]
+    instances: int
+    takes: int
+    model_id: uuid.UUID
+
+
+class UnitList(BaseModel):
+    items: list[UnitOut]
+
+
+class KeyframeIn(BaseModel):
+    frame: int = Field(ge=0)
+    label: str = Field(min_length=1, max_length=100)
+
+
+class KeyframesBody(BaseModel):
+    """Keyframes a user labelled on a motion (exemplars for semi-automatic labelling)."""
+
+    keyframes: list[KeyframeIn] = Field(max_length=10_000)
+
+    model_config = ConfigDict(
+        json_schema_extra={
+            "examples": [
+                {
+                    "keyframes": [
+                        {"frame": 31, "label": "left_foot_strike"},
+                        {"frame": 50, "label": "right_foot_strike"},
+                    ]
+                }
+            ]
+        }
+    )
