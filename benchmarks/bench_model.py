@@ -12,7 +12,7 @@ model does), scored the same way.
 
 Runs on one core (BLAS threads pinned to 1 before numpy loads).
 
-    python benchmarks/bench_model.py [--repeat N]
+    python benchmarks/bench_model.py [--repeat N] [--requests N]
 """
 
 from __future__ import annotations
@@ -26,7 +26,9 @@ import argparse  # noqa: E402
 import json  # noqa: E402
 import math  # noqa: E402
 import statistics  # noqa: E402
+import sys  # noqa: E402
 import time  # noqa: E402
+import uuid  # noqa: E402
 from collections.abc import Callable, Sequence  # noqa: E402
 from functools import partial  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -219,6 +221,76 @@ def bench_peer_sets(walk_units: list[MotionUnit], repeat: int) -> dict[str, Any]
     return out
 
 
+def bench_http(n_requests: int) -> dict[str, Any]:
+    """POST /v1/models/{id}/synthesize over loopback with a warm cache: a uvicorn subprocess in
+    the embedded configuration (as ``bench_api``), the model trained by running its queued job
+    here against the same database and blob folder."""
+    import secrets
+    import tempfile
+
+    import httpx
+    from bench_api import free_port, serve
+
+    from motionstore.blobs import blob_store_from_url
+    from motionstore.db import make_engine, make_sessionmaker
+    from motionworker.pipelines import train_model
+    from motionworker.runner import run_job
+
+    takes = sorted((DATA / "mocap" / "walk" / "bandai2").glob("dataset-2_walk_normal_00*.bvh"))
+    key = f"bench-{secrets.token_hex(8)}"
+    with tempfile.TemporaryDirectory(prefix="bench-model-") as tmp:
+        port = free_port()
+        env = {
+            **os.environ,
+            "MOTIONMODEL_DATABASE_URL": f"sqlite:///{tmp}/api.sqlite3",
+            "MOTIONMODEL_BLOB_STORE": f"file://{tmp}/blobs",
+            "MOTIONMODEL_BROKER_URL": "memory://",
+            "MOTIONMODEL_BOOTSTRAP_API_KEY": key,
+            "MOTIONMODEL_AUTO_MIGRATE": "true",
+            "MOTIONMODEL_PORT": str(port),
+            "MOTIONMODEL_LOG_LEVEL": "warning",
+        }
+        headers = {"Authorization": f"Bearer {key}"}
+        with (
+            serve([sys.executable, "-m", "motionapi"], env, port) as base,
+            httpx.Client(base_url=base) as client,
+        ):
+            for path in takes:
+                r = client.post(
+                    "/v1/motions",
+                    headers=headers,
+                    files={"file": (path.name, path.read_bytes(), "application/octet-stream")},
+                    data={"labels": ["walk"]},
+                )
+                r.raise_for_status()
+            job = client.post("/v1/models", headers=headers, json={"label": "walk"}).json()
+            engine = make_engine(env["MOTIONMODEL_DATABASE_URL"])
+            outcome = run_job(
+                uuid.UUID(job["id"]),
+                train_model.run,
+                sessions=make_sessionmaker(engine),
+                blobs=blob_store_from_url(env["MOTIONMODEL_BLOB_STORE"], engine=engine),
+            )
+            engine.dispose()
+            model_id = client.get(f"/v1/jobs/{job['id']}", headers=headers).json()["result"]["model_id"]
+            url = f"/v1/models/{model_id}/synthesize"
+            body = {"knobs": {"speed": 1.1}, "cycles": 1}
+            client.post(url, headers=headers, json=body).raise_for_status()  # fills the cache
+            times = []
+            for _ in range(n_requests):
+                t = time.perf_counter()
+                client.post(url, headers=headers, json=body).raise_for_status()
+                times.append(1000.0 * (time.perf_counter() - t))
+    times.sort()
+    return {
+        "training_job": outcome,
+        "requests": n_requests,
+        "p50_ms": times[len(times) // 2],
+        "p95_ms": times[int(0.95 * (len(times) - 1))],
+        "body": body,
+    }
+
+
 def _markdown(result: dict[str, Any]) -> str:
     tr, sy, co, ps = result["training"], result["synthesis"], result["constraints"], result["peer_sets"]
     lines = [
@@ -273,6 +345,7 @@ def _markdown(result: dict[str, Any]) -> str:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=30)
+    parser.add_argument("--requests", type=int, default=200, help="HTTP synthesis requests")
     args = parser.parse_args(argv)
     walk, run = _clips("walk/bandai2"), _clips("run/bandai2")
     training = bench_training(walk, run)
@@ -284,6 +357,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "synthesis": bench_synthesis(model, args.repeat),
         "constraints": bench_constraints(model),
         "peer_sets": bench_peer_sets(walk_units, args.repeat),
+        "http": bench_http(args.requests),
     }
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "bench_model.json").write_text(json.dumps(result, indent=2, default=float))
