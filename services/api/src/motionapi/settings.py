@@ -22,6 +22,10 @@ class ApiSettings(StoreSettings):
     max_batch_uncompressed_bytes: int = Field(
         default=4096 * MIB, gt=0, description="most bytes a zip may expand to (zip bombs)"
     )
+    max_video_bytes: int = Field(default=512 * MIB, gt=0, description="largest video upload")
+    max_video_seconds: float = Field(default=1800.0, gt=0, description="longest video accepted for tracking")
+    max_video_pixels: int = Field(default=3840 * 2160, gt=0, description="most pixels per video frame")
+    max_trajectory_bytes: int = Field(default=64 * MIB, gt=0, description="largest trajectory file upload")
     bootstrap_api_key: SecretStr | None = Field(
         default=None, description="when set, tenant 'default' is created with this key at start"
     )
