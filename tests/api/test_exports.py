@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import io
+import zipfile
 from pathlib import Path
 
 import cv2
@@ -12,6 +14,7 @@ from fastapi import HTTPException
 import motionmodel
 from motionapi.routers.exports import negotiate
 from motionmodel.io.glb_read import animation_times, read_glb, skin_world_positions
+from tests.api import test_models_api
 from tests.api.conftest import Api
 from tests.api.test_motions_flow import upload
 from tests.motionmodel.io.gltf_validator import validate
@@ -106,3 +109,45 @@ def test_bvh_download_in_another_rotation_order_and_rate(api: Api, bandai2_clips
         f"/v1/motions/{body['id']}/bvh", headers=api.auth(), params={"rotation_order": "XXY"}
     )
     assert bad.status_code == 422
+
+
+# -- synthesis in the negotiated format ------------------------------------------------------
+
+trained = test_models_api.trained  # the same trained-model fixture as the models API tests
+
+
+def test_synthesize_answers_in_the_negotiated_format(trained: tuple[Api, str, list[str]]) -> None:
+    api, model_id, _ = trained
+    url = f"/v1/models/{model_id}/synthesize"
+    body = {"knobs": {"speed": 1.0}, "cycles": 2}
+
+    default = api.client.post(url, headers=api.auth(), json=body)
+    assert default.status_code == 200 and default.headers["content-type"].startswith("application/x-bvh")
+    expected = motionmodel.read_bvh(default.content)
+
+    glb = api.client.post(url, headers={**api.auth(), "Accept": "model/gltf-binary"}, json=body)
+    assert glb.status_code == 200 and glb.headers["content-type"] == "model/gltf-binary"
+    asset = read_glb(glb.content)
+    positions = skin_world_positions(asset, animation_times(asset))
+    assert np.abs(positions - motionmodel.forward_kinematics(expected)).max() < 1e-3  # same motion
+
+    gif = api.client.post(url, headers=api.auth(), params={"format": "gif"}, json=body)
+    assert gif.status_code == 200 and gif.headers["content-type"] == "image/gif"
+    assert gif.content[:6] == b"GIF89a"
+
+    zipped = api.client.post(url, headers={**api.auth(), "Accept": "application/zip"}, json=body)
+    assert zipped.status_code == 200 and zipped.headers["content-type"] == "application/zip"
+    with zipfile.ZipFile(io.BytesIO(zipped.content)) as archive:
+        assert len(archive.namelist()) == 1
+        assert archive.read(archive.namelist()[0]) == default.content
+
+
+def test_synthesize_refuses_formats_it_cannot_give(trained: tuple[Api, str, list[str]]) -> None:
+    api, model_id, _ = trained
+    url = f"/v1/models/{model_id}/synthesize"
+    for kwargs in ({"params": {"format": "obj"}}, {"headers": {"Accept": "text/html"}}):
+        headers = {**api.auth(), **kwargs.get("headers", {})}
+        r = api.client.post(url, headers=headers, params=kwargs.get("params"), json={})
+        assert r.status_code == 406
+        assert r.headers["content-type"] == "application/problem+json"
+        assert r.json()["type"] == "/problems/not-acceptable"

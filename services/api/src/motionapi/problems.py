@@ -41,7 +41,13 @@ STATUS: dict[type[DomainError], tuple[int, str]] = {
     Unavailable: (503, "Service unavailable"),
 }
 
-HTTP_CODES = {401: "unauthorized", 404: "not-found", 405: "method-not-allowed", 413: "limit-exceeded"}
+HTTP_CODES = {
+    401: "unauthorized",
+    404: "not-found",
+    405: "method-not-allowed",
+    406: "not-acceptable",
+    413: "limit-exceeded",
+}
 
 
 def problem(

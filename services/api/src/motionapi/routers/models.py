@@ -6,9 +6,10 @@ import json
 import uuid
 from typing import Annotated, Literal
 
-from fastapi import APIRouter, Query, Response, status
+from fastapi import APIRouter, Header, Query, Response, status
 
 from motionapi.deps import QueueDep, SessionDep, TenantDep
+from motionapi.routers.exports import negotiate
 from motionapi.routers.openapi import example, problems
 from motionapi.schemas.jobs import JOB_EXAMPLE, JobOut
 from motionapi.schemas.models import (
@@ -22,13 +23,16 @@ from motionapi.schemas.models import (
     UnitList,
     UnitOut,
 )
+from motionapi.services import exports
 from motionapi.services import models as service
+from motionapi.services.exports import FORMATS
 
 router = APIRouter(prefix="/v1/models", tags=["models"])
 units_router = APIRouter(prefix="/v1/units", tags=["models"])
 keyframes_router = APIRouter(prefix="/v1/motions", tags=["motions"])
 
 BVH_SAMPLE = "HIERARCHY\nROOT joint_Root\n{\n..."
+SYNTH_FORMATS = ("bvh", "glb", "gif", "png", "zip")
 
 
 @router.post(
@@ -92,22 +96,49 @@ def get_model(model_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Mo
 @router.post(
     "/{model_id}/synthesize",
     response_class=Response,
-    summary="Synthesise a motion as BVH",
-    responses={**example(200, "the BVH text", BVH_SAMPLE, "application/x-bvh"), **problems(401, 404, 422)},
+    summary="Synthesise a motion as BVH, GLB, GIF, PNG or a zip of BVH",
+    responses={
+        200: {
+            "description": "the motion in the negotiated format (BVH unless asked otherwise)",
+            "content": {
+                "application/x-bvh": {"example": BVH_SAMPLE},
+                **{
+                    FORMATS[f].media_type: {"schema": {"type": "string", "format": "binary"}}
+                    for f in SYNTH_FORMATS[1:]
+                },
+            },
+        },
+        **problems(401, 404, 406, 422),
+    },
 )
 def synthesize(
-    model_id: uuid.UUID, body: SynthesizeRequest, session: SessionDep, tenant: TenantDep
+    model_id: uuid.UUID,
+    body: SynthesizeRequest,
+    session: SessionDep,
+    tenant: TenantDep,
+    requested: Annotated[
+        str | None,
+        Query(alias="format", description="bvh (default), glb, gif, png, or zip (one BVH per character)"),
+    ] = None,
+    accept: Annotated[
+        str | None, Header(description="model/gltf-binary, application/x-bvh, image/gif, ...")
+    ] = None,
 ) -> Response:
     """Synchronously: knobs (`{"speed": 1.2}`), raw `alpha`/`beta`, or a prior draw (`seed`),
     `cycles` or `steps`, and constraints (`to` [x, z] metres, end `heading` degrees,
     `duration` seconds). The root starts above `start` facing `start_heading` (default the
     origin, +Z). Unknown knobs and values outside a knob's range are a 422 naming what is
     allowed. The header `X-MotionModel-Synthesis` carries frames, pieces, the Mahalanobis
-    distance and constraint errors as JSON."""
-    text, facts = service.synthesize(session=session, tenant=tenant, model_id=model_id, request=body)
+    distance and constraint errors as JSON. The format is `?format=` or else the best match
+    of `Accept`: BVH (character 1), GLB (every character, skinned and animated), a GIF or PNG
+    preview, or a zip of one BVH per character; anything else is a 406."""
+    fmt = negotiate(requested, accept, SYNTH_FORMATS, "bvh")
+    motions, facts = service.synthesize_motions(
+        session=session, tenant=tenant, model_id=model_id, request=body
+    )
     return Response(
-        content=text,
-        media_type="application/x-bvh",
+        content=exports.encode(exports.characters(motions), fmt),
+        media_type=fmt.media_type,
         headers={"X-MotionModel-Synthesis": json.dumps(facts, separators=(",", ":"))},
     )
 

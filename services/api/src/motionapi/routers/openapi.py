@@ -27,6 +27,7 @@ def problems(*statuses: int) -> dict[int | str, Any]:
     descriptions = {
         401: "missing or wrong API key",
         404: "no such resource for this tenant",
+        406: "none of the media types in Accept (or ?format=) is offered",
         409: "conflicts with the resource's state",
         413: "body over the size limit",
         415: "content type not accepted",

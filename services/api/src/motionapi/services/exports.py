@@ -30,6 +30,7 @@ FORMATS: dict[str, Format] = {
         Format("bvh", "application/x-bvh", ".bvh"),
         Format("gif", "image/gif", ".gif"),
         Format("png", "image/png", ".png"),
+        Format("zip", "application/zip", ".zip"),
     )
 }
 
@@ -51,21 +52,23 @@ def safe_filename(name: str, suffix: str) -> str:
 def encode(
     source: Motion | Scene, fmt: Format, *, poses: int = 8, fps: float = 15.0, size: int = 320
 ) -> bytes:
-    """``source`` as ``fmt``: GLB (one skinned character per motion), BVH (a Scene as a zip of
-    one BVH per character), a PNG of key poses and root paths, or a GIF of stick figures."""
+    """``source`` as ``fmt``: GLB (one skinned character per motion), BVH (one character: a
+    Scene's first), a zip of one BVH per character, a PNG of key poses and root paths, or a GIF
+    of stick figures."""
     if fmt.name == "glb":
         from motionmodel.io.gltf import glb_bytes
 
         return glb_bytes(source)
     if fmt.name == "bvh":
-        if isinstance(source, Motion):
-            return motionmodel.format_bvh(source).encode()
+        return motionmodel.format_bvh(source if isinstance(source, Motion) else source.motions[0]).encode()
+    if fmt.name == "zip":
         import io
 
         from motionmodel.io.bvh_zip import write_scene_bvh_zip
 
         buffer = io.BytesIO()
-        write_scene_bvh_zip(source, buffer)
+        scene = source if isinstance(source, Scene) else Scene.of([source], [source.name or "motion"])
+        write_scene_bvh_zip(scene, buffer)
         return buffer.getvalue()
     if fmt.name == "png":
         from motionmodel.render.preview import preview_png_bytes
@@ -74,6 +77,13 @@ def encode(
     from motionmodel.render.animation import preview_gif_bytes
 
     return preview_gif_bytes(source, fps=fps, size=size)
+
+
+def characters(motions: list[Motion]) -> Motion | Scene:
+    """One motion as itself, several as a scene of ``character_1``, ``character_2``, ..."""
+    if len(motions) == 1:
+        return motions[0]
+    return Scene.of(motions, [f"character_{k + 1}" for k in range(len(motions))])
 
 
 def export_motion(

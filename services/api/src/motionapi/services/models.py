@@ -13,6 +13,7 @@ import numpy as np
 from sqlalchemy.orm import Session
 
 from motionapi.schemas.models import KeyframesBody, SynthesizeRequest, TrainRequest
+from motionmodel.core.motion import Motion as MotionClip
 from motionmodel.errors import MotionModelError
 from motionmodel.io.bvh import format_bvh
 from motionmodel.model.deformable import DeformableModel
@@ -124,6 +125,14 @@ def synthesize(
 ) -> tuple[str, dict[str, Any]]:
     """BVH text of the synthesised motion (character 1; a K-character model's others follow as
     further BVH documents only through the library) and facts about it."""
+    motions, facts = synthesize_motions(session=session, tenant=tenant, model_id=model_id, request=request)
+    return format_bvh(motions[0]), facts
+
+
+def synthesize_motions(
+    *, session: Session, tenant: Tenant, model_id: uuid.UUID, request: SynthesizeRequest
+) -> tuple[list[MotionClip], dict[str, Any]]:
+    """Every synthesised character (one per character of the model) and facts about them."""
     model = loaded_model(session=session, tenant=tenant, model_id=model_id)
     try:
         result = generate(
@@ -154,7 +163,7 @@ def synthesize(
     errors = result.meta.get("constraint_errors")
     if isinstance(errors, dict):
         facts["constraint_errors"] = {k: float(v) for k, v in errors.items() if math.isfinite(v)}
-    return format_bvh(motion), facts
+    return list(result.motions), facts
 
 
 def list_units(*, session: Session, tenant: Tenant) -> list[dict[str, Any]]:
