@@ -41,7 +41,7 @@ from motionmodel.io.bvh import read_bvh  # noqa: E402
 from motionmodel.model.alignment import sample_rows  # noqa: E402
 from motionmodel.model.constraints import Constraints, solve, suggested_cycles  # noqa: E402
 from motionmodel.model.deformable import DeformableModel  # noqa: E402
-from motionmodel.model.evaluation import _root_relative, error_report  # noqa: E402
+from motionmodel.model.evaluation import error_report, root_relative_positions  # noqa: E402
 from motionmodel.model.generate import generate  # noqa: E402
 from motionmodel.model.pca import PCA  # noqa: E402
 from motionmodel.model.storage import model_from_bytes, model_to_bytes  # noqa: E402
@@ -107,7 +107,11 @@ def _linear_baseline(units: Sequence[MotionUnit], variance: float) -> dict[str, 
         for a, b in zip(rows, rebuilt, strict=True):
             ma = layout.decode((a / w).reshape(n_ref, -1), *zero, model.fps)
             mb = layout.decode((b / w).reshape(n_ref, -1), *zero, model.fps)
-            errs.append(np.linalg.norm(_root_relative(model, ma) - _root_relative(model, mb), axis=-1).mean())
+            errs.append(
+                np.linalg.norm(
+                    root_relative_positions(model, ma) - root_relative_positions(model, mb), axis=-1
+                ).mean()
+            )
         return 100.0 * float(np.mean(errs))
 
     full = PCA(variance).fit(X)

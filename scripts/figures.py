@@ -78,7 +78,7 @@ def _chain_value(model: DeformableModel, knob: str, value: float) -> tuple[float
 
 
 def knob_figure(model: DeformableModel, knob: str, path: Path) -> None:
-    lo, hi = model.knobs.training_range(knob)
+    lo, hi = model.knob_set.training_range(knob)
     if knob == "turn":
         lo, hi = -45.0, 45.0
     values = np.linspace(lo, hi, 5)
@@ -88,7 +88,7 @@ def knob_figure(model: DeformableModel, knob: str, path: Path) -> None:
     ax.plot(values, values, "k--", lw=1, label="asked")
     ax.set_xlabel(f"{knob} asked")
     ax.set_ylabel(f"{knob} measured" + (" (per cycle)" if knob in ("duration", "turn") else ""))
-    r2 = model.knobs.r2[model.knobs.index(knob)]
+    r2 = model.knob_set.r2[model.knob_set.index(knob)]
     ax.set_title(f"{model.action}: {knob} (R^2 {r2:.2f})")
     ax.legend()
     skeleton = model.layout.characters[0].skeleton
@@ -123,9 +123,9 @@ def main() -> int:
         clips = [read_bvh(f) for f in sorted((DATA / "mocap" / action / "bandai2").glob("*.bvh"))]
         model = train_model(clips, action=action)
         variance_figure(model, out / f"variance_{action}.png")
-        for knob in model.knobs.names:
+        for knob in model.knob_set.names:
             knob_figure(model, knob, out / f"knob_{action}_{knob}.png")
-        print(f"{action}: wrote {out}/variance_{action}.png and {len(model.knobs.names)} knob sweeps")
+        print(f"{action}: wrote {out}/variance_{action}.png and {len(model.knob_set.names)} knob sweeps")
     return 0
 
 

@@ -96,7 +96,7 @@ def test_cmu35_reconstruction_error(cmu35_units: list[MotionUnit]) -> None:
 
 
 def test_cmu35_speed_knob_and_clean_feet(cmu35_model: DeformableModel) -> None:
-    lo, hi = cmu35_model.knobs.training_range("speed")
+    lo, hi = cmu35_model.knob_set.training_range("speed")
     for value in np.linspace(lo, hi, 3):
         motion = generate(cmu35_model, knobs={"speed": float(value)}, cycles=4).motions[0]
         ms = measure(motion)

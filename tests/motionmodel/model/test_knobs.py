@@ -28,7 +28,7 @@ def test_asked_values_across_the_training_range_come_out_within_5_percent(
     model_name: str, knob: str, request: pytest.FixtureRequest
 ) -> None:
     model: DeformableModel = request.getfixturevalue(model_name)
-    lo, hi = model.knobs.training_range(knob)
+    lo, hi = model.knob_set.training_range(knob)
     for value in np.linspace(lo, hi, 5):
         got, skating = _measured(model, knob, float(value))
         assert got == pytest.approx(value, rel=0.05), (knob, value, got)
@@ -36,7 +36,7 @@ def test_asked_values_across_the_training_range_come_out_within_5_percent(
 
 
 def test_knobs_report_r2_and_training_ranges(walk_model: DeformableModel) -> None:
-    rows = {row["name"]: row for row in walk_model.knobs.describe()}
+    rows = {row["name"]: row for row in walk_model.knob_set.describe()}
     assert {"speed", "stride", "duration", "cadence", "arm_swing", "turn"} <= set(rows)
     for row in rows.values():
         lo, hi = row["training_range"]

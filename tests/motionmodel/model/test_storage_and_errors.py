@@ -33,7 +33,7 @@ def test_a_saved_model_loads_back_and_synthesises_the_same(
         "walk",
     )
     assert loaded.keyframes == walk_model.keyframes
-    assert loaded.knobs.names == walk_model.knobs.names
+    assert loaded.knob_set.names == walk_model.knob_set.names
     rng_a, rng_b = np.random.default_rng(3), np.random.default_rng(3)
     a = generate(walk_model, rng=rng_a, cycles=2, to=(1.0, 3.0)).motions[0]
     b = generate(loaded, rng=rng_b, cycles=2, to=(1.0, 3.0)).motions[0]

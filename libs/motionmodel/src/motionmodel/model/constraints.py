@@ -24,7 +24,7 @@ from scipy.optimize import least_squares
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.errors import ModelError
 from motionmodel.model.deformable import DeformableModel
-from motionmodel.model.synthesis import Piece, Span, _bend, _rot, _span_range
+from motionmodel.model.synthesis import Piece, Span, bend_path, rotate_ground, span_range
 
 SIGMA_TURN = math.radians(30.0)
 """Prior spread of the extra turn per piece: turning costs like a one-sigma style change."""
@@ -122,7 +122,7 @@ class _Chain:
         self, model: DeformableModel, spans: Sequence[Span], start: np.ndarray, heading: float
     ) -> None:
         self.model = model
-        self.spans = [_span_range(model, s) for s in spans]
+        self.spans = [span_range(model, s) for s in spans]
         self.root = _RootPath(model)
         self.start = start
         self.heading = heading
@@ -131,7 +131,7 @@ class _Chain:
         self._hi = np.array([hi for _, hi in self.spans])
         t = np.arange(model.n_ref - 1)[None]
         span = np.maximum(self._hi - self._lo, 1)[:, None]
-        # The bend's heading ramp at each step's midpoint, as in synthesis._bend.
+        # The bend's heading ramp at each step's midpoint, as in synthesis.bend_path.
         self._step_fraction = (t - self._lo[:, None] + 0.5) / span
         self._step_mask = ((t >= self._lo[:, None]) & (t < self._hi[:, None])).astype(np.float64)
         # The typical sway of the pelvis heading at the unit's last frame, from the mean cycle.
@@ -147,12 +147,12 @@ class _Chain:
             p = self.root.poses(alphas[k])[lo : hi + 1]
             full = np.zeros((len(p), 4))
             full[:, [0, 1, 3]] = p
-            bent = _bend(full, np.array([0, 4]), float(turns[k]))[:, [0, 1, 3]]
+            bent = bend_path(full, np.array([0, 4]), float(turns[k]))[:, [0, 1, 3]]
             base = bent[0, :2].copy()
             if k > 0:
                 yaw = yaw_end - bent[0, 2]
             out.append((bent, base, yaw, pos.copy()))
-            ex, ez = _rot(yaw, bent[-1, 0] - base[0], bent[-1, 1] - base[1])
+            ex, ez = rotate_ground(yaw, bent[-1, 0] - base[0], bent[-1, 1] - base[1])
             pos = pos + np.array([ex, ez])
             yaw_end = float(bent[-1, 2] + yaw)
         return out
@@ -165,7 +165,7 @@ class _Chain:
         # All pieces at once on the full reference axis; each piece's own span is masked in.
         steps = np.diff(rows[:, :, :2], axis=1)
         mid = turns[:, None] * self._step_fraction
-        bx, bz = _rot(mid, steps[..., 0], steps[..., 1])
+        bx, bz = rotate_ground(mid, steps[..., 0], steps[..., 1])
         disp = np.stack([(bx * self._step_mask).sum(axis=1), (bz * self._step_mask).sum(axis=1)], axis=1)
         k = np.arange(n_pieces)
         h0 = rows[k, self._lo, 2]
@@ -175,7 +175,7 @@ class _Chain:
         yaws[0] = self.heading
         if n_pieces > 1:
             yaws[1:] = self.heading + np.cumsum(h1[:-1] - h0[1:])
-        wx, wz = _rot(yaws, disp[:, 0], disp[:, 1])
+        wx, wz = rotate_ground(yaws, disp[:, 0], disp[:, 1])
         end = self.start + np.array([wx.sum(), wz.sum()])
         return end, float(yaws[-1] + h1[-1]), float(yaws[-1])
 
@@ -202,8 +202,8 @@ class _Chain:
         fk = forward_kinematics(motion)[0]
         pelvis = fk[motion.skeleton.pelvis]
         offset = fk[joint] - pelvis
-        ox, oz = _rot(yaw, offset[0], offset[2])
-        px, pz = _rot(yaw, bent[frame - lo, 0] - base[0], bent[frame - lo, 1] - base[1])
+        ox, oz = rotate_ground(yaw, offset[0], offset[2])
+        px, pz = rotate_ground(yaw, bent[frame - lo, 0] - base[0], bent[frame - lo, 1] - base[1])
         return np.array([pos[0] + px + ox, pelvis[1] + offset[1], pos[1] + pz + oz])
 
 
@@ -213,7 +213,7 @@ def _initial_turns(
     """Turns of a turn-then-straight path to the target: an arc of TURN_RADIUS, then a line."""
     rel = target - start
     # Into the start frame (heading 0 faces +Z).
-    x, z = _rot(-heading, rel[0], rel[1])
+    x, z = rotate_ground(-heading, rel[0], rel[1])
     if abs(x) < 1e-9 and z >= 0:
         return np.zeros(n)
     s = 1.0 if x >= 0 else -1.0

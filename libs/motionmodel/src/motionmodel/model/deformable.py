@@ -9,7 +9,7 @@ per-component variances are the Gaussian prior on alpha and beta (METHOD.md sect
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -17,6 +17,9 @@ from motionmodel.analysis.keyframes import Keyframe
 from motionmodel.errors import ModelError
 from motionmodel.model.encoding import SceneLayout
 from motionmodel.model.warps import warp_from_log_increments
+
+if TYPE_CHECKING:
+    from motionmodel.model.knobs import KnobSet
 
 FORMAT_VERSION = 1
 
@@ -96,7 +99,7 @@ class DeformableModel:
     timing: Subspace
     reference_poses: np.ndarray
     feet: FootPlan | None = None
-    knobs: Any = None
+    knobs: KnobSet | None = None
     info: dict[str, Any] = field(default_factory=dict)
 
     # -- sizes -------------------------------------------------------------------------------
@@ -117,6 +120,13 @@ class DeformableModel:
     @property
     def n_characters(self) -> int:
         return self.layout.n_characters
+
+    @property
+    def knob_set(self) -> KnobSet:
+        """The named knobs; ModelError for a model trained without them."""
+        if self.knobs is None:
+            raise ModelError("this model was trained without knobs (train with knobs=True)")
+        return self.knobs
 
     @property
     def sigma(self) -> np.ndarray:

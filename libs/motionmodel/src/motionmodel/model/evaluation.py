@@ -79,7 +79,8 @@ def _body_joints(model: DeformableModel) -> np.ndarray:
     return np.sort(np.concatenate(([layout.skeleton.pelvis], layout.free_joints)))
 
 
-def _root_relative(model: DeformableModel, motions: Sequence[Motion]) -> np.ndarray:
+def root_relative_positions(model: DeformableModel, motions: Sequence[Motion]) -> np.ndarray:
+    """Body joint positions minus each character's pelvis, characters side by side, (T, K*J', 3)."""
     joints = _body_joints(model)
     out = []
     for m in motions:
@@ -130,14 +131,18 @@ def reconstruction_errors(
         truth = model.layout.decode(proj.shape, *zero, model.fps)
         approx = model.layout.decode(rebuilt, *zero, model.fps)
         aligned.append(
-            np.linalg.norm(_root_relative(model, truth) - _root_relative(model, approx), axis=-1).mean()
+            np.linalg.norm(
+                root_relative_positions(model, truth) - root_relative_positions(model, approx), axis=-1
+            ).mean()
         )
         warp = model.warp(b)
         times = np.linspace(0.0, warp[-1], u.n_frames)
         played = model.layout.decode(sample_rows(rebuilt, reference_times(warp, times)), *zero, model.fps)
         original = model.layout.decode(model.layout.encode(u.motions), *zero, model.fps)
         clip.append(
-            np.linalg.norm(_root_relative(model, original) - _root_relative(model, played), axis=-1).mean()
+            np.linalg.norm(
+                root_relative_positions(model, original) - root_relative_positions(model, played), axis=-1
+            ).mean()
         )
     return {"aligned_cm": 100.0 * float(np.mean(aligned)), "clip_cm": 100.0 * float(np.mean(clip))}
 

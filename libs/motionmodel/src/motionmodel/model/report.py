@@ -28,7 +28,7 @@ def training_report(
         "label_sequence": [k.label for k in model.keyframes],
         "geometry_variance_curve": [float(v) for v in model.geometry.variance_ratio.cumsum()],
         "timing_variance_curve": [float(v) for v in model.timing.variance_ratio.cumsum()],
-        "knobs": model.knobs.describe() if model.knobs is not None else [],
+        "knobs": model.knob_set.describe() if model.knobs is not None else [],
         "timings_s": model.info.get("timings_s", {}),
         "reference": model.info.get("reference"),
     }

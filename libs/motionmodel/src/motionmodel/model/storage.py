@@ -83,10 +83,10 @@ def model_to_bytes(model: DeformableModel) -> bytes:
             arrays[f"feet_planted_{side}"] = model.feet.planted[side]
             arrays[f"feet_toe_down_{side}"] = model.feet.toe_down[side]
     if model.knobs is not None:
-        header["knobs"] = list(model.knobs.names)
+        header["knobs"] = list(model.knob_set.names)
         arrays["knob_values"] = model.knobs.values
         arrays["knob_params"] = model.knobs.params
-        arrays["knob_r2"] = model.knobs.r2
+        arrays["knob_r2"] = model.knob_set.r2
     arrays["header"] = np.frombuffer(json.dumps(header).encode("utf-8"), dtype=np.uint8)
     buffer = io.BytesIO()
     np.savez(buffer, allow_pickle=False, **arrays)

@@ -61,7 +61,7 @@ class Played:
     piece_of: np.ndarray
 
 
-def _span_range(model: DeformableModel, span: Span) -> tuple[int, int]:
+def span_range(model: DeformableModel, span: Span) -> tuple[int, int]:
     if span == "cycle":
         return 0, model.n_ref - 1
     if model.split_frame is None:
@@ -73,13 +73,13 @@ def _span_range(model: DeformableModel, span: Span) -> tuple[int, int]:
     raise ModelError(f"span must be 'cycle', 'first' or 'second', got {span!r}")
 
 
-def _rot(yaw: float | np.ndarray, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def rotate_ground(yaw: float | np.ndarray, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(x, z) turned by ``yaw`` about +Y (the same sense as ``quats_about_y``)."""
     c, s = np.cos(yaw), np.sin(yaw)
     return c * x + s * z, -s * x + c * z
 
 
-def _bend(poses: np.ndarray, offsets: np.ndarray, turn: float) -> np.ndarray:
+def bend_path(poses: np.ndarray, offsets: np.ndarray, turn: float) -> np.ndarray:
     """Spread an extra heading change ``turn`` over the frames: the heading gains a ramp and the
     ground-plane path is re-integrated with each step turned by the ramp (every character
     turns about character 1's path)."""
@@ -91,13 +91,13 @@ def _bend(poses: np.ndarray, offsets: np.ndarray, turn: float) -> np.ndarray:
     x0, z0 = poses[:, 0], poses[:, 1]
     dx, dz = np.diff(x0), np.diff(z0)
     mid = 0.5 * (ramp[1:] + ramp[:-1])
-    bx, bz = _rot(mid, dx, dz)
+    bx, bz = rotate_ground(mid, dx, dz)
     new_x = np.concatenate(([x0[0]], x0[0] + np.cumsum(bx)))
     new_z = np.concatenate(([z0[0]], z0[0] + np.cumsum(bz)))
     for start in offsets[:-1]:
         # Others keep their offset from character 1, turned with it.
         rx, rz = poses[:, start] - x0, poses[:, start + 1] - z0
-        tx, tz = _rot(ramp, rx, rz)
+        tx, tz = rotate_ground(ramp, rx, rz)
         out[:, start], out[:, start + 1] = new_x + tx, new_z + tz
         out[:, start + 3] = poses[:, start + 3] + ramp
     return out
@@ -130,10 +130,10 @@ def play(
     previous_last: np.ndarray | None = None
     previous_yaw_end = yaw
     for k, piece in enumerate(pieces):
-        lo, hi = _span_range(model, piece.span)
+        lo, hi = span_range(model, piece.span)
         poses = model.shape(piece.alpha)[lo : hi + 1]
         warp = model.warp(piece.beta)[lo : hi + 1]
-        poses = _bend(poses, offsets, piece.turn)
+        poses = bend_path(poses, offsets, piece.turn)
         # Re-base so the piece starts at character 1's first-frame ground position.
         base_x, base_z = poses[0, 0].copy(), poses[0, 1].copy()
         if k > 0:
@@ -141,7 +141,7 @@ def play(
             yaw = previous_yaw_end - poses[0, 3]
         world = poses.copy()
         for s in offsets[:-1]:
-            wx, wz = _rot(yaw, poses[:, s] - base_x, poses[:, s + 1] - base_z)
+            wx, wz = rotate_ground(yaw, poses[:, s] - base_x, poses[:, s + 1] - base_z)
             world[:, s], world[:, s + 1] = wx + pos[0], wz + pos[1]
             world[:, s + 3] = poses[:, s + 3] + yaw
         if previous_last is not None:
