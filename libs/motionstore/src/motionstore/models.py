@@ -155,6 +155,7 @@ class Job(Base):
     heartbeat_at: Mapped[dt.datetime | None] = mapped_column(UTCDateTime, nullable=True)
 
 
-# The deformable-model tables live in their own module; importing it here registers them on the
-# same metadata (Alembic and create_all see every table through this module).
-from motionstore import model_tables  # noqa: E402, F401
+# The deformable-model tables, and the videos and trajectory sets, live in their own modules;
+# importing them here registers them on the same metadata (Alembic and create_all see every
+# table through this module).
+from motionstore import model_tables, videos  # noqa: E402, F401

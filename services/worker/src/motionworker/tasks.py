@@ -9,10 +9,15 @@ from celery import Celery
 
 from motionstore.model_tasks import TRAIN_MODEL
 from motionstore.tasks import IMPORT_MOTIONS, REGISTRY
-from motionworker.pipelines import import_motions, train_model
+from motionstore.videos import TRACK_VIDEO
+from motionworker.pipelines import import_motions, track_video, train_model
 from motionworker.runner import Pipeline
 
-PIPELINES: dict[str, Pipeline] = {IMPORT_MOTIONS.name: import_motions.run, TRAIN_MODEL.name: train_model.run}
+PIPELINES: dict[str, Pipeline] = {
+    IMPORT_MOTIONS.name: import_motions.run,
+    TRAIN_MODEL.name: train_model.run,
+    TRACK_VIDEO.name: track_video.run,
+}
 
 RunFn = Callable[[uuid.UUID, Pipeline], str]
 

@@ -50,7 +50,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     from motionmodel.io.trajectories import write_mot, write_tracks_json
     from motionmodel.tracking.ground import load_ground_mapper
-    from motionmodel.tracking.paths import path_kinematics
+    from motionmodel.tracking.paths import per_frame_kinematics
     from motionmodel.tracking.pipeline import track_video
 
     ground = (
@@ -84,11 +84,7 @@ def run(args: argparse.Namespace) -> int:
         "detector": result.detector,
         "ground": "metres" if ground is not None else None,
     }
-    extras = {}
-    for t in result.tracks:
-        if t.ground is not None and len(t) >= 2:
-            kin = path_kinematics(t.frames, t.ground, info.fps)
-            extras[t.id] = {"speed": kin.speed.round(3).tolist(), "heading": kin.heading.round(4).tolist()}
+    extras = per_frame_kinematics(result.tracks, info.fps)
     write_tracks_json(result.tracks, args.output, meta=meta, extras=extras)
     if args.mot:
         write_mot(result.tracks, args.mot)

@@ -510,31 +510,57 @@ def read_tracks_json(path: str | Path) -> list[Trajectory]:
     return tracks_from_dict(data, source=source)
 
 
-def read_trajectories(path: str | Path, **kwargs: Any) -> list[Trajectory]:
-    """Read any supported trajectory file, chosen by name and content.
+TRAJECTORY_FORMATS = ("ucy", "tracks-json", "eth", "frame-id-x-y", "mot")
 
-    ``*.vsp`` -> UCY splines; ``*.json`` -> tracks JSON; ``obsmat*`` or 8 columns -> ETH;
-    4 columns -> ``frame id x y``; 7-10 comma-separated columns -> MOT boxes (feet points as ``image``).
+
+def detect_trajectory_format(path: str | Path) -> str:
+    """Which of :data:`TRAJECTORY_FORMATS` a file is, by name and by its columns.
+
+    ``*.vsp`` -> UCY splines; ``*.json`` -> tracks JSON; 8 whitespace-separated columns -> ETH
+    obsmat; 4 columns -> ``frame id x y``; 7-10 comma-separated columns -> MOTChallenge boxes.
     """
     p = Path(path)
     if p.suffix.lower() == ".vsp":
-        return read_ucy_vsp(p, **kwargs)
+        return "ucy"
     if p.suffix.lower() == ".json":
-        return read_tracks_json(p)
+        return "tracks-json"
     table = _load_table(p, min_columns=4)
     if table.shape[1] == 8 and "," not in _first_data_line(p):
-        return read_eth_obsmat(p)
+        return "eth"
     if table.shape[1] == 4:
-        return read_frame_id_xy(p)
+        return "frame-id-x-y"
     if 7 <= table.shape[1] <= 10:
+        return "mot"
+    raise TrajectoryParseError(
+        f"cannot tell the format from {table.shape[1]} columns (expected 4, 8 or 7-10 with commas)",
+        source=str(p),
+    )
+
+
+def read_trajectories(path: str | Path, *, fmt: str | None = None, **kwargs: Any) -> list[Trajectory]:
+    """Read any supported trajectory file; ``fmt`` (one of :data:`TRAJECTORY_FORMATS`) or detected.
+
+    MOT boxes become trajectories with ``boxes`` and their feet points as ``image`` (0-based frames).
+    ``kwargs`` go to :func:`read_ucy_vsp`.
+    """
+    p = Path(path)
+    fmt = fmt or detect_trajectory_format(p)
+    if fmt == "ucy":
+        return read_ucy_vsp(p, **kwargs)
+    if fmt == "tracks-json":
+        return read_tracks_json(p)
+    if fmt == "eth":
+        return read_eth_obsmat(p)
+    if fmt == "frame-id-x-y":
+        return read_frame_id_xy(p)
+    if fmt == "mot":
         mot = read_mot(p)
         feet = np.stack([mot.boxes[:, 0] + mot.boxes[:, 2] / 2, mot.boxes[:, 1] + mot.boxes[:, 3]], axis=1)
         return _trajectories_from_rows(
             mot.frames - 1, mot.ids, image=feet, boxes=mot.boxes, scores=mot.scores, source=str(p)
         )
     raise TrajectoryParseError(
-        f"cannot tell the format from {table.shape[1]} columns (expected 4, 8 or 7-10 with commas)",
-        source=str(p),
+        f"unknown trajectory format {fmt!r}; expected one of {TRAJECTORY_FORMATS}", source=str(p)
     )
 
 

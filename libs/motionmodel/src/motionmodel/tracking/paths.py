@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.signal import savgol_filter
 
 from motionmodel.errors import MotionShapeError, TrackingError
+from motionmodel.io.trajectories import Trajectory
 
 
 @dataclass(frozen=True)
@@ -72,3 +74,16 @@ def path_kinematics(
     # Heading is noise where a person barely moves; a standing person does not turn.
     turn[speed < 0.2] = 0.0
     return PathKinematics(times, pos, speed, np.mod(heading + np.pi, 2 * np.pi) - np.pi, turn)
+
+
+def per_frame_kinematics(tracks: Sequence[Trajectory], fps: float) -> dict[int, dict[str, list[float]]]:
+    """``{track id: {"speed": [...], "heading": [...]}}`` for tracks with ground positions (m/s, rad).
+
+    The JSON-ready per-frame fields that tracks files carry beside each path.
+    """
+    out: dict[int, dict[str, list[float]]] = {}
+    for t in tracks:
+        if t.ground is not None and len(t) >= 2:
+            kin = path_kinematics(t.frames, t.ground, fps)
+            out[t.id] = {"speed": kin.speed.round(3).tolist(), "heading": kin.heading.round(4).tolist()}
+    return out

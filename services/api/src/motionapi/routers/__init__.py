@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from motionapi.routers import exports, health, jobs, models, motions
+from motionapi.routers import exports, health, jobs, models, motions, trajectories, videos
 
 ROUTERS: tuple[APIRouter, ...] = (
     health.router,
@@ -14,6 +14,8 @@ ROUTERS: tuple[APIRouter, ...] = (
     models.router,
     models.units_router,
     models.keyframes_router,
+    videos.router,
+    trajectories.router,
 )
 
 TAGS = [
@@ -25,6 +27,10 @@ TAGS = [
     {
         "name": "models",
         "description": "Deformable motion models: train (a job), list, report, synthesise BVH; units.",
+    },
+    {
+        "name": "videos",
+        "description": "Crowd videos: upload (a tracking job), tracks as JSON or MOT, preview; upload paths.",
     },
     {"name": "operations", "description": "Liveness, readiness and Prometheus metrics."},
 ]

@@ -1,0 +1,90 @@
+"""/v1/trajectories: upload pedestrian paths directly (ETH/UCY, ``frame id x y``, MOT), read them back."""
+
+from __future__ import annotations
+
+import uuid
+from typing import Annotated
+
+from fastapi import APIRouter, File, Form, Request, Response, UploadFile, status
+
+from motionapi.deps import BlobsDep, SessionDep, TenantDep
+from motionapi.routers.openapi import example, problems
+from motionapi.schemas.videos import TRAJECTORY_SET_EXAMPLE, TrajectorySetOut
+from motionapi.services import trajectories as service
+from motionapi.services.clips import Upload
+from motionstore.errors import UnsupportedMediaType
+
+router = APIRouter(prefix="/v1/trajectories", tags=["videos"])
+
+
+def _upload(file: UploadFile) -> Upload:
+    return Upload(filename=file.filename or "upload", content_type=file.content_type, file=file.file)
+
+
+@router.post(
+    "",
+    status_code=status.HTTP_201_CREATED,
+    response_model=TrajectorySetOut,
+    summary="Upload pedestrian paths",
+    responses={
+        **example(201, "the stored paths", TRAJECTORY_SET_EXAMPLE),
+        **problems(401, 413, 415, 422),
+    },
+)
+def upload_trajectories(
+    request: Request,
+    response: Response,
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    file: Annotated[
+        UploadFile, File(description="an ETH obsmat.txt, a UCY .vsp, frame-id-x-y text or MOT text")
+    ],
+    format: Annotated[
+        str, Form(description="auto, eth, ucy, frame-id-x-y, mot or tracks-json (auto: by name and columns)")
+    ] = "auto",
+    vsp_to_world: Annotated[
+        UploadFile | None, File(description="for a .vsp: the 3x3 spline-to-world matrix, for metres")
+    ] = None,
+    name: Annotated[str | None, Form(description="a name; the file name by default")] = None,
+) -> TrajectorySetOut:
+    """Paths for people who already have them. The file is parsed at once; a bad one gets a 422
+    naming its line, and nothing is stored."""
+    if not request.headers.get("content-type", "").startswith("multipart/form-data"):
+        raise UnsupportedMediaType("send the file as multipart/form-data (curl -F file=@obsmat.txt)")
+    row = service.upload_trajectories(
+        session=session,
+        blobs=blobs,
+        tenant=tenant,
+        upload=_upload(file),
+        fmt=format,
+        vsp_to_world=None if vsp_to_world is None else _upload(vsp_to_world),
+        name=name,
+    )
+    response.headers["Location"] = f"/v1/trajectories/{row.id}"
+    return TrajectorySetOut.of(row)
+
+
+@router.get(
+    "/{set_id}",
+    response_model=TrajectorySetOut,
+    summary="Get uploaded paths' summary",
+    responses={**example(200, "the paths' summary", TRAJECTORY_SET_EXAMPLE), **problems(401, 404)},
+)
+def get_trajectories(set_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> TrajectorySetOut:
+    """How many paths, over which frames, in which units."""
+    return TrajectorySetOut.of(service.get_trajectory_set(session=session, tenant=tenant, set_id=set_id))
+
+
+@router.get(
+    "/{set_id}/tracks",
+    response_class=Response,
+    summary="Download uploaded paths as tracks JSON",
+    responses={**example(200, "tracks JSON", {"format": "motionmodel.tracks/1"}), **problems(401, 404)},
+)
+def get_trajectory_tracks(
+    set_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, tenant: TenantDep
+) -> Response:
+    """The paths in the same JSON format as a tracked video's tracks."""
+    data = service.trajectory_tracks(session=session, blobs=blobs, tenant=tenant, set_id=set_id)
+    return Response(data, media_type="application/json")

@@ -1,0 +1,147 @@
+"""/v1/videos: upload a crowd video (tracked in the background), its tracks, a preview image."""
+
+from __future__ import annotations
+
+import uuid
+from typing import Annotated, Literal
+
+from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile, status
+
+from motionapi.deps import BlobsDep, QueueDep, SessionDep, SettingsDep, TenantDep
+from motionapi.routers.openapi import example, problems
+from motionapi.schemas.videos import VIDEO_EXAMPLE, VideoOut
+from motionapi.services import videos as service
+from motionapi.services.clips import Upload
+from motionstore.errors import UnsupportedMediaType
+
+router = APIRouter(prefix="/v1/videos", tags=["videos"])
+
+
+def _upload(file: UploadFile) -> Upload:
+    return Upload(filename=file.filename or "upload", content_type=file.content_type, file=file.file)
+
+
+@router.post(
+    "",
+    status_code=status.HTTP_202_ACCEPTED,
+    response_model=VideoOut,
+    summary="Upload a crowd video and track its pedestrians",
+    responses={
+        **example(202, "the stored video and its queued tracking job", {**VIDEO_EXAMPLE, "state": "queued"}),
+        **problems(401, 413, 415, 422, 503),
+    },
+)
+def upload_video(
+    request: Request,
+    response: Response,
+    session: SessionDep,
+    blobs: BlobsDep,
+    queue: QueueDep,
+    tenant: TenantDep,
+    settings: SettingsDep,
+    file: Annotated[UploadFile, File(description="a fixed-camera video (any container OpenCV decodes)")],
+    homography: Annotated[
+        UploadFile | None,
+        File(description="image-to-ground mapping: a 3x3 matrix text file, or a Tsai calibration .xml"),
+    ] = None,
+    detector: Annotated[str, Form(description="bgsub, knn, hog or combined")] = "combined",
+    fps: Annotated[float | None, Form(description="frame rate to use instead of the file's")] = None,
+    stride: Annotated[int, Form(description="track every N-th frame")] = 1,
+    homography_order: Annotated[
+        Literal["xy", "rowcol"], Form(description="the matrix takes [x, y, 1] or [row, col, 1] (ETH H.txt)")
+    ] = "xy",
+    image_scale: Annotated[
+        float, Form(description="video size relative to the image the calibration was made for")
+    ] = 1.0,
+    callback_url: Annotated[
+        str | None, Form(description="POSTed a signed JSON body when the job ends")
+    ] = None,
+) -> VideoOut:
+    """Upload a video (part `file`); it is probed at once (a file that is not a video, or over
+    the size, resolution or duration limits, is refused and nothing is stored) and a tracking
+    job follows every pedestrian in the worker, with progress by frame. With a `homography`
+    the tracks get ground positions in metres. Poll `GET /v1/videos/{id}` (the `Location`)."""
+    if not request.headers.get("content-type", "").startswith("multipart/form-data"):
+        raise UnsupportedMediaType("send the video as multipart/form-data (curl -F file=@crowd.mp4)")
+    video, job = service.start_tracking(
+        session=session,
+        blobs=blobs,
+        queue=queue,
+        tenant=tenant,
+        video=_upload(file),
+        homography=None if homography is None else _upload(homography),
+        options=service.TrackingOptions(
+            detector=detector,
+            fps=fps,
+            stride=stride,
+            homography_order=homography_order,
+            image_scale=image_scale,
+        ),
+        limits=service.VideoLimits(
+            max_seconds=settings.max_video_seconds, max_pixels=settings.max_video_pixels
+        ),
+        callback_url=callback_url,
+    )
+    response.headers["Location"] = f"/v1/videos/{video.id}"
+    return VideoOut.of(video, job)
+
+
+@router.get(
+    "/{video_id}",
+    response_model=VideoOut,
+    summary="Get a video and its tracking state",
+    responses={**example(200, "the video", VIDEO_EXAMPLE), **problems(401, 404)},
+)
+def get_video(video_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> VideoOut:
+    """The video's properties, its tracking job (state, progress by frame, error) and track count."""
+    video, job = service.get_video(session=session, tenant=tenant, video_id=video_id)
+    return VideoOut.of(video, job)
+
+
+@router.get(
+    "/{video_id}/tracks",
+    response_class=Response,
+    summary="Download the tracks (JSON or MOTChallenge text)",
+    responses={
+        **example(
+            200,
+            "one entry per pedestrian: frames, boxes, feet, ground (metres, with a homography), speed",
+            {"format": "motionmodel.tracks/1", "meta": {}, "tracks": [{"id": 1, "frames": [0, 1]}]},
+        ),
+        **problems(401, 404, 409),
+    },
+)
+def get_tracks(
+    video_id: uuid.UUID,
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    format: Annotated[
+        Literal["json", "mot"], Query(description="json, or mot for MOTChallenge text")
+    ] = "json",
+) -> Response:
+    """The tracks once the job succeeded (409 before): JSON, or `?format=mot` for
+    `frame,id,left,top,width,height,conf,x,y,z` rows with 1-based frames."""
+    data = service.video_tracks(session=session, blobs=blobs, tenant=tenant, video_id=video_id)
+    if format == "mot":
+        return Response(service.tracks_as_mot(data), media_type="text/plain")
+    return Response(data, media_type="application/json")
+
+
+@router.get(
+    "/{video_id}/preview.png",
+    response_class=Response,
+    summary="A frame with the tracked paths drawn on it",
+    responses={**example(200, "a PNG image", "(binary)", "image/png"), **problems(401, 404, 409, 422)},
+)
+def get_preview(
+    video_id: uuid.UUID,
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    frame: Annotated[int | None, Query(ge=0, description="which frame; the middle one by default")] = None,
+) -> Response:
+    """Every track's feet path over one frame, with the boxes and ids of the people in that frame
+    (the bare frame while tracking is not finished)."""
+    png = service.preview_png(session=session, blobs=blobs, tenant=tenant, video_id=video_id, frame=frame)
+    return Response(png, media_type="image/png")
