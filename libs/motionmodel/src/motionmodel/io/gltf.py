@@ -168,8 +168,8 @@ def _add_character(
 
     first = len(nodes) + 1  # joint j is node first + j; the character's group node comes first
     children: list[list[int]] = [[] for _ in range(sk.n_joints)]
-    for j in range(1, sk.n_joints):
-        children[int(sk.parents[j])].append(first + j)
+    for j, parent in enumerate(sk.parents.tolist()[1:], start=1):
+        children[parent].append(first + j)
     nodes.append({"name": name, "children": [first]})
     # The nodes' own transforms hold the first frame, so a viewer that does not play the
     # animation still shows the character standing where it starts (a BVH rest pose can be
@@ -179,12 +179,17 @@ def _add_character(
     for j, values in motion.joint_translations.items():
         start[j] = values[0]
     first_rotations = motion.rotations[0] / np.linalg.norm(motion.rotations[0], axis=-1, keepdims=True)
-    for j in range(sk.n_joints):
+    # Plain lists once, not numpy scalars per joint: this loop runs for every joint of a crowd.
+    moved, turned = (
+        np.any(start != 0.0, axis=1).tolist(),
+        np.any(first_rotations[:, :3] != 0.0, axis=1).tolist(),
+    )
+    for j, (translation, rotation) in enumerate(zip(start.tolist(), first_rotations.tolist(), strict=True)):
         node: dict[str, Any] = {"name": sk.names[j]}
-        if np.any(start[j] != 0.0):
-            node["translation"] = start[j].tolist()
-        if np.any(first_rotations[j, :3] != 0.0):
-            node["rotation"] = first_rotations[j].tolist()
+        if moved[j]:
+            node["translation"] = translation
+        if turned[j]:
+            node["rotation"] = rotation
         if children[j]:
             node["children"] = children[j]
         nodes.append(node)
