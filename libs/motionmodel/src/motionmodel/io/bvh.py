@@ -611,20 +611,20 @@ def _wrap(angles: np.ndarray) -> np.ndarray:
 def _continuous_euler(quats: np.ndarray, order: str) -> np.ndarray:
     """Euler angles (T, 3), degrees in [-180, 180), on a branch that changes smoothly.
 
-    Every rotation has two Tait-Bryan solutions, (a, b, c) and (a + 180, 180 - b, c + 180).
-    Per frame take the one nearer the previous frame's angles, as capture software does; so
-    a joint that passes the middle angle's +-90 degrees keeps its branch instead of jumping.
+    Every rotation has two Tait-Bryan solutions, e = (a, b, c) and alt = (a + 180, 180 - b,
+    c + 180). Taking, frame by frame, the one nearer the previous frame's angles is what
+    capture software does; the map e -> alt preserves the wrapped distance, so that greedy
+    choice is exactly "switch branch wherever alt[t] is nearer e[t-1] than e[t] is", and the
+    branch at each frame is the parity of those switches: one vectorised pass.
     """
     e = euler_from_quats(quats, order)
     if len(e) < 2:
         return e
     alt = _wrap(np.stack([e[:, 0] + 180.0, 180.0 - e[:, 1], e[:, 2] + 180.0], axis=1))
-    out = e.copy()
-    for t in range(1, len(e)):
-        prev = out[t - 1]
-        if np.abs(_wrap(alt[t] - prev)).sum() + 1e-9 < np.abs(_wrap(e[t] - prev)).sum():
-            out[t] = alt[t]
-    return out
+    stay = np.abs(_wrap(e[1:] - e[:-1])).sum(axis=1)
+    cross = np.abs(_wrap(alt[1:] - e[:-1])).sum(axis=1)
+    branch = np.concatenate([[False], np.logical_xor.accumulate(cross + 1e-9 < stay)])
+    return np.where(branch[:, None], alt, e)
 
 
 def _prefer_source_angles(euler: np.ndarray, source: np.ndarray, quats: np.ndarray, order: str) -> np.ndarray:
