@@ -14,7 +14,7 @@ from motionmodel.errors import ModelError
 from motionmodel.model.constraints import Constraints, FootPlant, HandTarget, solve
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.generate import generate
-from motionmodel.model.synthesis import Span
+from motionmodel.model.synthesis import Span, synthesize_chain
 
 
 @pytest.mark.parametrize("bearing", range(0, 360, 45))
@@ -62,6 +62,15 @@ def test_a_foot_plant_lands_where_asked(walk_model: DeformableModel) -> None:
     sol = solve(walk_model, spans, Constraints(foot_plants=(FootPlant(1, "right", point),)))
     assert sol.errors["foot_plant_0_m"] < 0.02
     assert sol.meta["per_piece"] is True
+    # In the synthesised motion (feet cleaned up), the heel stands there through its stance.
+    out = synthesize_chain(walk_model, sol.pieces)[0]
+    total = sum(walk_model.warp(p.beta)[-1] for p in sol.pieces)
+    landing = (
+        walk_model.warp(sol.pieces[0].beta)[-1] + walk_model.warp(sol.pieces[1].beta)[walk_model.split_frame]
+    )
+    at = round(landing * (out.n_frames - 1) / total)
+    stance = forward_kinematics(out)[at + 1 : at + 6, heel][:, [0, 2]]
+    assert np.all(np.linalg.norm(stance - np.array(point), axis=1) < 0.02)
 
 
 def test_a_hand_target_at_a_keyframe(walk_model: DeformableModel) -> None:
@@ -69,7 +78,15 @@ def test_a_hand_target_at_a_keyframe(walk_model: DeformableModel) -> None:
     hand = sk.names[sk.index("Hand_R")]
     target = HandTarget(0, "right_foot_strike", hand, (-0.35, 1.0, 0.75))
     sol = solve(walk_model, ["cycle"], Constraints(hand_targets=(target,)))
-    assert sol.errors["hand_target_0_m"] < 0.05
+    assert sol.errors["hand_target_0_m"] < 0.01
+    # In the synthesised motion, at the keyframe's (fractional) time between output frames.
+    out = synthesize_chain(walk_model, sol.pieces)[0]
+    key = next(k.frame for k in walk_model.keyframes if k.label == "right_foot_strike")
+    warp = walk_model.warp(sol.pieces[0].beta)
+    t = warp[key] * (out.n_frames - 1) / warp[-1]
+    i, frac = int(t), t - int(t)
+    pos = forward_kinematics(out)[:, sk.index(hand)]
+    assert np.linalg.norm((1 - frac) * pos[i] + frac * pos[i + 1] - np.array(target.point)) < 0.03
 
 
 def test_bad_constraints_are_refused(walk_model: DeformableModel) -> None:
