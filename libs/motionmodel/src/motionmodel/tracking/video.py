@@ -127,10 +127,19 @@ class VideoReader:
         )
 
     def _open(self) -> cv2.VideoCapture:
-        cap = cv2.VideoCapture(self.path, cv2.CAP_FFMPEG)
+        # OpenCV logs its own warning for every file it cannot open; the VideoError says it better.
+        level = cv2.utils.logging.getLogLevel()
+        cv2.utils.logging.setLogLevel(cv2.utils.logging.LOG_LEVEL_ERROR)
+        try:
+            cap = cv2.VideoCapture(self.path, cv2.CAP_FFMPEG)
+        finally:
+            cv2.utils.logging.setLogLevel(level)
         if not cap.isOpened():
             cap.release()
-            raise VideoError(f"{self.path}: not a video OpenCV can decode (cannot open it)")
+            raise VideoError(
+                f"{self.path}: not a video OpenCV can decode (cannot open it: not a video, "
+                "or a damaged or truncated file)"
+            )
         return cap
 
     @property
