@@ -80,6 +80,9 @@ def test_upload_track_download(api: Api, walkers: SyntheticVideo, tmp_path: Path
 
     other = api.client.get(f"/v1/videos/{body['id']}", headers=api.auth(api.other_key))
     assert other.status_code == 404
+    listing = api.client.get("/v1/videos", headers=api.auth()).json()
+    assert listing["total"] == 1 and listing["items"][0]["state"] == "succeeded"
+    assert api.client.get("/v1/videos", headers=api.auth(api.other_key)).json()["total"] == 0
 
 
 def test_not_a_video_is_refused_and_nothing_stored(api: Api, tmp_path: Path) -> None:

@@ -9,7 +9,7 @@ from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile,
 
 from motionapi.deps import BlobsDep, QueueDep, SessionDep, SettingsDep, TenantDep
 from motionapi.routers.openapi import example, problems
-from motionapi.schemas.videos import VIDEO_EXAMPLE, VideoOut
+from motionapi.schemas.videos import VIDEO_EXAMPLE, VideoOut, VideoPage
 from motionapi.services import videos as service
 from motionapi.services.clips import Upload
 from motionstore.errors import UnsupportedMediaType
@@ -84,6 +84,27 @@ def upload_video(
     )
     response.headers["Location"] = f"/v1/videos/{video.id}"
     return VideoOut.of(video, job)
+
+
+@router.get(
+    "",
+    response_model=VideoPage,
+    summary="List videos",
+    responses={
+        **example(200, "a page of videos", {"items": [VIDEO_EXAMPLE], "total": 1, "offset": 0, "limit": 50}),
+        **problems(401),
+    },
+)
+def list_videos(
+    session: SessionDep,
+    tenant: TenantDep,
+    offset: Annotated[int, Query(ge=0)] = 0,
+    limit: Annotated[int, Query(ge=1, le=500)] = 50,
+) -> VideoPage:
+    """The tenant's videos, oldest first, each with its tracking state."""
+    page = service.list_videos(session=session, tenant=tenant, offset=offset, limit=limit)
+    items = [VideoOut.of(v, service.video_job(session=session, tenant=tenant, video=v)) for v in page.items]
+    return VideoPage(items=items, total=page.total, offset=offset, limit=limit)
 
 
 @router.get(

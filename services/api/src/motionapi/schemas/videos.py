@@ -76,6 +76,13 @@ class VideoOut(BaseModel):
         )
 
 
+class VideoPage(BaseModel):
+    items: list[VideoOut]
+    total: int
+    offset: int
+    limit: int
+
+
 TRAJECTORY_SET_EXAMPLE: dict[str, Any] = {
     "id": "0c5b2a0e-8a9d-4b8f-9d7f-52d1c7e3a001",
     "name": "obsmat.txt",

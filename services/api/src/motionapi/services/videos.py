@@ -250,10 +250,14 @@ def start_tracking(
     return row, job
 
 
+def video_job(*, session: Session, tenant: Tenant, video: Video) -> Job | None:
+    """The video's tracking job (None if it was deleted)."""
+    return JobRepository(session, tenant.id).get(video.job_id) if video.job_id is not None else None
+
+
 def get_video(*, session: Session, tenant: Tenant, video_id: uuid.UUID) -> tuple[Video, Job | None]:
     video = VideoRepository(session, tenant.id).get(video_id)
-    job = JobRepository(session, tenant.id).get(video.job_id) if video.job_id is not None else None
-    return video, job
+    return video, video_job(session=session, tenant=tenant, video=video)
 
 
 def list_videos(*, session: Session, tenant: Tenant, offset: int, limit: int) -> Page:
