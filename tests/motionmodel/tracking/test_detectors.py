@@ -162,3 +162,18 @@ def test_onnx_output_layouts() -> None:
         decode_output(
             np.zeros((2, 3)), input_size=(1, 1), frame_size=(1, 1), person_class=0, score_threshold=0.5
         )
+
+
+def test_onnx_detector_runs_a_real_model(tmp_path: Path, walkers_video: SyntheticVideo) -> None:
+    from motionmodel.tracking.pipeline import track_video
+    from tests.motionmodel.tracking.onnx_tiny import write_constant_detector
+
+    rows = np.array([[32, 32, 16, 32, 0.9, 0.95], [10, 10, 8, 8, 0.9, 0.05]])  # a person, and a non-person
+    model = write_constant_detector(tmp_path / "tiny.onnx", rows, (64, 64))
+    det = ONNXDetector(model, input_size=(64, 64))
+    found = det.detect(np.zeros((96, 128, 3), np.uint8))
+    np.testing.assert_allclose(found.boxes, [[48, 24, 32, 48]], atol=1e-4)
+    assert found.scores[0] == pytest.approx(0.855, abs=1e-3)
+    # Through the pipeline by name, as the CLI's --detector onnx:MODEL does.
+    result = track_video(walkers_video.path, detector=f"onnx:{model}")
+    assert len(result.tracks) == 1 and result.detector == "onnx"
