@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from motionmodel.analysis.contacts import detect_contacts, find_feet
+from motionmodel.analysis.keyframes import Keyframe
 from motionmodel.core import ops
 from motionmodel.core.motion import Motion, Scene
 from motionmodel.errors import ContactError, ModelError
@@ -17,7 +18,14 @@ from motionmodel.model.alignment import Alignment, align_units
 from motionmodel.model.deformable import DeformableModel, FootPlan, Subspace
 from motionmodel.model.encoding import PoseLayout, SceneLayout
 from motionmodel.model.pca import PCA
-from motionmodel.model.units import GAIT_ACTIONS, STEP_SPLIT, MotionUnit, gait_cycles, largest_group
+from motionmodel.model.units import (
+    GAIT_ACTIONS,
+    STEP_SPLIT,
+    MotionUnit,
+    cut_units,
+    gait_cycles,
+    largest_group,
+)
 from motionmodel.model.warps import log_increments_from_warp
 
 logger = logging.getLogger(__name__)
@@ -86,6 +94,37 @@ def collect_units(clips: Sequence[Motion | Scene], action: str) -> list[MotionUn
     units: list[MotionUnit] = []
     for clip in clips:
         units += gait_cycles(_characters(clip), action=action)
+    return largest_group(units)
+
+
+def units_from_exemplars(
+    clips: Sequence[Motion],
+    exemplars: Sequence[tuple[Motion, Sequence[Keyframe]]],
+    *,
+    boundary: str,
+    action: str,
+    joints: Sequence[str] | None = None,
+) -> list[MotionUnit]:
+    """The semi-automatic path: keyframes a user labelled on a few exemplars are found on every
+    other clip (``labelling.propagate_keyframes``), all are cut at ``boundary`` and the
+    commonest label sequence is kept.
+
+    Parameters
+    ----------
+    clips : the clips to cut (exemplars among them keep their own labels)
+    exemplars : (clip, its labelled keyframes)
+    boundary : the label that opens and closes a unit
+    joints : joints the frame distance compares (default all)
+    """
+    from motionmodel.model.labelling import propagate_keyframes
+
+    labelled = {id(m): list(keys) for m, keys in exemplars}
+    units: list[MotionUnit] = []
+    for clip in clips:
+        keys = labelled.get(id(clip))
+        if keys is None:
+            keys = propagate_keyframes(exemplars, clip, joints=joints)
+        units += cut_units(clip, keys, boundary=boundary, action=action)
     return largest_group(units)
 
 
