@@ -25,9 +25,7 @@ def test_expmap_round_trip_and_matrices() -> None:
     back = rot.quats_from_expmap(rot.expmap_from_quats(q))
     np.testing.assert_allclose(np.abs(np.sum(back * q, axis=-1)), 1.0, atol=1e-12)
     np.testing.assert_allclose(rot.matrices_from_quats(q), Rotation.from_quat(q).as_matrix(), atol=1e-12)
-    np.testing.assert_allclose(
-        rot.expmap_from_quats(q), Rotation.from_quat(q).as_rotvec(), atol=1e-10
-    )
+    np.testing.assert_allclose(rot.expmap_from_quats(q), Rotation.from_quat(q).as_rotvec(), atol=1e-10)
 
 
 def test_make_continuous_removes_sign_flips_only() -> None:
