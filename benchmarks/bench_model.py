@@ -327,6 +327,12 @@ def _markdown(result: dict[str, Any]) -> str:
     lines.append(
         f"| model file | {sy['model_bytes'] / 1024:.0f} KiB, loads in {sy['model_load_ms']:.2f} ms | ms |"
     )
+    http = result.get("http")
+    if http:
+        lines.append(
+            f"| POST /v1/models/{{id}}/synthesize, warm cache, one cycle, speed knob, {http['requests']} "
+            f"requests | p50 {http['p50_ms']:.1f} ms, p95 {http['p95_ms']:.1f} ms | p50 < 20 ms |"
+        )
     for name, peer_err in (
         ("16_normal", PEER["train_error_16_cm"]),
         ("14_styles", PEER["train_error_14_styles_cm"]),
