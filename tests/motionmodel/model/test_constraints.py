@@ -96,3 +96,13 @@ def test_bad_constraints_are_refused(walk_model: DeformableModel) -> None:
         solve(walk_model, ["cycle"], Constraints(hand_targets=(HandTarget(0, "wave", "Hand_R", (0, 1, 0)),)))
     with pytest.raises(ModelError, match="cycles or steps"):
         generate(walk_model, cycles=2, steps=3)
+
+
+def test_an_implausible_request_is_refused_with_a_cycle_count(walk_model: DeformableModel) -> None:
+    with pytest.raises(
+        ModelError, match=r"implausible walk: Mahalanobis .* allowed up to .* about \d+ cycles"
+    ):
+        generate(walk_model, cycles=1, to=(0.0, 8.0))
+    forced = generate(walk_model, cycles=1, to=(0.0, 8.0), allow_implausible=True)
+    distance = forced.meta["mahalanobis"]
+    assert isinstance(distance, float) and distance > 8.0

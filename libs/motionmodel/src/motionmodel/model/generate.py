@@ -17,6 +17,16 @@ from motionmodel.model.knobs import parameters_for
 from motionmodel.model.synthesis import Piece, Span, synthesize_chain
 
 MAX_PIECES = 200
+IMPLAUSIBLE_P = 1e-6
+"""A constrained solution whose parameters a prior draw exceeds with less than this chance is
+refused: the constraints ask for a motion the training data does not support."""
+
+
+def plausibility_limit(model: DeformableModel) -> float:
+    """The largest Mahalanobis distance ``generate`` accepts for a constrained solution."""
+    from scipy import stats
+
+    return float(np.sqrt(stats.chi2.isf(IMPLAUSIBLE_P, model.n_parameters)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,6 +111,7 @@ def generate(
     start_heading_deg: float = 0.0,
     constraints: Constraints | None = None,
     clean_feet: bool = True,
+    allow_implausible: bool = False,
 ) -> Generated:
     """Synthesise a chain from a model.
 
@@ -117,6 +128,8 @@ def generate(
     duration : total seconds
     start, start_heading_deg : where the root starts and which way the first cycle heads
     constraints : further constraints (foot plants, hand targets); merged with the above
+    allow_implausible : keep a constrained solution even when it lies beyond
+        ``plausibility_limit`` (by default that is a ModelError suggesting a cycle count)
 
     Returns
     -------
@@ -150,6 +163,17 @@ def generate(
         pieces = [Piece(a, b, s, turn) for s in spans]
     else:
         solution = solve(model, spans, c, start=start, heading=heading, prior_center=p)
+        limit = plausibility_limit(model)
+        if solution.mahalanobis > limit and not allow_implausible:
+            hint = ""
+            if c.end_position is not None:
+                n = suggested_cycles(model, c.end_position, start=start, heading=heading)
+                hint = f"; about {n} cycles of this {model.action} reach {tuple(c.end_position)}"
+            raise ModelError(
+                f"these constraints need an implausible {model.action}: Mahalanobis distance "
+                f"{solution.mahalanobis:.1f} from the mean, allowed up to {limit:.1f} with "
+                f"{len(spans)} pieces{hint}"
+            )
         pieces = solution.pieces
     motions = synthesize_chain(model, pieces, start=start, heading=heading, clean_feet=clean_feet)
     meta: dict[str, object] = {"pieces": len(pieces), "spans": list(spans), "frames": motions[0].n_frames}
