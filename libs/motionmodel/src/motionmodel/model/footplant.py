@@ -61,24 +61,28 @@ def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 def two_bone_ik(
     motion: Motion,
-    chain: tuple[int, int, int],
+    chains: np.ndarray,
     targets: np.ndarray,
     frames: np.ndarray,
     positions: np.ndarray,
     orientations: np.ndarray,
 ) -> np.ndarray:
-    """Local rotations (T, J, 4) with the chain's end joint moved to ``targets`` on ``frames``.
+    """Local rotations (T, J, 4) with chain ends moved to ``targets``, many chains at once.
 
     Parameters
     ----------
-    chain : (hip, knee, ankle) joint indices, each the parent of the next
-    targets : array, shape (F, 3), metres, world ankle positions for ``frames`` (F,)
+    chains : array, shape (F, 3) or (3,), int: per row the (hip, knee, ankle) joints, each the
+        parent of the next (one chain for every row when given once)
+    targets : array, shape (F, 3), metres, world ankle positions
+    frames : array, shape (F,), int, the frame of each row (a frame may appear once per chain)
     positions, orientations : the motion's forward kinematics, (T, J, 3) and (T, J, 4)
     """
-    hip, knee, ankle = chain
     sk = motion.skeleton
-    if sk.parents[ankle] != knee or sk.parents[knee] != hip:
-        raise ModelError(f"joints {[sk.names[j] for j in chain]} are not a hip-knee-ankle chain")
+    rows = np.broadcast_to(np.asarray(chains, dtype=np.int64), (len(frames), 3))
+    hip, knee, ankle = rows[:, 0], rows[:, 1], rows[:, 2]
+    if np.any(sk.parents[ankle] != knee) or np.any(sk.parents[knee] != hip) or np.any(sk.parents[hip] < 0):
+        bad = rows[(sk.parents[ankle] != knee) | (sk.parents[knee] != hip) | (sk.parents[hip] < 0)][0]
+        raise ModelError(f"joints {[sk.names[j] for j in bad]} are not a hip-knee-ankle chain below a parent")
     rot = motion.rotations.copy()
     if len(frames) == 0:
         return rot
@@ -171,11 +175,11 @@ def pin_feet(
     Motion, the same skeleton and frames, leg rotations changed
     """
     positions, orientations = forward_kinematics_full(motion)
-    rotations = motion.rotations
     k = max(1, round(window * motion.fps))
     feet = {side: FootJoints(heel=chain[2], toe=toes.get(side)) for side, chain in legs.items()}
     # Heights above the floor exactly as the contact and skating measures see them.
     points = foot_points(motion, feet, positions)
+    jobs: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
     for side, chain in legs.items():
         ankle = chain[2]
         toe = toes.get(side)
@@ -203,10 +207,14 @@ def pin_feet(
         )
         corr = _corrections(pts, down, down & on_toe)
         frames = np.flatnonzero(np.linalg.norm(corr, axis=-1) > 1e-6)
-        if len(frames) == 0:
-            continue
-        current = motion.with_arrays(rotations=rotations)
-        rotations = two_bone_ik(
-            current, chain, positions[frames, ankle] + corr[frames], frames, positions, orientations
+        jobs.append(
+            (np.broadcast_to(chain, (len(frames), 3)), positions[frames, ankle] + corr[frames], frames)
         )
+    if not any(len(f) for _, _, f in jobs):
+        return motion
+    # Both legs in one solve: they share no joint, so their rows are independent.
+    chains = np.concatenate([j[0] for j in jobs])
+    targets = np.concatenate([j[1] for j in jobs])
+    frames = np.concatenate([j[2] for j in jobs])
+    rotations = two_bone_ik(motion, chains, targets, frames, positions, orientations)
     return motion.with_arrays(rotations=rotations)
