@@ -116,3 +116,18 @@ def test_scene_frames_must_match(walk_clips: list[Motion], mocap_dir: Path) -> N
 
     with pytest.raises(MotionShapeError):
         Scene.of([walk_clips[0], walk_clips[1]])
+
+
+def test_cli_synth_writes_one_bvh_per_character(pair_model: DeformableModel, tmp_path: Path) -> None:
+    from motionmodel.cli import main
+    from motionmodel.io.bvh import read_bvh
+    from motionmodel.model.storage import save_model
+
+    model_path = tmp_path / "pair.npz"
+    save_model(pair_model, model_path)
+    out = tmp_path / "pair.bvh"
+    assert main(["synth", str(model_path), "--cycles", "2", "-o", str(out)]) == 0
+    first, second = read_bvh(out), read_bvh(tmp_path / "pair_2.bvh")
+    assert first.n_frames == second.n_frames
+    gap = ops.pelvis_transforms(second)[0][0] - ops.pelvis_transforms(first)[0][0]
+    assert abs(gap[0] - 1.5) < 0.15
