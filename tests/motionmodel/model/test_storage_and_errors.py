@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import io
 import json
-import time
 from pathlib import Path
 
 import numpy as np
@@ -41,14 +40,15 @@ def test_a_saved_model_loads_back_and_synthesises_the_same(
     np.testing.assert_allclose(a.joint_translations[1], b.joint_translations[1], atol=1e-12)
 
 
-def test_loading_takes_milliseconds(walk_model: DeformableModel) -> None:
+def test_the_file_is_plain_arrays_and_a_json_header(walk_model: DeformableModel) -> None:
+    """Nothing pickled (a file from elsewhere cannot run code); load speed is in bench_model."""
     data = model_to_bytes(walk_model)
     assert len(data) < 2_000_000
-    model_from_bytes(data)  # warm the imports
-    start = time.perf_counter()
-    model_from_bytes(data)
-    # Generous for a shared CI machine; the benchmark reports the real figure.
-    assert time.perf_counter() - start < 0.5
+    arrays = np.load(io.BytesIO(data), allow_pickle=False)
+    assert all(arrays[name].dtype != object for name in arrays.files)
+    header = json.loads(bytes(arrays["header"]).decode())
+    assert header["format"] == "motionmodel.deformable" and header["version"] == 1
+    assert header["n_ref"] == walk_model.n_ref and len(header["characters"]) == 1
 
 
 def test_foreign_and_future_files_are_refused(walk_model: DeformableModel) -> None:
