@@ -349,6 +349,18 @@ def _markdown(result: dict[str, Any]) -> str:
             f"(train 2.2-4.0 s, sample 2.7-3.8 ms); linear-time PCA here {base['train_at_m_cm']:.2f} cm "
             f"training-set, {base['loto_at_m_cm']:.2f} cm leave-one-take-out (m={base['m']:.0f}) |"
         )
+    lines += ["", "Ratios (ours / peer; below 1 is better for us):", ""]
+    for name, key in (("16_normal", "train_error_16_cm"), ("14_styles", "train_error_14_styles_cm")):
+        p = ps[name]
+        e, base = p["errors_cm"], p["linear_time_baseline"]
+        lines.append(
+            f"- {name}: training-set error vs DFKI {e['train']['at_m']['aligned_cm'] / PEER[key]:.2f}; "
+            f"train time vs DFKI (midpoint) {p['train_s'] / statistics.mean(PEER['train_s']):.3f}; "
+            f"one sample vs DFKI (midpoint) {p['sample_ms'] / statistics.mean(PEER['sample_ms']):.2f}; "
+            "vs linear-time PCA: training-set "
+            f"{e['train']['at_m']['aligned_cm'] / base['train_at_m_cm']:.2f}, "
+            f"leave-one-take-out {e['leave_one_take_out']['at_m']['aligned_cm'] / base['loto_at_m_cm']:.2f}"
+        )
     return "\n".join(lines) + "\n"
 
 
