@@ -51,10 +51,12 @@ from motionmodel.model.units import MotionUnit  # noqa: E402
 
 DATA = Path(os.environ.get("MOTIONMODEL_DATA_DIR", Path(__file__).resolve().parents[2] / "shared" / "data"))
 RESULTS = Path(__file__).resolve().parent / "results"
-PEER = {
+PEER_TRAIN_S = (2.2, 4.0)
+PEER_SAMPLE_MS = (2.7, 3.8)
+PEER: dict[str, Any] = {
     "name": "DFKI morphablegraphs (reported, not re-run)",
-    "train_s": [2.2, 4.0],
-    "sample_ms": [2.7, 3.8],
+    "train_s": list(PEER_TRAIN_S),
+    "sample_ms": list(PEER_SAMPLE_MS),
     "train_error_16_cm": 1.08,
     "train_error_14_styles_cm": 1.52,
     "spatial_components": [7, 10],
@@ -355,8 +357,8 @@ def _markdown(result: dict[str, Any]) -> str:
         e, base = p["errors_cm"], p["linear_time_baseline"]
         lines.append(
             f"- {name}: training-set error vs DFKI {e['train']['at_m']['aligned_cm'] / PEER[key]:.2f}; "
-            f"train time vs DFKI (midpoint) {p['train_s'] / statistics.mean(PEER['train_s']):.3f}; "
-            f"one sample vs DFKI (midpoint) {p['sample_ms'] / statistics.mean(PEER['sample_ms']):.2f}; "
+            f"train time vs DFKI (midpoint) {p['train_s'] / statistics.mean(PEER_TRAIN_S):.3f}; "
+            f"one sample vs DFKI (midpoint) {p['sample_ms'] / statistics.mean(PEER_SAMPLE_MS):.2f}; "
             "vs linear-time PCA: training-set "
             f"{e['train']['at_m']['aligned_cm'] / base['train_at_m_cm']:.2f}, "
             f"leave-one-take-out {e['leave_one_take_out']['at_m']['aligned_cm'] / base['loto_at_m_cm']:.2f}"
