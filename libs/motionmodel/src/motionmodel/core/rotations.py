@@ -8,7 +8,6 @@ costs ten times more (see MEASURED.md), and they are tested against it.
 from __future__ import annotations
 
 import warnings
-from typing import Any
 
 import numpy as np
 
@@ -53,36 +52,7 @@ def quat_normalize(q: np.ndarray) -> np.ndarray:
     return q / np.linalg.norm(q, axis=-1, keepdims=True)
 
 
-def _hamilton(a: list, b: list) -> list:
-    """Hamilton product on component lists [x, y, z, w]; None stands for a zero component.
-
-    Euler conversion multiplies single-axis quaternions, which are mostly zeros: skipping
-    them and keeping each component a contiguous array makes the whole-clip conversion several
-    times faster than a product over a trailing axis of 4.
-    """
-
-    def term(sign: float, u: Any, v: Any) -> Any:
-        if u is None or v is None:
-            return None
-        return u * v if sign > 0 else -(u * v)
-
-    def total(*terms: Any) -> Any:
-        present = [t for t in terms if t is not None]
-        if not present:
-            return None
-        out = present[0]
-        for t in present[1:]:
-            out = out + t
-        return out
-
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
-    return [
-        total(term(1, aw, bx), term(1, ax, bw), term(1, ay, bz), term(-1, az, by)),
-        total(term(1, aw, by), term(-1, ax, bz), term(1, ay, bw), term(1, az, bx)),
-        total(term(1, aw, bz), term(1, ax, by), term(-1, ay, bx), term(1, az, bw)),
-        total(term(1, aw, bw), term(-1, ax, bx), term(-1, ay, by), term(-1, az, bz)),
-    ]
+_EVEN_ORDERS = frozenset({"XYZ", "YZX", "ZXY"})
 
 
 def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:
@@ -91,24 +61,30 @@ def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) ->
     Parameters
     ----------
     angles : array, shape (..., 3), one angle per letter of ``order``, in that order
-    order : three letters of XYZ, e.g. "ZXY": rotate about Z, then the new X, then the new Y
-        (equal to scipy's upper-case ``from_euler(order, ...)``)
+    order : three distinct letters of XYZ, e.g. "ZXY": rotate about Z, then the new X, then
+        the new Y (equal to scipy's upper-case ``from_euler(order, ...)``)
 
     Returns
     -------
     array, shape (..., 4), unit quaternions (x, y, z, w)
+
+    Notes
+    -----
+    The closed form of q_i(a) q_j(b) q_k(c), with e = +1 for the cyclic orders and -1 for the
+    others; ten times faster than scipy on a whole clip (MEASURED.md) and tested against it.
     """
     a = np.asarray(angles, dtype=np.float64)
     half = np.ascontiguousarray(np.moveaxis(a, -1, 0)) * (np.pi / 360.0 if degrees else 0.5)
-    cos, sin = np.cos(half), np.sin(half)
-    q: list = [None, None, None, cos[0]]
-    q[_AXIS_INDEX[order[0]]] = sin[0]
-    for k in (1, 2):
-        b: list = [None, None, None, cos[k]]
-        b[_AXIS_INDEX[order[k]]] = sin[k]
-        q = _hamilton(q, b)
-    comps = [np.zeros(a.shape[:-1]) if c is None else c for c in q]
-    return np.stack(comps, axis=-1)
+    (ca, cb, cc), (sa, sb, sc) = np.cos(half), np.sin(half)
+    i, j, k = (_AXIS_INDEX[axis] for axis in order.upper())
+    e = 1.0 if order.upper() in _EVEN_ORDERS else -1.0
+    cacb, sasb, sacb, casb = ca * cb, sa * sb, sa * cb, ca * sb
+    out = np.empty((*a.shape[:-1], 4))
+    out[..., i] = sacb * cc + e * casb * sc
+    out[..., j] = casb * cc - e * sacb * sc
+    out[..., k] = cacb * sc + e * sasb * cc
+    out[..., 3] = cacb * cc - e * sasb * sc
+    return out
 
 
 def euler_from_quats(quats: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:

@@ -526,15 +526,37 @@ def _fill_rotations(
         joints, cols = by_order.setdefault(order, ([], []))
         joints.append(j)
         cols.extend(rot_idx)
-    n_frames, n_joints = rotations.shape[:2]
+    n_joints = rotations.shape[1]
     for order, (joints, cols) in by_order.items():
-        angles = values[:, cols].reshape(n_frames, len(joints), 3)
+        angles = _angle_block(values, cols, len(joints))
         if len(joints) == n_joints:
             source_euler[:] = angles
             rotations[:] = quats_from_euler(angles, order)
         else:
             source_euler[:, joints] = angles
             rotations[:, joints] = quats_from_euler(angles, order)
+
+
+def _angle_block(values: np.ndarray, cols: list[int], n: int) -> np.ndarray:
+    """values[:, cols] as (T, n, 3): a strided view when the joints' triples are evenly spaced.
+
+    They are in every common layout (3 rotation channels per joint, or 6 with positions
+    first), and a view saves copying the whole clip once more.
+    """
+    starts = np.asarray(cols[0::3])
+    step = int(starts[1] - starts[0]) if n > 1 else 3
+    regular = step >= 3 and np.array_equal(
+        np.asarray(cols), (starts[0] + step * np.arange(n)[:, None] + np.arange(3)).ravel()
+    )
+    if not regular:
+        return values[:, cols].reshape(len(values), n, 3)
+    item = values.strides[1]
+    return np.lib.stride_tricks.as_strided(
+        values[:, starts[0] :],
+        shape=(len(values), n, 3),
+        strides=(values.strides[0], step * item, item),
+        writeable=False,
+    )
 
 
 def _local_translations(
