@@ -18,23 +18,71 @@ _PUBLIC = {
     "Scene": "motionmodel.core.motion",
     "forward_kinematics": "motionmodel.core.kinematics",
     "forward_kinematics_full": "motionmodel.core.kinematics",
+    "resample": "motionmodel.core.ops",
+    "concatenate": "motionmodel.core.ops",
+    "mirror": "motionmodel.core.ops",
+    "headings": "motionmodel.core.ops",
+    "planar_root_path": "motionmodel.core.ops",
     "read_bvh": "motionmodel.io.bvh",
     "write_bvh": "motionmodel.io.bvh",
     "format_bvh": "motionmodel.io.bvh",
     "read_asf_amc": "motionmodel.io.asfamc",
     "read_motion": "motionmodel.io.formats",
+    "write_motion": "motionmodel.io.formats",
+    "write_glb": "motionmodel.io.gltf",
+    "glb_bytes": "motionmodel.io.gltf",
+    "read_glb": "motionmodel.io.glb_read",
+    "scene_from_glb": "motionmodel.io.glb_read",
+    "read_glb_motion": "motionmodel.io.glb_read",
+    "write_scene_bvh_zip": "motionmodel.io.bvh_zip",
+    "Trajectory": "motionmodel.io.trajectories",
+    "read_trajectories": "motionmodel.io.trajectories",
+    "read_mot": "motionmodel.io.trajectories",
+    "write_mot": "motionmodel.io.trajectories",
+    "detect_contacts": "motionmodel.analysis.contacts",
+    "find_feet": "motionmodel.analysis.contacts",
+    "Keyframe": "motionmodel.analysis.keyframes",
+    "detect_keyframes": "motionmodel.analysis.keyframes",
+    "step_count": "motionmodel.analysis.keyframes",
+    "Measurements": "motionmodel.analysis.measurements",
+    "measure": "motionmodel.analysis.measurements",
+    "skating_ratio": "motionmodel.analysis.measurements",
+    "summarize_motion": "motionmodel.analysis.summary",
+    "DeformableModel": "motionmodel.model.deformable",
+    "train_model": "motionmodel.model.training",
+    "generate": "motionmodel.model.generate",
+    "save_model": "motionmodel.model.storage",
+    "load_model": "motionmodel.model.storage",
+    "write_preview_png": "motionmodel.render.preview",
+    "write_preview_animation": "motionmodel.render.animation",
+    "track_video": "motionmodel.tracking.pipeline",
+    "TrackingResult": "motionmodel.tracking.pipeline",
+    "Homography": "motionmodel.tracking.ground",
     "MotionModelError": "motionmodel.errors",
     "MotionShapeError": "motionmodel.errors",
     "MotionParseError": "motionmodel.errors",
     "BVHParseError": "motionmodel.errors",
     "ASFAMCParseError": "motionmodel.errors",
+    "GLTFParseError": "motionmodel.errors",
+    "TrajectoryParseError": "motionmodel.errors",
     "ModelError": "motionmodel.errors",
+    "ContactError": "motionmodel.errors",
+    "VideoError": "motionmodel.errors",
+    "TrackingError": "motionmodel.errors",
+    "HomographyError": "motionmodel.errors",
 }
 
 __all__ = [
     "ASFAMCParseError",
     "BVHParseError",
+    "ContactError",
+    "DeformableModel",
     "EndSite",
+    "GLTFParseError",
+    "Homography",
+    "HomographyError",
+    "Keyframe",
+    "Measurements",
     "ModelError",
     "Motion",
     "MotionModelError",
@@ -42,30 +90,87 @@ __all__ = [
     "MotionShapeError",
     "Scene",
     "Skeleton",
+    "TrackingError",
+    "TrackingResult",
+    "Trajectory",
+    "TrajectoryParseError",
+    "VideoError",
+    "concatenate",
+    "detect_contacts",
+    "detect_keyframes",
+    "find_feet",
     "format_bvh",
     "forward_kinematics",
     "forward_kinematics_full",
+    "generate",
+    "glb_bytes",
+    "headings",
+    "load_model",
+    "measure",
+    "mirror",
+    "planar_root_path",
     "read_asf_amc",
     "read_bvh",
+    "read_glb",
+    "read_glb_motion",
+    "read_mot",
     "read_motion",
+    "read_trajectories",
+    "resample",
+    "save_model",
+    "scene_from_glb",
+    "skating_ratio",
+    "step_count",
+    "summarize_motion",
+    "track_video",
+    "train_model",
     "write_bvh",
+    "write_glb",
+    "write_mot",
+    "write_motion",
+    "write_preview_animation",
+    "write_preview_png",
+    "write_scene_bvh_zip",
 ]
 
 if TYPE_CHECKING:
+    from motionmodel.analysis.contacts import detect_contacts, find_feet
+    from motionmodel.analysis.keyframes import Keyframe, detect_keyframes, step_count
+    from motionmodel.analysis.measurements import Measurements, measure, skating_ratio
+    from motionmodel.analysis.summary import summarize_motion
     from motionmodel.core.kinematics import forward_kinematics, forward_kinematics_full
     from motionmodel.core.motion import Motion, Scene
+    from motionmodel.core.ops import concatenate, headings, mirror, planar_root_path, resample
     from motionmodel.core.skeleton import EndSite, Skeleton
     from motionmodel.errors import (
         ASFAMCParseError,
         BVHParseError,
+        ContactError,
+        GLTFParseError,
+        HomographyError,
         ModelError,
         MotionModelError,
         MotionParseError,
         MotionShapeError,
+        TrackingError,
+        TrajectoryParseError,
+        VideoError,
     )
     from motionmodel.io.asfamc import read_asf_amc
     from motionmodel.io.bvh import format_bvh, read_bvh, write_bvh
-    from motionmodel.io.formats import read_motion
+    from motionmodel.io.bvh_zip import write_scene_bvh_zip
+    from motionmodel.io.formats import read_motion, write_motion
+    from motionmodel.io.glb_read import read_glb, read_glb_motion, scene_from_glb
+    from motionmodel.io.gltf import glb_bytes, write_glb
+    from motionmodel.io.trajectories import Trajectory, read_mot, read_trajectories, write_mot
+    from motionmodel.model.deformable import DeformableModel
+    from motionmodel.model.generate import generate
+    from motionmodel.model.storage import load_model, save_model
+    from motionmodel.model.training import train_model
+    from motionmodel.render.animation import write_preview_animation
+    from motionmodel.render.preview import write_preview_png
+    from motionmodel.tracking.ground import Homography
+    from motionmodel.tracking.pipeline import TrackingResult, track_video
 
 
 def __getattr__(name: str) -> Any:
