@@ -20,7 +20,11 @@ SUMMARY_EXAMPLE: dict[str, Any] = {
     "steps": 11,
     "speed_mps": 1.4,
     "skating_ratio": 0.02,
-    "keyframes": [3, 19, 35],
+    "keyframes": [
+        {"frame": 3, "label": "left_heel_strike"},
+        {"frame": 11, "label": "right_toe_off"},
+        {"frame": 19, "label": "right_heel_strike"},
+    ],
 }
 
 
