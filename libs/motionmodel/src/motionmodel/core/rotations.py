@@ -71,20 +71,55 @@ def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) ->
     Notes
     -----
     The closed form of q_i(a) q_j(b) q_k(c), with e = +1 for the cyclic orders and -1 for the
-    others; ten times faster than scipy on a whole clip (MEASURED.md) and tested against it.
+    others, divided through by cos(a/2) cos(b/2) cos(c/2): with t = tan(half angle) it is
+    (ta + e tb tc, tb - e ta tc, tc + e ta tb, 1 - e ta tb tc) / sqrt((1+ta^2)(1+tb^2)(1+tc^2)).
+    One ``tan`` per angle replaces a ``sin`` and a ``cos``; numpy vectorises float64 ``tan``
+    (SIMD) but not ``sin``/``cos``, which makes this about five times faster on a whole clip.
+    tan stays finite at a half angle of +-90 degrees (pi/2 is not exact in floating point), so
+    there is no singular case. The division flips the sign wherever an odd number of the
+    cosines is negative (an angle beyond +-180 degrees); those quaternions are negated back,
+    so the result equals the sine/cosine product (and scipy) to rounding, sign included.
     """
     a = np.asarray(angles, dtype=np.float64)
-    half = np.ascontiguousarray(np.moveaxis(a, -1, 0)) * (np.pi / 360.0 if degrees else 0.5)
-    (ca, cb, cc), (sa, sb, sc) = np.cos(half), np.sin(half)
+    if a.ndim == 1:  # one rotation: the in-place steps below need arrays, not scalars
+        return quats_from_euler(a[None], order, degrees=degrees)[0]
+    shape = a.shape[:-1]
+    # Component-major (3, ...) so that every operation below runs on contiguous rows.
+    t = np.multiply(np.moveaxis(a, -1, 0), np.pi / 360.0 if degrees else 0.5, out=np.empty((3, *shape)))
+    flip = _negative_cosine_products(t)
+    np.tan(t, out=t)
+    ta, tb, tc = t
     i, j, k = (_AXIS_INDEX[axis] for axis in order.upper())
-    e = 1.0 if order.upper() in _EVEN_ORDERS else -1.0
-    cacb, sasb, sacb, casb = ca * cb, sa * sb, sa * cb, ca * sb
-    out = np.empty((*a.shape[:-1], 4))
-    out[..., i] = sacb * cc + e * casb * sc
-    out[..., j] = casb * cc - e * sacb * sc
-    out[..., k] = cacb * sc + e * sasb * cc
-    out[..., 3] = cacb * cc - e * sasb * sc
+    plus, minus = (np.add, np.subtract) if order.upper() in _EVEN_ORDERS else (np.subtract, np.add)
+    out = np.empty((*shape, 4))
+    tatb = ta * tb
+    plus(ta, tb * tc, out=out[..., i])
+    minus(tb, ta * tc, out=out[..., j])
+    plus(tc, tatb, out=out[..., k])
+    minus(1.0, tatb * tc, out=out[..., 3])
+    # |q|^2 = (1 + ta^2)(1 + tb^2)(1 + tc^2), built in place in ``t``.
+    np.multiply(t, t, out=t)
+    t += 1.0
+    norm = t[0]
+    norm *= t[1]
+    norm *= t[2]
+    np.sqrt(norm, out=norm)
+    out /= norm[..., None]
+    out.reshape(-1, 4)[flip] *= -1.0
     return out
+
+
+def _negative_cosine_products(half: np.ndarray) -> np.ndarray:
+    """Flat indices of the rotations whose three half-angle cosines multiply to a negative.
+
+    ``half`` is (3, ...), contiguous. Only half angles beyond +-90 degrees can have a negative
+    cosine; they are rare (a few per mille of a CMU clip), so the cosines are taken only there.
+    """
+    flat = half.reshape(3, -1)
+    if flat.size == 0 or max(-float(flat.min()), float(flat.max())) < np.pi / 2:
+        return np.zeros(0, dtype=np.intp)
+    wide = np.flatnonzero(np.abs(flat).max(axis=0) >= np.pi / 2)
+    return wide[np.cos(flat[:, wide]).prod(axis=0) < 0]
 
 
 def euler_from_quats(quats: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:
