@@ -9,6 +9,7 @@ per-component variances are the Gaussian prior on alpha and beta (METHOD.md sect
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -16,6 +17,7 @@ import numpy as np
 from motionmodel.analysis.keyframes import Keyframe
 from motionmodel.errors import ModelError
 from motionmodel.model.encoding import SceneLayout
+from motionmodel.model.footplant import LegRig
 from motionmodel.model.warps import warp_from_log_increments
 
 if TYPE_CHECKING:
@@ -120,6 +122,14 @@ class DeformableModel:
     @property
     def n_characters(self) -> int:
         return self.layout.n_characters
+
+    @cached_property
+    def leg_rigs(self) -> tuple[LegRig, ...] | None:
+        """Per character, the foot clean-up's skeleton constants (``footplant.LegRig``), or
+        None without a foot plan; built on first use and kept, so synthesis does not redo it."""
+        if self.feet is None:
+            return None
+        return tuple(LegRig.build(c.skeleton, self.feet.legs, self.feet.toes) for c in self.layout.characters)
 
     @property
     def knob_set(self) -> KnobSet:

@@ -11,13 +11,14 @@ keeps its world orientation.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 
 import numpy as np
 
-from motionmodel.analysis.contacts import FootJoints, contact_intervals, foot_points
-from motionmodel.core.kinematics import forward_kinematics_full
+from motionmodel.analysis.contacts import SIDES, ContactThresholds, contact_intervals, point_speeds
 from motionmodel.core.motion import Motion
-from motionmodel.core.rotations import quat_conjugate, quat_multiply, quat_normalize, quat_rotate
+from motionmodel.core.rotations import matrices_from_quats, quat_multiply, quat_normalize
+from motionmodel.core.skeleton import Skeleton
 from motionmodel.errors import ModelError
 
 _EPS = 1e-9
@@ -25,10 +26,10 @@ CLEARANCE = 0.045
 """Height (m) above the floor below which a heel or toe near its stance counts as down: just
 under the 5 cm of the skating measure, so a foot that low is either held or lifted clear."""
 STANCE_WINDOW = 0.15
+"""Seconds by which a synthesised foot may touch down before or lift off after its plan."""
 ENTRY_SPEED = 0.5
 """m/s: a foot is held from the first low frame it moves slower than this (the contact
 detector's entry speed)."""
-"""Seconds by which a synthesised foot may touch down before or lift off after its plan."""
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -59,6 +60,66 @@ def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     return np.arccos(np.clip(np.sum(u * v, axis=-1) / np.maximum(nu, _EPS), -1.0, 1.0))
 
 
+def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Vectors ``v`` (..., 3) rotated by unit quaternions ``q`` (..., 4)."""
+    t = 2.0 * _cross(q[..., :3], v)
+    return v + q[..., 3:4] * t + _cross(q[..., :3], t)
+
+
+def _solve_legs(
+    local: np.ndarray, joints: np.ndarray, frames_of_parents: np.ndarray, targets: np.ndarray
+) -> np.ndarray:
+    """New local rotations of (hip, knee, ankle) rows that put each ankle on its target.
+
+    Parameters
+    ----------
+    local : array, shape (F, 3, 4), the rows' current local rotations of hip, knee and ankle
+    joints : array, shape (F, 3, 3), metres, world positions of hip, knee and ankle
+    frames_of_parents : array, shape (F, 3, 3, 3), world rotation matrices of the hip's
+        parent, the hip and the knee
+    targets : array, shape (F, 3), metres, world ankle targets
+
+    Returns
+    -------
+    array, shape (F, 3, 4): the knee bends by ``r1`` (law of cosines), then the whole leg
+    swings by ``r2`` about the hip; the ankle gets the inverse so the foot keeps its world
+    orientation. A world rotation ``r`` applied below a joint of world frame ``G`` is the
+    local rotation ``G^-1 r G``, whose vector part is ``G^T`` times r's, so no world
+    quaternions are needed.
+    """
+    a, b, c = joints[:, 0], joints[:, 1], joints[:, 2]
+    lab = np.linalg.norm(b - a, axis=-1)
+    lbc = np.linalg.norm(c - b, axis=-1)
+    # Keep the leg a hair short of straight so the knee direction stays defined.
+    reach = np.clip(np.linalg.norm(targets - a, axis=-1), np.abs(lab - lbc) + 1e-4, (lab + lbc) * 0.9999)
+    knee_now = _angle(a - b, c - b)
+    cos_knee = (lab**2 + lbc**2 - reach**2) / np.maximum(2.0 * lab * lbc, _EPS)
+    knee_new = np.arccos(np.clip(cos_knee, -1.0, 1.0))
+    bend_axis = _cross(a - b, c - b)
+    # A straight leg has no bend plane: bend it forward about the hip's own x axis.
+    straight = np.linalg.norm(bend_axis, axis=-1) < 1e-8
+    if np.any(straight):
+        bend_axis[straight] = frames_of_parents[straight, 1, :, 0]
+    r1 = _axis_angle(bend_axis, knee_new - knee_now)
+    r2 = _arc(b + _rotate(r1, c - b) - a, targets - a)
+    # World corrections below the hip's parent (r2), the hip (r1) and the knee (r2 r1, undone).
+    world = np.stack((r2, r1, quat_multiply(r2, r1)), axis=1)
+    delta = np.empty_like(world)
+    delta[..., :3] = np.einsum("fkji,fkj->fki", frames_of_parents, world[..., :3])
+    delta[..., 3] = world[..., 3]
+    delta[:, 2, :3] *= -1.0
+    return quat_multiply(delta, local)
+
+
+def _check_chains(skeleton: Skeleton, rows: np.ndarray) -> None:
+    parents = skeleton.parents
+    hip, knee, ankle = rows[:, 0], rows[:, 1], rows[:, 2]
+    bad = (parents[ankle] != knee) | (parents[knee] != hip) | (parents[hip] < 0)
+    if np.any(bad):
+        names = [skeleton.names[j] for j in rows[bad][0]]
+        raise ModelError(f"joints {names} are not a hip-knee-ankle chain below a parent")
+
+
 def two_bone_ik(
     motion: Motion,
     chains: np.ndarray,
@@ -79,36 +140,15 @@ def two_bone_ik(
     """
     sk = motion.skeleton
     rows = np.broadcast_to(np.asarray(chains, dtype=np.int64), (len(frames), 3))
-    hip, knee, ankle = rows[:, 0], rows[:, 1], rows[:, 2]
-    if np.any(sk.parents[ankle] != knee) or np.any(sk.parents[knee] != hip) or np.any(sk.parents[hip] < 0):
-        bad = rows[(sk.parents[ankle] != knee) | (sk.parents[knee] != hip) | (sk.parents[hip] < 0)][0]
-        raise ModelError(f"joints {[sk.names[j] for j in bad]} are not a hip-knee-ankle chain below a parent")
+    _check_chains(sk, rows)
     rot = motion.rotations.copy()
     if len(frames) == 0:
         return rot
-    a, b, c = positions[frames, hip], positions[frames, knee], positions[frames, ankle]
-    ga, gb, gc = orientations[frames, hip], orientations[frames, knee], orientations[frames, ankle]
-    gp = orientations[frames, sk.parents[hip]]
-    lab = np.linalg.norm(b - a, axis=-1)
-    lbc = np.linalg.norm(c - b, axis=-1)
-    # Keep the leg a hair short of straight so the knee direction stays defined.
-    reach = np.clip(np.linalg.norm(targets - a, axis=-1), np.abs(lab - lbc) + 1e-4, (lab + lbc) * 0.9999)
-    knee_now = _angle(a - b, c - b)
-    cos_knee = (lab**2 + lbc**2 - reach**2) / np.maximum(2.0 * lab * lbc, _EPS)
-    knee_new = np.arccos(np.clip(cos_knee, -1.0, 1.0))
-    bend_axis = _cross(a - b, c - b)
-    # A straight leg has no bend plane: bend it forward about the hip's own x axis.
-    straight = np.linalg.norm(bend_axis, axis=-1) < 1e-8
-    if np.any(straight):
-        bend_axis[straight] = quat_rotate(ga[straight], np.array([1.0, 0.0, 0.0]))
-    r1 = _axis_angle(bend_axis, knee_new - knee_now)
-    c_bent = b + quat_rotate(r1, c - b)
-    r2 = _arc(c_bent - a, targets - a)
-    ga_new = quat_multiply(r2, ga)
-    gb_new = quat_multiply(r2, quat_multiply(r1, gb))
-    rot[frames, hip] = quat_multiply(quat_conjugate(gp), ga_new)
-    rot[frames, knee] = quat_multiply(quat_conjugate(ga_new), gb_new)
-    rot[frames, ankle] = quat_multiply(quat_conjugate(gb_new), gc)
+    with_parent = np.concatenate((sk.parents[rows[:, :1]], rows[:, :2]), axis=1)
+    at = frames[:, None]
+    rot[at, rows] = _solve_legs(
+        rot[at, rows], positions[at, rows], matrices_from_quats(orientations[at, with_parent]), targets
+    )
     return rot
 
 
@@ -141,11 +181,171 @@ def _corrections(points: np.ndarray, planted: np.ndarray, toe_down: np.ndarray) 
 
 
 def _dilate(mask: np.ndarray, k: int) -> np.ndarray:
+    """``mask`` (T, ...) widened by ``k`` frames each way along the first axis."""
     out = mask.copy()
     for shift in range(1, k + 1):
         out[shift:] |= mask[:-shift]
         out[:-shift] |= mask[shift:]
     return out
+
+
+@dataclass(frozen=True, eq=False)
+class LegRig:
+    """What the clean-up needs of a skeleton, worked out once per model rather than per call.
+
+    Attributes
+    ----------
+    skeleton : the skeleton the rig was built for
+    joints : array (C,), int, the joints from the root down to each toe (the heel when a foot
+        has no toe), parents before children: the only joints the clean-up needs positions of
+    levels : per depth below the root, (slots, parent slots) into ``joints``
+    offsets : array (C, 3), metres, the chain joints' skeleton offsets
+    legs : array (2, 3), int, (hip, knee, ankle) joints of the left and right legs
+    leg_slots : array (2, 4), int, slots of (hip's parent, hip, knee, ankle) per leg
+    points : array (P,), int, slots of the heels (left, right), then of the toes that exist
+    toe_column : per side, the toe's column in ``points`` or None
+    """
+
+    skeleton: Skeleton
+    joints: np.ndarray
+    levels: tuple[tuple[np.ndarray, np.ndarray], ...]
+    offsets: np.ndarray
+    legs: np.ndarray
+    leg_slots: np.ndarray
+    points: np.ndarray
+    toe_column: tuple[int | None, int | None]
+
+    @classmethod
+    def build(
+        cls, skeleton: Skeleton, legs: Mapping[str, tuple[int, int, int]], toes: Mapping[str, int | None]
+    ) -> LegRig:
+        """The rig of ``legs`` (per side, hip, knee, ankle) and ``toes`` (per side, joint or None)."""
+        missing = [side for side in SIDES if side not in legs]
+        if missing:
+            raise ModelError(f"the foot clean-up needs both legs; no {', '.join(missing)} leg given")
+        chains = np.array([legs[side] for side in SIDES], dtype=np.int64)
+        _check_chains(skeleton, chains)
+        tips = [toes.get(side) for side in SIDES]
+        needed: set[int] = set()
+        for j in [*chains[:, 2], *(t for t in tips if t is not None)]:
+            while j >= 0 and int(j) not in needed:
+                needed.add(int(j))
+                j = skeleton.parents[j]
+        joints = np.array(sorted(needed), dtype=np.int64)
+        if skeleton.parents[joints[0]] >= 0:  # joints are in file order, parents first
+            raise ModelError(f"joint {skeleton.names[joints[0]]} comes before its parent in the skeleton")
+        slot = {int(j): k for k, j in enumerate(joints)}
+        depths = skeleton.depths()[joints]
+        levels = []
+        for d in range(1, int(depths.max()) + 1):
+            at = np.flatnonzero(depths == d)
+            levels.append((at, np.array([slot[int(skeleton.parents[joints[k]])] for k in at])))
+        leg_slots = np.array(
+            [[slot[int(skeleton.parents[h])], slot[int(h)], slot[int(k)], slot[int(a)]] for h, k, a in chains]
+        )
+        toe_slots = [slot[t] for t in tips if t is not None]
+        columns = iter(range(2, 2 + len(toe_slots)))
+        return cls(
+            skeleton=skeleton,
+            joints=joints,
+            levels=tuple(levels),
+            offsets=skeleton.offsets[joints],
+            legs=chains,
+            leg_slots=leg_slots,
+            points=np.array([*leg_slots[:, 3], *toe_slots], dtype=np.int64),
+            toe_column=tuple(None if t is None else next(columns) for t in tips),  # type: ignore[arg-type]
+        )
+
+    def forward_kinematics(self, motion: Motion) -> tuple[np.ndarray, np.ndarray]:
+        """World positions (T, C, 3), metres, and rotation matrices (T, C, 3, 3) of the chain joints.
+
+        Matrices rather than quaternions: one batched matmul per depth is a few numpy calls,
+        where a quaternion product is sixteen.
+        """
+        n = motion.n_frames
+        translations = np.empty((n, len(self.joints), 3, 1))
+        translations[..., 0] = self.offsets
+        translations[:, 0, :, 0] = motion.root_pos
+        for k, j in enumerate(self.joints):
+            moved = motion.joint_translations.get(int(j))
+            if moved is not None:
+                translations[:, k, :, 0] = moved
+        local = matrices_from_quats(motion.rotations[:, self.joints])
+        frames = np.empty_like(local)
+        positions = np.empty((n, len(self.joints), 3))
+        frames[:, 0] = local[:, 0]
+        positions[:, 0] = translations[:, 0, :, 0]
+        for at, parents in self.levels:
+            above = frames[:, parents]
+            frames[:, at] = above @ local[:, at]
+            positions[:, at] = positions[:, parents] + (above @ translations[:, at])[..., 0]
+        return positions, frames
+
+
+def _percentile_columns(values: np.ndarray, keep: np.ndarray, q: float) -> np.ndarray:
+    """``np.percentile(values[keep[:, k], k], q)`` for every column k (linear method), 0 where
+    a column keeps nothing; shape (K,). One sort instead of one percentile call per column."""
+    count = keep.sum(axis=0)
+    ordered = np.sort(np.where(keep, values, np.inf), axis=0)
+    last = np.maximum(count - 1, 0)
+    at = q / 100.0 * last
+    lo = np.floor(at).astype(np.int64)
+    hi = np.minimum(lo + 1, last)
+    low = np.take_along_axis(ordered, lo[None], axis=0)[0]
+    high = np.take_along_axis(ordered, hi[None], axis=0)[0]
+    # An empty column sorts to all inf: read it as 0 before any arithmetic.
+    low = np.where(count > 0, low, 0.0)
+    high = np.where(hi > lo, high, low)
+    return low + (at - lo) * (high - low)
+
+
+def foot_heights(
+    rig: LegRig, positions: np.ndarray, fps: float, thresholds: ContactThresholds | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Heights above the floor and speeds of the rig's heel and toe points, as
+    ``analysis.contacts.foot_points`` measures them (the skating measure's view), in a few
+    calls on all points at once.
+
+    Parameters
+    ----------
+    positions : array, shape (T, C, 3), metres, the rig's chain positions
+    fps : frames per second
+
+    Returns
+    -------
+    heights : array, shape (T, P), metres above each point's planted height
+    speeds : array, shape (T, P), m/s
+    """
+    from scipy.ndimage import maximum_filter1d, minimum_filter1d
+
+    th = ContactThresholds() if thresholds is None else thresholds
+    points = positions[:, rig.points]
+    speeds = point_speeds(points, fps)
+    y = points[..., 1]
+    # Each kind's floor pools both feet: heels are columns 0 and 1, toes the rest.
+    lowest = np.minimum.reduceat(y, [0, 2] if y.shape[1] > 2 else [0], axis=1)
+    # floor_envelope: a three-frame median (edges repeated), then a grey-scale opening.
+    padded = np.concatenate((lowest[:1], lowest, lowest[-1:]))
+    a, b, c = padded[:-2], padded[1:-1], padded[2:]
+    median = np.maximum(np.minimum(a, b), np.minimum(np.maximum(a, b), c))
+    size = max(1, round(fps)) | 1
+    opened = minimum_filter1d(median, size, axis=0, mode="nearest")
+    envelope = maximum_filter1d(opened, size, axis=0, mode="nearest")
+    envelope = envelope[:, np.minimum(np.arange(y.shape[1]) // 2, envelope.shape[1] - 1)]
+    # point_floors: each point's own offset above the pooled envelope while still.
+    above = y - envelope
+    offsets = np.clip(_percentile_columns(above, speeds < th.speed_on, 10.0), 0.0, th.max_offset)
+    return above - offsets, speeds
+
+
+def _held(low: np.ndarray, slow: np.ndarray) -> np.ndarray:
+    """Within each run of ``low`` (T, S) along time, True from its first ``slow`` frame on."""
+    idx = np.arange(len(low))[:, None]
+    starts = low.copy()
+    starts[1:] &= ~low[:-1]
+    last_start = np.maximum.accumulate(np.where(starts, idx, -1), axis=0)
+    last_slow = np.maximum.accumulate(np.where(low & slow, idx, -1), axis=0)
+    return low & (last_slow >= last_start)
 
 
 def pin_feet(
@@ -156,6 +356,7 @@ def pin_feet(
     *,
     window: float = STANCE_WINDOW,
     clearance: float = CLEARANCE,
+    rig: LegRig | None = None,
 ) -> Motion:
     """The motion with each planted foot held still on the ground plane.
 
@@ -166,55 +367,55 @@ def pin_feet(
 
     Parameters
     ----------
-    legs : per side, the (hip, knee, ankle) joints
+    legs : per side ("left" and "right"), the (hip, knee, ankle) joints
     toes : per side, the toe joint or None
     stance : per side, array (T,) bool, the unit's planned stance of that foot
+    rig : ``LegRig.build(motion.skeleton, legs, toes)``, built here when not given (pass it
+        when pinning many motions of one skeleton)
 
     Returns
     -------
     Motion, the same skeleton and frames, leg rotations changed
     """
-    positions, orientations = forward_kinematics_full(motion)
-    k = max(1, round(window * motion.fps))
-    feet = {side: FootJoints(heel=chain[2], toe=toes.get(side)) for side, chain in legs.items()}
-    # Heights above the floor exactly as the contact and skating measures see them.
-    points = foot_points(motion, feet, positions)
-    jobs: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
-    for side, chain in legs.items():
-        ankle = chain[2]
-        toe = toes.get(side)
-        heel_low = points[side, "heel"].height < clearance
-        toe_low = points[side, "toe"].height < clearance if toe is not None else np.zeros_like(heel_low)
-        near = _dilate(np.asarray(stance[side], dtype=bool), k)
-        low = near & (heel_low | toe_low)
-        speed = np.where(heel_low, points[side, "heel"].speed, np.inf)
-        if toe is not None:
-            speed = np.minimum(speed, np.where(toe_low, points[side, "toe"].speed, np.inf))
-        # Hold the foot from when it has come (nearly) to rest, not from the first low frame:
-        # a foot still sweeping forward would be frozen short of where it lands.
-        down = np.zeros_like(low)
-        for a, b in contact_intervals(low):
-            slow = np.flatnonzero(speed[a:b] < ENTRY_SPEED)
-            if len(slow):
-                down[a + slow[0] : b] = True
-        pts = np.stack([positions[:, ankle], positions[:, toe if toe is not None else ankle]], axis=1)
-        # Hold whichever point is down and moving least: the heel from heel strike, the toe
-        # once the heel starts to peel off (while it may still be under the clearance).
-        on_toe = (
-            toe_low & (~heel_low | (points[side, "toe"].speed < points[side, "heel"].speed))
-            if toe is not None
-            else toe_low
-        )
-        corr = _corrections(pts, down, down & on_toe)
-        frames = np.flatnonzero(np.linalg.norm(corr, axis=-1) > 1e-6)
-        jobs.append(
-            (np.broadcast_to(chain, (len(frames), 3)), positions[frames, ankle] + corr[frames], frames)
-        )
-    if not any(len(f) for _, _, f in jobs):
+    if rig is None or rig.skeleton is not motion.skeleton:
+        rig = LegRig.build(motion.skeleton, legs, toes)
+    positions, frames_of = rig.forward_kinematics(motion)
+    heights, speeds = foot_heights(rig, positions, motion.fps)
+    # Columns (T, 2): left, right. A side without a toe reads its heel column as its toe,
+    # never low (masked by has_toe).
+    toe_cols = [s if c is None else c for s, c in enumerate(rig.toe_column)]
+    has_toe = np.array([c is not None for c in rig.toe_column])
+    heel_h, heel_v = heights[:, :2], speeds[:, :2]
+    toe_h, toe_v = heights[:, toe_cols], speeds[:, toe_cols]
+    heel_low = heel_h < clearance
+    toe_low = (toe_h < clearance) & has_toe
+    planned = np.stack([np.asarray(stance[side], dtype=bool) for side in SIDES], axis=1)
+    low = _dilate(planned, max(1, round(window * motion.fps))) & (heel_low | toe_low)
+    speed = np.minimum(np.where(heel_low, heel_v, np.inf), np.where(toe_low, toe_v, np.inf))
+    # Hold the foot from when it has come (nearly) to rest, not from the first low frame:
+    # a foot still sweeping forward would be frozen short of where it lands.
+    down = _held(low, speed < ENTRY_SPEED)
+    # Hold whichever point is down and moving least: the heel from heel strike, the toe
+    # once the heel starts to peel off (while it may still be under the clearance).
+    on_toe = down & toe_low & (~heel_low | (toe_v < heel_v))
+    held = np.stack((positions[:, rig.points[:2]], positions[:, rig.points[toe_cols]]), axis=2)
+    sides, rows, offsets = [], [], []
+    for s in range(2):
+        corr = _corrections(held[:, s], down[:, s], on_toe[:, s])
+        moved = np.flatnonzero(np.linalg.norm(corr, axis=-1) > 1e-6)
+        sides.append(np.full(len(moved), s))
+        rows.append(moved)
+        offsets.append(corr[moved])
+    side, row = np.concatenate(sides), np.concatenate(rows)
+    if len(row) == 0:
         return motion
     # Both legs in one solve: they share no joint, so their rows are independent.
-    chains = np.concatenate([j[0] for j in jobs])
-    targets = np.concatenate([j[1] for j in jobs])
-    frames = np.concatenate([j[2] for j in jobs])
-    rotations = two_bone_ik(motion, chains, targets, frames, positions, orientations)
+    slots, joints, at = rig.leg_slots[side], rig.legs[side], row[:, None]
+    rotations = motion.rotations.copy()
+    rotations[at, joints] = _solve_legs(
+        rotations[at, joints],
+        positions[at, slots[:, 1:]],
+        frames_of[at, slots[:, :3]],
+        positions[row, slots[:, 3]] + np.concatenate(offsets),
+    )
     return motion.with_arrays(rotations=rotations)

@@ -184,10 +184,10 @@ def motions_from_played(model: DeformableModel, played: Played, *, clean_feet: b
     motions = model.layout.decode(played.poses, np.zeros(2), 0.0, model.fps)
     if not clean_feet or model.feet is None:
         return motions
-    plan = model.feet
+    plan, rigs = model.feet, model.leg_rigs or ()
     ref = np.clip(np.round(played.ref_frames).astype(np.int64), 0, model.n_ref - 1)
     stance = {side: mask[ref] for side, mask in plan.planted.items()}
-    return [pin_feet(m, plan.legs, plan.toes, stance) for m in motions]
+    return [pin_feet(m, plan.legs, plan.toes, stance, rig=rig) for m, rig in zip(motions, rigs, strict=True)]
 
 
 def synthesize_chain(
