@@ -15,7 +15,11 @@ Ground plane: PETS09-S2L1 tracks mapped through the Tsai calibration (``View_001
 mp4's 0.625 scale) and through a homography from four image-to-ground pairs taken from it; the
 median walking speed at the true 7 frames/s. The ETH/UCY homographies are loaded and checked.
 
-    python benchmarks/bench_tracking.py [--quick]
+Held out (``--held-out``, or ``--held-out-only`` for accuracy alone): PETS09-S3MF1 (public
+detections and ours) and the MOT17-mini sequences (FRCNN public detections, MOT17's class and
+distractor rules), scored the same way with the parameters untouched.
+
+    python benchmarks/bench_tracking.py [--quick] [--held-out | --held-out-only]
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
 import argparse  # noqa: E402
+import configparser  # noqa: E402
 import contextlib  # noqa: E402
 import io  # noqa: E402
 import json  # noqa: E402
@@ -40,6 +45,7 @@ from typing import Any  # noqa: E402
 
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
+from scipy.optimize import linear_sum_assignment  # noqa: E402
 
 from motionmodel.io.trajectories import MOTTable, Trajectory, mot_from_trajectories, read_mot  # noqa: E402
 from motionmodel.tracking.appearance import appearance_features  # noqa: E402
@@ -65,16 +71,23 @@ RESULTS = Path(__file__).resolve().parent / "results"
 
 @dataclass(frozen=True)
 class Sequence:
-    video: Path
+    """One scored sequence: its frames (a video, or a folder of images), ground truth, frame rate.
+
+    ``mot17`` marks MOT17's 9-column ground truth, scored as MOTChallenge does (see
+    :func:`mot17_ground_truth`).
+    """
+
+    video: Path | None
     gt: Path
     fps: float
     det: Path | None = None
+    images: Path | None = None
+    mot17: bool = False
 
 
+PETS_S2L1_VIDEO = CROWD / "video/PETS09-S2L1/PETS09-S2L1_480x360.mp4"
 SEQUENCES = {
-    "PETS09-S2L1": Sequence(
-        CROWD / "video/PETS09-S2L1/PETS09-S2L1_480x360.mp4", CROWD / "video/PETS09-S2L1/gt/gt.txt", 7.0
-    ),
+    "PETS09-S2L1": Sequence(PETS_S2L1_VIDEO, CROWD / "video/PETS09-S2L1/gt/gt.txt", 7.0),
     "TUD-Campus": Sequence(
         CROWD / "video/TUD-Campus/TUD-Campus.mp4",
         CROWD / "video/TUD-Campus/gt/gt.txt",
@@ -82,11 +95,38 @@ SEQUENCES = {
         CROWD / "video/TUD-Campus/det/det.txt",
     ),
 }
+
+
+def seqinfo_fps(seq_dir: Path) -> float:
+    """The ``frameRate`` a MOTChallenge ``seqinfo.ini`` states."""
+    ini = configparser.ConfigParser()
+    ini.read(seq_dir / "seqinfo.ini", encoding="utf8")
+    return float(ini["Sequence"]["frameRate"])
+
+
+def _mot17(name: str) -> Sequence:
+    d = CROWD / "video/MOT17-mini" / name
+    return Sequence(None, d / "gt/gt.txt", seqinfo_fps(d), d / "det/det.txt", images=d / "img1", mot17=True)
+
+
+_S3MF1 = CROWD / "video/PETS09-S3MF1"
+# Held out: never looked at while choosing any parameter of the tracker (those were chosen on the
+# two sequences above). Scored with the defaults as they are; nothing is re-tuned per sequence.
+HELD_OUT = {
+    "PETS09-S3MF1": Sequence(
+        _S3MF1 / "PETS09-S3MF1.mp4", _S3MF1 / "gt/gt.txt", seqinfo_fps(_S3MF1), _S3MF1 / "det/det.txt"
+    ),
+    **{n: _mot17(n) for n in ("MOT17-02-FRCNN", "MOT17-04-FRCNN", "MOT17-09-FRCNN")},
+}
+HELD_OUT_DETECTORS = {"PETS09-S3MF1": ["bgsub", "combined"]}
+# MOT17 classes whose boxes are neither scored nor counted as false positives when hit.
+MOT17_DISTRACTORS = (2, 7, 8, 12)  # person on vehicle, static person, distractor, reflection
 TARGETS = {
     ("PETS09-S2L1", "combined"): {"mota": 0.65, "idf1": 0.60},
     ("TUD-Campus", "public det.txt"): {"mota": 0.60, "idf1": 0.60},
 }
 PEER_THRESHOLDS = (0.1, 0.3, 0.5)
+_NO_PAIR = 1e6
 METRICS = ["mota", "idf1", "num_switches", "precision", "recall", "num_false_positives", "num_misses", "motp"]
 
 # (frame index 0-based, detections, appearance features or None)
@@ -96,12 +136,68 @@ Steps = list[tuple[int, Detections, np.ndarray | None]]
 # ---------------------------------------------------------------- scoring
 
 
-def score(gt: MOTTable, hyp: MOTTable, n_frames: int) -> dict[str, float]:
+@dataclass(frozen=True)
+class GroundTruth:
+    """What a tracker is scored against.
+
+    ``scored`` holds the boxes that count. ``ignore`` (MOT17) holds the boxes of distractor
+    classes: a hypothesis matched to one of them is dropped before scoring.
+    """
+
+    scored: MOTTable
+    n_frames: int
+    every: MOTTable | None = None
+    ignore_mask: np.ndarray | None = None
+
+
+def load_ground_truth(seq: Sequence) -> GroundTruth:
+    gt = read_mot(seq.gt)
+    n_frames = int(gt.frames.max())
+    if not seq.mot17:
+        return GroundTruth(gt, n_frames)
+    return mot17_ground_truth(gt, n_frames)
+
+
+def mot17_ground_truth(gt: MOTTable, n_frames: int) -> GroundTruth:
+    """MOT17's evaluation rule, as py-motmetrics' ``CLEAR_MOT_M`` and the MOTChallenge devkit apply it.
+
+    Scored: rows with ``consider`` (column 7) = 1 and class (column 8) = 1, pedestrians, whatever
+    their visibility. Every other row is not scored, and a hypothesis that the per-frame Hungarian
+    match at IoU >= 0.5 against *all* rows pairs with a distractor (person on a vehicle, static
+    person, distractor, reflection) is removed first, so hitting those is neither a hit nor a
+    false positive. Hypotheses on occluders, vehicles or other non-person classes stay false positives.
+    """
+    cls = gt.extra[:, 0].astype(np.int64)
+    scored = gt.select((gt.scores >= 0.99) & (cls == 1))
+    return GroundTruth(scored, n_frames, gt, np.isin(cls, MOT17_DISTRACTORS))
+
+
+def drop_distractor_hits(truth: GroundTruth, hyp: MOTTable) -> MOTTable:
+    """``hyp`` without the boxes matched (Hungarian, IoU >= 0.5) to a distractor row of ``truth.every``."""
+    if truth.every is None or truth.ignore_mask is None:
+        return hyp
+    keep = np.ones(len(hyp), dtype=bool)
+    for f in np.unique(hyp.frames):
+        in_g = np.flatnonzero(truth.every.frames == f)
+        in_h = np.flatnonzero(hyp.frames == f)
+        if in_g.size == 0:
+            continue
+        iou = iou_matrix(truth.every.boxes[in_g], hyp.boxes[in_h])
+        r, c = linear_sum_assignment(np.where(iou >= 0.5, 1.0 - iou, _NO_PAIR))
+        for i, j in zip(r, c, strict=True):
+            if iou[i, j] >= 0.5 and truth.ignore_mask[in_g[i]]:
+                keep[in_h[j]] = False
+    return hyp.select(keep)
+
+
+def score(truth: GroundTruth, hyp: MOTTable) -> dict[str, float]:
     """CLEAR MOT and identity metrics at IoU 0.5, with the IoU matrices computed here."""
     import motmetrics as mmetrics
 
+    gt = truth.scored
+    hyp = drop_distractor_hits(truth, hyp)
     acc = mmetrics.MOTAccumulator(auto_id=True)
-    for f in range(1, n_frames + 1):
+    for f in range(1, truth.n_frames + 1):
         g = gt.in_frame(f)
         h = hyp.in_frame(f)
         dist = 1.0 - iou_matrix(g.boxes, h.boxes)
@@ -180,7 +276,7 @@ def run_norfair(steps: Steps, fps: float, threshold: float) -> MOTTable:
 
 
 def best_of_thresholds(
-    run: Callable[[Steps, float, float], MOTTable], steps: Steps, fps: float, gt: MOTTable, n_frames: int
+    run: Callable[[Steps, float, float], MOTTable], steps: Steps, fps: float, truth: GroundTruth
 ) -> tuple[dict[str, float], float, float]:
     """The peer's scores at its best threshold (by MOTA), that threshold, and its seconds per run."""
     best: tuple[dict[str, float], float, float] | None = None
@@ -189,7 +285,7 @@ def best_of_thresholds(
             t0 = time.perf_counter()
             hyp = run(steps, fps, th)
             seconds = time.perf_counter() - t0
-        s = score(gt, hyp, n_frames)
+        s = score(truth, hyp)
         if best is None or s["mota"] > best[0]["mota"]:
             best = (s, th, seconds)
     assert best is not None
@@ -239,10 +335,24 @@ def public_detections(path: Path, n_frames: int) -> Steps:
     return steps
 
 
-def with_features(steps: Steps, video: Path) -> Steps:
-    """The same detections with appearance features taken from the video's frames."""
+def sequence_frames(seq: Sequence) -> dict[int, np.ndarray]:
+    """Every frame of the sequence by 0-based index: decoded from its video, or read from its images."""
+    if seq.video is not None:
+        return dict(VideoReader(seq.video, fps=seq.fps))
+    assert seq.images is not None
+    frames = {}
+    for i, path in enumerate(sorted(seq.images.glob("*.jpg"))):
+        image = cv2.imread(str(path))
+        if image is None:
+            raise OSError(f"{path}: not an image OpenCV can read")
+        frames[i] = image
+    return frames
+
+
+def with_features(steps: Steps, seq: Sequence) -> Steps:
+    """The same detections with appearance features taken from the sequence's frames."""
     out: Steps = []
-    frames = dict(VideoReader(video))
+    frames = sequence_frames(seq)
     for f, d, _ in steps:
         out.append((f, d, appearance_features(frames[f], d.boxes)))
     return out
@@ -252,34 +362,40 @@ def with_features(steps: Steps, video: Path) -> Steps:
 
 
 def ours(
-    steps: Steps, gt: MOTTable, n_frames: int, config: TrackerConfig | None = None
+    steps: Steps, truth: GroundTruth, config: TrackerConfig | None = None
 ) -> tuple[dict[str, float], dict[str, float]]:
     timings: dict[str, float] = {}
     tracks = track_detections(iter(steps), tracker_config=config, timings=timings)
-    return score(gt, mot_from_trajectories(tracks), n_frames), timings
+    return score(truth, mot_from_trajectories(tracks)), timings
 
 
-def ours_online(steps: Steps, gt: MOTTable, n_frames: int) -> dict[str, float]:
+def ours_online(steps: Steps, truth: GroundTruth) -> dict[str, float]:
     tracks = track_detections(iter(steps), offline=False)
-    return score(gt, mot_from_trajectories(tracks), n_frames)
+    return score(truth, mot_from_trajectories(tracks))
 
 
 def evaluate_sequence(
-    name: str, detectors: list[str], rows: list[dict[str, Any]], speed: list[dict[str, Any]]
+    name: str,
+    detectors: list[str],
+    rows: list[dict[str, Any]],
+    speed: list[dict[str, Any]],
+    seq: Sequence | None = None,
 ) -> None:
-    seq = SEQUENCES[name]
-    gt = read_mot(seq.gt)
-    n_frames = int(gt.frames.max())
+    """Score every tracker on ``name`` (from :data:`SEQUENCES` unless ``seq`` is given)."""
+    seq = seq or SEQUENCES[name]
+    truth = load_ground_truth(seq)
+    n_frames = truth.n_frames
     fps = seq.fps
     sources: list[tuple[str, Steps, dict[str, float], int]] = []
     for detector in detectors:
+        assert seq.video is not None, f"{name}: our detectors run on a video"
         steps, timings, n = detect_video(seq.video, detector, fps)
         sources.append((detector, steps, timings, n))
     if seq.det is not None:
-        pub = with_features(public_detections(seq.det, n_frames), seq.video)
+        pub = with_features(public_detections(seq.det, n_frames), seq)
         sources.append(("public det.txt", pub, {}, n_frames))
     for source, steps, timings, n in sources:
-        s, t = ours(steps, gt, n_frames)
+        s, t = ours(steps, truth)
         rows.append(
             {"sequence": name, "detections": source, "tracker": "motionmodel (online + offline)", **s}
         )
@@ -288,11 +404,11 @@ def evaluate_sequence(
                 "sequence": name,
                 "detections": source,
                 "tracker": "motionmodel (online only)",
-                **ours_online(steps, gt, n_frames),
+                **ours_online(steps, truth),
             }
         )
         for peer, fn in (("motpy 0.0.10", run_motpy), ("norfair 2.1.1", run_norfair)):
-            ps, th, secs = best_of_thresholds(fn, steps, fps, gt, n_frames)
+            ps, th, secs = best_of_thresholds(fn, steps, fps, truth)
             rows.append({"sequence": name, "detections": source, "tracker": f"{peer} (score >= {th})", **ps})
             speed.append({"sequence": name, "detections": source, "stage": f"track: {peer}", "fps": n / secs})
         if timings:
@@ -320,11 +436,10 @@ def evaluate_sequence(
 
 def whole_pipeline_speed(detector: str, repeat: int) -> dict[str, Any]:
     """Median frames/s of ``track_video`` on PETS09-S2L1 (480x360), decoding to finished paths."""
-    seq = SEQUENCES["PETS09-S2L1"]
     runs = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        result = track_video(seq.video, detector=detector, fps=7.0)
+        result = track_video(PETS_S2L1_VIDEO, detector=detector, fps=7.0)
         wall = time.perf_counter() - t0
         runs.append((result.frames_processed / wall, result))
     runs.sort(key=lambda r: r[0])
@@ -340,7 +455,7 @@ def whole_pipeline_speed(detector: str, repeat: int) -> dict[str, Any]:
 
 def hog_full_frame_fps(n: int = 30) -> float:
     det = make_detector("hog", upscale=2.0)
-    frames = [f for _, f in VideoReader(SEQUENCES["PETS09-S2L1"].video, stop=n)]
+    frames = [f for _, f in VideoReader(PETS_S2L1_VIDEO, stop=n)]
     t0 = time.perf_counter()
     for f in frames:
         det.detect(f)
@@ -348,12 +463,11 @@ def hog_full_frame_fps(n: int = 30) -> float:
 
 
 def ground_plane() -> dict[str, Any]:
-    seq = SEQUENCES["PETS09-S2L1"]
     cam = read_tsai_calibration(CROWD / "video/PETS09-S2L1/annotations/View_001.xml", image_scale=0.625)
     # Four image points near the corners of the walking area, their ground points from the calibration.
     img4 = np.array([[60.0, 130.0], [420.0, 110.0], [460.0, 330.0], [40.0, 340.0]])
     h4 = Homography.from_points(img4, cam.image_to_ground(img4))
-    result = track_video(seq.video, detector="combined", fps=7.0)
+    result = track_video(PETS_S2L1_VIDEO, detector="combined", fps=7.0)
     out: dict[str, Any] = {}
     for name, mapper in (("Tsai calibration", cam), ("homography from 4 point pairs", h4)):
         tracks: list[Trajectory] = map_tracks_to_ground(result.tracks, mapper)
@@ -383,6 +497,85 @@ def ground_plane() -> dict[str, Any]:
     return out
 
 
+ACCURACY_HEADER = [
+    "| sequence | detections | tracker | MOTA | IDF1 | IDsw | precision | recall | FP | FN |",
+    "|---|---|---|---|---|---|---|---|---|---|",
+]
+
+
+def accuracy_rows(rows: list[dict[str, Any]]) -> list[str]:
+    return [
+        f"| {r['sequence']} | {r['detections']} | {r['tracker']} | {r['mota']:.3f} | {r['idf1']:.3f} | "
+        f"{r['num_switches']:.0f} | {r['precision']:.3f} | {r['recall']:.3f} | "
+        f"{r['num_false_positives']:.0f} | {r['num_misses']:.0f} |"
+        for r in rows
+    ]
+
+
+HELD_OUT_NOTES = [
+    "Held out: the tracker's parameters (appearance weight and gate, IoU gates, ages) were chosen on",
+    "PETS09-S2L1 and TUD-Campus; these sequences were not looked at, and nothing is re-tuned for them.",
+    "Public detections go through the same score squashing (`s / (s + median)`, no ground truth).",
+    "Peers are shown at their best score threshold of {0.1, 0.3, 0.5} chosen on each sequence's own",
+    "ground truth, an advantage ours does not get.",
+    "",
+    "- PETS09-S3MF1: 107 frames at 7 frames/s (seqinfo.ini), 768x576; our detectors run on the mp4.",
+    "  GT conf is -1, so no confidence filter is applied to it.",
+    "- MOT17-mini: only the first 4 / 8 / 4 frames of MOT17-02/04/09 (1920x1080, 30 frames/s), with their",
+    "  FRCNN public detections: too short for identity metrics to mean much (and for a background",
+    "  model), so ours run on the public detections only. Evaluated as py-motmetrics' `CLEAR_MOT_M`",
+    "  and the MOTChallenge devkit do: only rows with consider=1 and class 1 (pedestrian) are",
+    "  scored, at any visibility; hypotheses matched (Hungarian, IoU >= 0.5, against all GT rows)",
+    "  to a person on a vehicle, static person, distractor or reflection (classes 2, 7, 8, 12) are",
+    "  dropped first; boxes on occluders or vehicles stay false positives.",
+    "- TownCentre-clip: not scored, it has no ground truth (SOURCES.md).",
+]
+
+
+def generalisation(report: dict[str, Any]) -> list[str]:
+    """Per held-out row: ours (online + offline) against the better peer on the same detections."""
+    out = []
+    rows = report["held_out"]["accuracy"]
+    for r in rows:
+        if not r["tracker"].startswith("motionmodel (online +"):
+            continue
+        peers = [
+            p
+            for p in rows
+            if p["sequence"] == r["sequence"]
+            and p["detections"] == r["detections"]
+            and not p["tracker"].startswith("motionmodel")
+        ]
+        best = max(peers, key=lambda p: p["mota"])
+        out.append(
+            f"- {r['sequence']} / {r['detections']}: ours MOTA {r['mota']:.3f}, IDF1 {r['idf1']:.3f}; "
+            f"best peer {best['tracker']} MOTA {best['mota']:.3f}, IDF1 {best['idf1']:.3f}"
+        )
+    return out
+
+
+def held_out_markdown(report: dict[str, Any]) -> list[str]:
+    tuned = [r for r in report["accuracy"] if r["sequence"] in SEQUENCES and r["detections"] != "hog"]
+    return [
+        "## Held-out sequences (py-motmetrics, IoU 0.5)",
+        "",
+        *HELD_OUT_NOTES,
+        "",
+        *ACCURACY_HEADER,
+        *accuracy_rows(report["held_out"]["accuracy"]),
+        "",
+        "For comparison, the sequences the parameters were chosen on:",
+        "",
+        *ACCURACY_HEADER,
+        *accuracy_rows(tuned),
+        "",
+        "Ours against the best peer on the same detections:",
+        "",
+        *generalisation(report),
+        "",
+    ]
+
+
 def markdown(report: dict[str, Any]) -> str:
     lines = [
         "# Tracking benchmark",
@@ -391,15 +584,13 @@ def markdown(report: dict[str, Any]) -> str:
         "",
         "## Accuracy (py-motmetrics, IoU 0.5)",
         "",
-        "| sequence | detections | tracker | MOTA | IDF1 | IDsw | precision | recall | FP | FN |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        *ACCURACY_HEADER,
+        *accuracy_rows(report["accuracy"]),
     ]
-    for r in report["accuracy"]:
-        lines.append(
-            f"| {r['sequence']} | {r['detections']} | {r['tracker']} | {r['mota']:.3f} | {r['idf1']:.3f} | "
-            f"{r['num_switches']:.0f} | {r['precision']:.3f} | {r['recall']:.3f} | "
-            f"{r['num_false_positives']:.0f} | {r['num_misses']:.0f} |"
-        )
+    if "held_out" in report:
+        lines += ["", *held_out_markdown(report)]
+    if "speed" not in report:
+        return "\n".join(lines) + "\n"
     lines += [
         "",
         "## Speed, one core",
@@ -429,6 +620,14 @@ def markdown(report: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def evaluate_held_out() -> dict[str, Any]:
+    rows: list[dict[str, Any]] = []
+    speed: list[dict[str, Any]] = []
+    for name, seq in HELD_OUT.items():
+        evaluate_sequence(name, HELD_OUT_DETECTORS.get(name, []), rows, speed, seq)
+    return {"accuracy": rows, "speed": speed, "not_scored": {"TownCentre-clip": "no ground truth"}}
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="one pipeline run instead of three")
@@ -437,25 +636,49 @@ def main(argv: list[str] | None = None) -> int:
         action="store_true",
         help="also score whole-frame HOG on all of PETS09-S2L1 (about 5 minutes)",
     )
+    parser.add_argument(
+        "--held-out",
+        action="store_true",
+        help="also score the held-out sequences (PETS09-S3MF1, MOT17-mini; about 1 minute more)",
+    )
+    parser.add_argument(
+        "--held-out-only",
+        action="store_true",
+        help="only accuracy: the held-out sequences beside PETS09-S2L1 and TUD-Campus public detections, "
+        "written to bench_tracking_held_out.{json,md}",
+    )
     args = parser.parse_args(argv)
     rows: list[dict[str, Any]] = []
     speed: list[dict[str, Any]] = []
-    evaluate_sequence("PETS09-S2L1", ["bgsub", "combined"] + (["hog"] if args.hog_pets else []), rows, speed)
-    evaluate_sequence("TUD-Campus", ["bgsub", "combined", "hog"], rows, speed)
-    repeat = 1 if args.quick else 3
-    report = {
-        "machine": f"{platform.machine()}, Python {platform.python_version()}, numpy {np.__version__}, "
-        f"OpenCV {cv2.__version__}, 1 thread",
-        "accuracy": rows,
-        "speed": speed,
-        "pipeline": [whole_pipeline_speed(d, repeat) for d in ("bgsub", "combined")],
-        "hog_full_frame_fps": hog_full_frame_fps(),
-        "ground": ground_plane(),
-    }
+    machine = (
+        f"{platform.machine()}, Python {platform.python_version()}, numpy {np.__version__}, "
+        f"OpenCV {cv2.__version__}, 1 thread"
+    )
     RESULTS.mkdir(exist_ok=True)
-    (RESULTS / "bench_tracking.json").write_text(json.dumps(report, indent=1))
+    if args.held_out_only:
+        evaluate_sequence("PETS09-S2L1", ["bgsub", "combined"], rows, speed)
+        evaluate_sequence("TUD-Campus", [], rows, speed)
+        report: dict[str, Any] = {"machine": machine, "accuracy": rows, "held_out": evaluate_held_out()}
+        stem = "bench_tracking_held_out"
+    else:
+        pets = ["bgsub", "combined"] + (["hog"] if args.hog_pets else [])
+        evaluate_sequence("PETS09-S2L1", pets, rows, speed)
+        evaluate_sequence("TUD-Campus", ["bgsub", "combined", "hog"], rows, speed)
+        repeat = 1 if args.quick else 3
+        report = {
+            "machine": machine,
+            "accuracy": rows,
+            "speed": speed,
+            "pipeline": [whole_pipeline_speed(d, repeat) for d in ("bgsub", "combined")],
+            "hog_full_frame_fps": hog_full_frame_fps(),
+            "ground": ground_plane(),
+        }
+        if args.held_out:
+            report["held_out"] = evaluate_held_out()
+        stem = "bench_tracking"
+    (RESULTS / f"{stem}.json").write_text(json.dumps(report, indent=1))
     text = markdown(report)
-    (RESULTS / "bench_tracking.md").write_text(text)
+    (RESULTS / f"{stem}.md").write_text(text)
     sys.stdout.write(text)
     return 0
 
