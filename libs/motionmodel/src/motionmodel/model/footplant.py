@@ -17,7 +17,7 @@ import numpy as np
 
 from motionmodel.analysis.contacts import SIDES, ContactThresholds, contact_intervals, point_speeds
 from motionmodel.core.motion import Motion
-from motionmodel.core.rotations import matrices_from_quats, quat_multiply, quat_normalize
+from motionmodel.core.rotations import matrices_from_quats, quat_multiply
 from motionmodel.core.skeleton import Skeleton
 from motionmodel.errors import ModelError
 
@@ -41,29 +41,49 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _axis_angle(axis: np.ndarray, angle: np.ndarray) -> np.ndarray:
-    n = axis / np.maximum(np.linalg.norm(axis, axis=-1, keepdims=True), _EPS)
-    half = 0.5 * angle[..., None]
-    return np.concatenate((n * np.sin(half), np.cos(half)), axis=-1)
+def _norm(v: np.ndarray) -> np.ndarray:
+    """Lengths of vectors (..., 3) (np.linalg.norm's checks cost more than the sum here)."""
+    return np.sqrt(np.sum(v * v, axis=-1))
 
 
-def _arc(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Shortest rotation taking directions u to v (..., 3), as unit quaternions."""
-    u = u / np.maximum(np.linalg.norm(u, axis=-1, keepdims=True), _EPS)
-    v = v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), _EPS)
-    q = np.concatenate((_cross(u, v), 1.0 + np.sum(u * v, axis=-1, keepdims=True)), axis=-1)
-    return quat_normalize(q)
+def _bend_knee(
+    thigh: np.ndarray, shin: np.ndarray, reach: np.ndarray, hip_x: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The knee rotation that brings the ankle to distance ``reach`` from the hip.
+
+    Parameters
+    ----------
+    thigh, shin : arrays (F, 3), metres, knee to hip and knee to ankle
+    reach : array (F,), metres, the wanted hip-ankle distance (within the leg's range)
+    hip_x : array (F, 3), the hip's x axis, the bend axis of a leg that is already straight
+
+    Returns
+    -------
+    r1 : array (F, 4), the world rotation about the knee, a unit quaternion
+    shin : array (F, 3), metres, knee to ankle after it
+    """
+    lab, lbc = _norm(thigh), _norm(shin)
+    knee_now = np.arccos(np.clip(np.sum(thigh * shin, axis=-1) / np.maximum(lab * lbc, _EPS), -1.0, 1.0))
+    cos_knee = (lab**2 + lbc**2 - reach**2) / np.maximum(2.0 * lab * lbc, _EPS)
+    turn = np.arccos(np.clip(cos_knee, -1.0, 1.0)) - knee_now
+    axis = _cross(thigh, shin)
+    size = _norm(axis)
+    straight = size < 1e-8
+    if np.any(straight):
+        axis[straight], size[straight] = hip_x[straight], 1.0
+    n = axis / np.maximum(size, _EPS)[:, None]
+    r1 = np.concatenate((n * np.sin(0.5 * turn)[:, None], np.cos(0.5 * turn)[:, None]), axis=1)
+    # Rodrigues' formula (the axis is normal to the shin except for a straight leg).
+    cos_t, sin_t = np.cos(turn)[:, None], np.sin(turn)[:, None]
+    along = n * (np.sum(n * shin, axis=-1)[:, None] * (1.0 - cos_t))
+    return r1, shin * cos_t + _cross(n, shin) * sin_t + along
 
 
-def _angle(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    nu = np.linalg.norm(u, axis=-1) * np.linalg.norm(v, axis=-1)
-    return np.arccos(np.clip(np.sum(u * v, axis=-1) / np.maximum(nu, _EPS), -1.0, 1.0))
-
-
-def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Vectors ``v`` (..., 3) rotated by unit quaternions ``q`` (..., 4)."""
-    t = 2.0 * _cross(q[..., :3], v)
-    return v + q[..., 3:4] * t + _cross(q[..., :3], t)
+def _swing(u: np.ndarray, v: np.ndarray, v_length: np.ndarray) -> np.ndarray:
+    """The shortest rotations (F, 4) taking directions ``u`` (F, 3) to ``v`` (F, 3) of length
+    ``v_length`` (F,): the half-way quaternion (u x v, |u||v| + u.v), normalised."""
+    q = np.concatenate((_cross(u, v), (_norm(u) * v_length + np.sum(u * v, axis=-1))[:, None]), axis=1)
+    return q / np.maximum(_norm(q), _EPS)[:, None]
 
 
 def _solve_legs(
@@ -87,21 +107,13 @@ def _solve_legs(
     local rotation ``G^-1 r G``, whose vector part is ``G^T`` times r's, so no world
     quaternions are needed.
     """
-    a, b, c = joints[:, 0], joints[:, 1], joints[:, 2]
-    lab = np.linalg.norm(b - a, axis=-1)
-    lbc = np.linalg.norm(c - b, axis=-1)
+    a, b = joints[:, 0], joints[:, 1]
+    thigh, shin, to_target = a - b, joints[:, 2] - b, targets - a
+    lab, lbc, dist = _norm(thigh), _norm(shin), np.maximum(_norm(to_target), _EPS)
     # Keep the leg a hair short of straight so the knee direction stays defined.
-    reach = np.clip(np.linalg.norm(targets - a, axis=-1), np.abs(lab - lbc) + 1e-4, (lab + lbc) * 0.9999)
-    knee_now = _angle(a - b, c - b)
-    cos_knee = (lab**2 + lbc**2 - reach**2) / np.maximum(2.0 * lab * lbc, _EPS)
-    knee_new = np.arccos(np.clip(cos_knee, -1.0, 1.0))
-    bend_axis = _cross(a - b, c - b)
-    # A straight leg has no bend plane: bend it forward about the hip's own x axis.
-    straight = np.linalg.norm(bend_axis, axis=-1) < 1e-8
-    if np.any(straight):
-        bend_axis[straight] = frames_of_parents[straight, 1, :, 0]
-    r1 = _axis_angle(bend_axis, knee_new - knee_now)
-    r2 = _arc(b + _rotate(r1, c - b) - a, targets - a)
+    reach = np.clip(dist, np.abs(lab - lbc) + 1e-4, (lab + lbc) * 0.9999)
+    r1, shin_new = _bend_knee(thigh, shin, reach, frames_of_parents[:, 1, :, 0])
+    r2 = _swing(shin_new - thigh, to_target, dist)
     # World corrections below the hip's parent (r2), the hip (r1) and the knee (r2 r1, undone).
     world = np.stack((r2, r1, quat_multiply(r2, r1)), axis=1)
     delta = np.empty_like(world)
