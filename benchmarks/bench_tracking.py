@@ -573,6 +573,14 @@ def held_out_markdown(report: dict[str, Any]) -> list[str]:
         "",
         *generalisation(report),
         "",
+        "The public detections alone (every box its own track, all scores), for the recall ceiling:",
+        "",
+        *(
+            f"- {name}: recall {c['recall']:.3f}, precision {c['precision']:.3f} "
+            f"over {c['detections']:.0f} boxes"
+            for name, c in report["held_out"]["public_detections_alone"].items()
+        ),
+        "",
     ]
 
 
@@ -620,12 +628,27 @@ def markdown(report: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def detection_ceiling(seq: Sequence) -> dict[str, float]:
+    """Recall and precision of every public detection, each its own id: what no tracker can beat in recall
+    without predicting boxes."""
+    assert seq.det is not None
+    det = read_mot(seq.det)
+    hyp = MOTTable(det.frames, np.arange(len(det)), det.boxes, det.scores, det.extra)
+    s = score(load_ground_truth(seq), hyp)
+    return {"recall": s["recall"], "precision": s["precision"], "detections": float(len(det))}
+
+
 def evaluate_held_out() -> dict[str, Any]:
     rows: list[dict[str, Any]] = []
     speed: list[dict[str, Any]] = []
     for name, seq in HELD_OUT.items():
         evaluate_sequence(name, HELD_OUT_DETECTORS.get(name, []), rows, speed, seq)
-    return {"accuracy": rows, "speed": speed, "not_scored": {"TownCentre-clip": "no ground truth"}}
+    return {
+        "accuracy": rows,
+        "speed": speed,
+        "public_detections_alone": {name: detection_ceiling(seq) for name, seq in HELD_OUT.items()},
+        "not_scored": {"TownCentre-clip": "no ground truth"},
+    }
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -108,6 +108,15 @@ def test_offline_pass_does_not_link_far_apart_tracklets() -> None:
     assert len(refine_tracks(tracker.tracklets())) == 2
 
 
+def test_offline_pass_keeps_people_seen_throughout_a_clip_shorter_than_min_length() -> None:
+    a = _walk((0.0, 100.0), (3.0, 0.0), 4)
+    (track,) = track_detections(_steps([a]))
+    assert track.frames.tolist() == [0, 1, 2, 3]
+    # A 4-frame stub inside a longer video is still dropped.
+    longer = list(_steps([a])) + [(f, Detections(np.zeros((0, 4)), np.zeros(0)), None) for f in range(4, 30)]
+    assert track_detections(iter(longer)) == []
+
+
 def test_bad_config_and_features() -> None:
     with pytest.raises(TrackingError):
         TrackerConfig(low_score=0.9, high_score=0.5)

@@ -182,8 +182,17 @@ def _smooth(frames: np.ndarray, boxes: np.ndarray, sigma: float, size_sigma: flo
     return np.concatenate([centres - sizes / 2.0, sizes], axis=1)
 
 
-def refine_tracks(tracklets: list[Tracklet], config: OfflineConfig | None = None) -> list[Trajectory]:
+def refine_tracks(
+    tracklets: list[Tracklet], config: OfflineConfig | None = None, *, n_frames: int | None = None
+) -> list[Trajectory]:
     """Link, fill, smooth and filter tracklets into final tracks with ids 1..K by first appearance.
+
+    Parameters
+    ----------
+    tracklets : the online tracker's confirmed tracklets.
+    config : the offline pass's tuning.
+    n_frames : frames the tracker saw, if known. ``min_length`` is capped at it: in a clip
+        shorter than ``min_length`` a person seen in every frame is not a stub.
 
     Returns
     -------
@@ -191,6 +200,7 @@ def refine_tracks(tracklets: list[Tracklet], config: OfflineConfig | None = None
     ``scores`` (NaN on filled frames) and ``interpolated``.
     """
     cfg = config or OfflineConfig()
+    min_length = cfg.min_length if n_frames is None else min(cfg.min_length, max(n_frames, 1))
     chains = link_tracklets(tracklets, cfg)
     merged = []
     for chain in chains:
@@ -201,7 +211,7 @@ def refine_tracks(tracklets: list[Tracklet], config: OfflineConfig | None = None
         frames, boxes, scores = frames[order], boxes[order], scores[order]
         keep = np.concatenate([[True], np.diff(frames) > 0])
         frames, boxes, scores = frames[keep], boxes[keep], scores[keep]
-        if len(frames) < cfg.min_length or float(np.mean(scores)) < cfg.min_mean_score:
+        if len(frames) < min_length or float(np.mean(scores)) < cfg.min_mean_score:
             continue
         frames, boxes, scores, interp = _interpolate(frames, boxes, scores, cfg.max_gap)
         boxes = _smooth(frames, boxes, cfg.smooth_sigma, cfg.size_sigma)

@@ -93,11 +93,17 @@ def track_detections(
     """
     tracker = OnlineTracker(tracker_config)
     t0 = time.perf_counter()
+    n_steps = 0
     for frame_index, dets, feats in steps:
         tracker.update(frame_index, dets, feats)
+        n_steps += 1
     t1 = time.perf_counter()
     tracklets = tracker.tracklets()
-    tracks = refine_tracks(tracklets, offline_config) if offline else tracks_from_tracklets(tracklets)
+    tracks = (
+        refine_tracks(tracklets, offline_config, n_frames=n_steps)
+        if offline
+        else tracks_from_tracklets(tracklets)
+    )
     t2 = time.perf_counter()
     if timings is not None:
         timings["track"] = timings.get("track", 0.0) + (t1 - t0)
@@ -185,7 +191,7 @@ def track_video(
     if step == 0:
         raise VideoError(f"{path}: no frame in the requested range")
     t0 = time.perf_counter()
-    tracks = refine_tracks(tracker.tracklets(), offline_config)
+    tracks = refine_tracks(tracker.tracklets(), offline_config, n_frames=step)
     tracks = [_to_video_frames(t, start, stride) for t in tracks]
     t1 = time.perf_counter()
     timings["offline"] += t1 - t0
