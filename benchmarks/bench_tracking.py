@@ -118,6 +118,7 @@ HELD_OUT = {
     ),
     **{n: _mot17(n) for n in ("MOT17-02-FRCNN", "MOT17-04-FRCNN", "MOT17-09-FRCNN")},
 }
+RAW_SOURCE = "public det.txt, raw scores (diagnostic)"
 HELD_OUT_DETECTORS = {"PETS09-S3MF1": ["bgsub", "combined"]}
 # MOT17 classes whose boxes are neither scored nor counted as false positives when hit.
 MOT17_DISTRACTORS = (2, 7, 8, 12)  # person on vehicle, static person, distractor, reflection
@@ -319,11 +320,12 @@ def detect_video(video: Path, detector: str, fps: float) -> tuple[Steps, dict[st
     return steps, timings, len(steps)
 
 
-def public_detections(path: Path, n_frames: int) -> Steps:
+def public_detections(path: Path, n_frames: int, *, squash: bool = True) -> Steps:
     """A MOTChallenge ``det.txt`` as steps; scores squashed to (0, 1) by the file's own median.
 
     ``s / (s + median)`` puts the file's median detection at 0.5 whatever the detector's
-    units (TUD-Campus' scores run 0.1 to 133); it uses no ground truth.
+    units (TUD-Campus' scores run 0.1 to 133); it uses no ground truth. ``squash=False``
+    passes the file's scores as they are (for files already in [0, 1]).
     """
     det = read_mot(path)
     med = float(np.median(det.scores))
@@ -331,8 +333,13 @@ def public_detections(path: Path, n_frames: int) -> Steps:
     for f in range(1, n_frames + 1):
         d = det.in_frame(f)
         s = np.clip(d.scores, 0, None)
-        steps.append((f - 1, Detections(d.boxes, s / (s + med)), None))
+        steps.append((f - 1, Detections(d.boxes, s / (s + med) if squash else s), None))
     return steps
+
+
+def scores_in_unit_range(path: Path) -> bool:
+    scores = read_mot(path).scores
+    return bool(np.all((scores >= 0) & (scores <= 1)))
 
 
 def sequence_frames(seq: Sequence) -> dict[int, np.ndarray]:
@@ -380,8 +387,12 @@ def evaluate_sequence(
     rows: list[dict[str, Any]],
     speed: list[dict[str, Any]],
     seq: Sequence | None = None,
+    raw_scores: bool = False,
 ) -> None:
-    """Score every tracker on ``name`` (from :data:`SEQUENCES` unless ``seq`` is given)."""
+    """Score every tracker on ``name`` (from :data:`SEQUENCES` unless ``seq`` is given).
+
+    ``raw_scores`` adds the public detections once more with their own scores, unsquashed.
+    """
     seq = seq or SEQUENCES[name]
     truth = load_ground_truth(seq)
     n_frames = truth.n_frames
@@ -394,6 +405,9 @@ def evaluate_sequence(
     if seq.det is not None:
         pub = with_features(public_detections(seq.det, n_frames), seq)
         sources.append(("public det.txt", pub, {}, n_frames))
+        if raw_scores:
+            raw = with_features(public_detections(seq.det, n_frames, squash=False), seq)
+            sources.append((RAW_SOURCE, raw, {}, n_frames))
     for source, steps, timings, n in sources:
         s, t = ours(steps, truth)
         rows.append(
@@ -516,6 +530,9 @@ HELD_OUT_NOTES = [
     "Held out: the tracker's parameters (appearance weight and gate, IoU gates, ages) were chosen on",
     "PETS09-S2L1 and TUD-Campus; these sequences were not looked at, and nothing is re-tuned for them.",
     "Public detections go through the same score squashing (`s / (s + median)`, no ground truth).",
+    "Where a file's scores already lie in [0, 1] the same detections are also given with their raw",
+    "scores, as a diagnostic of the squashing (MOT17's FRCNN scores are mostly exactly 1, so the",
+    "squash puts its median on the 0.5 line and a 0.999 box below it); the headline stays squashed.",
     "Peers are shown at their best score threshold of {0.1, 0.3, 0.5} chosen on each sequence's own",
     "ground truth, an advantage ours does not get.",
     "",
@@ -642,7 +659,8 @@ def evaluate_held_out() -> dict[str, Any]:
     rows: list[dict[str, Any]] = []
     speed: list[dict[str, Any]] = []
     for name, seq in HELD_OUT.items():
-        evaluate_sequence(name, HELD_OUT_DETECTORS.get(name, []), rows, speed, seq)
+        raw = seq.det is not None and scores_in_unit_range(seq.det)
+        evaluate_sequence(name, HELD_OUT_DETECTORS.get(name, []), rows, speed, seq, raw_scores=raw)
     return {
         "accuracy": rows,
         "speed": speed,
