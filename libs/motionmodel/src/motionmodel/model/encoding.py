@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -26,6 +27,7 @@ from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import (
     expmap_from_quats,
     heading_angles,
+    matrices_from_quats,
     quat_conjugate,
     quat_multiply,
     quat_normalize,
@@ -191,6 +193,27 @@ class PoseLayout:
         return out
 
     # -- decode ------------------------------------------------------------------------------
+    @cached_property
+    def _rotation_means(self) -> np.ndarray:
+        """(1 + F, 4): the pelvis mean then the free joints' means, the order of the columns."""
+        return np.concatenate((self.pelvis_mean[None], self.joint_means))
+
+    @cached_property
+    def _pelvis_anchor(self) -> tuple[list[int], np.ndarray, np.ndarray, np.ndarray]:
+        """The joints above the pelvis, and their end: the pelvis's parent frame in the world,
+        as a position (3,), metres, and the inverse orientation as a quaternion (4,) and a
+        matrix (3, 3). All fixed, so worked out once rather than per decode."""
+        skeleton = self.skeleton
+        chain = _chain_above_pelvis(skeleton)
+        anchor_pos, anchor_q = self.fixed_root_pos.copy(), np.array([0.0, 0.0, 0.0, 1.0])
+        if chain:
+            anchor_q = self.fixed_rotations[0].copy()
+        for k, j in enumerate(chain[1:], start=1):
+            anchor_pos = anchor_pos + quat_rotate(anchor_q, skeleton.offsets[j])
+            anchor_q = quat_multiply(anchor_q, self.fixed_rotations[k])
+        inv = quat_conjugate(anchor_q)
+        return chain, anchor_pos, inv, matrices_from_quats(inv)
+
     def decode(self, poses: np.ndarray, frame_pos: np.ndarray, frame_yaw: float, fps: float) -> Motion:
         """A motion from pose vectors (T, width) placed in the world frame (pos (2,), yaw)."""
         t = len(poses)
@@ -199,29 +222,25 @@ class PoseLayout:
         world[:, 0] = c * poses[:, 0] + s * poses[:, 1] + frame_pos[0]
         world[:, 2] = -s * poses[:, 0] + c * poses[:, 1] + frame_pos[1]
         world[:, 1] = poses[:, 2]
-        nh = quat_multiply(self.pelvis_mean, quats_from_expmap(poses[:, 4:7]))
-        pelvis_q = quat_multiply(quats_about_y(poses[:, 3] + frame_yaw), nh)
-        rotations = np.empty((t, self.skeleton.n_joints, 4))
-        rotations[:, self.free_joints] = quat_multiply(
-            self.joint_means[None], quats_from_expmap(poses[:, 7:].reshape(t, -1, 3))
+        # The pelvis and the free joints' columns are consecutive exponential maps about their
+        # means: one conversion for all of them.
+        q = quat_multiply(
+            self._rotation_means[None], quats_from_expmap(poses[:, ROOT_COLUMNS:].reshape(t, -1, 3))
         )
-        skeleton = self.skeleton
-        pelvis = skeleton.pelvis
-        chain = _chain_above_pelvis(skeleton)
+        pelvis_q = quat_multiply(quats_about_y(poses[:, 3] + frame_yaw), q[:, 0])
+        rotations = np.empty((t, self.skeleton.n_joints, 4))
+        rotations[:, self.free_joints] = q[:, 1:]
+        pelvis = self.skeleton.pelvis
+        chain, anchor_pos, inv, inv_matrix = self._pelvis_anchor
         if not chain:
             rotations[:, pelvis] = pelvis_q
-            return Motion(skeleton, fps, world, rotations)
+            return Motion(self.skeleton, fps, world, rotations)
         # Express the pelvis in its fixed parent's frame.
-        anchor_pos, anchor_q = self.fixed_root_pos.copy(), self.fixed_rotations[0].copy()
-        for k, j in enumerate(chain[1:], start=1):
-            anchor_pos = anchor_pos + quat_rotate(anchor_q, skeleton.offsets[j])
-            anchor_q = quat_multiply(anchor_q, self.fixed_rotations[k])
-        inv = quat_conjugate(anchor_q)
         rotations[:, chain] = self.fixed_rotations[None]
         rotations[:, pelvis] = quat_multiply(inv[None], pelvis_q)
-        local = quat_rotate(np.broadcast_to(inv, (t, 4)), world - anchor_pos)
+        local = (world - anchor_pos) @ inv_matrix.T
         root = np.broadcast_to(self.fixed_root_pos, (t, 3)).copy()
-        return Motion(skeleton, fps, root, rotations, {pelvis: local})
+        return Motion(self.skeleton, fps, root, rotations, {pelvis: local})
 
 
 def _heading_free(motion: Motion, forward: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
