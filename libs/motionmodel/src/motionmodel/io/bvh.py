@@ -11,9 +11,9 @@ channel values.
 from __future__ import annotations
 
 import io
+import math
 import os
 import re
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
@@ -63,13 +63,6 @@ _TOKEN = re.compile(r"\S+")
 
 # --------------------------------------------------------------------------- header parsing
 @dataclass
-class _Token:
-    text: str
-    line: int
-    column: int
-
-
-@dataclass
 class _Header:
     names: list[str] = field(default_factory=list)
     parents: list[int] = field(default_factory=list)
@@ -82,65 +75,86 @@ class _Header:
 
 
 class _Tokens:
-    """Header tokens with their 1-based line and column, for precise errors."""
+    """The header's words up to MOTION, each with its 1-based line, read by index.
+
+    A plain list and ``str.split`` keep the tokenizer at a few hundred nanoseconds a word (the
+    iClone headers hold 1,600 of them); columns, needed only for error messages, are found
+    again from the line when an error is raised.
+    """
 
     def __init__(self, lines: list[str], source: str | None) -> None:
         self.lines = lines
         self.source = source
-        self._iter = self._scan()
-        self._peeked: _Token | None = None
-        self.last_line = 1
+        words: list[str] = []
+        line_of: list[int] = []
+        for number, line in enumerate(lines, start=1):
+            found = line.split()
+            if not found:
+                continue
+            if "MOTION" in line.upper():
+                stop = next((i for i, w in enumerate(found) if w.upper() == "MOTION"), None)
+                if stop is not None:
+                    words.extend(found[: stop + 1])
+                    line_of.extend([number] * (stop + 1))
+                    break
+            words.extend(found)
+            line_of.extend([number] * len(found))
+        self.words = words
+        self.line_of = line_of
+        self.pos = 0
 
-    def _scan(self) -> Iterator[_Token]:
-        for i, line in enumerate(self.lines):
-            for m in _TOKEN.finditer(line):
-                yield _Token(m.group(), i + 1, m.start() + 1)
-                if m.group().upper() == "MOTION":
-                    return
+    @property
+    def last_line(self) -> int:
+        return self.line_of[self.pos - 1] if self.pos else 1
 
-    def error(self, message: str, token: _Token | None = None) -> BVHParseError:
-        line = token.line if token else self.last_line
-        column = token.column if token else None
-        return BVHParseError(message, line=line, column=column, source=self.source)
+    def column(self, k: int) -> int | None:
+        line = self.line_of[k]
+        first = k
+        while first > 0 and self.line_of[first - 1] == line:
+            first -= 1
+        return _column_of_value(self.lines[line - 1], k - first)
 
-    def next(self, expected: str) -> _Token:
-        tok: _Token | None
-        if self._peeked is not None:
-            tok, self._peeked = self._peeked, None
-        else:
-            tok = next(self._iter, None)
-        if tok is None:
+    def error(self, message: str, k: int | None = None) -> BVHParseError:
+        if k is None:
+            return BVHParseError(message, line=self.last_line, column=None, source=self.source)
+        return BVHParseError(message, line=self.line_of[k], column=self.column(k), source=self.source)
+
+    def next(self, expected: str) -> int:
+        """Index of the next word (consumed)."""
+        k = self.pos
+        if k >= len(self.words):
             raise self.error(f"file ends early: expected {expected}")
-        self.last_line = tok.line
-        return tok
+        self.pos = k + 1
+        return k
 
-    def peek(self) -> _Token | None:
-        if self._peeked is None:
-            self._peeked = next(self._iter, None)
-        return self._peeked
+    def peek_upper(self) -> str | None:
+        return self.words[self.pos].upper() if self.pos < len(self.words) else None
 
-    def expect(self, keyword: str) -> _Token:
-        tok = self.next(repr(keyword))
-        if tok.text.upper() != keyword.upper():
-            raise self.error(f"expected {keyword!r}, found {tok.text!r}", tok)
-        return tok
+    def expect(self, keyword: str) -> int:
+        k = self.next(repr(keyword))
+        if self.words[k].upper() != keyword.upper():
+            raise self.error(f"expected {keyword!r}, found {self.words[k]!r}", k)
+        return k
 
     def number(self, what: str) -> float:
-        tok = self.next(what)
+        k = self.next(what)
+        text = self.words[k]
         try:
-            value = float(tok.text)
+            value = float(text)
         except ValueError:
-            raise self.error(f"expected {what} (a number), found {tok.text!r}", tok) from None
-        if not np.isfinite(value):
-            raise self.error(f"{what} must be finite, found {tok.text!r}", tok)
+            raise self.error(f"expected {what} (a number), found {text!r}", k) from None
+        if not math.isfinite(value):
+            raise self.error(f"{what} must be finite, found {text!r}", k)
         return value
 
-    def name_from(self, first: _Token) -> str:
-        """A joint name starting at ``first``: the tokens up to the end of its line or a '{'."""
-        parts = [first.text]
-        while (nxt := self.peek()) is not None and nxt.line == first.line and nxt.text != "{":
-            parts.append(self.next("name").text)
-        return " ".join(parts)
+    def name_from(self, first: int) -> str:
+        """A joint name starting at word ``first``: the words up to the end of its line or a '{'."""
+        words, line_of, line = self.words, self.line_of, self.line_of[first]
+        end = first + 1
+        while end < len(words) and line_of[end] == line and words[end] != "{":
+            end += 1
+        self.pos = max(self.pos, end)
+        return " ".join(words[first:end])
 
 
 def _parse_offset(tokens: _Tokens) -> tuple[float, float, float]:
@@ -150,38 +164,38 @@ def _parse_offset(tokens: _Tokens) -> tuple[float, float, float]:
 
 def _parse_channels(tokens: _Tokens) -> tuple[str, ...]:
     tokens.expect("CHANNELS")
-    count_tok = tokens.next("channel count")
-    if not count_tok.text.isdigit() or int(count_tok.text) > 6:
-        raise tokens.error(f"expected a channel count from 0 to 6, found {count_tok.text!r}", count_tok)
+    count_k = tokens.next("channel count")
+    count_text = tokens.words[count_k]
+    if not count_text.isdigit() or int(count_text) > 6:
+        raise tokens.error(f"expected a channel count from 0 to 6, found {count_text!r}", count_k)
     names = []
-    for _ in range(int(count_tok.text)):
-        tok = tokens.next("a channel name")
-        name = _CHANNEL_NAMES.get(tok.text.lower())
+    for _ in range(int(count_text)):
+        k = tokens.next("a channel name")
+        name = _CHANNEL_NAMES.get(tokens.words[k].lower())
         if name is None:
             raise tokens.error(
-                f"unknown channel {tok.text!r}; expected one of "
+                f"unknown channel {tokens.words[k]!r}; expected one of "
                 f"{', '.join(POSITION_CHANNELS + ROTATION_CHANNELS)}",
-                tok,
+                k,
             )
         names.append(name)
     if len(set(names)) != len(names):
-        raise tokens.error(f"repeated channel in {' '.join(names)}", count_tok)
+        raise tokens.error(f"repeated channel in {' '.join(names)}", count_k)
     return tuple(names)
 
 
-def _parse_joint(tokens: _Tokens, header: _Header, parent: int, name_token: _Token) -> None:
+def _parse_joint(tokens: _Tokens, header: _Header, parent: int, name_k: int) -> None:
     if len(header.names) >= _MAX_JOINTS:
-        raise tokens.error(f"more than {_MAX_JOINTS} joints", name_token)
+        raise tokens.error(f"more than {_MAX_JOINTS} joints", name_k)
     index = len(header.names)
-    header.names.append(tokens.name_from(name_token))
+    header.names.append(tokens.name_from(name_k))
     header.parents.append(parent)
     tokens.expect("{")
     header.offsets.append(_parse_offset(tokens))
-    nxt = tokens.peek()
-    header.channels.append(_parse_channels(tokens) if nxt and nxt.text.upper() == "CHANNELS" else ())
+    header.channels.append(_parse_channels(tokens) if tokens.peek_upper() == "CHANNELS" else ())
     while True:
-        tok = tokens.next("JOINT, End Site or '}'")
-        word = tok.text.upper()
+        k = tokens.next("JOINT, End Site or '}'")
+        word = tokens.words[k].upper()
         if word == "}":
             return
         if word == "JOINT":
@@ -192,23 +206,24 @@ def _parse_joint(tokens: _Tokens, header: _Header, parent: int, name_token: _Tok
             header.end_sites.append((index, _parse_offset(tokens)))
             tokens.expect("}")
         else:
-            raise tokens.error(f"expected JOINT, End Site or '}}', found {tok.text!r}", tok)
+            raise tokens.error(f"expected JOINT, End Site or '}}', found {tokens.words[k]!r}", k)
 
 
 def _parse_header(lines: list[str], source: str | None) -> _Header:
     tokens = _Tokens(lines, source)
     first = tokens.next("HIERARCHY")
-    if first.text.upper() != "HIERARCHY":
-        raise tokens.error(f"not a BVH file: expected 'HIERARCHY', found {first.text[:40]!r}", first)
+    if tokens.words[first].upper() != "HIERARCHY":
+        raise tokens.error(f"not a BVH file: expected 'HIERARCHY', found {tokens.words[first][:40]!r}", first)
     header = _Header()
     tokens.expect("ROOT")
     _parse_joint(tokens, header, -1, tokens.next("the root joint's name"))
-    tok = tokens.next("MOTION")
-    if tok.text.upper() == "ROOT":
-        raise tokens.error("files with several ROOT hierarchies are not supported", tok)
-    if tok.text.upper() != "MOTION":
-        raise tokens.error(f"expected 'MOTION' after the hierarchy, found {tok.text!r}", tok)
-    motion_line = tok.line  # 1-based
+    k = tokens.next("MOTION")
+    word = tokens.words[k].upper()
+    if word == "ROOT":
+        raise tokens.error("files with several ROOT hierarchies are not supported", k)
+    if word != "MOTION":
+        raise tokens.error(f"expected 'MOTION' after the hierarchy, found {tokens.words[k]!r}", k)
+    motion_line = tokens.line_of[k]  # 1-based
     header.n_frames, header.frame_time, header.data_line = _parse_motion_header(lines, motion_line, source)
     return header
 
@@ -444,10 +459,7 @@ def read_bvh(
 
     channels = tuple(header.channels)
     n_frames, n_joints = header.n_frames, len(header.names)
-    rotations = np.empty((n_frames, n_joints, 4))
-    rotations[:] = (0.0, 0.0, 0.0, 1.0)
-    source_euler = np.zeros((n_frames, n_joints, 3))
-    _fill_rotations(values, channels, rotations, source_euler)
+    rotations, source_euler = _rotations(values, channels, n_frames, n_joints)
     positions: dict[int, np.ndarray] = {}  # joint -> raw position channel values (T, 3), file units
     col = 0
     for j, chans in enumerate(channels):
@@ -500,15 +512,17 @@ def read_bvh(
     )
 
 
-def _fill_rotations(
-    values: np.ndarray, channels: tuple[tuple[str, ...], ...], rotations: np.ndarray, source_euler: np.ndarray
-) -> None:
-    """Convert every joint's rotation channels to quaternions, one call per Euler order.
+def _rotations(
+    values: np.ndarray, channels: tuple[tuple[str, ...], ...], n_frames: int, n_joints: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Every joint's rotation channels as quaternions (T, J, 4), and the raw angles (T, J, 3).
 
-    ``source_euler`` receives the raw angles. When every joint shares one order (the usual
-    case) the conversion runs once over all joints with no scatter copies.
+    One conversion per Euler order. When every joint shares one order (the usual case) it
+    runs once over all joints, and the raw angles are a view of ``values``: no copies, no
+    identity fill that would be overwritten.
     """
     by_order: dict[str, tuple[list[int], list[int]]] = {}
+    partial: list[tuple[int, str, list[int]]] = []
     col = 0
     for j, chans in enumerate(channels):
         rot_idx = [col + i for i, c in enumerate(chans) if c in ROTATION_CHANNELS]
@@ -517,24 +531,30 @@ def _fill_rotations(
             continue
         order = "".join(c[0] for c in chans if c in ROTATION_CHANNELS)
         if len(order) < 3:
-            # Fewer than three rotation channels (hand-made files): compose the axes given.
-            for axis, i in zip(order, rot_idx, strict=True):
-                rotations[:, j] = quat_multiply(
-                    rotations[:, j], quats_about_axis(axis, values[:, i], degrees=True)
-                )
+            partial.append((j, order, rot_idx))
             continue
         joints, cols = by_order.setdefault(order, ([], []))
         joints.append(j)
         cols.extend(rot_idx)
-    n_joints = rotations.shape[1]
+    if len(by_order) == 1 and not partial:
+        ((order, (joints, cols)),) = by_order.items()
+        if len(joints) == n_joints:
+            angles = _angle_block(values, cols, n_joints)
+            return quats_from_euler(angles, order), angles
+    rotations = np.empty((n_frames, n_joints, 4))
+    rotations[:] = (0.0, 0.0, 0.0, 1.0)
+    source_euler = np.zeros((n_frames, n_joints, 3))
+    for j, order, rot_idx in partial:
+        # Fewer than three rotation channels (hand-made files): compose the axes given.
+        for axis, i in zip(order, rot_idx, strict=True):
+            rotations[:, j] = quat_multiply(
+                rotations[:, j], quats_about_axis(axis, values[:, i], degrees=True)
+            )
     for order, (joints, cols) in by_order.items():
         angles = _angle_block(values, cols, len(joints))
-        if len(joints) == n_joints:
-            source_euler[:] = angles
-            rotations[:] = quats_from_euler(angles, order)
-        else:
-            source_euler[:, joints] = angles
-            rotations[:, joints] = quats_from_euler(angles, order)
+        source_euler[:, joints] = angles
+        rotations[:, joints] = quats_from_euler(angles, order)
+    return rotations, source_euler
 
 
 def _angle_block(values: np.ndarray, cols: list[int], n: int) -> np.ndarray:
@@ -570,6 +590,9 @@ def _local_translations(
     local = {}
     for j, pos in positions.items():
         given = [("XYZ".index(c[0])) for c in channels[j] if c in POSITION_CHANNELS]
+        if len(given) == 3:  # the usual layout: no OFFSET copy to fill in
+            local[j] = pos if mode == "replace" else pos + offsets[j]
+            continue
         base = np.broadcast_to(offsets[j], (n_frames, 3)).copy()
         if mode == "replace":
             base[:, given] = pos[:, given]
@@ -606,20 +629,24 @@ def _detect_position_mode(
         channels,
         tuple(EndSite(p, np.asarray(o)) for p, o in header.end_sites),
     )
+    # Both readings in one batch of frames: [replace frames..., add frames...].
+    sampled = {j: p[frames] for j, p in positions.items()}
+    n = len(frames)
+    local = np.empty((2 * n, *offsets.shape))
+    local[:] = offsets
+    for half, mode in enumerate(("replace", "add")):
+        for j, t in _local_translations(offsets, sampled, channels, mode, n).items():
+            local[half * n : (half + 1) * n, j] = t
+    quats = np.concatenate([rotations[frames]] * 2)
+    pos, orientations = global_transforms(skeleton, local, quats)
+    probe = Motion(skeleton, 1.0, local[:, 0], quats)
+    ends = end_site_positions(probe, pos, orientations)
+    heights = np.concatenate([pos[..., 1], ends[..., 1]], axis=1)
     scores = {}
-    for mode in ("replace", "add"):
-        local_map = _local_translations(
-            offsets, {j: p[frames] for j, p in positions.items()}, channels, mode, len(frames)
-        )
-        local = np.broadcast_to(offsets, (len(frames), *offsets.shape)).copy()
-        for j, t in local_map.items():
-            local[:, j] = t
-        pos, quats = global_transforms(skeleton, local, rotations[frames])
-        probe = Motion(skeleton, 1.0, local[:, 0], rotations[frames])
-        ends = end_site_positions(probe, pos, quats)
-        points = np.concatenate([pos, ends], axis=1)
-        height = max(float(np.median(np.ptp(points[..., 1], axis=1))), 1e-9)
-        lowest = float(np.percentile(points[..., 1].min(axis=1), 10)) / height
+    for half, mode in enumerate(("replace", "add")):
+        y = heights[half * n : (half + 1) * n]
+        height = max(float(np.median(np.ptp(y, axis=1))), 1e-9)
+        lowest = float(np.percentile(y.min(axis=1), 10)) / height
         scores[mode] = 3.0 * max(-lowest, 0.0) + max(lowest, 0.0)
     return "add" if scores["add"] < 0.5 * scores["replace"] and scores["replace"] > 0.1 else "replace"
 
