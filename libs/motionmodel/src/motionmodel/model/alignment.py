@@ -17,6 +17,7 @@ from motionmodel.analysis.keyframes import Keyframe
 from motionmodel.errors import ModelError
 from motionmodel.model.dtw import segmented_dtw
 from motionmodel.model.encoding import SceneLayout
+from motionmodel.model.small_arrays import clamp
 from motionmodel.model.units import MotionUnit
 from motionmodel.model.warps import warp_from_paths
 
@@ -69,8 +70,8 @@ def sample_rows(values: np.ndarray, positions: np.ndarray) -> np.ndarray:
     degrees, and it keeps resampling a single array operation.
     """
     last = len(values) - 1
-    i0 = np.clip(np.floor(positions).astype(np.int64), 0, max(last - 1, 0))
-    frac = np.clip(positions - i0, 0.0, 1.0)[:, None]
+    i0 = clamp(np.floor(positions).astype(np.int64), 0, max(last - 1, 0))
+    frac = clamp(positions - i0, 0.0, 1.0)[:, None]
     i1 = np.minimum(i0 + 1, last)
     return (1.0 - frac) * values[i0] + frac * values[i1]
 

@@ -15,11 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from motionmodel.analysis.contacts import SIDES, ContactThresholds, contact_intervals, point_speeds
+from motionmodel.analysis.contacts import SIDES, ContactThresholds, point_speeds
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import matrices_from_quats, quat_multiply
 from motionmodel.core.skeleton import Skeleton
 from motionmodel.errors import ModelError
+from motionmodel.model.small_arrays import clamp, cross, dot, norm
 
 _EPS = 1e-9
 CLEARANCE = 0.045
@@ -30,20 +31,6 @@ STANCE_WINDOW = 0.15
 ENTRY_SPEED = 0.5
 """m/s: a foot is held from the first low frame it moves slower than this (the contact
 detector's entry speed)."""
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Cross product over the last axis (numpy's np.cross costs ten times more on small arrays)."""
-    out = np.empty(np.broadcast_shapes(a.shape, b.shape))
-    out[..., 0] = a[..., 1] * b[..., 2] - a[..., 2] * b[..., 1]
-    out[..., 1] = a[..., 2] * b[..., 0] - a[..., 0] * b[..., 2]
-    out[..., 2] = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    return out
-
-
-def _norm(v: np.ndarray) -> np.ndarray:
-    """Lengths of vectors (..., 3) (np.linalg.norm's checks cost more than the sum here)."""
-    return np.sqrt(np.sum(v * v, axis=-1))
 
 
 def _bend_knee(
@@ -62,12 +49,12 @@ def _bend_knee(
     r1 : array (F, 4), the world rotation about the knee, a unit quaternion
     shin : array (F, 3), metres, knee to ankle after it
     """
-    lab, lbc = _norm(thigh), _norm(shin)
-    knee_now = np.arccos(np.clip(np.sum(thigh * shin, axis=-1) / np.maximum(lab * lbc, _EPS), -1.0, 1.0))
+    lab, lbc = norm(thigh), norm(shin)
+    knee_now = np.arccos(clamp(dot(thigh, shin) / np.maximum(lab * lbc, _EPS), -1.0, 1.0))
     cos_knee = (lab**2 + lbc**2 - reach**2) / np.maximum(2.0 * lab * lbc, _EPS)
-    turn = np.arccos(np.clip(cos_knee, -1.0, 1.0)) - knee_now
-    axis = _cross(thigh, shin)
-    size = _norm(axis)
+    turn = np.arccos(clamp(cos_knee, -1.0, 1.0)) - knee_now
+    axis = cross(thigh, shin)
+    size = norm(axis)
     straight = size < 1e-8
     if np.any(straight):
         axis[straight], size[straight] = hip_x[straight], 1.0
@@ -75,15 +62,15 @@ def _bend_knee(
     r1 = np.concatenate((n * np.sin(0.5 * turn)[:, None], np.cos(0.5 * turn)[:, None]), axis=1)
     # Rodrigues' formula (the axis is normal to the shin except for a straight leg).
     cos_t, sin_t = np.cos(turn)[:, None], np.sin(turn)[:, None]
-    along = n * (np.sum(n * shin, axis=-1)[:, None] * (1.0 - cos_t))
-    return r1, shin * cos_t + _cross(n, shin) * sin_t + along
+    along = n * (dot(n, shin)[:, None] * (1.0 - cos_t))
+    return r1, shin * cos_t + cross(n, shin) * sin_t + along
 
 
 def _swing(u: np.ndarray, v: np.ndarray, v_length: np.ndarray) -> np.ndarray:
     """The shortest rotations (F, 4) taking directions ``u`` (F, 3) to ``v`` (F, 3) of length
     ``v_length`` (F,): the half-way quaternion (u x v, |u||v| + u.v), normalised."""
-    q = np.concatenate((_cross(u, v), (_norm(u) * v_length + np.sum(u * v, axis=-1))[:, None]), axis=1)
-    return q / np.maximum(_norm(q), _EPS)[:, None]
+    q = np.concatenate((cross(u, v), (norm(u) * v_length + dot(u, v))[:, None]), axis=1)
+    return q / np.maximum(norm(q), _EPS)[:, None]
 
 
 def _solve_legs(
@@ -109,9 +96,9 @@ def _solve_legs(
     """
     a, b = joints[:, 0], joints[:, 1]
     thigh, shin, to_target = a - b, joints[:, 2] - b, targets - a
-    lab, lbc, dist = _norm(thigh), _norm(shin), np.maximum(_norm(to_target), _EPS)
+    lab, lbc, dist = norm(thigh), norm(shin), np.maximum(norm(to_target), _EPS)
     # Keep the leg a hair short of straight so the knee direction stays defined.
-    reach = np.clip(dist, np.abs(lab - lbc) + 1e-4, (lab + lbc) * 0.9999)
+    reach = clamp(dist, np.abs(lab - lbc) + 1e-4, (lab + lbc) * 0.9999)
     r1, shin_new = _bend_knee(thigh, shin, reach, frames_of_parents[:, 1, :, 0])
     r2 = _swing(shin_new - thigh, to_target, dist)
     # World corrections below the hip's parent (r2), the hip (r1) and the knee (r2 r1, undone).
@@ -164,32 +151,46 @@ def two_bone_ik(
     return rot
 
 
-def _corrections(points: np.ndarray, planted: np.ndarray, toe_down: np.ndarray) -> np.ndarray:
-    """Horizontal ankle offsets (T, 3) that hold each plant's contact point still.
+def _run_starts(mask: np.ndarray) -> np.ndarray:
+    """Per frame of ``mask`` (T, S), the first frame of the run of True it is in (else 0)."""
+    starts = mask.copy()
+    starts[1:] &= ~mask[:-1]
+    return np.maximum.accumulate(np.where(starts, np.arange(len(mask))[:, None], 0), axis=0)
 
-    ``points`` is (T, 2, 3): heel and toe positions per frame. Within a plant the offset is
-    minus the contact point's accumulated ground-plane motion; over the following swing it
-    fades linearly to zero.
+
+def _corrections(points: np.ndarray, planted: np.ndarray, toe_down: np.ndarray) -> np.ndarray:
+    """Horizontal ankle offsets (T, S, 3) that hold each plant's contact point still, all S
+    feet at once.
+
+    ``points`` is (T, S, 2, 3): heel and toe positions per frame; ``planted`` and
+    ``toe_down`` are (T, S) bool. Within a plant the offset is minus the contact point's
+    accumulated ground-plane motion since the plant began; over the following swing it fades
+    linearly to zero by the next plant; before the first plant it is zero.
     """
     n = len(points)
-    corr = np.zeros((n, 3))
+    corr = np.zeros((n, *planted.shape[1:], 3))
     if n < 2:
         return corr
-    use_toe = toe_down[1:] & toe_down[:-1]
-    point = np.where(use_toe[:, None], points[1:, 1], points[1:, 0])
-    prev = np.where(use_toe[:, None], points[:-1, 1], points[:-1, 0])
-    steps = point - prev
-    steps[:, 1] = 0.0
-    for a, b in contact_intervals(planted):
-        if b - a > 1:
-            corr[a + 1 : b] = -np.cumsum(steps[a : b - 1], axis=0)
-        swing_end = b
-        while swing_end < n and not planted[swing_end]:
-            swing_end += 1
-        if b < n and swing_end > b:
-            ramp = 1.0 - np.arange(1, swing_end - b + 1) / (swing_end - b + 1)
-            corr[b:swing_end] = corr[b - 1] * ramp[:, None]
-    return corr
+    use_toe = (toe_down[1:] & toe_down[:-1])[..., None]
+    steps = np.where(use_toe, points[1:, :, 1], points[1:, :, 0]) - np.where(
+        use_toe, points[:-1, :, 1], points[:-1, :, 0]
+    )
+    steps[..., 1] = 0.0
+    # travelled[t]: the point's ground-plane motion over frames 0..t.
+    travelled = corr.copy()
+    np.cumsum(steps, axis=0, out=travelled[1:])
+    feet = np.arange(planted.shape[1])
+    begun = travelled[_run_starts(planted), feet]
+    corr = np.where(planted[..., None], begun - travelled, 0.0)
+    idx = np.arange(n)[:, None]
+    last = np.maximum.accumulate(np.where(planted, idx, -1), axis=0)
+    upcoming = np.minimum.accumulate(np.where(planted, idx, n)[::-1], axis=0)[::-1]
+    swing = ~planted & (last >= 0)
+    # Over a swing from frame b (the plant ended at b - 1) to the next plant at s (or the end),
+    # frame t keeps 1 - (t - b + 1) / (s - b + 1) of the plant's last offset.
+    ramp = 1.0 - (idx - last) / np.maximum(upcoming - last, 1)
+    held = corr[np.maximum(last, 0), feet]
+    return np.where(swing[..., None], held * ramp[..., None], corr)
 
 
 def _dilate(mask: np.ndarray, k: int) -> np.ndarray:
@@ -201,6 +202,15 @@ def _dilate(mask: np.ndarray, k: int) -> np.ndarray:
     return out
 
 
+def _as_run(slots: list[int]) -> slice | np.ndarray:
+    """``slots`` as a slice when they are one slot or consecutive ones, else as an index array."""
+    if all(k == slots[0] for k in slots):
+        return slice(slots[0], slots[0] + 1)
+    if slots == list(range(slots[0], slots[0] + len(slots))):
+        return slice(slots[0], slots[-1] + 1)
+    return np.array(slots)
+
+
 @dataclass(frozen=True, eq=False)
 class LegRig:
     """What the clean-up needs of a skeleton, worked out once per model rather than per call.
@@ -210,7 +220,8 @@ class LegRig:
     skeleton : the skeleton the rig was built for
     joints : array (C,), int, the joints from the root down to each toe (the heel when a foot
         has no toe), parents before children: the only joints the clean-up needs positions of
-    levels : per depth below the root, (slots, parent slots) into ``joints``
+    levels : per depth below the root, (slots, parent slots) into ``joints`` (the root is
+        slot 0, the joints ordered by depth)
     offsets : array (C, 3), metres, the chain joints' skeleton offsets
     legs : array (2, 3), int, (hip, knee, ankle) joints of the left and right legs
     leg_slots : array (2, 4), int, slots of (hip's parent, hip, knee, ankle) per leg
@@ -220,7 +231,7 @@ class LegRig:
 
     skeleton: Skeleton
     joints: np.ndarray
-    levels: tuple[tuple[np.ndarray, np.ndarray], ...]
+    levels: tuple[tuple[slice, slice | np.ndarray], ...]
     offsets: np.ndarray
     legs: np.ndarray
     leg_slots: np.ndarray
@@ -243,15 +254,17 @@ class LegRig:
             while j >= 0 and int(j) not in needed:
                 needed.add(int(j))
                 j = skeleton.parents[j]
-        joints = np.array(sorted(needed), dtype=np.int64)
-        if skeleton.parents[joints[0]] >= 0:  # joints are in file order, parents first
-            raise ModelError(f"joint {skeleton.names[joints[0]]} comes before its parent in the skeleton")
+        # By depth, so that every level is a run of slots and its parents (a run, or one
+        # joint) too: FK then works on views instead of gathered copies.
+        depth = skeleton.depths()
+        joints = np.array(sorted(needed, key=lambda j: (depth[j], j)), dtype=np.int64)
         slot = {int(j): k for k, j in enumerate(joints)}
-        depths = skeleton.depths()[joints]
         levels = []
-        for d in range(1, int(depths.max()) + 1):
-            at = np.flatnonzero(depths == d)
-            levels.append((at, np.array([slot[int(skeleton.parents[joints[k]])] for k in at])))
+        for d in range(1, int(depth[joints].max()) + 1):
+            at = np.flatnonzero(depth[joints] == d)
+            levels.append(
+                (slice(at[0], at[-1] + 1), _as_run([slot[int(skeleton.parents[joints[k]])] for k in at]))
+            )
         leg_slots = np.array(
             [[slot[int(skeleton.parents[h])], slot[int(h)], slot[int(k)], slot[int(a)]] for h, k, a in chains]
         )
@@ -284,14 +297,14 @@ class LegRig:
                 translations[:, k, :, 0] = moved
         local = matrices_from_quats(motion.rotations[:, self.joints])
         frames = np.empty_like(local)
-        positions = np.empty((n, len(self.joints), 3))
+        positions = np.empty((n, len(self.joints), 3, 1))
         frames[:, 0] = local[:, 0]
-        positions[:, 0] = translations[:, 0, :, 0]
+        positions[:, 0] = translations[:, 0]
         for at, parents in self.levels:
             above = frames[:, parents]
-            frames[:, at] = above @ local[:, at]
-            positions[:, at] = positions[:, parents] + (above @ translations[:, at])[..., 0]
-        return positions, frames
+            np.matmul(above, local[:, at], out=frames[:, at])
+            np.add(positions[:, parents], above @ translations[:, at], out=positions[:, at])
+        return positions[..., 0], frames
 
 
 def _percentile_columns(values: np.ndarray, keep: np.ndarray, q: float) -> np.ndarray:
@@ -303,8 +316,8 @@ def _percentile_columns(values: np.ndarray, keep: np.ndarray, q: float) -> np.nd
     at = q / 100.0 * last
     lo = np.floor(at).astype(np.int64)
     hi = np.minimum(lo + 1, last)
-    low = np.take_along_axis(ordered, lo[None], axis=0)[0]
-    high = np.take_along_axis(ordered, hi[None], axis=0)[0]
+    columns = np.arange(values.shape[1])
+    low, high = ordered[lo, columns], ordered[hi, columns]
     # An empty column sorts to all inf: read it as 0 before any arithmetic.
     low = np.where(count > 0, low, 0.0)
     high = np.where(hi > lo, high, low)
@@ -346,7 +359,7 @@ def foot_heights(
     envelope = envelope[:, np.minimum(np.arange(y.shape[1]) // 2, envelope.shape[1] - 1)]
     # point_floors: each point's own offset above the pooled envelope while still.
     above = y - envelope
-    offsets = np.clip(_percentile_columns(above, speeds < th.speed_on, 10.0), 0.0, th.max_offset)
+    offsets = clamp(_percentile_columns(above, speeds < th.speed_on, 10.0), 0.0, th.max_offset)
     return above - offsets, speeds
 
 
@@ -411,23 +424,20 @@ def pin_feet(
     # once the heel starts to peel off (while it may still be under the clearance).
     on_toe = down & toe_low & (~heel_low | (toe_v < heel_v))
     held = np.stack((positions[:, rig.points[:2]], positions[:, rig.points[toe_cols]]), axis=2)
-    sides, rows, offsets = [], [], []
-    for s in range(2):
-        corr = _corrections(held[:, s], down[:, s], on_toe[:, s])
-        moved = np.flatnonzero(np.linalg.norm(corr, axis=-1) > 1e-6)
-        sides.append(np.full(len(moved), s))
-        rows.append(moved)
-        offsets.append(corr[moved])
-    side, row = np.concatenate(sides), np.concatenate(rows)
-    if len(row) == 0:
+    corr = _corrections(held, down, on_toe)
+    moved = dot(corr, corr) > 1e-12
+    if not np.any(moved):
         return motion
-    # Both legs in one solve: they share no joint, so their rows are independent.
-    slots, joints, at = rig.leg_slots[side], rig.legs[side], row[:, None]
-    rotations = motion.rotations.copy()
-    rotations[at, joints] = _solve_legs(
-        rotations[at, joints],
-        positions[at, slots[:, 1:]],
-        frames_of[at, slots[:, :3]],
-        positions[row, slots[:, 3]] + np.concatenate(offsets),
+    # Both legs in one solve, a row per frame and leg: they share no joint. Rows that need
+    # no correction are solved too (fewer gathers) and then left as they were.
+    n, slots = motion.n_frames, rig.leg_slots
+    local = motion.rotations[:, rig.legs]
+    solved = _solve_legs(
+        local.reshape(-1, 3, 4),
+        positions[:, slots[:, 1:]].reshape(-1, 3, 3),
+        frames_of[:, slots[:, :3]].reshape(-1, 3, 3, 3),
+        (positions[:, slots[:, 3]] + corr).reshape(-1, 3),
     )
+    rotations = motion.rotations.copy()
+    rotations[:, rig.legs] = np.where(moved[..., None, None], solved.reshape(n, 2, 3, 4), local)
     return motion.with_arrays(rotations=rotations)

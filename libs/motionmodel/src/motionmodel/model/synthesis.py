@@ -21,6 +21,7 @@ from motionmodel.errors import ModelError
 from motionmodel.model.alignment import sample_rows
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.footplant import pin_feet
+from motionmodel.model.small_arrays import clamp
 
 Span = Literal["cycle", "first", "second"]
 BLEND_FRACTION = 0.3
@@ -150,7 +151,7 @@ def play(
             # characters' placement eases like the rest of the pose.
             delta = previous_last - world[0]
             n_blend = max(2, int(BLEND_FRACTION * len(world)))
-            fade = np.clip(1.0 - np.arange(len(world)) / n_blend, 0.0, 1.0)
+            fade = clamp(1.0 - np.arange(len(world)) / n_blend, 0.0, 1.0)
             fade = fade * fade * (3.0 - 2.0 * fade)
             world += fade[:, None] * delta
         t = clock + warp - warp[0]
@@ -175,7 +176,7 @@ def play(
     out_t = np.arange(n_frames + 1, dtype=np.float64)
     # Fractional index into the concatenated samples of each output time: the inverse warp.
     u = np.interp(out_t, time_axis, np.arange(len(time_axis), dtype=np.float64))
-    nearest = np.clip(np.round(u).astype(np.int64), 0, len(owners) - 1)
+    nearest = clamp(np.round(u).astype(np.int64), 0, len(owners) - 1)
     return Played(sample_rows(track, u), sample_rows(ref_axis[:, None], u)[:, 0], owners[nearest])
 
 
@@ -185,7 +186,7 @@ def motions_from_played(model: DeformableModel, played: Played, *, clean_feet: b
     if not clean_feet or model.feet is None:
         return motions
     plan, rigs = model.feet, model.leg_rigs or ()
-    ref = np.clip(np.round(played.ref_frames).astype(np.int64), 0, model.n_ref - 1)
+    ref = clamp(np.round(played.ref_frames).astype(np.int64), 0, model.n_ref - 1)
     stance = {side: mask[ref] for side, mask in plan.planted.items()}
     return [pin_feet(m, plan.legs, plan.toes, stance, rig=rig) for m, rig in zip(motions, rigs, strict=True)]
 
