@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from motionmodel.core.motion import Motion
-from motionmodel.core.rotations import quat_rotate
+from motionmodel.core.rotations import matrices_from_quats, quat_rotate
 from motionmodel.core.skeleton import Skeleton
 
 
@@ -207,3 +207,40 @@ def end_site_positions(motion: Motion, positions: np.ndarray, orientations: np.n
     parents = np.array([s.parent for s in sites])
     offsets = np.broadcast_to(np.stack([s.offset for s in sites]), (motion.n_frames, len(sites), 3))
     return positions[:, parents] + quat_rotate(orientations[:, parents], offsets)
+
+
+def joint_and_end_site_positions(
+    skeleton: Skeleton, local_translations: np.ndarray, rotations: np.ndarray
+) -> np.ndarray:
+    """World positions of every joint, then every end site, for a few frames.
+
+    Composes 3x3 matrices, one ``matmul`` per hierarchy depth: for a handful of frames the
+    cost of FK is the number of numpy calls, not arithmetic, and this makes three calls a
+    depth where the quaternion path makes forty. (For whole clips the quaternion path is
+    faster; both are tested against an independent matrix chain.)
+
+    Parameters
+    ----------
+    local_translations : array, shape (T, J, 3), each joint's translation in its parent
+    rotations : array, shape (T, J, 4), unit quaternions (x, y, z, w), local to each parent
+
+    Returns
+    -------
+    array, shape (T, J + E, 3), in the translations' length unit: the J joints in file order,
+    then the E end sites in ``skeleton.end_sites`` order
+    """
+    local = matrices_from_quats(rotations)
+    world = np.empty_like(local)
+    pos = np.empty((local.shape[0], skeleton.n_joints + len(skeleton.end_sites), 3))
+    world[:, 0] = local[:, 0]
+    pos[:, 0] = local_translations[:, 0]
+    for level in _depth_levels(skeleton):
+        joints, parents = level.joints, level.parents
+        parent_world = world[:, parents]
+        world[:, joints] = parent_world @ local[:, joints]
+        pos[:, joints] = pos[:, parents] + (parent_world @ local_translations[:, joints, :, None])[..., 0]
+    if skeleton.end_sites:
+        parents = np.array([s.parent for s in skeleton.end_sites])
+        offsets = np.stack([s.offset for s in skeleton.end_sites])
+        pos[:, skeleton.n_joints :] = pos[:, parents] + (world[:, parents] @ offsets[:, :, None])[..., 0]
+    return pos

@@ -20,7 +20,7 @@ from typing import IO
 
 import numpy as np
 
-from motionmodel.core.kinematics import end_site_positions, global_transforms
+from motionmodel.core.kinematics import joint_and_end_site_positions
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import (
     euler_from_quats,
@@ -59,6 +59,7 @@ _HEIGHT_RANGES: list[tuple[str, float, float]] = [
 _CHANNEL_NAMES = {c.lower(): c for c in POSITION_CHANNELS + ROTATION_CHANNELS}
 _MAX_JOINTS = 10_000
 _TOKEN = re.compile(r"\S+")
+_MODES: tuple[PositionMode, PositionMode] = ("replace", "add")
 
 
 # --------------------------------------------------------------------------- header parsing
@@ -602,6 +603,15 @@ def _local_translations(
     return local
 
 
+def _restates_offset(offset: np.ndarray, pos: np.ndarray, chans: tuple[str, ...]) -> bool:
+    """Whether the position channels equal the nonzero OFFSET (to 0.1% of the bone) throughout."""
+    given = [("XYZ".index(c[0])) for c in chans if c in POSITION_CHANNELS]
+    if not np.any(offset[given] != 0):
+        return False
+    tolerance = 1e-3 * float(np.linalg.norm(offset))
+    return bool(np.abs(pos[:, given] - offset[given]).max() <= tolerance)
+
+
 def _detect_position_mode(
     header: _Header,
     parents: np.ndarray,
@@ -617,9 +627,14 @@ def _detect_position_mode(
     the skeleton's height, over a sample of frames. Sinking under the floor costs three times
     what floating above it does: a climber may stand on a box, no one stands in the ground.
     "replace" wins unless "add" is clearly better: it is the common reading, and the one under
-    which a file whose channels merely repeat their OFFSETs (Bandai) stays correct.
+    which a file whose channels merely repeat their OFFSETs (Bandai) stays correct. Such a
+    file is also recognised before any kinematics: a joint below the root whose position
+    channels restate its nonzero OFFSET on every frame would, read as "add", have its bone
+    doubled, so the file replaces.
     """
     if not any(np.any(offsets[j] != 0) for j in positions) or rotations.shape[0] == 0:
+        return "replace"
+    if any(_restates_offset(offsets[j], positions[j], channels[j]) for j in positions if j != 0):
         return "replace"
     frames = np.unique(np.linspace(0, rotations.shape[0] - 1, num=min(rotations.shape[0], 32)).astype(int))
     skeleton = Skeleton(
@@ -629,25 +644,30 @@ def _detect_position_mode(
         channels,
         tuple(EndSite(p, np.asarray(o)) for p, o in header.end_sites),
     )
-    # Both readings in one batch of frames: [replace frames..., add frames...].
     sampled = {j: p[frames] for j, p in positions.items()}
     n = len(frames)
-    local = np.empty((2 * n, *offsets.shape))
-    local[:] = offsets
-    for half, mode in enumerate(("replace", "add")):
+    local = {mode: np.repeat(offsets[None], n, axis=0) for mode in _MODES}
+    for mode in _MODES:
         for j, t in _local_translations(offsets, sampled, channels, mode, n).items():
-            local[half * n : (half + 1) * n, j] = t
-    quats = np.concatenate([rotations[frames]] * 2)
-    pos, orientations = global_transforms(skeleton, local, quats)
-    probe = Motion(skeleton, 1.0, local[:, 0], quats)
-    ends = end_site_positions(probe, pos, orientations)
-    heights = np.concatenate([pos[..., 1], ends[..., 1]], axis=1)
-    scores = {}
-    for half, mode in enumerate(("replace", "add")):
-        y = heights[half * n : (half + 1) * n]
-        height = max(float(np.median(np.ptp(y, axis=1))), 1e-9)
-        lowest = float(np.percentile(y.min(axis=1), 10)) / height
-        scores[mode] = 3.0 * max(-lowest, 0.0) + max(lowest, 0.0)
+            local[mode][:, j] = t
+    differing = [j for j in positions if np.any(offsets[j] != 0)]
+    if differing == [0]:
+        # Only the root's reading differs, and the root has no parent: "add" moves every
+        # point by the same vector, so one FK serves both readings.
+        y = joint_and_end_site_positions(skeleton, local["replace"], rotations[frames])[..., 1]
+        shift = local["add"][0, 0, 1] - local["replace"][0, 0, 1]
+        heights = np.stack([y, y + shift])
+    else:
+        # Both readings in one batch of frames: [replace frames..., add frames...].
+        both = joint_and_end_site_positions(
+            skeleton,
+            np.concatenate([local["replace"], local["add"]]),
+            np.concatenate([rotations[frames]] * 2),
+        )
+        heights = both[..., 1].reshape(2, n, -1)
+    height = np.maximum(np.median(np.ptp(heights, axis=2), axis=1), 1e-9)
+    lowest = np.percentile(heights.min(axis=2), 10, axis=1) / height
+    scores = dict(zip(_MODES, 3.0 * np.maximum(-lowest, 0.0) + np.maximum(lowest, 0.0), strict=True))
     return "add" if scores["add"] < 0.5 * scores["replace"] and scores["replace"] > 0.1 else "replace"
 
 
