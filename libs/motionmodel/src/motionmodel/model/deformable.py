@@ -143,10 +143,13 @@ class DeformableModel:
         """Prior standard deviation of every parameter, [alpha, beta], shape (m + n,)."""
         return np.sqrt(np.concatenate([self.geometry.variance, self.timing.variance]))
 
-    @property
+    @cached_property
     def column_weights(self) -> np.ndarray:
-        """Weight of every entry of a stacked shape vector, shape (n_ref * width,)."""
-        return np.tile(self.layout.weights, self.n_ref)
+        """Weight of every entry of a stacked shape vector, shape (n_ref * width,); computed
+        once (every synthesis divides by it), read-only."""
+        out = np.tile(self.layout.weights, self.n_ref)
+        out.flags.writeable = False
+        return out
 
     # -- parameters --------------------------------------------------------------------------
     def split(self, params: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -200,9 +200,11 @@ class PoseLayout:
 
     @cached_property
     def _pelvis_anchor(self) -> tuple[list[int], np.ndarray, np.ndarray, np.ndarray]:
-        """The joints above the pelvis, and their end: the pelvis's parent frame in the world,
-        as a position (3,), metres, and the inverse orientation as a quaternion (4,) and a
-        matrix (3, 3). All fixed, so worked out once rather than per decode."""
+        """The joints above the pelvis, then the pelvis's fixed parent frame in the world: its
+        position (3,), metres, its inverse orientation as a matrix (3, 3), and that inverse
+        times a quarter-turn quaternion about +Y in both halves, (2, 4), so that
+        ``inverse * about_y(theta) = cos(theta/2) * [0] + sin(theta/2) * [1]``. All fixed, so
+        worked out once rather than per decode."""
         skeleton = self.skeleton
         chain = _chain_above_pelvis(skeleton)
         anchor_pos, anchor_q = self.fixed_root_pos.copy(), np.array([0.0, 0.0, 0.0, 1.0])
@@ -212,7 +214,8 @@ class PoseLayout:
             anchor_pos = anchor_pos + quat_rotate(anchor_q, skeleton.offsets[j])
             anchor_q = quat_multiply(anchor_q, self.fixed_rotations[k])
         inv = quat_conjugate(anchor_q)
-        return chain, anchor_pos, inv, matrices_from_quats(inv)
+        turn = np.stack((inv, quat_multiply(inv, np.array([0.0, 1.0, 0.0, 0.0]))))
+        return chain, anchor_pos, matrices_from_quats(inv), turn
 
     def decode(self, poses: np.ndarray, frame_pos: np.ndarray, frame_yaw: float, fps: float) -> Motion:
         """A motion from pose vectors (T, width) placed in the world frame (pos (2,), yaw)."""
@@ -224,20 +227,20 @@ class PoseLayout:
         world[:, 1] = poses[:, 2]
         # The pelvis and the free joints' columns are consecutive exponential maps about their
         # means: one conversion for all of them.
-        q = quat_multiply(
-            self._rotation_means[None], quats_from_expmap(poses[:, ROOT_COLUMNS:].reshape(t, -1, 3))
-        )
-        pelvis_q = quat_multiply(quats_about_y(poses[:, 3] + frame_yaw), q[:, 0])
+        exps = quats_from_expmap(poses[:, ROOT_COLUMNS:].reshape(t, -1, 3))
+        q = quat_multiply(self._rotation_means[None], exps)
+        chain, anchor_pos, inv_matrix, turn = self._pelvis_anchor
+        # The heading (about +Y) in the pelvis's parent frame, in closed form.
+        half = 0.5 * (poses[:, 3] + frame_yaw)
+        heading = np.cos(half)[:, None] * turn[0] + np.sin(half)[:, None] * turn[1]
         rotations = np.empty((t, self.skeleton.n_joints, 4))
         rotations[:, self.free_joints] = q[:, 1:]
         pelvis = self.skeleton.pelvis
-        chain, anchor_pos, inv, inv_matrix = self._pelvis_anchor
+        rotations[:, pelvis] = quat_multiply(heading, q[:, 0])
         if not chain:
-            rotations[:, pelvis] = pelvis_q
             return Motion(self.skeleton, fps, world, rotations)
         # Express the pelvis in its fixed parent's frame.
         rotations[:, chain] = self.fixed_rotations[None]
-        rotations[:, pelvis] = quat_multiply(inv[None], pelvis_q)
         local = (world - anchor_pos) @ inv_matrix.T
         root = np.broadcast_to(self.fixed_root_pos, (t, 3)).copy()
         return Motion(self.skeleton, fps, root, rotations, {pelvis: local})
@@ -277,10 +280,12 @@ class SceneLayout:
     def weights(self) -> np.ndarray:
         return np.concatenate([c.weights for c in self.characters])
 
-    @property
+    @cached_property
     def offsets(self) -> np.ndarray:
-        """Column where each character's block starts, shape (K + 1,)."""
-        return np.concatenate(([0], np.cumsum([c.width for c in self.characters])))
+        """Column where each character's block starts, shape (K + 1,); computed once, read-only."""
+        out = np.concatenate(([0], np.cumsum([c.width for c in self.characters])))
+        out.flags.writeable = False
+        return out
 
     def encode(self, motions: Sequence[Motion]) -> np.ndarray:
         """Pose vectors (T, width) of one unit's K characters, in character 1's unit frame."""
