@@ -60,6 +60,10 @@ _CHANNEL_NAMES = {c.lower(): c for c in POSITION_CHANNELS + ROTATION_CHANNELS}
 _MAX_JOINTS = 10_000
 _TOKEN = re.compile(r"\S+")
 _MODES: tuple[PositionMode, PositionMode] = ("replace", "add")
+# Frames sampled, evenly over the clip, to detect the position convention: the readings
+# differ by a whole bone (about a metre for the iClone roots), so a few frames decide it,
+# and the probe's FK costs in proportion.
+_PROBE_FRAMES = 16
 
 
 # --------------------------------------------------------------------------- header parsing
@@ -211,6 +215,113 @@ def _parse_joint(tokens: _Tokens, header: _Header, parent: int, name_k: int) -> 
 
 
 def _parse_header(lines: list[str], source: str | None) -> _Header:
+    fast = _parse_header_lines(lines)
+    if fast is not None:
+        header, motion_line = fast
+        header.n_frames, header.frame_time, header.data_line = _parse_motion_header(
+            lines, motion_line, source
+        )
+        return header
+    return _parse_header_tokens(lines, source)
+
+
+def _offset_of(words: list[str]) -> tuple[float, float, float] | None:
+    if len(words) != 4 or words[0].upper() != "OFFSET":
+        return None
+    try:
+        x, y, z = float(words[1]), float(words[2]), float(words[3])
+    except ValueError:
+        return None
+    return (x, y, z) if math.isfinite(x + y + z) else None
+
+
+def _channels_of(words: list[str]) -> tuple[str, ...] | None:
+    if len(words) < 2 or not words[1].isdigit() or int(words[1]) > 6 or len(words) != 2 + int(words[1]):
+        return None
+    names = tuple(_CHANNEL_NAMES.get(w.lower(), "") for w in words[2:])
+    return names if all(names) and len(set(names)) == len(names) else None
+
+
+def _parse_header_lines(lines: list[str]) -> tuple[_Header, int] | None:
+    """The hierarchy read line by line when it has the usual layout, else None.
+
+    One statement per line (``JOINT name``, ``{``, ``OFFSET x y z``, ``CHANNELS n ...``,
+    ``End Site``, ``}``), as every exporter writes it. This costs about one ``str.split``
+    a line instead of Python work per word. Anything else, valid or not, returns None and is
+    left to the word-by-word parser, which also produces the precise error messages; so this
+    path only ever returns what that parser would.
+    """
+    header = _Header()
+    stack: list[int] = []
+    expect = "hierarchy"
+    for number, line in enumerate(lines, start=1):
+        words = line.split()
+        if not words:
+            continue
+        key = words[0].upper()
+        if expect == "channels":
+            expect = "body"
+            if key == "CHANNELS":
+                chans = _channels_of(words)
+                if chans is None:
+                    return None
+                header.channels.append(chans)
+                continue
+            header.channels.append(())
+        if expect == "body":
+            if key == "JOINT" and len(words) > 1 and stack:
+                if "{" in words or any(w.upper() == "MOTION" for w in words):
+                    return None
+                if len(header.names) >= _MAX_JOINTS:
+                    return None
+                header.parents.append(stack[-1])
+                header.names.append(" ".join(words[1:]))
+                expect = "open joint"
+            elif key == "END" and len(words) == 2 and words[1].upper() == "SITE":
+                expect = "open site"
+            elif len(words) == 1 and key == "}":
+                stack.pop()
+                expect = "body" if stack else "motion"
+            else:
+                return None
+        elif expect == "open joint" or expect == "open site":
+            if words != ["{"]:
+                return None
+            if expect == "open joint":
+                stack.append(len(header.names) - 1)
+                expect = "joint offset"
+            else:
+                expect = "site offset"
+        elif expect == "joint offset" or expect == "site offset":
+            offset = _offset_of(words)
+            if offset is None:
+                return None
+            if expect == "joint offset":
+                header.offsets.append(offset)
+                expect = "channels"
+            else:
+                header.end_sites.append((stack[-1], offset))
+                expect = "close site"
+        elif expect == "close site":
+            if words != ["}"]:
+                return None
+            expect = "body"
+        elif expect == "hierarchy":
+            if words != ["HIERARCHY"] and [w.upper() for w in words] != ["HIERARCHY"]:
+                return None
+            expect = "root"
+        elif expect == "root":
+            if key != "ROOT" or len(words) < 2 or "{" in words or any(w.upper() == "MOTION" for w in words):
+                return None
+            header.parents.append(-1)
+            header.names.append(" ".join(words[1:]))
+            expect = "open joint"
+        else:  # expect == "motion"
+            return (header, number) if len(words) == 1 and key == "MOTION" else None
+    return None
+
+
+def _parse_header_tokens(lines: list[str], source: str | None) -> _Header:
     tokens = _Tokens(lines, source)
     first = tokens.next("HIERARCHY")
     if tokens.words[first].upper() != "HIERARCHY":
@@ -345,17 +456,20 @@ def _chain_height(parents: np.ndarray, offsets: np.ndarray, leaves: list[tuple[i
     Orientation-free (rest poses lie along any axis), so it serves unit detection before we
     know what the channels mean.
     """
+    # Python lists: a loop over joints indexing numpy arrays costs ten times more.
     n = len(parents)
-    lengths = np.linalg.norm(offsets, axis=1)
-    dist = np.zeros(n)
+    up = parents.tolist()
+    lengths = np.linalg.norm(offsets, axis=1).tolist()
+    dist = [0.0] * n
     for j in range(1, n):
-        dist[j] = dist[parents[j]] + lengths[j]
-    leaf_dist = [dist[p] + float(np.linalg.norm(o)) for p, o in leaves]
+        dist[j] = dist[up[j]] + lengths[j]
+    leaf_lengths = np.linalg.norm(np.reshape([o for _, o in leaves], (-1, 3)), axis=1).tolist()
+    leaf_dist = [dist[p] + length for (p, _), length in zip(leaves, leaf_lengths, strict=True)]
     children = [0] * n
     for j in range(1, n):
-        children[parents[j]] += 1
+        children[up[j]] += 1
     if not leaf_dist:
-        return float(dist.max(initial=0.0))
+        return max(dist, default=0.0)
     # Two longest chains through different children of the first branching joint.
     branch = 0
     while branch < n and children[branch] == 1:
@@ -366,8 +480,8 @@ def _chain_height(parents: np.ndarray, offsets: np.ndarray, leaves: list[tuple[i
     best: dict[int, float] = {}
     for (p, _), d in zip(leaves, leaf_dist, strict=True):
         j = p
-        while j != -1 and parents[j] != branch and j != branch:
-            j = int(parents[j])
+        while j != -1 and up[j] != branch and j != branch:
+            j = up[j]
         if j == branch or j == -1:
             continue
         best[j] = max(best.get(j, 0.0), d - base)
@@ -524,13 +638,19 @@ def _rotations(
     """
     by_order: dict[str, tuple[list[int], list[int]]] = {}
     partial: list[tuple[int, str, list[int]]] = []
+    layouts: dict[tuple[str, ...], tuple[list[int], str]] = {}  # a file has one or two layouts
     col = 0
     for j, chans in enumerate(channels):
-        rot_idx = [col + i for i, c in enumerate(chans) if c in ROTATION_CHANNELS]
+        if chans not in layouts:
+            layouts[chans] = (
+                [i for i, c in enumerate(chans) if c in ROTATION_CHANNELS],
+                "".join(c[0] for c in chans if c in ROTATION_CHANNELS),
+            )
+        rel, order = layouts[chans]
+        rot_idx = [col + i for i in rel]
         col += len(chans)
         if not rot_idx:
             continue
-        order = "".join(c[0] for c in chans if c in ROTATION_CHANNELS)
         if len(order) < 3:
             partial.append((j, order, rot_idx))
             continue
@@ -636,7 +756,9 @@ def _detect_position_mode(
         return "replace"
     if any(_restates_offset(offsets[j], positions[j], channels[j]) for j in positions if j != 0):
         return "replace"
-    frames = np.unique(np.linspace(0, rotations.shape[0] - 1, num=min(rotations.shape[0], 32)).astype(int))
+    frames = np.unique(
+        np.linspace(0, rotations.shape[0] - 1, num=min(rotations.shape[0], _PROBE_FRAMES)).astype(int)
+    )
     skeleton = Skeleton(
         tuple(header.names),
         parents,
