@@ -34,13 +34,18 @@ detector's entry speed)."""
 
 
 def _bend_knee(
-    thigh: np.ndarray, shin: np.ndarray, reach: np.ndarray, hip_x: np.ndarray
+    thigh: np.ndarray,
+    shin: np.ndarray,
+    lengths: tuple[np.ndarray, np.ndarray],
+    reach: np.ndarray,
+    hip_x: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
     """The knee rotation that brings the ankle to distance ``reach`` from the hip.
 
     Parameters
     ----------
     thigh, shin : arrays (F, 3), metres, knee to hip and knee to ankle
+    lengths : arrays (F,), metres, their lengths
     reach : array (F,), metres, the wanted hip-ankle distance (within the leg's range)
     hip_x : array (F, 3), the hip's x axis, the bend axis of a leg that is already straight
 
@@ -49,9 +54,9 @@ def _bend_knee(
     r1 : array (F, 4), the world rotation about the knee, a unit quaternion
     shin : array (F, 3), metres, knee to ankle after it
     """
-    lab, lbc = norm(thigh), norm(shin)
+    lab, lbc = lengths
     knee_now = np.arccos(clamp(dot(thigh, shin) / np.maximum(lab * lbc, _EPS), -1.0, 1.0))
-    cos_knee = (lab**2 + lbc**2 - reach**2) / np.maximum(2.0 * lab * lbc, _EPS)
+    cos_knee = (lab * lab + lbc * lbc - reach * reach) / np.maximum(2.0 * lab * lbc, _EPS)
     turn = np.arccos(clamp(cos_knee, -1.0, 1.0)) - knee_now
     axis = cross(thigh, shin)
     size = norm(axis)
@@ -99,7 +104,7 @@ def _solve_legs(
     lab, lbc, dist = norm(thigh), norm(shin), np.maximum(norm(to_target), _EPS)
     # Keep the leg a hair short of straight so the knee direction stays defined.
     reach = clamp(dist, np.abs(lab - lbc) + 1e-4, (lab + lbc) * 0.9999)
-    r1, shin_new = _bend_knee(thigh, shin, reach, frames_of_parents[:, 1, :, 0])
+    r1, shin_new = _bend_knee(thigh, shin, (lab, lbc), reach, frames_of_parents[:, 1, :, 0])
     r2 = _swing(shin_new - thigh, to_target, dist)
     # World corrections below the hip's parent (r2), the hip (r1) and the knee (r2 r1, undone).
     world = np.stack((r2, r1, quat_multiply(r2, r1)), axis=1)
@@ -194,12 +199,13 @@ def _corrections(points: np.ndarray, planted: np.ndarray, toe_down: np.ndarray) 
 
 
 def _dilate(mask: np.ndarray, k: int) -> np.ndarray:
-    """``mask`` (T, ...) widened by ``k`` frames each way along the first axis."""
-    out = mask.copy()
-    for shift in range(1, k + 1):
-        out[shift:] |= mask[:-shift]
-        out[:-shift] |= mask[shift:]
-    return out
+    """``mask`` (T, ...) widened by ``k`` frames each way along the first axis: a frame is set
+    when the window around it holds a set frame (counted with one cumulative sum)."""
+    n = len(mask)
+    counts = np.zeros((n + 1, *mask.shape[1:]), dtype=np.int64)
+    np.cumsum(mask, axis=0, out=counts[1:])
+    idx = np.arange(n)
+    return counts[np.minimum(idx + k + 1, n)] > counts[np.maximum(idx - k, 0)]
 
 
 def _as_run(slots: list[int]) -> slice | np.ndarray:

@@ -177,7 +177,7 @@ def play(
     # Fractional index into the concatenated samples of each output time: the inverse warp.
     u = np.interp(out_t, time_axis, np.arange(len(time_axis), dtype=np.float64))
     nearest = clamp(np.round(u).astype(np.int64), 0, len(owners) - 1)
-    return Played(sample_rows(track, u), sample_rows(ref_axis[:, None], u)[:, 0], owners[nearest])
+    return Played(sample_rows(track, u), np.interp(u, np.arange(len(ref_axis)), ref_axis), owners[nearest])
 
 
 def motions_from_played(model: DeformableModel, played: Played, *, clean_feet: bool = True) -> list[Motion]:
