@@ -70,6 +70,14 @@ class FootPlan:
     planted: dict[str, np.ndarray]
     toe_down: dict[str, np.ndarray]
 
+    @cached_property
+    def planted_columns(self) -> np.ndarray:
+        """array (n_ref, 2) bool, read-only: ``planted`` of the left and right feet side by
+        side, the layout ``footplant.pin_feet`` works in (stacked once, not per synthesis)."""
+        out = np.stack([np.asarray(self.planted[side], dtype=bool) for side in ("left", "right")], axis=1)
+        out.flags.writeable = False
+        return out
+
 
 @dataclass(frozen=True, eq=False)
 class DeformableModel:
@@ -165,31 +173,29 @@ class DeformableModel:
     def check_alpha_beta(
         self, alpha: np.ndarray | None, beta: np.ndarray | None
     ) -> tuple[np.ndarray, np.ndarray]:
-        a = np.zeros(self.m) if alpha is None else np.asarray(alpha, dtype=np.float64)
-        b = np.zeros(self.n) if beta is None else np.asarray(beta, dtype=np.float64)
-        if a.shape != (self.m,):
+        return self._checked(alpha, "alpha"), self._checked(beta, "beta")
+
+    def _checked(self, values: np.ndarray | None, name: str) -> np.ndarray:
+        """``alpha`` or ``beta`` (zeros when None) as a float array of the model's size."""
+        size, part = (self.m, "geometry") if name == "alpha" else (self.n, "timing")
+        v = np.zeros(size) if values is None else np.asarray(values, dtype=np.float64)
+        if v.shape != (size,):
             raise ModelError(
-                f"alpha must have {self.m} entries (this model's geometry components), got {a.shape}"
+                f"{name} must have {size} entries (this model's {part} components), got {v.shape}"
             )
-        if b.shape != (self.n,):
-            raise ModelError(
-                f"beta must have {self.n} entries (this model's timing components), got {b.shape}"
-            )
-        if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        if not np.isfinite(v).all():
             raise ModelError("alpha and beta must be finite")
-        return a, b
+        return v
 
     # -- G(alpha) and T(beta) ----------------------------------------------------------------
     def shape(self, alpha: np.ndarray | None = None) -> np.ndarray:
         """Pose vectors on the reference axis, shape (n_ref, width), unweighted units."""
-        a, _ = self.check_alpha_beta(alpha, None)
-        flat = self.geometry.point(a) / self.column_weights
+        flat = self.geometry.point(self._checked(alpha, "alpha")) / self.column_weights
         return flat.reshape(self.n_ref, self.layout.width)
 
     def log_increments(self, beta: np.ndarray | None = None) -> np.ndarray:
         """``Z = t_0 + B beta``, shape (n_ref - 1,)."""
-        _, b = self.check_alpha_beta(None, beta)
-        return self.timing.point(b)
+        return self.timing.point(self._checked(beta, "beta"))
 
     def warp(self, beta: np.ndarray | None = None) -> np.ndarray:
         """``W(t)``: clip frame played at each reference frame, shape (n_ref,), W[0] = 0."""

@@ -163,23 +163,23 @@ def _run_starts(mask: np.ndarray) -> np.ndarray:
     return np.maximum.accumulate(np.where(starts, np.arange(len(mask))[:, None], 0), axis=0)
 
 
-def _corrections(points: np.ndarray, planted: np.ndarray, toe_down: np.ndarray) -> np.ndarray:
+def _corrections(
+    heels: np.ndarray, toes: np.ndarray, planted: np.ndarray, toe_down: np.ndarray
+) -> np.ndarray:
     """Horizontal ankle offsets (T, S, 3) that hold each plant's contact point still, all S
     feet at once.
 
-    ``points`` is (T, S, 2, 3): heel and toe positions per frame; ``planted`` and
+    ``heels`` and ``toes`` are (T, S, 3), metres, their positions per frame; ``planted`` and
     ``toe_down`` are (T, S) bool. Within a plant the offset is minus the contact point's
     accumulated ground-plane motion since the plant began; over the following swing it fades
     linearly to zero by the next plant; before the first plant it is zero.
     """
-    n = len(points)
+    n = len(heels)
     corr = np.zeros((n, *planted.shape[1:], 3))
     if n < 2:
         return corr
     use_toe = (toe_down[1:] & toe_down[:-1])[..., None]
-    steps = np.where(use_toe, points[1:, :, 1], points[1:, :, 0]) - np.where(
-        use_toe, points[:-1, :, 1], points[:-1, :, 0]
-    )
+    steps = np.where(use_toe, toes[1:], heels[1:]) - np.where(use_toe, toes[:-1], heels[:-1])
     steps[..., 1] = 0.0
     # travelled[t]: the point's ground-plane motion over frames 0..t.
     travelled = corr.copy()
@@ -232,7 +232,9 @@ class LegRig:
     legs : array (2, 3), int, (hip, knee, ankle) joints of the left and right legs
     leg_slots : array (2, 4), int, slots of (hip's parent, hip, knee, ankle) per leg
     points : array (P,), int, slots of the heels (left, right), then of the toes that exist
-    toe_column : per side, the toe's column in ``points`` or None
+    toe_columns : array (2,), int, per side the toe's column in ``points`` (the heel's when
+        the foot has no toe)
+    has_toe : array (2,), bool, per side
     """
 
     skeleton: Skeleton
@@ -242,7 +244,8 @@ class LegRig:
     legs: np.ndarray
     leg_slots: np.ndarray
     points: np.ndarray
-    toe_column: tuple[int | None, int | None]
+    toe_columns: np.ndarray
+    has_toe: np.ndarray
 
     @classmethod
     def build(
@@ -284,7 +287,8 @@ class LegRig:
             legs=chains,
             leg_slots=leg_slots,
             points=np.array([*leg_slots[:, 3], *toe_slots], dtype=np.int64),
-            toe_column=tuple(None if t is None else next(columns) for t in tips),  # type: ignore[arg-type]
+            toe_columns=np.array([side if t is None else next(columns) for side, t in enumerate(tips)]),
+            has_toe=np.array([t is not None for t in tips]),
         )
 
     def forward_kinematics(self, motion: Motion) -> tuple[np.ndarray, np.ndarray]:
@@ -383,7 +387,7 @@ def pin_feet(
     motion: Motion,
     legs: Mapping[str, tuple[int, int, int]],
     toes: Mapping[str, int | None],
-    stance: Mapping[str, np.ndarray],
+    stance: Mapping[str, np.ndarray] | np.ndarray,
     *,
     window: float = STANCE_WINDOW,
     clearance: float = CLEARANCE,
@@ -400,7 +404,8 @@ def pin_feet(
     ----------
     legs : per side ("left" and "right"), the (hip, knee, ankle) joints
     toes : per side, the toe joint or None
-    stance : per side, array (T,) bool, the unit's planned stance of that foot
+    stance : per side, array (T,) bool, the unit's planned stance of that foot; or one
+        array (T, 2), the left and right columns
     rig : ``LegRig.build(motion.skeleton, legs, toes)``, built here when not given (pass it
         when pinning many motions of one skeleton)
 
@@ -414,13 +419,14 @@ def pin_feet(
     heights, speeds = foot_heights(rig, positions, motion.fps)
     # Columns (T, 2): left, right. A side without a toe reads its heel column as its toe,
     # never low (masked by has_toe).
-    toe_cols = [s if c is None else c for s, c in enumerate(rig.toe_column)]
-    has_toe = np.array([c is not None for c in rig.toe_column])
+    toe_cols, has_toe = rig.toe_columns, rig.has_toe
     heel_h, heel_v = heights[:, :2], speeds[:, :2]
     toe_h, toe_v = heights[:, toe_cols], speeds[:, toe_cols]
     heel_low = heel_h < clearance
     toe_low = (toe_h < clearance) & has_toe
-    planned = np.stack([np.asarray(stance[side], dtype=bool) for side in SIDES], axis=1)
+    planned = (
+        stance if isinstance(stance, np.ndarray) else np.stack([np.asarray(stance[s]) for s in SIDES], axis=1)
+    ).astype(bool, copy=False)
     low = _dilate(planned, max(1, round(window * motion.fps))) & (heel_low | toe_low)
     speed = np.minimum(np.where(heel_low, heel_v, np.inf), np.where(toe_low, toe_v, np.inf))
     # Hold the foot from when it has come (nearly) to rest, not from the first low frame:
@@ -429,8 +435,7 @@ def pin_feet(
     # Hold whichever point is down and moving least: the heel from heel strike, the toe
     # once the heel starts to peel off (while it may still be under the clearance).
     on_toe = down & toe_low & (~heel_low | (toe_v < heel_v))
-    held = np.stack((positions[:, rig.points[:2]], positions[:, rig.points[toe_cols]]), axis=2)
-    corr = _corrections(held, down, on_toe)
+    corr = _corrections(positions[:, rig.points[:2]], positions[:, rig.points[toe_cols]], down, on_toe)
     moved = dot(corr, corr) > 1e-12
     if not np.any(moved):
         return motion

@@ -187,7 +187,7 @@ def motions_from_played(model: DeformableModel, played: Played, *, clean_feet: b
         return motions
     plan, rigs = model.feet, model.leg_rigs or ()
     ref = clamp(np.round(played.ref_frames).astype(np.int64), 0, model.n_ref - 1)
-    stance = {side: mask[ref] for side, mask in plan.planted.items()}
+    stance = plan.planted_columns[ref]
     return [pin_feet(m, plan.legs, plan.toes, stance, rig=rig) for m, rig in zip(motions, rigs, strict=True)]
 
 
