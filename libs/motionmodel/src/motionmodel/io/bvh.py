@@ -63,7 +63,7 @@ _MODES: tuple[PositionMode, PositionMode] = ("replace", "add")
 # Frames sampled, evenly over the clip, to detect the position convention: the readings
 # differ by a whole bone (about a metre for the iClone roots), so a few frames decide it,
 # and the probe's FK costs in proportion.
-_PROBE_FRAMES = 16
+_PROBE_FRAMES = 8
 
 
 # --------------------------------------------------------------------------- header parsing
@@ -389,7 +389,9 @@ def _parse_values(lines: list[str], header: _Header, source: str | None) -> np.n
         _raise_row_error(data_lines, header, n_channels, source)
     if values.shape != (header.n_frames, n_channels):
         _raise_row_error(data_lines, header, n_channels, source)
-    if not np.isfinite(values).all():
+    # A finite sum means every value is finite (NaN and inf propagate); one reduction instead
+    # of a boolean array. Only a sum that overflows or a real NaN takes the exact check.
+    if not math.isfinite(float(values.sum())) and not np.isfinite(values).all():
         row, col = np.argwhere(~np.isfinite(values))[0]
         raise BVHParseError(
             f"channel value {values[row, col]} is not finite (frame {row}, channel {col + 1})",
@@ -620,7 +622,7 @@ def read_bvh(
         skeleton,
         1.0 / header.frame_time,
         root_pos,
-        make_continuous(rotations, inplace=True),
+        rotations,
         moving,
         name,
         source_euler,
@@ -630,7 +632,8 @@ def read_bvh(
 def _rotations(
     values: np.ndarray, channels: tuple[tuple[str, ...], ...], n_frames: int, n_joints: int
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Every joint's rotation channels as quaternions (T, J, 4), and the raw angles (T, J, 3).
+    """Every joint's rotation channels as quaternions (T, J, 4), continuous in time, and the
+    raw angles (T, J, 3).
 
     One conversion per Euler order. When every joint shares one order (the usual case) it
     runs once over all joints, and the raw angles are a view of ``values``: no copies, no
@@ -661,7 +664,7 @@ def _rotations(
         ((order, (joints, cols)),) = by_order.items()
         if len(joints) == n_joints:
             angles = _angle_block(values, cols, n_joints)
-            return quats_from_euler(angles, order), angles
+            return make_continuous(quats_from_euler(angles, order), inplace=True), angles
     rotations = np.empty((n_frames, n_joints, 4))
     rotations[:] = (0.0, 0.0, 0.0, 1.0)
     source_euler = np.zeros((n_frames, n_joints, 3))
@@ -675,7 +678,7 @@ def _rotations(
         angles = _angle_block(values, cols, len(joints))
         source_euler[:, joints] = angles
         rotations[:, joints] = quats_from_euler(angles, order)
-    return rotations, source_euler
+    return make_continuous(rotations, inplace=True), source_euler
 
 
 def _angle_block(values: np.ndarray, cols: list[int], n: int) -> np.ndarray:
