@@ -1,15 +1,18 @@
-"""Two-bone leg IK and foot pinning on real frames."""
+"""Two-bone leg IK, the leg-chain FK and floor measure, and foot pinning on real frames."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from motionmodel.analysis.contacts import contact_intervals, detect_contacts, find_feet
+from motionmodel.analysis.contacts import contact_intervals, detect_contacts, find_feet, foot_points
 from motionmodel.core.kinematics import forward_kinematics_full
 from motionmodel.core.motion import Motion
+from motionmodel.core.rotations import matrices_from_quats
 from motionmodel.errors import ModelError
-from motionmodel.model.footplant import pin_feet, two_bone_ik
+from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.footplant import LegRig, _corrections, foot_heights, pin_feet, two_bone_ik
+from motionmodel.model.synthesis import Piece, synthesize_chain
 
 
 def _leg(motion: Motion, side: str) -> tuple[int, int, int]:
@@ -95,3 +98,67 @@ def test_pinning_holds_a_sliding_planted_foot(walk_clips: list[Motion]) -> None:
     # The pelvis and upper body are untouched: only leg joints change.
     changed = np.flatnonzero(np.any(np.abs(pinned.rotations - sliding.rotations) > 1e-12, axis=(0, 2)))
     assert set(changed) <= {j for leg in legs.values() for j in leg}
+
+
+def _rig(motion: Motion) -> LegRig:
+    feet = find_feet(motion.skeleton)
+    legs = {side: _leg(motion, side) for side in ("left", "right")}
+    return LegRig.build(motion.skeleton, legs, {side: feet[side].toe for side in legs})
+
+
+def test_leg_chain_fk_matches_the_full_fk(walk_clips: list[Motion]) -> None:
+    motion = walk_clips[5][100:160]
+    rig = _rig(motion)
+    pos, frames = rig.forward_kinematics(motion)
+    full_pos, full_quats = forward_kinematics_full(motion)
+    np.testing.assert_allclose(pos, full_pos[:, rig.joints], atol=1e-12)
+    np.testing.assert_allclose(frames, matrices_from_quats(full_quats[:, rig.joints]), atol=1e-12)
+    # Only the root, the pelvis and the two legs are computed, not the upper body.
+    assert len(rig.joints) < motion.n_joints / 2
+
+
+def test_foot_heights_are_the_contact_measures_own(
+    walk_clips: list[Motion], walk_model: DeformableModel
+) -> None:
+    """The clean-up's one-pass floor measure equals analysis.contacts.foot_points, on a real
+    clip and on a synthesised cycle (whose feet the skating measure later reads)."""
+    rng = np.random.default_rng(3)
+    synthesised = synthesize_chain(walk_model, [Piece(*walk_model.sample(rng))] * 2, clean_feet=False)[0]
+    for motion in (walk_clips[9][:300], synthesised):
+        rig = _rig(motion)
+        heights, speeds = foot_heights(rig, rig.forward_kinematics(motion)[0], motion.fps)
+        feet = find_feet(motion.skeleton)
+        points = foot_points(motion, feet, forward_kinematics_full(motion)[0])
+        for column, key in enumerate(
+            [("left", "heel"), ("right", "heel"), ("left", "toe"), ("right", "toe")]
+        ):
+            np.testing.assert_allclose(heights[:, column], points[key].height, atol=1e-12)
+            np.testing.assert_allclose(speeds[:, column], points[key].speed, atol=1e-12)
+
+
+def test_corrections_hold_a_plant_then_fade_over_the_swing() -> None:
+    n = 12
+    heels = np.zeros((n, 1, 3))
+    heels[:, 0, 0] = 0.01 * np.arange(n)  # the heel slides 1 cm per frame along x
+    heels[:, 0, 1] = 0.3  # height plays no part
+    planted = np.zeros((n, 1), dtype=bool)
+    planted[2:6] = True  # a plant, a 4-frame swing, then the next plant
+    planted[10:] = True
+    corr = _corrections(heels, heels + 0.1, planted, np.zeros_like(planted))
+    x = corr[:, 0, 0]
+    np.testing.assert_allclose(x[:6], [0.0, 0.0, 0.0, -0.01, -0.02, -0.03], atol=1e-15)
+    np.testing.assert_allclose(x[6:10], -0.03 * (1.0 - np.arange(1, 5) / 5.0), atol=1e-15)
+    np.testing.assert_allclose(x[10:], [0.0, -0.01], atol=1e-15)
+    np.testing.assert_array_equal(corr[:, 0, 1:], 0.0)
+
+
+def test_stance_given_as_columns_pins_the_same(walk_clips: list[Motion]) -> None:
+    motion = walk_clips[22][40:75]
+    feet = find_feet(motion.skeleton)
+    legs = {side: _leg(motion, side) for side in ("left", "right")}
+    toes = {side: feet[side].toe for side in legs}
+    contacts = detect_contacts(motion)
+    stance = {side: contacts[side].planted for side in legs}
+    by_side = pin_feet(motion, legs, toes, stance)
+    by_column = pin_feet(motion, legs, toes, np.stack([stance["left"], stance["right"]], axis=1))
+    np.testing.assert_array_equal(by_side.rotations, by_column.rotations)
