@@ -61,6 +61,8 @@ PEER: dict[str, Any] = {
     "train_error_14_styles_cm": 1.52,
     "spatial_components": [7, 10],
 }
+SYNTH_CYCLES = (1, 2, 4, 8)
+"""Chain lengths timed for in-process synthesis (the target is per cycle at every count)."""
 STYLES = ("active", "elderly", "exhausted", "feminine", "masculine", "normal", "youthful")
 
 
@@ -158,10 +160,12 @@ def bench_synthesis(model: DeformableModel, repeat: int) -> dict[str, Any]:
     rng = np.random.default_rng(0)
     a, b = model.sample(rng)
     out: dict[str, Any] = {}
-    for cycles in (1, 8):
+    # Sub-millisecond calls: many more repeats than the slow stages, so the median is steady.
+    fast_repeat = max(repeat, 300)
+    for cycles in SYNTH_CYCLES:
         pieces = [Piece(a, b)] * cycles
-        with_feet = _median_ms(partial(synthesize_chain, model, pieces), repeat)
-        raw = _median_ms(partial(synthesize_chain, model, pieces, clean_feet=False), repeat)
+        with_feet = _median_ms(partial(synthesize_chain, model, pieces), fast_repeat)
+        raw = _median_ms(partial(synthesize_chain, model, pieces, clean_feet=False), fast_repeat)
         out[f"{cycles}_cycles"] = {
             "ms": with_feet,
             "ms_per_cycle": with_feet / cycles,
@@ -315,7 +319,7 @@ def _markdown(result: dict[str, Any]) -> str:
             "| 100 cycles < 10 s |"
         )
     lines.append(f"| train walk, 100 cycles | {tr['walk_100']['total_s']:.2f} s | < 10 s |")
-    for k in ("1_cycles", "8_cycles"):
+    for k in (f"{c}_cycles" for c in SYNTH_CYCLES):
         s = sy[k]
         lines.append(
             f"| synthesis {k.replace('_', ' ')} | {s['ms']:.2f} ms ({s['ms_per_cycle']:.2f} ms/cycle; "
