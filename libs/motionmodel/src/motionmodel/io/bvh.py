@@ -735,6 +735,21 @@ def _restates_offset(offset: np.ndarray, pos: np.ndarray, chans: tuple[str, ...]
     return bool(np.abs(pos[:, given] - offset[given]).max() <= tolerance)
 
 
+def _quantile(x: np.ndarray, q: float) -> np.ndarray:
+    """``np.quantile(x, q, axis=1)`` (linear method, same arithmetic) for a few short rows.
+
+    numpy's own costs tens of microseconds of argument handling a call; here it runs on
+    two rows of eight numbers.
+    """
+    s = np.sort(x, axis=1)
+    pos = q * (s.shape[1] - 1)
+    lo = int(pos)
+    hi = min(lo + 1, s.shape[1] - 1)
+    g = pos - lo
+    a, b = s[:, lo], s[:, hi]
+    return b - (b - a) * (1 - g) if g >= 0.5 else a + (b - a) * g
+
+
 def _detect_position_mode(
     header: _Header,
     parents: np.ndarray,
@@ -790,8 +805,8 @@ def _detect_position_mode(
             np.concatenate([rotations[frames]] * 2),
         )
         heights = both[..., 1].reshape(2, n, -1)
-    height = np.maximum(np.median(np.ptp(heights, axis=2), axis=1), 1e-9)
-    lowest = np.percentile(heights.min(axis=2), 10, axis=1) / height
+    height = np.maximum(_quantile(np.ptp(heights, axis=2), 0.5), 1e-9)
+    lowest = _quantile(heights.min(axis=2), 0.1) / height
     scores = dict(zip(_MODES, 3.0 * np.maximum(-lowest, 0.0) + np.maximum(lowest, 0.0), strict=True))
     return "add" if scores["add"] < 0.5 * scores["replace"] and scores["replace"] > 0.1 else "replace"
 
