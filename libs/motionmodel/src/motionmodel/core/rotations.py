@@ -116,8 +116,15 @@ def _negative_cosine_products(half: np.ndarray) -> np.ndarray:
     cosine; they are rare (a few per mille of a CMU clip), so the cosines are taken only there.
     """
     flat = half.reshape(3, -1)
-    if flat.size == 0 or max(-float(flat.min()), float(flat.max())) < np.pi / 2:
+    reach = max(-float(flat.min()), float(flat.max())) if flat.size else 0.0
+    if reach < np.pi / 2:
         return np.zeros(0, dtype=np.intp)
+    if reach < 1.5 * np.pi:
+        # Within +-270 degrees a half angle's cosine is negative exactly beyond +-90: the
+        # parity of those, no trigonometry. (At exactly +-90 the cosine of the rounded
+        # angle is +6e-17, so ">" matches the sign the sine/cosine product gets.)
+        beyond = np.abs(flat) > np.pi / 2
+        return np.flatnonzero(beyond[0] ^ beyond[1] ^ beyond[2])
     wide = np.flatnonzero(np.abs(flat).max(axis=0) >= np.pi / 2)
     return wide[np.cos(flat[:, wide]).prod(axis=0) < 0]
 
