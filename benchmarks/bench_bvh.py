@@ -63,9 +63,10 @@ def floor_load(path: Path) -> Any:
 def pybvh_peer() -> tuple[Callable[[Path], Any], Callable[[Any], Any], Callable[[Any], np.ndarray]]:
     import pybvh
 
+    # Bvh.joint_positions() caches its result, so time the uncached FK it calls.
     return (
         lambda p: pybvh.read_bvh_file(p, warn_on_world_up_disagreement=False),
-        lambda b: b.joint_positions(),
+        lambda b: pybvh.frames_to_node_positions(b),
         lambda b: np.asarray(b.joint_positions()),
     )
 
@@ -168,6 +169,7 @@ def main() -> int:
     print(f"cores: {os.cpu_count()}, repeat: {args.repeat}, numpy {np.__version__}")
     rows = [row for label, rel in FILES.items() for row in measure_file(label, DATA / rel, args.repeat)]
     _report(rows)
+    _report_targets(rows)
     RESULTS.mkdir(exist_ok=True)
     (RESULTS / "bench_bvh.json").write_text(json.dumps({"cores": os.cpu_count(), "rows": rows}, indent=2))
     return 0
@@ -176,6 +178,27 @@ def main() -> int:
 def _quietly(fn: Callable[[Any], Any], arg: Any) -> Any:
     with quiet():
         return fn(arg)
+
+
+# Issue 2's targets: every load within 1.5x of the floor, FK of the CMU clip under 5 ms.
+LOAD_TARGET = 1.5
+FK_TARGET_MS = 5.0
+
+
+def _report_targets(rows: list[dict[str, Any]]) -> None:
+    def verdict(ok: bool) -> str:
+        return "met" if ok else "NOT met"
+
+    for r in rows:
+        if r["library"] != "motionmodel":
+            continue
+        ratio = r["load_vs_floor"]
+        print(
+            f"target load <= {LOAD_TARGET}x floor, {r['file']}: {ratio:.2f}x {verdict(ratio <= LOAD_TARGET)}"
+        )
+        if r["file"].startswith("CMU"):
+            fk = r["fk_ms"]
+            print(f"target FK < {FK_TARGET_MS:g} ms, {r['file']}: {fk:.1f} ms {verdict(fk < FK_TARGET_MS)}")
 
 
 def _report(rows: list[dict[str, Any]]) -> None:
