@@ -18,27 +18,38 @@ from motionmodel.core.skeleton import Skeleton
 
 @dataclass(frozen=True)
 class _Level:
-    """The joints at one hierarchy depth: indices, parents, and which of them have children."""
+    """The joints at one hierarchy depth, and where their parents sit in the level above.
+
+    ``parent_slot`` indexes the parent among the previous level's inner joints (those with
+    children): only their orientations and positions are carried from one level to the next.
+    """
 
     joints: np.ndarray
     parents: np.ndarray
-    inner: np.ndarray  # boolean over ``joints``: the joint has children (its orientation is needed)
+    parent_slot: np.ndarray
+    inner: np.ndarray  # boolean over ``joints``: the joint has children
 
 
 def _depth_levels(skeleton: Skeleton) -> list[_Level]:
     parents = [int(p) for p in skeleton.parents]
-    depths = [0] * len(parents)
-    for j in range(1, len(parents)):
-        depths[j] = depths[parents[j]] + 1
-    has_children = np.zeros(len(parents), dtype=bool)
-    has_children[skeleton.parents[1:]] = True
-    by_depth: dict[int, list[int]] = {}
-    for j in range(1, len(parents)):
-        by_depth.setdefault(depths[j], []).append(j)
+    has_children = [False] * len(parents)
+    for p in parents[1:]:
+        has_children[p] = True
     levels = []
-    for d in sorted(by_depth):
-        joints = np.asarray(by_depth[d])
-        levels.append(_Level(joints, skeleton.parents[joints], has_children[joints]))
+    current = [0]
+    while current:
+        inner = [j for j in current if has_children[j]]
+        slot = {j: i for i, j in enumerate(inner)}
+        current = [j for j in range(1, len(parents)) if parents[j] in slot]
+        if current:
+            levels.append(
+                _Level(
+                    np.asarray(current),
+                    skeleton.parents[current],
+                    np.asarray([slot[parents[j]] for j in current]),
+                    np.asarray([has_children[j] for j in current]),
+                )
+            )
     return levels
 
 
@@ -95,50 +106,63 @@ def _qrot_add(q: np.ndarray, v: np.ndarray, base: np.ndarray) -> np.ndarray:
     return out
 
 
-def _transforms_component_major(
+def _transforms(
     skeleton: Skeleton,
     translations: np.ndarray,
     moving: dict[int, np.ndarray],
     rotations: np.ndarray,
     *,
-    leaf_orientations: bool = True,
-) -> tuple[np.ndarray, np.ndarray]:
-    """FK on component-major arrays.
+    orientations: bool,
+) -> tuple[np.ndarray, np.ndarray | None]:
+    """FK, one batch of numpy operations per hierarchy depth.
 
     Parameters
     ----------
-    translations : (3, J, T) local translations, or (3, J, 1) rest offsets with the root's
-        translation in ``moving[0]``; moving : joint -> (3, T) translations that override
-        ``translations`` (the root, the Bandai Hips); rotations : (4, J, T) local quaternions
-    leaf_orientations : compute the orientations of joints without children; positions
-        never need them, so ``forward_kinematics`` skips those products
+    translations : (T, J, 3) local translations, or (1, J, 3) rest offsets; moving : joint ->
+        (T, 3) translations that override them (the root, the Bandai Hips); rotations :
+        (T, J, 4) local quaternions
+    orientations : also return every joint's world orientation (positions never need the
+        leaves' ones, so ``forward_kinematics`` skips those products)
 
     Returns
     -------
-    positions (3, J, T) and orientations (4, J, T); without ``leaf_orientations`` the leaves'
-    orientations are left unset.
+    positions (T, J, 3) and orientations (T, J, 4) or None
+
+    Notes
+    -----
+    Each depth works component-major ((3, n, T), (4, n, T): contiguous rows for every
+    product) on small arrays gathered from the inputs, and only the joints with children
+    are carried to the next depth. No whole-clip intermediate is allocated: on this machine
+    the page faults of fresh multi-megabyte arrays cost as much as the arithmetic.
     """
-    n_frames = rotations.shape[2]
-    positions = np.empty((3, skeleton.n_joints, n_frames))
-    orientations = np.empty_like(rotations)
-    positions[:, 0] = moving.get(0, translations[:, 0])
-    orientations[:, 0] = rotations[:, 0]
+    n_frames, n_joints = rotations.shape[0], skeleton.n_joints
+    positions = np.empty((n_frames, n_joints, 3))
+    world = np.empty((n_frames, n_joints, 4)) if orientations else None
+    root_t = moving[0] if 0 in moving else np.broadcast_to(translations[:, 0], (n_frames, 3))
+    positions[:, 0] = root_t
+    carried_p = np.ascontiguousarray(root_t.T[:, None, :])  # (3, 1, T)
+    carried_q = np.ascontiguousarray(rotations[:, :1].transpose(2, 1, 0))  # (4, 1, T)
+    if world is not None:
+        world[:, 0] = rotations[:, 0]
     for level in _depth_levels(skeleton):
-        joints, parents = level.joints, level.parents
-        parent_q = orientations[:, parents]
-        v = translations[:, joints]
+        joints = level.joints
+        parent_q = np.take(carried_q, level.parent_slot, axis=1)
+        v = np.ascontiguousarray(np.take(translations, joints, axis=1).transpose(2, 1, 0))
         if any(int(j) in moving for j in joints):
-            v = np.repeat(v, n_frames, axis=2) if v.shape[2] == 1 else v
+            v = np.repeat(v, n_frames, axis=2) if v.shape[2] == 1 else v.copy()
             for i, j in enumerate(joints):
                 if int(j) in moving:
-                    v[:, i] = moving[int(j)]
-        positions[:, joints] = _qrot_add(parent_q, v, positions[:, parents])
-        if leaf_orientations or level.inner.all():
-            orientations[:, joints] = _qmul(parent_q, rotations[:, joints])
-        elif level.inner.any():
-            inner = joints[level.inner]
-            orientations[:, inner] = _qmul(parent_q[:, level.inner], rotations[:, inner])
-    return positions, orientations
+                    v[:, i] = moving[int(j)].T
+        pos = _qrot_add(parent_q, v, np.take(carried_p, level.parent_slot, axis=1))
+        positions[:, joints] = pos.transpose(2, 1, 0)
+        keep = slice(None) if world is not None else level.inner
+        local_q = np.ascontiguousarray(np.take(rotations, joints[keep], axis=1).transpose(2, 1, 0))
+        quats = _qmul(parent_q[:, keep], local_q)
+        if world is not None:
+            world[:, joints] = quats.transpose(2, 1, 0)
+            quats = quats[:, level.inner]
+        carried_p, carried_q = pos[:, level.inner], quats
+    return positions, world
 
 
 def global_transforms(
@@ -156,33 +180,27 @@ def global_transforms(
     positions : array, shape (T, J, 3), metres, world frame
     orientations : array, shape (T, J, 4), world-frame unit quaternions
     """
-    t = np.ascontiguousarray(np.transpose(local_translations, (2, 1, 0)))
-    pos, quats = _transforms_component_major(skeleton, t, {}, _component_major(rotations))
-    return np.ascontiguousarray(pos.transpose(2, 1, 0)), np.ascontiguousarray(quats.transpose(2, 1, 0))
-
-
-def _component_major(rotations: np.ndarray) -> np.ndarray:
-    """(T, J, 4) quaternions as a contiguous (4, J, T) array."""
-    return np.ascontiguousarray(np.transpose(rotations, (2, 1, 0)))
+    pos, quats = _transforms(skeleton, local_translations, {}, rotations, orientations=True)
+    assert quats is not None
+    return pos, quats
 
 
 def _motion_arrays(motion: Motion) -> tuple[np.ndarray, dict[int, np.ndarray]]:
-    """The rest offsets (3, J, 1), and the root's and moving joints' translations -> (3, T).
+    """The rest offsets (1, J, 3), and the root's and moving joints' translations (T, 3).
 
-    Bones stay (3, J, 1) and broadcast over frames: no (3, J, T) array of repeated offsets.
+    Bones stay (1, J, 3) and broadcast over frames: no (T, J, 3) array of repeated offsets.
     """
-    moving = {j: np.asarray(v).T for j, v in motion.joint_translations.items()}
-    moving[0] = np.asarray(motion.root_pos).T
-    return np.asarray(motion.skeleton.offsets).T[:, :, None], moving
+    moving = {j: np.asarray(v) for j, v in motion.joint_translations.items()}
+    moving[0] = np.asarray(motion.root_pos)
+    return np.asarray(motion.skeleton.offsets)[None], moving
 
 
 def forward_kinematics_full(motion: Motion) -> tuple[np.ndarray, np.ndarray]:
     """Global positions (T, J, 3), metres, and orientations (T, J, 4) of every joint."""
     offsets, moving = _motion_arrays(motion)
-    pos, quats = _transforms_component_major(
-        motion.skeleton, offsets, moving, _component_major(motion.rotations)
-    )
-    return np.ascontiguousarray(pos.transpose(2, 1, 0)), np.ascontiguousarray(quats.transpose(2, 1, 0))
+    pos, quats = _transforms(motion.skeleton, offsets, moving, motion.rotations, orientations=True)
+    assert quats is not None
+    return pos, quats
 
 
 def forward_kinematics(motion: Motion) -> np.ndarray:
@@ -193,10 +211,7 @@ def forward_kinematics(motion: Motion) -> np.ndarray:
     array, shape (T, J, 3), metres, world frame
     """
     offsets, moving = _motion_arrays(motion)
-    pos, _ = _transforms_component_major(
-        motion.skeleton, offsets, moving, _component_major(motion.rotations), leaf_orientations=False
-    )
-    return np.ascontiguousarray(pos.transpose(2, 1, 0))
+    return _transforms(motion.skeleton, offsets, moving, motion.rotations, orientations=False)[0]
 
 
 def end_site_positions(motion: Motion, positions: np.ndarray, orientations: np.ndarray) -> np.ndarray:
