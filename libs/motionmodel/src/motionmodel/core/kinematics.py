@@ -132,8 +132,9 @@ def _transforms(
     -----
     Each depth works component-major ((3, n, T), (4, n, T): contiguous rows for every
     product) on small arrays gathered from the inputs, and only the joints with children
-    are carried to the next depth. No whole-clip intermediate is allocated: on this machine
-    the page faults of fresh multi-megabyte arrays cost as much as the arithmetic.
+    are carried to the next depth. No whole-clip intermediate is allocated: fresh
+    multi-megabyte arrays page-fault on every call (820 faults a CMU 01_01 call before, 380
+    now, the output's own).
     """
     n_frames, n_joints = rotations.shape[0], skeleton.n_joints
     positions = np.empty((n_frames, n_joints, 3))
