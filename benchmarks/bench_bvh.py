@@ -4,7 +4,7 @@ For each file: the median load time (to rotations as quaternions, or the peer's 
 structure), the median forward-kinematics time, and whether the result is correct (joint and
 frame counts, and world positions against motionmodel's within 1e-4 of the file's unit, which
 the test suite checks against an independent matrix chain). Ratios are against the floor: a
-bare ``np.loadtxt`` of the MOTION block.
+bare ``np.loadtxt`` of the MOTION block, timed alternately with motionmodel's load.
 
     python benchmarks/bench_bvh.py [--repeat N]
 """
@@ -130,15 +130,27 @@ def check(reference: mm.Motion, loaded: Any, positions_of: Callable[[Any], np.nd
     return "correct" if err < 1e-4 else f"wrong: positions off by {err:.3g} file units"
 
 
+def paired_median_ms(first: Callable[[], Any], second: Callable[[], Any], repeat: int) -> tuple[float, float]:
+    """Medians of two functions timed alternately, so that a slow spell of a shared machine
+    lands on both and their ratio stays fair."""
+    times: tuple[list[float], list[float]] = ([], [])
+    for _ in range(repeat):
+        for fn, out in zip((first, second), times, strict=True):
+            start = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - start)
+    return statistics.median(times[0]) * 1e3, statistics.median(times[1]) * 1e3
+
+
 def measure_file(label: str, path: Path, repeat: int) -> list[dict[str, Any]]:
-    floor = median_ms(partial(floor_load, path), repeat)
+    floor, load = paired_median_ms(partial(floor_load, path), partial(mm.read_bvh, path), repeat)
     ours = mm.read_bvh(path)
     rows: list[dict[str, Any]] = [
         {"file": label, "library": "np.loadtxt (floor)", "load_ms": floor, "fk_ms": None, "status": "-"},
         {
             "file": label,
             "library": "motionmodel",
-            "load_ms": median_ms(partial(mm.read_bvh, path), repeat),
+            "load_ms": load,
             "fk_ms": median_ms(partial(forward_kinematics, ours), repeat),
             "status": "correct",
         },
