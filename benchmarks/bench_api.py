@@ -56,6 +56,20 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def embedded_env(tmp: str, port: int, key: str) -> dict[str, str]:
+    """Environment for the API in its embedded configuration, in ``tmp``, with one key."""
+    return {
+        **os.environ,
+        "MOTIONMODEL_DATABASE_URL": f"sqlite:///{tmp}/api.sqlite3",
+        "MOTIONMODEL_BLOB_STORE": f"file://{tmp}/blobs",
+        "MOTIONMODEL_BROKER_URL": "memory://",
+        "MOTIONMODEL_BOOTSTRAP_API_KEY": key,
+        "MOTIONMODEL_AUTO_MIGRATE": "true",
+        "MOTIONMODEL_PORT": str(port),
+        "MOTIONMODEL_LOG_LEVEL": "warning",
+    }
+
+
 @contextmanager
 def serve(args: list[str], env: dict[str, str], port: int) -> Iterator[str]:
     proc = subprocess.Popen(args, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
@@ -149,16 +163,7 @@ def main() -> int:
 
     with tempfile.TemporaryDirectory(prefix="bench-api-") as tmp:
         port = free_port()
-        env = {
-            **os.environ,
-            "MOTIONMODEL_DATABASE_URL": f"sqlite:///{tmp}/api.sqlite3",
-            "MOTIONMODEL_BLOB_STORE": f"file://{tmp}/blobs",
-            "MOTIONMODEL_BROKER_URL": "memory://",
-            "MOTIONMODEL_BOOTSTRAP_API_KEY": key,
-            "MOTIONMODEL_AUTO_MIGRATE": "true",
-            "MOTIONMODEL_PORT": str(port),
-            "MOTIONMODEL_LOG_LEVEL": "warning",
-        }
+        env = embedded_env(tmp, port, key)
         headers = {"Authorization": f"Bearer {key}"}
         with serve([sys.executable, "-m", "motionapi"], env, port) as base:
             ids: list[str] = []

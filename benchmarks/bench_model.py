@@ -239,7 +239,7 @@ def bench_http(n_requests: int) -> dict[str, Any]:
     import tempfile
 
     import httpx
-    from bench_api import free_port, serve
+    from bench_api import embedded_env, free_port, serve
 
     from motionstore.blobs import blob_store_from_url
     from motionstore.db import make_engine, make_sessionmaker
@@ -250,16 +250,7 @@ def bench_http(n_requests: int) -> dict[str, Any]:
     key = f"bench-{secrets.token_hex(8)}"
     with tempfile.TemporaryDirectory(prefix="bench-model-") as tmp:
         port = free_port()
-        env = {
-            **os.environ,
-            "MOTIONMODEL_DATABASE_URL": f"sqlite:///{tmp}/api.sqlite3",
-            "MOTIONMODEL_BLOB_STORE": f"file://{tmp}/blobs",
-            "MOTIONMODEL_BROKER_URL": "memory://",
-            "MOTIONMODEL_BOOTSTRAP_API_KEY": key,
-            "MOTIONMODEL_AUTO_MIGRATE": "true",
-            "MOTIONMODEL_PORT": str(port),
-            "MOTIONMODEL_LOG_LEVEL": "warning",
-        }
+        env = embedded_env(tmp, port, key)
         headers = {"Authorization": f"Bearer {key}"}
         with (
             serve([sys.executable, "-m", "motionapi"], env, port) as base,
