@@ -9,26 +9,12 @@ from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile,
 
 from motionapi.deps import BlobsDep, QueueDep, SessionDep, SettingsDep, TenantDep
 from motionapi.routers.openapi import example, problems
+from motionapi.routers.uploads import optional_upload, require_multipart, upload_of
 from motionapi.schemas.jobs import JOB_EXAMPLE, JobOut
 from motionapi.schemas.motions import MOTION_EXAMPLE, MotionOut, MotionPage, MotionPatch
 from motionapi.services import motions as service
-from motionapi.services.clips import Upload
-from motionstore.errors import UnsupportedMediaType
 
 router = APIRouter(prefix="/v1/motions", tags=["motions"])
-
-
-def _upload(file: UploadFile) -> Upload:
-    return Upload(filename=file.filename or "upload", content_type=file.content_type, file=file.file)
-
-
-def _optional_upload(file: UploadFile | None) -> Upload | None:
-    return None if file is None else _upload(file)
-
-
-def _require_multipart(request: Request) -> None:
-    if not request.headers.get("content-type", "").startswith("multipart/form-data"):
-        raise UnsupportedMediaType("send the file as multipart/form-data (curl -F file=@clip.bvh)")
 
 
 @router.post(
@@ -57,14 +43,14 @@ def upload_motion(
     `amc`). The clip is parsed and validated; a bad file gets a 422 naming the line and the
     reason, and nothing is stored. `curl -H "Authorization: Bearer $KEY" -F file=@walk.bvh .../v1/motions`
     """
-    _require_multipart(request)
+    require_multipart(request, what="the file", example="file=@clip.bvh")
     motion = service.upload_motion(
         session=session,
         blobs=blobs,
         tenant=tenant,
-        bvh=_optional_upload(file),
-        asf=_optional_upload(asf),
-        amc=_optional_upload(amc),
+        bvh=optional_upload(file),
+        asf=optional_upload(asf),
+        amc=optional_upload(amc),
         labels=labels,
         name=name,
     )
@@ -99,13 +85,13 @@ def batch_import(
     """Upload a zip of BVH clips; a job imports them in the worker. Poll `GET /v1/jobs/{id}`
     (the `Location` header) for progress; the result lists each file's motion id or error.
     Member paths that could escape the archive (`../x`, `/etc/x`) reject the whole upload."""
-    _require_multipart(request)
+    require_multipart(request, what="the file", example="file=@clip.bvh")
     job = service.start_batch_import(
         session=session,
         blobs=blobs,
         queue=queue,
         tenant=tenant,
-        archive=_upload(archive),
+        archive=upload_of(archive),
         labels=labels,
         callback_url=callback_url,
         max_files=settings.max_batch_files,

@@ -9,16 +9,11 @@ from fastapi import APIRouter, File, Form, Request, Response, UploadFile, status
 
 from motionapi.deps import BlobsDep, SessionDep, TenantDep
 from motionapi.routers.openapi import example, problems
+from motionapi.routers.uploads import optional_upload, require_multipart, upload_of
 from motionapi.schemas.videos import TRAJECTORY_SET_EXAMPLE, TrajectorySetOut
 from motionapi.services import trajectories as service
-from motionapi.services.clips import Upload
-from motionstore.errors import UnsupportedMediaType
 
 router = APIRouter(prefix="/v1/trajectories", tags=["videos"])
-
-
-def _upload(file: UploadFile) -> Upload:
-    return Upload(filename=file.filename or "upload", content_type=file.content_type, file=file.file)
 
 
 @router.post(
@@ -50,15 +45,14 @@ def upload_trajectories(
 ) -> TrajectorySetOut:
     """Paths for people who already have them. The file is parsed at once; a bad one gets a 422
     naming its line, and nothing is stored."""
-    if not request.headers.get("content-type", "").startswith("multipart/form-data"):
-        raise UnsupportedMediaType("send the file as multipart/form-data (curl -F file=@obsmat.txt)")
+    require_multipart(request, what="the file", example="file=@obsmat.txt")
     row = service.upload_trajectories(
         session=session,
         blobs=blobs,
         tenant=tenant,
-        upload=_upload(file),
+        upload=upload_of(file),
         fmt=format,
-        vsp_to_world=None if vsp_to_world is None else _upload(vsp_to_world),
+        vsp_to_world=optional_upload(vsp_to_world),
         name=name,
     )
     response.headers["Location"] = f"/v1/trajectories/{row.id}"

@@ -9,16 +9,11 @@ from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile,
 
 from motionapi.deps import BlobsDep, QueueDep, SessionDep, SettingsDep, TenantDep
 from motionapi.routers.openapi import example, problems
+from motionapi.routers.uploads import optional_upload, require_multipart, upload_of
 from motionapi.schemas.videos import VIDEO_EXAMPLE, VideoOut, VideoPage
 from motionapi.services import videos as service
-from motionapi.services.clips import Upload
-from motionstore.errors import UnsupportedMediaType
 
 router = APIRouter(prefix="/v1/videos", tags=["videos"])
-
-
-def _upload(file: UploadFile) -> Upload:
-    return Upload(filename=file.filename or "upload", content_type=file.content_type, file=file.file)
 
 
 @router.post(
@@ -61,15 +56,14 @@ def upload_video(
     the size, resolution or duration limits, is refused and nothing is stored) and a tracking
     job follows every pedestrian in the worker, with progress by frame. With a `homography`
     the tracks get ground positions in metres. Poll `GET /v1/videos/{id}` (the `Location`)."""
-    if not request.headers.get("content-type", "").startswith("multipart/form-data"):
-        raise UnsupportedMediaType("send the video as multipart/form-data (curl -F file=@crowd.mp4)")
+    require_multipart(request, what="the video", example="file=@crowd.mp4")
     video, job = service.start_tracking(
         session=session,
         blobs=blobs,
         queue=queue,
         tenant=tenant,
-        video=_upload(file),
-        homography=None if homography is None else _upload(homography),
+        video=upload_of(file),
+        homography=optional_upload(homography),
         options=service.TrackingOptions(
             detector=detector,
             fps=fps,
