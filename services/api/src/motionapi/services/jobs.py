@@ -1,4 +1,4 @@
-"""Jobs: read, list and cancel (state changes go through motionstore.jobs)."""
+"""Jobs: enqueue, read, list and cancel (state changes go through motionstore.jobs)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,22 @@ import uuid
 from sqlalchemy.orm import Session
 
 from motionstore import jobs
-from motionstore.errors import Conflict
+from motionstore.errors import Conflict, Unavailable
 from motionstore.models import Job, Tenant
 from motionstore.repositories import JobRepository, Page
+from motionstore.tasks import JobMessage, TaskQueue, TaskSpec
+
+
+def enqueue(*, session: Session, queue: TaskQueue, task: TaskSpec, job: Job) -> None:
+    """Send a committed job's task; if the broker is down, fail the job and raise Unavailable.
+
+    A job the queue never received must not sit in ``queued`` forever.
+    """
+    try:
+        queue.send(task, JobMessage(job_id=job.id))
+    except Exception as exc:
+        jobs.fail(session, job.id, code="broker-unavailable", message=f"could not queue the job: {exc}")
+        raise Unavailable(f"the job queue is unreachable: {exc}") from exc
 
 
 def get_job(*, session: Session, tenant: Tenant, job_id: uuid.UUID) -> Job:

@@ -13,6 +13,7 @@ import numpy as np
 from sqlalchemy.orm import Session
 
 from motionapi.schemas.models import KeyframesBody, SynthesizeRequest, TrainRequest
+from motionapi.services.jobs import enqueue
 from motionmodel.core.motion import Motion as MotionClip
 from motionmodel.errors import MotionModelError
 from motionmodel.io.bvh import format_bvh
@@ -20,13 +21,13 @@ from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.generate import generate
 from motionmodel.model.storage import model_from_bytes
 from motionstore import jobs
-from motionstore.errors import FileProblem, InvalidInput, Unavailable
+from motionstore.errors import FileProblem, InvalidInput
 from motionstore.model_repository import KeyframeRepository, MotionModelRepository
 from motionstore.model_tables import MotionModelRow
 from motionstore.model_tasks import TRAIN_MODEL, TrainModelParams
 from motionstore.models import Job, Tenant
 from motionstore.repositories import MotionRepository, Page
-from motionstore.tasks import JobMessage, TaskQueue
+from motionstore.tasks import TaskQueue
 
 CACHE_SIZE = 16
 
@@ -92,11 +93,7 @@ def start_training(*, session: Session, queue: TaskQueue, tenant: Tenant, reques
         params=params.model_dump(mode="json"),
         callback_url=request.callback_url,
     )
-    try:
-        queue.send(TRAIN_MODEL, JobMessage(job_id=job.id))
-    except Exception as exc:
-        jobs.fail(session, job.id, code="broker-unavailable", message=f"could not queue the job: {exc}")
-        raise Unavailable(f"the job queue is unreachable: {exc}") from exc
+    enqueue(session=session, queue=queue, task=TRAIN_MODEL, job=job)
     return job
 
 

@@ -9,12 +9,13 @@ from sqlalchemy.orm import Session
 
 from motionapi.services import archives, clips
 from motionapi.services.clips import Upload
+from motionapi.services.jobs import enqueue
 from motionstore import ingest, jobs
 from motionstore.blobs import BlobStore
-from motionstore.errors import FileProblem, InvalidInput, Unavailable
+from motionstore.errors import FileProblem, InvalidInput
 from motionstore.models import Job, Motion, Tenant
 from motionstore.repositories import BlobRepository, MotionRepository, Page
-from motionstore.tasks import IMPORT_MOTIONS, ImportMotionsParams, JobMessage, TaskQueue
+from motionstore.tasks import IMPORT_MOTIONS, ImportMotionsParams, TaskQueue
 
 ZIP_TYPES = frozenset({"application/zip", "application/x-zip-compressed", "application/octet-stream"})
 
@@ -152,9 +153,5 @@ def start_batch_import(
         session.rollback()
         blobs.delete(key)
         raise
-    try:
-        queue.send(IMPORT_MOTIONS, JobMessage(job_id=job.id))
-    except Exception as exc:
-        jobs.fail(session, job.id, code="broker-unavailable", message=f"could not queue the job: {exc}")
-        raise Unavailable(f"the job queue is unreachable: {exc}") from exc
+    enqueue(session=session, queue=queue, task=IMPORT_MOTIONS, job=job)
     return job

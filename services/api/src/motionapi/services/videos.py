@@ -20,6 +20,7 @@ import numpy as np
 from sqlalchemy.orm import Session
 
 from motionapi.services.clips import Upload
+from motionapi.services.jobs import enqueue
 from motionmodel.errors import HomographyError, VideoError
 from motionstore import jobs
 from motionstore.blobs import BlobStore
@@ -28,12 +29,11 @@ from motionstore.errors import (
     FileProblem,
     InvalidInput,
     LimitExceeded,
-    Unavailable,
     UnsupportedMediaType,
 )
 from motionstore.models import Job, Tenant
 from motionstore.repositories import BlobRepository, JobRepository, Page
-from motionstore.tasks import JobMessage, TaskQueue
+from motionstore.tasks import TaskQueue
 from motionstore.videos import TRACK_VIDEO, TrackVideoParams, Video, VideoRepository
 
 VIDEO_TYPES_PREFIX = "video/"
@@ -242,11 +242,7 @@ def start_tracking(
         for k in stored:
             blobs.delete(k)
         raise
-    try:
-        queue.send(TRACK_VIDEO, JobMessage(job_id=job.id))
-    except Exception as exc:
-        jobs.fail(session, job.id, code="broker-unavailable", message=f"could not queue the job: {exc}")
-        raise Unavailable(f"the job queue is unreachable: {exc}") from exc
+    enqueue(session=session, queue=queue, task=TRACK_VIDEO, job=job)
     return row, job
 
 
