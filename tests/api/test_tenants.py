@@ -50,7 +50,8 @@ def test_other_tenants_motion_and_job_are_404(api: Api, bandai2_clips: list[Path
 def test_keys_are_not_stored_in_clear(api: Api) -> None:
     with api.runtime.engine.connect() as conn:
         dump = "\n".join(str(row) for row in conn.execute(text("SELECT * FROM api_keys")))
-    assert api.key not in dump and api.key.split("_")[2] not in dump
+    # The secret is everything after the second "_": token_urlsafe may itself contain "_".
+    assert api.key not in dump and api.key.split("_", 2)[2] not in dump
     assert api.other_key not in dump
 
 
