@@ -383,3 +383,26 @@ def test_a_climber_off_the_ground_is_still_read_as_add(mocap_dir: Path) -> None:
     assert motion.skeleton.position_mode == "add"
     lowest = forward_kinematics(motion)[..., 1].min(axis=1)
     assert lowest.min() > -0.1
+
+
+@pytest.mark.parametrize(
+    "relative",
+    [
+        "jump/cmu/01_01_cgspeed.bvh",
+        "walk/bandai2/dataset-2_walk_normal_001.bvh",
+        "walk/cmu07_iclone/007_03.bvh",
+    ],
+)
+def test_the_few_frame_matrix_fk_agrees_with_the_quaternion_fk(mocap_dir: Path, relative: str) -> None:
+    """The position-convention probe uses a matrix FK; it must match the main one."""
+    from motionmodel.core.kinematics import (
+        end_site_positions,
+        forward_kinematics_full,
+        joint_and_end_site_positions,
+    )
+
+    motion = mm.read_bvh(mocap_dir / relative)[:8]
+    pos, quats = forward_kinematics_full(motion)
+    expected = np.concatenate([pos, end_site_positions(motion, pos, quats)], axis=1)
+    got = joint_and_end_site_positions(motion.skeleton, motion.local_translations(), motion.rotations)
+    np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9)
