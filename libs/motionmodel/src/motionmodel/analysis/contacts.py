@@ -193,13 +193,16 @@ def floor_envelope(heights: np.ndarray, fps: float, window: float = 1.0) -> np.n
     flights of runs and jumps. Pool both feet so a clip in which one foot never lands still
     finds the floor.
     """
-    from scipy.ndimage import maximum_filter1d, median_filter, minimum_filter1d
+    from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
     h = np.asarray(heights, dtype=np.float64)
     lowest = h.min(axis=1) if h.ndim == 2 else h
     size = max(1, round(window * fps)) | 1
-    # A three-frame median first, so a single-frame capture glitch does not dig a pit.
-    lowest = median_filter(lowest, size=3, mode="nearest")
+    # A three-frame median first (edges repeated), so a single-frame capture glitch does not
+    # dig a pit; in closed form, which is several times cheaper than a median filter call.
+    padded = np.concatenate((lowest[:1], lowest, lowest[-1:]))
+    a, b, c = padded[:-2], padded[1:-1], padded[2:]
+    lowest = np.maximum(np.minimum(a, b), np.minimum(np.maximum(a, b), c))
     return maximum_filter1d(minimum_filter1d(lowest, size, mode="nearest"), size, mode="nearest")
 
 
@@ -258,12 +261,25 @@ def point_floors(
     held up for half a clip is not taken to rest there.
     """
     above = points[:, :, 1] - envelope[:, None]
-    offsets = np.zeros(points.shape[1])
-    for k in range(points.shape[1]):
-        still = above[speeds[:, k] < th.speed_on, k]
-        if still.size:
-            offsets[k] = np.clip(np.percentile(still, 10.0), 0.0, th.max_offset)
+    offsets = np.clip(percentile_where(above, speeds < th.speed_on, 10.0), 0.0, th.max_offset)
     return envelope[:, None] + offsets
+
+
+def percentile_where(values: np.ndarray, keep: np.ndarray, q: float) -> np.ndarray:
+    """``np.percentile(values[keep[:, k], k], q)`` for every column k (linear method), 0 where
+    a column keeps nothing; shape (K,). One sort instead of one percentile call per column."""
+    count = keep.sum(axis=0)
+    ordered = np.sort(np.where(keep, values, np.inf), axis=0)
+    last = np.maximum(count - 1, 0)
+    at = q / 100.0 * last
+    lo = np.floor(at).astype(np.int64)
+    hi = np.minimum(lo + 1, last)
+    columns = np.arange(values.shape[1])
+    low, high = ordered[lo, columns], ordered[hi, columns]
+    # An empty column sorts to all inf: read it as 0 before any arithmetic.
+    low = np.where(count > 0, low, 0.0)
+    high = np.where(hi > lo, high, low)
+    return low + (at - lo) * (high - low)
 
 
 @dataclass(frozen=True, eq=False)

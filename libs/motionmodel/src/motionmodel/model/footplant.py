@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from motionmodel.analysis.contacts import SIDES, ContactThresholds, point_speeds
+from motionmodel.analysis.contacts import SIDES, ContactThresholds, floor_envelope, point_floors, point_speeds
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import matrices_from_quats, quat_multiply
 from motionmodel.core.skeleton import Skeleton
@@ -317,23 +317,6 @@ class LegRig:
         return positions[..., 0], frames
 
 
-def _percentile_columns(values: np.ndarray, keep: np.ndarray, q: float) -> np.ndarray:
-    """``np.percentile(values[keep[:, k], k], q)`` for every column k (linear method), 0 where
-    a column keeps nothing; shape (K,). One sort instead of one percentile call per column."""
-    count = keep.sum(axis=0)
-    ordered = np.sort(np.where(keep, values, np.inf), axis=0)
-    last = np.maximum(count - 1, 0)
-    at = q / 100.0 * last
-    lo = np.floor(at).astype(np.int64)
-    hi = np.minimum(lo + 1, last)
-    columns = np.arange(values.shape[1])
-    low, high = ordered[lo, columns], ordered[hi, columns]
-    # An empty column sorts to all inf: read it as 0 before any arithmetic.
-    low = np.where(count > 0, low, 0.0)
-    high = np.where(hi > lo, high, low)
-    return low + (at - lo) * (high - low)
-
-
 def foot_heights(
     rig: LegRig, positions: np.ndarray, fps: float, thresholds: ContactThresholds | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -351,26 +334,17 @@ def foot_heights(
     heights : array, shape (T, P), metres above each point's planted height
     speeds : array, shape (T, P), m/s
     """
-    from scipy.ndimage import maximum_filter1d, minimum_filter1d
-
     th = ContactThresholds() if thresholds is None else thresholds
     points = positions[:, rig.points]
     speeds = point_speeds(points, fps)
-    y = points[..., 1]
-    # Each kind's floor pools both feet: heels are columns 0 and 1, toes the rest.
-    lowest = np.minimum.reduceat(y, [0, 2] if y.shape[1] > 2 else [0], axis=1)
-    # floor_envelope: a three-frame median (edges repeated), then a grey-scale opening.
-    padded = np.concatenate((lowest[:1], lowest, lowest[-1:]))
-    a, b, c = padded[:-2], padded[1:-1], padded[2:]
-    median = np.maximum(np.minimum(a, b), np.minimum(np.maximum(a, b), c))
-    size = max(1, round(fps)) | 1
-    opened = minimum_filter1d(median, size, axis=0, mode="nearest")
-    envelope = maximum_filter1d(opened, size, axis=0, mode="nearest")
-    envelope = envelope[:, np.minimum(np.arange(y.shape[1]) // 2, envelope.shape[1] - 1)]
-    # point_floors: each point's own offset above the pooled envelope while still.
-    above = y - envelope
-    offsets = clamp(_percentile_columns(above, speeds < th.speed_on, 10.0), 0.0, th.max_offset)
-    return above - offsets, speeds
+    # As foot_points does: each kind's floor pools both feet (heels are columns 0 and 1,
+    # toes the rest), then each point gets its own offset above it.
+    kinds = [slice(0, 2), slice(2, None)] if points.shape[1] > 2 else [slice(None)]
+    floors = np.concatenate(
+        [point_floors(points[:, k], floor_envelope(points[:, k, 1], fps), speeds[:, k], th) for k in kinds],
+        axis=1,
+    )
+    return points[..., 1] - floors, speeds
 
 
 def _held(low: np.ndarray, slow: np.ndarray) -> np.ndarray:
