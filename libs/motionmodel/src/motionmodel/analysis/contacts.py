@@ -193,17 +193,23 @@ def floor_envelope(heights: np.ndarray, fps: float, window: float = 1.0) -> np.n
     flights of runs and jumps. Pool both feet so a clip in which one foot never lands still
     finds the floor.
     """
+    h = np.asarray(heights, dtype=np.float64)
+    return lower_envelope(h.min(axis=1) if h.ndim == 2 else h, fps, window)
+
+
+def lower_envelope(lowest: np.ndarray, fps: float, window: float = 1.0) -> np.ndarray:
+    """``floor_envelope`` of already-pooled heights, along axis 0: (T,) or (T, G) columns
+    that are each their own floor (the foot clean-up does heels and toes in one call)."""
     from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
-    h = np.asarray(heights, dtype=np.float64)
-    lowest = h.min(axis=1) if h.ndim == 2 else h
     size = max(1, round(window * fps)) | 1
     # A three-frame median first (edges repeated), so a single-frame capture glitch does not
     # dig a pit; in closed form, which is several times cheaper than a median filter call.
     padded = np.concatenate((lowest[:1], lowest, lowest[-1:]))
     a, b, c = padded[:-2], padded[1:-1], padded[2:]
-    lowest = np.maximum(np.minimum(a, b), np.minimum(np.maximum(a, b), c))
-    return maximum_filter1d(minimum_filter1d(lowest, size, mode="nearest"), size, mode="nearest")
+    median = np.maximum(np.minimum(a, b), np.minimum(np.maximum(a, b), c))
+    opened = minimum_filter1d(median, size, axis=0, mode="nearest")
+    return maximum_filter1d(opened, size, axis=0, mode="nearest")
 
 
 def ground_height(
@@ -252,17 +258,18 @@ def _point_contact(above: np.ndarray, speeds: np.ndarray, th: ContactThresholds,
 def point_floors(
     points: np.ndarray, envelope: np.ndarray, speeds: np.ndarray, th: ContactThresholds
 ) -> np.ndarray:
-    """Each point's own planted height per frame, shape (T, K): the pooled envelope plus the
-    point's offset from it while still.
+    """Each point's own planted height per frame, shape (T, K): the pooled envelope (T,), or
+    one envelope column per point (T, K), plus the point's offset from it while still.
 
     The two feet of a retargeted rig need not plant at one height (the ACCAD swagger's left
     toe rests 3 cm above its right toe). The offset is a low percentile of the point's height
     above the envelope over the frames it is still, capped at ``th.max_offset``, so a foot
     held up for half a clip is not taken to rest there.
     """
-    above = points[:, :, 1] - envelope[:, None]
+    env = envelope[:, None] if envelope.ndim == 1 else envelope
+    above = points[:, :, 1] - env
     offsets = np.clip(percentile_where(above, speeds < th.speed_on, 10.0), 0.0, th.max_offset)
-    return envelope[:, None] + offsets
+    return env + offsets
 
 
 def percentile_where(values: np.ndarray, keep: np.ndarray, q: float) -> np.ndarray:

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from motionmodel.analysis.contacts import SIDES, ContactThresholds, floor_envelope, point_floors, point_speeds
+from motionmodel.analysis.contacts import SIDES, ContactThresholds, lower_envelope, point_floors, point_speeds
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import matrices_from_quats, quat_multiply
 from motionmodel.core.skeleton import Skeleton
@@ -338,13 +338,11 @@ def foot_heights(
     points = positions[:, rig.points]
     speeds = point_speeds(points, fps)
     # As foot_points does: each kind's floor pools both feet (heels are columns 0 and 1,
-    # toes the rest), then each point gets its own offset above it.
-    kinds = [slice(0, 2), slice(2, None)] if points.shape[1] > 2 else [slice(None)]
-    floors = np.concatenate(
-        [point_floors(points[:, k], floor_envelope(points[:, k, 1], fps), speeds[:, k], th) for k in kinds],
-        axis=1,
-    )
-    return points[..., 1] - floors, speeds
+    # toes the rest), then each point gets its own offset above it; both kinds in one call.
+    y = points[..., 1]
+    lowest = np.minimum.reduceat(y, [0, 2] if y.shape[1] > 2 else [0], axis=1)
+    envelope = lower_envelope(lowest, fps)[:, np.minimum(np.arange(y.shape[1]) // 2, lowest.shape[1] - 1)]
+    return y - point_floors(points, envelope, speeds, th), speeds
 
 
 def _held(low: np.ndarray, slow: np.ndarray) -> np.ndarray:
