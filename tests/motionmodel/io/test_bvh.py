@@ -261,6 +261,43 @@ def test_crlf_tabs_and_exponents_read_the_same() -> None:
     assert plain.n_frames == 2 and plain.fps == pytest.approx(30.0, rel=1e-5)
 
 
+def _replaced(text: str, *edits: tuple[str, str]) -> str:
+    for old, new in edits:
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+# SMALL with position channels on some axes only: the root's Y, the leg's Z and X.
+PARTIAL_POSITIONS = _replaced(
+    SMALL,
+    ("OFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition", "OFFSET 1 100 2\n\tCHANNELS 4 Yposition"),
+    ("CHANNELS 3 Zrotation", "CHANNELS 5 Zposition Xposition Zrotation"),
+    ("0 90 0 0 0 0 10 0 0\n1 90 0 0 5 0 1.5e1 0 0\n", "-3 0 0 0 0 0 0 0 0\n-2 0 0 0 1 0.5 0 0 0\n"),
+)
+
+
+@pytest.mark.parametrize("mode", ["replace", "add"])
+def test_position_channels_on_some_axes_keep_the_offset_on_the_others(mode: str) -> None:
+    """A joint without a channel for an axis keeps its OFFSET there, in either reading."""
+    motion = mm.read_bvh(PARTIAL_POSITIONS.encode(), unit="cm", position_mode=mode)
+    if mode == "replace":
+        root = [[0.01, -0.03, 0.02], [0.01, -0.02, 0.02]]
+        leg = [[0.0, -0.40, 0.0], [0.005, -0.40, 0.01]]
+    else:
+        root = [[0.01, 0.97, 0.02], [0.01, 0.98, 0.02]]
+        leg = [[0.0, -0.40, 0.0], [0.005, -0.40, 0.01]]
+    np.testing.assert_allclose(motion.root_pos, root, atol=1e-12)
+    np.testing.assert_allclose(motion.joint_translations[1], leg, atol=1e-12)
+    again = mm.read_bvh(mm.format_bvh(motion).encode(), unit="cm", position_mode=mode)
+    np.testing.assert_allclose(forward_kinematics(again), forward_kinematics(motion), atol=1e-9)
+
+
+def test_partial_position_channels_are_detected_as_add_when_the_feet_say_so() -> None:
+    """The root's Yposition of -3 under OFFSET y 100 only makes sense added (legs are 85)."""
+    assert mm.read_bvh(PARTIAL_POSITIONS.encode(), unit="cm").skeleton.position_mode == "add"
+
+
 def _error_for(text: str | bytes) -> mm.BVHParseError:
     data = text.encode() if isinstance(text, str) else text
     with pytest.raises(mm.BVHParseError) as info:
@@ -394,15 +431,19 @@ def test_a_climber_off_the_ground_is_still_read_as_add(mocap_dir: Path) -> None:
     ],
 )
 def test_the_few_frame_matrix_fk_agrees_with_the_quaternion_fk(mocap_dir: Path, relative: str) -> None:
-    """The position-convention probe uses a matrix FK; it must match the main one."""
-    from motionmodel.core.kinematics import (
-        end_site_positions,
-        forward_kinematics_full,
-        joint_and_end_site_positions,
-    )
+    """The position-convention probe uses a matrix FK of heights; it must match the main FK."""
+    from motionmodel.core.kinematics import end_site_positions, forward_kinematics_full, point_heights
 
     motion = mm.read_bvh(mocap_dir / relative)[:8]
     pos, quats = forward_kinematics_full(motion)
-    expected = np.concatenate([pos, end_site_positions(motion, pos, quats)], axis=1)
-    got = joint_and_end_site_positions(motion.skeleton, motion.local_translations(), motion.rotations)
+    expected = np.concatenate([pos, end_site_positions(motion, pos, quats)], axis=1)[..., 1]
+    skeleton = motion.skeleton
+    sites = skeleton.end_sites
+    got = point_heights(
+        skeleton.parents,
+        [s.parent for s in sites],
+        np.reshape([s.offset for s in sites], (-1, 3)),
+        motion.local_translations(),
+        motion.rotations,
+    )
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9)

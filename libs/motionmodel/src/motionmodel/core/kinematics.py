@@ -7,7 +7,10 @@ per joint, is what brings a 2752-frame, 31-joint clip to a few milliseconds.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
+from itertools import pairwise
 
 import numpy as np
 
@@ -30,27 +33,44 @@ class _Level:
     inner: np.ndarray  # boolean over ``joints``: the joint has children
 
 
-def _depth_levels(skeleton: Skeleton) -> list[_Level]:
-    parents = [int(p) for p in skeleton.parents]
-    has_children = [False] * len(parents)
-    for p in parents[1:]:
-        has_children[p] = True
+def _depth_levels(skeleton: Skeleton) -> tuple[_Level, ...]:
+    return _levels_of(skeleton.parents.tobytes())
+
+
+def _read_only(values: list[int] | list[bool]) -> np.ndarray:
+    array = np.asarray(values)
+    array.setflags(write=False)  # shared through the cache
+    return array
+
+
+@lru_cache(maxsize=64)
+def _levels_of(parents_bytes: bytes) -> tuple[_Level, ...]:
+    """The depth plan of one topology, keyed by the parents' bytes: a service reads and
+    animates the same few skeletons over and over, and building the plan is Python work per
+    joint (0.2 ms for the 100 joints of an iClone character, as much as the FK it serves)."""
+    parents = np.frombuffer(parents_bytes, dtype=np.int64).tolist()
+    n = len(parents)
+    depth = [0] * n
+    has_children = [False] * n
+    for j in range(1, n):
+        depth[j] = depth[parents[j]] + 1
+        has_children[parents[j]] = True
+    by_depth: list[list[int]] = [[] for _ in range(max(depth, default=0) + 1)]
+    for j in range(n):
+        by_depth[depth[j]].append(j)
     levels = []
-    current = [0]
-    while current:
-        inner = [j for j in current if has_children[j]]
-        slot = {j: i for i, j in enumerate(inner)}
-        current = [j for j in range(1, len(parents)) if parents[j] in slot]
-        if current:
-            levels.append(
-                _Level(
-                    np.asarray(current),
-                    skeleton.parents[current],
-                    np.asarray([slot[parents[j]] for j in current]),
-                    np.asarray([has_children[j] for j in current]),
-                )
+    for above, current in pairwise(by_depth):
+        # Slots among the previous level's inner joints, in file order, as carried.
+        slot = {j: i for i, j in enumerate(j for j in above if has_children[j])}
+        levels.append(
+            _Level(
+                _read_only(current),
+                _read_only([parents[j] for j in current]),
+                _read_only([slot[parents[j]] for j in current]),
+                _read_only([has_children[j] for j in current]),
             )
-    return levels
+        )
+    return tuple(levels)
 
 
 def _qmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -225,38 +245,84 @@ def end_site_positions(motion: Motion, positions: np.ndarray, orientations: np.n
     return positions[:, parents] + quat_rotate(orientations[:, parents], offsets)
 
 
-def joint_and_end_site_positions(
-    skeleton: Skeleton, local_translations: np.ndarray, rotations: np.ndarray
-) -> np.ndarray:
-    """World positions of every joint, then every end site, for a few frames.
+@dataclass(frozen=True)
+class _BreadthFirst:
+    """A topology in breadth-first order: each depth is one contiguous run of joints.
 
-    Composes 3x3 matrices, one ``matmul`` per hierarchy depth: for a handful of frames the
-    cost of FK is the number of numpy calls, not arithmetic, and this makes three calls a
-    depth where the quaternion path makes forty. (For whole clips the quaternion path is
-    faster; both are tested against an independent matrix chain.)
+    ``order[i]`` is the file index of breadth-first joint i and ``rank`` its inverse;
+    ``levels`` holds, per depth below the root, the run ``start:stop`` and its parents'
+    breadth-first indices.
+    """
+
+    order: np.ndarray
+    rank: np.ndarray
+    levels: tuple[tuple[int, int, np.ndarray], ...]
+
+
+@lru_cache(maxsize=64)
+def _breadth_first(parents_bytes: bytes) -> _BreadthFirst:
+    parents = np.frombuffer(parents_bytes, dtype=np.int64).tolist()
+    depth = [0] * len(parents)
+    for j in range(1, len(parents)):
+        depth[j] = depth[parents[j]] + 1
+    order = sorted(range(len(parents)), key=lambda j: (depth[j], j))
+    rank = [0] * len(parents)
+    for i, j in enumerate(order):
+        rank[j] = i
+    levels = []
+    start = 1
+    while start < len(order):
+        stop = start
+        while stop < len(order) and depth[order[stop]] == depth[order[start]]:
+            stop += 1
+        levels.append((start, stop, _read_only([rank[parents[j]] for j in order[start:stop]])))
+        start = stop
+    return _BreadthFirst(_read_only(order), _read_only(rank), tuple(levels))
+
+
+def point_heights(
+    parents: np.ndarray,
+    site_parents: Sequence[int],
+    site_offsets: np.ndarray,
+    local_translations: np.ndarray,
+    rotations: np.ndarray,
+) -> np.ndarray:
+    """World heights (y) of every joint, then every end site, for a few frames.
+
+    What the BVH reader needs to tell where a character's feet land before it has built a
+    skeleton (so it takes the parents and end sites directly). Only the second row of each
+    joint's homogeneous world matrix is carried down the hierarchy: a row times the child's
+    local 4x4 matrix is the child's row (its last entry the height), so a depth costs one
+    gather and one ``matmul``, written in place into the depth's contiguous breadth-first
+    run. For a handful of frames FK costs the number of numpy calls, not arithmetic; this
+    makes two a depth where the quaternion path makes forty. (Tested against it.)
 
     Parameters
     ----------
+    parents : array, shape (J,), int64, -1 for the root
+    site_parents, site_offsets : the end sites' joints, and their offsets (E, 3) in the
+        translations' unit
     local_translations : array, shape (T, J, 3), each joint's translation in its parent
     rotations : array, shape (T, J, 4), unit quaternions (x, y, z, w), local to each parent
 
     Returns
     -------
-    array, shape (T, J + E, 3), in the translations' length unit: the J joints in file order,
-    then the E end sites in ``skeleton.end_sites`` order
+    array, shape (T, J + E), in the translations' length unit: the J joints in file order,
+    then the E end sites in order
     """
-    local = matrices_from_quats(rotations)
-    world = np.empty_like(local)
-    pos = np.empty((local.shape[0], skeleton.n_joints + len(skeleton.end_sites), 3))
-    world[:, 0] = local[:, 0]
-    pos[:, 0] = local_translations[:, 0]
-    for level in _depth_levels(skeleton):
-        joints, parents = level.joints, level.parents
-        parent_world = world[:, parents]
-        world[:, joints] = parent_world @ local[:, joints]
-        pos[:, joints] = pos[:, parents] + (parent_world @ local_translations[:, joints, :, None])[..., 0]
-    if skeleton.end_sites:
-        parents = np.array([s.parent for s in skeleton.end_sites])
-        offsets = np.stack([s.offset for s in skeleton.end_sites])
-        pos[:, skeleton.n_joints :] = pos[:, parents] + (world[:, parents] @ offsets[:, :, None])[..., 0]
-    return pos
+    plan = _breadth_first(np.asarray(parents, dtype=np.int64).tobytes())
+    n_frames, n_joints = rotations.shape[:2]
+    local = np.zeros((n_frames, n_joints, 4, 4))
+    local[..., :3, :3] = matrices_from_quats(rotations[:, plan.order])
+    local[..., :3, 3] = local_translations[:, plan.order]
+    local[..., 3, 3] = 1.0
+    rows = np.empty((n_frames, n_joints, 4))
+    rows[:, 0] = local[:, 0, 1]
+    for start, stop, parent_rank in plan.levels:
+        np.matmul(rows[:, parent_rank, None, :], local[:, start:stop], out=rows[:, start:stop, None, :])
+    heights = np.empty((n_frames, n_joints + len(site_parents)))
+    heights[:, :n_joints] = rows[:, plan.rank, 3]
+    if len(site_parents):
+        site_rows = rows[:, plan.rank[site_parents]]
+        heights[:, n_joints:] = site_rows[..., 3] + np.einsum("tnk,nk->tn", site_rows[..., :3], site_offsets)
+    return heights

@@ -20,7 +20,6 @@ from typing import IO
 
 import numpy as np
 
-from motionmodel.core.kinematics import joint_and_end_site_positions
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import (
     euler_from_quats,
@@ -37,6 +36,7 @@ from motionmodel.core.skeleton import (
     Skeleton,
 )
 from motionmodel.errors import BVHParseError
+from motionmodel.io.bvh_positions import detect_position_mode, position_channels
 
 Source = str | os.PathLike[str] | IO[bytes] | IO[str] | bytes
 
@@ -59,11 +59,6 @@ _HEIGHT_RANGES: list[tuple[str, float, float]] = [
 _CHANNEL_NAMES = {c.lower(): c for c in POSITION_CHANNELS + ROTATION_CHANNELS}
 _MAX_JOINTS = 10_000
 _TOKEN = re.compile(r"\S+")
-_MODES: tuple[PositionMode, PositionMode] = ("replace", "add")
-# Frames sampled, evenly over the clip, to detect the position convention: the readings
-# differ by a whole bone (about a metre for the iClone roots), so a few frames decide it,
-# and the probe's FK costs in proportion.
-_PROBE_FRAMES = 8
 
 
 # --------------------------------------------------------------------------- header parsing
@@ -452,24 +447,24 @@ def _raise_row_error(data_lines: list[str], header: _Header, n_channels: int, so
 
 
 # --------------------------------------------------------------------------- conventions
-def _chain_height(parents: np.ndarray, offsets: np.ndarray, leaves: list[tuple[int, np.ndarray]]) -> float:
+def _chain_height(
+    parents: list[int],
+    offsets: list[tuple[float, float, float]],
+    leaves: list[tuple[int, tuple[float, float, float]]],
+) -> float:
     """Body height from bone lengths alone: longest leaf chain up plus down from the branch point.
 
     Orientation-free (rest poses lie along any axis), so it serves unit detection before we
-    know what the channels mean.
+    know what the channels mean. Plain lists and ``math.hypot``: for a hundred bones numpy's
+    call overhead costs more than the arithmetic.
     """
-    # Python lists: a loop over joints indexing numpy arrays costs ten times more.
     n = len(parents)
-    up = parents.tolist()
-    lengths = np.linalg.norm(offsets, axis=1).tolist()
     dist = [0.0] * n
-    for j in range(1, n):
-        dist[j] = dist[up[j]] + lengths[j]
-    leaf_lengths = np.linalg.norm(np.reshape([o for _, o in leaves], (-1, 3)), axis=1).tolist()
-    leaf_dist = [dist[p] + length for (p, _), length in zip(leaves, leaf_lengths, strict=True)]
     children = [0] * n
     for j in range(1, n):
-        children[up[j]] += 1
+        dist[j] = dist[parents[j]] + math.hypot(*offsets[j])
+        children[parents[j]] += 1
+    leaf_dist = [dist[p] + math.hypot(*o) for p, o in leaves]
     if not leaf_dist:
         return max(dist, default=0.0)
     # Two longest chains through different children of the first branching joint.
@@ -482,8 +477,8 @@ def _chain_height(parents: np.ndarray, offsets: np.ndarray, leaves: list[tuple[i
     best: dict[int, float] = {}
     for (p, _), d in zip(leaves, leaf_dist, strict=True):
         j = p
-        while j != -1 and up[j] != branch and j != branch:
-            j = up[j]
+        while j != -1 and parents[j] != branch and j != branch:
+            j = parents[j]
         if j == branch or j == -1:
             continue
         best[j] = max(best.get(j, 0.0), d - base)
@@ -565,57 +560,52 @@ def read_bvh(
     header = _parse_header(lines, source_name)
     values = _parse_values(lines, header, source_name)
 
-    parents = np.asarray(header.parents, dtype=np.int64)
-    offsets_file = np.asarray(header.offsets, dtype=np.float64)
-    leaves = [(p, np.asarray(o)) for p, o in header.end_sites]
     if unit is None:
-        unit = detect_unit(_chain_height(parents, offsets_file, leaves))
+        unit = detect_unit(_chain_height(header.parents, header.offsets, header.end_sites))
     if unit not in UNITS:
         raise BVHParseError(f"unknown unit {unit!r}; expected one of {', '.join(UNITS)}", source=source_name)
     scale = UNITS[unit]
+    parents = np.asarray(header.parents, dtype=np.int64)
+    offsets_file = np.asarray(header.offsets, dtype=np.float64)
+    site_parents = [p for p, _ in header.end_sites]
+    site_offsets = np.asarray([o for _, o in header.end_sites], dtype=np.float64).reshape(-1, 3)
 
     channels = tuple(header.channels)
     n_frames, n_joints = header.n_frames, len(header.names)
     rotations, source_euler = _rotations(values, channels, n_frames, n_joints)
-    positions: dict[int, np.ndarray] = {}  # joint -> raw position channel values (T, 3), file units
-    col = 0
-    for j, chans in enumerate(channels):
-        pos_idx = [i for i, c in enumerate(chans) if c in POSITION_CHANNELS]
-        if pos_idx:
-            pos = np.zeros((n_frames, 3))
-            for i in pos_idx:
-                pos[:, "XYZ".index(chans[i][0])] = values[:, col + i]
-            positions[j] = pos
-        col += len(chans)
-
+    positions = position_channels(values, channels)
     if position_mode is None:
-        position_mode = _detect_position_mode(header, parents, offsets_file, rotations, positions, channels)
-    local = _local_translations(offsets_file, positions, channels, position_mode, n_frames)
+        position_mode = detect_position_mode(
+            parents, offsets_file, site_parents, site_offsets, rotations, positions
+        )
+    local = positions.local(offsets_file, position_mode)
 
     # A joint whose translation never changes is a bone, whatever its channels say: fold it
     # into the skeleton's offsets so that only truly moving joints (the Bandai Hips) remain.
     effective = offsets_file.copy()
     moving: dict[int, np.ndarray] = {}
-    for j, t in local.items():
-        if j == 0:
-            continue
-        if n_frames and np.all(t == t[0]):
-            effective[j] = t[0]
-        elif n_frames:
-            moving[j] = t * scale
+    below_root = positions.joints != 0
+    if n_frames and below_root.any():
+        constant = (local == local[:1]).all(axis=(0, 2))
+        effective[positions.joints[constant & below_root]] = local[0, constant & below_root]
+        for i in np.flatnonzero(~constant & below_root):
+            moving[int(positions.joints[i])] = local[:, i] * scale
     skeleton = Skeleton(
         names=tuple(header.names),
         parents=parents,
         offsets=effective * scale,
         channels=channels,
-        end_sites=tuple(EndSite(p, np.asarray(o) * scale) for p, o in header.end_sites),
+        end_sites=tuple(map(EndSite, site_parents, site_offsets * scale)),
         pelvis=_find_pelvis(parents),
         unit=unit,
         metres_per_unit=scale,
         position_mode=position_mode,
         file_offsets=None if np.array_equal(effective, offsets_file) else offsets_file * scale,
     )
-    root_pos = local[0] * scale if 0 in local else np.broadcast_to(offsets_file[0] * scale, (n_frames, 3))
+    if len(positions.joints) and positions.joints[0] == 0:
+        root_pos = local[:, 0] * scale
+    else:
+        root_pos = np.broadcast_to(offsets_file[0] * scale, (n_frames, 3))
     if name is None:
         name = Path(source_name).stem if source_name else ""
     return Motion(
@@ -701,114 +691,6 @@ def _angle_block(values: np.ndarray, cols: list[int], n: int) -> np.ndarray:
         strides=(values.strides[0], step * item, item),
         writeable=False,
     )
-
-
-def _local_translations(
-    offsets: np.ndarray,
-    positions: dict[int, np.ndarray],
-    channels: tuple[tuple[str, ...], ...],
-    mode: PositionMode,
-    n_frames: int,
-) -> dict[int, np.ndarray]:
-    """Each joint-with-position-channels' local translation per frame, file units."""
-    local = {}
-    for j, pos in positions.items():
-        given = [("XYZ".index(c[0])) for c in channels[j] if c in POSITION_CHANNELS]
-        if len(given) == 3:  # the usual layout: no OFFSET copy to fill in
-            local[j] = pos if mode == "replace" else pos + offsets[j]
-            continue
-        base = np.broadcast_to(offsets[j], (n_frames, 3)).copy()
-        if mode == "replace":
-            base[:, given] = pos[:, given]
-        else:
-            base[:, given] += pos[:, given]
-        local[j] = base
-    return local
-
-
-def _restates_offset(offset: np.ndarray, pos: np.ndarray, chans: tuple[str, ...]) -> bool:
-    """Whether the position channels equal the nonzero OFFSET (to 0.1% of the bone) throughout."""
-    given = [("XYZ".index(c[0])) for c in chans if c in POSITION_CHANNELS]
-    if not np.any(offset[given] != 0):
-        return False
-    tolerance = 1e-3 * float(np.linalg.norm(offset))
-    return bool(np.abs(pos[:, given] - offset[given]).max() <= tolerance)
-
-
-def _quantile(x: np.ndarray, q: float) -> np.ndarray:
-    """``np.quantile(x, q, axis=1)`` (linear method, same arithmetic) for a few short rows.
-
-    numpy's own costs tens of microseconds of argument handling a call; here it runs on
-    two rows of eight numbers.
-    """
-    s = np.sort(x, axis=1)
-    pos = q * (s.shape[1] - 1)
-    lo = int(pos)
-    hi = min(lo + 1, s.shape[1] - 1)
-    g = pos - lo
-    a, b = s[:, lo], s[:, hi]
-    return b - (b - a) * (1 - g) if g >= 0.5 else a + (b - a) * g
-
-
-def _detect_position_mode(
-    header: _Header,
-    parents: np.ndarray,
-    offsets: np.ndarray,
-    rotations: np.ndarray,
-    positions: dict[int, np.ndarray],
-    channels: tuple[tuple[str, ...], ...],
-) -> PositionMode:
-    """Pick the reading that puts the character's lowest point nearest the ground.
-
-    The two readings differ only where a joint with position channels has a nonzero OFFSET.
-    Each is scored by where the lowest joint or end site sits relative to y = 0, in units of
-    the skeleton's height, over a sample of frames. Sinking under the floor costs three times
-    what floating above it does: a climber may stand on a box, no one stands in the ground.
-    "replace" wins unless "add" is clearly better: it is the common reading, and the one under
-    which a file whose channels merely repeat their OFFSETs (Bandai) stays correct. Such a
-    file is also recognised before any kinematics: a joint below the root whose position
-    channels restate its nonzero OFFSET on every frame would, read as "add", have its bone
-    doubled, so the file replaces.
-    """
-    if not any(np.any(offsets[j] != 0) for j in positions) or rotations.shape[0] == 0:
-        return "replace"
-    if any(_restates_offset(offsets[j], positions[j], channels[j]) for j in positions if j != 0):
-        return "replace"
-    frames = np.unique(
-        np.linspace(0, rotations.shape[0] - 1, num=min(rotations.shape[0], _PROBE_FRAMES)).astype(int)
-    )
-    skeleton = Skeleton(
-        tuple(header.names),
-        parents,
-        offsets,
-        channels,
-        tuple(EndSite(p, np.asarray(o)) for p, o in header.end_sites),
-    )
-    sampled = {j: p[frames] for j, p in positions.items()}
-    n = len(frames)
-    local = {mode: np.repeat(offsets[None], n, axis=0) for mode in _MODES}
-    for mode in _MODES:
-        for j, t in _local_translations(offsets, sampled, channels, mode, n).items():
-            local[mode][:, j] = t
-    differing = [j for j in positions if np.any(offsets[j] != 0)]
-    if differing == [0]:
-        # Only the root's reading differs, and the root has no parent: "add" moves every
-        # point by the same vector, so one FK serves both readings.
-        y = joint_and_end_site_positions(skeleton, local["replace"], rotations[frames])[..., 1]
-        shift = local["add"][0, 0, 1] - local["replace"][0, 0, 1]
-        heights = np.stack([y, y + shift])
-    else:
-        # Both readings in one batch of frames: [replace frames..., add frames...].
-        both = joint_and_end_site_positions(
-            skeleton,
-            np.concatenate([local["replace"], local["add"]]),
-            np.concatenate([rotations[frames]] * 2),
-        )
-        heights = both[..., 1].reshape(2, n, -1)
-    height = np.maximum(_quantile(np.ptp(heights, axis=2), 0.5), 1e-9)
-    lowest = _quantile(heights.min(axis=2), 0.1) / height
-    scores = dict(zip(_MODES, 3.0 * np.maximum(-lowest, 0.0) + np.maximum(lowest, 0.0), strict=True))
-    return "add" if scores["add"] < 0.5 * scores["replace"] and scores["replace"] > 0.1 else "replace"
 
 
 # --------------------------------------------------------------------------- writing

@@ -1,0 +1,167 @@
+"""What a BVH file's position channels mean, and every joint's translation from them.
+
+Real files disagree: the Bandai files' position channels replace the joint's OFFSET, the
+iClone files' add to it (read the other way, the iClone character stands a metre under the
+floor). The reader gathers all position channels at once, detects the convention from where
+the feet land, and turns them into local translations, all as whole-array operations: a
+Bandai file has 22 joints with position channels, and a numpy call per joint cost more than
+the arithmetic.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from motionmodel.core.kinematics import point_heights
+from motionmodel.core.skeleton import PositionMode
+
+MODES: tuple[PositionMode, PositionMode] = ("replace", "add")
+# Frames sampled, evenly over the clip, to detect the convention: the readings differ by a
+# whole bone (about a metre for the iClone roots), so a few frames decide it, and the probe's
+# FK costs in proportion.
+_PROBE_FRAMES = 8
+_AXES = ("Xposition", "Yposition", "Zposition")
+
+
+@dataclass(frozen=True)
+class PositionChannels:
+    """The position channels of every joint that has any, in file units.
+
+    Attributes
+    ----------
+    joints : array, shape (P,), int, the joints in file order
+    values : array, shape (T, P, 3), the channel values per axis, 0 where a joint has no
+        channel for the axis
+    given : array, shape (P, 3), bool, which axes have a channel; None when all do (the
+        usual layout)
+    """
+
+    joints: np.ndarray
+    values: np.ndarray
+    given: np.ndarray | None
+
+    def local(self, offsets: np.ndarray, mode: PositionMode, values: np.ndarray | None = None) -> np.ndarray:
+        """The joints' local translations (T, P, 3) under ``mode``, from ``values`` (default
+        all frames): the channels, or the OFFSET plus the channels; an axis without a channel
+        keeps the OFFSET's value either way."""
+        v = self.values if values is None else values
+        base = offsets[self.joints]
+        if mode == "add":
+            return v + base
+        return v if self.given is None else np.where(self.given, v, base)
+
+
+def position_channels(values: np.ndarray, channels: tuple[tuple[str, ...], ...]) -> PositionChannels:
+    """Gather every position channel of ``values`` (T, C) in one copy."""
+    layouts: dict[tuple[str, ...], list[int] | None] = {}
+    joints: list[int] = []
+    columns: list[list[int]] = []
+    col = 0
+    for j, chans in enumerate(channels):
+        if chans not in layouts:
+            where = [chans.index(axis) if axis in chans else -1 for axis in _AXES]
+            layouts[chans] = where if max(where) >= 0 else None
+        layout = layouts[chans]
+        if layout is not None:
+            joints.append(j)
+            columns.append([col + i if i >= 0 else -1 for i in layout])
+        col += len(chans)
+    index = np.asarray(columns, dtype=np.intp).reshape(-1, 3)
+    given = index >= 0
+    gathered = values[:, np.where(given, index, 0)]
+    if given.all():
+        return PositionChannels(np.asarray(joints, dtype=np.intp), gathered, None)
+    gathered[:, ~given] = 0.0
+    return PositionChannels(np.asarray(joints, dtype=np.intp), gathered, given)
+
+
+def _restates_offsets(offsets: np.ndarray, positions: PositionChannels) -> bool:
+    """Whether some joint below the root has position channels that equal its nonzero
+    OFFSET (on the axes given, to 0.1% of the bone) on every frame."""
+    given = np.ones((len(positions.joints), 3), bool) if positions.given is None else positions.given
+    base = offsets[positions.joints]
+    candidates = np.flatnonzero((positions.joints != 0) & np.any((base != 0) & given, axis=1))
+    if not len(candidates):
+        return False
+    deviation = np.abs(positions.values[:, candidates] - base[candidates])
+    deviation[:, ~given[candidates]] = 0.0
+    tolerance = 1e-3 * np.linalg.norm(base[candidates], axis=1)
+    return bool(np.any(deviation.max(axis=(0, 2)) <= tolerance))
+
+
+def _quantile(x: np.ndarray, q: float) -> np.ndarray:
+    """``np.quantile(x, q, axis=1)`` (linear method, same arithmetic) for a few short rows.
+
+    numpy's own costs tens of microseconds of argument handling a call; here it runs on
+    two rows of eight numbers.
+    """
+    s = np.sort(x, axis=1)
+    pos = q * (s.shape[1] - 1)
+    lo = int(pos)
+    hi = min(lo + 1, s.shape[1] - 1)
+    g = pos - lo
+    a, b = s[:, lo], s[:, hi]
+    return b - (b - a) * (1 - g) if g >= 0.5 else a + (b - a) * g
+
+
+def detect_position_mode(
+    parents: np.ndarray,
+    offsets: np.ndarray,
+    site_parents: list[int],
+    site_offsets: np.ndarray,
+    rotations: np.ndarray,
+    positions: PositionChannels,
+) -> PositionMode:
+    """Pick the reading that puts the character's lowest point nearest the ground.
+
+    The two readings differ only where a joint with position channels has a nonzero OFFSET.
+    Each is scored by where the lowest joint or end site sits relative to y = 0, in units of
+    the skeleton's height, over a sample of frames. Sinking under the floor costs three times
+    what floating above it does: a climber may stand on a box, no one stands in the ground.
+    "replace" wins unless "add" is clearly better: it is the common reading, and the one under
+    which a file whose channels merely repeat their OFFSETs (Bandai) stays correct. Such a
+    file is also recognised before any kinematics: a joint below the root whose position
+    channels restate its nonzero OFFSET on every frame would, read as "add", have its bone
+    doubled, so the file replaces.
+
+    Parameters
+    ----------
+    parents, offsets : the hierarchy, OFFSETs in file units
+    site_parents, site_offsets : the end sites
+    rotations : array, shape (T, J, 4), every joint's local rotation
+    """
+    differs = np.any(offsets[positions.joints] != 0, axis=1)
+    if not differs.any() or rotations.shape[0] == 0:
+        return "replace"
+    if _restates_offsets(offsets, positions):
+        return "replace"
+    frames = np.unique(
+        np.linspace(0, rotations.shape[0] - 1, num=min(rotations.shape[0], _PROBE_FRAMES)).astype(int)
+    )
+    n = len(frames)
+    sampled = positions.values[frames]
+    local = {mode: np.repeat(offsets[None], n, axis=0) for mode in MODES}
+    for mode in MODES:
+        local[mode][:, positions.joints] = positions.local(offsets, mode, sampled)
+    if positions.joints[differs].tolist() == [0]:
+        # Only the root's reading differs, and the root has no parent: "add" moves every
+        # point by the same vector, so one FK serves both readings.
+        y = point_heights(parents, site_parents, site_offsets, local["replace"], rotations[frames])
+        shift = local["add"][0, 0, 1] - local["replace"][0, 0, 1]
+        heights = np.stack([y, y + shift])
+    else:
+        # Both readings in one batch of frames: [replace frames..., add frames...].
+        both = point_heights(
+            parents,
+            site_parents,
+            site_offsets,
+            np.concatenate([local["replace"], local["add"]]),
+            np.concatenate([rotations[frames]] * 2),
+        )
+        heights = both.reshape(2, n, -1)
+    height = np.maximum(_quantile(np.ptp(heights, axis=2), 0.5), 1e-9)
+    lowest = _quantile(heights.min(axis=2), 0.1) / height
+    scores = dict(zip(MODES, 3.0 * np.maximum(-lowest, 0.0) + np.maximum(lowest, 0.0), strict=True))
+    return "add" if scores["add"] < 0.5 * scores["replace"] and scores["replace"] > 0.1 else "replace"
