@@ -38,6 +38,23 @@ def test_make_continuous_removes_sign_flips_only() -> None:
     assert np.all(np.sum(fixed[1:] * fixed[:-1], axis=-1) >= 0)
 
 
+@pytest.mark.parametrize("block", [1, 7, 8192])
+@pytest.mark.parametrize("shape", [(400, 6, 3), (300, 3), (1, 4, 3)])
+def test_block_by_block_conversion_and_continuity_equal_the_whole_array_ones(
+    monkeypatch: pytest.MonkeyPatch, block: int, shape: tuple[int, ...]
+) -> None:
+    """Blocks (of a few rotations here, to cross many boundaries) change nothing: not the
+    quaternions, and not the continuity, which carries its parity from block to block."""
+    # A random walk of angles: unwrapped beyond 180 degrees, with sign flips to remove.
+    angles = np.cumsum(np.random.default_rng(4).normal(0, 100, shape), axis=0)
+    whole = rot.quats_from_euler(angles, "ZXY")
+    continuous = rot.make_continuous(whole, axis=0)
+    assert not np.array_equal(whole, continuous) or shape[0] == 1
+    monkeypatch.setattr(rot, "_BLOCK_ROTATIONS", block)
+    np.testing.assert_array_equal(rot.quats_from_euler(angles, "ZXY"), whole)
+    np.testing.assert_array_equal(rot.quats_from_euler(angles, "ZXY", continuous=True), continuous)
+
+
 def test_slerp_endpoints_and_midpoint() -> None:
     a = Rotation.from_euler("y", 0, degrees=True).as_quat()
     b = Rotation.from_euler("y", 90, degrees=True).as_quat()

@@ -15,7 +15,7 @@ from itertools import pairwise
 import numpy as np
 
 from motionmodel.core.motion import Motion
-from motionmodel.core.rotations import matrices_from_quats, quat_rotate
+from motionmodel.core.rotations import quat_rotate
 from motionmodel.core.skeleton import Skeleton
 
 
@@ -280,6 +280,38 @@ def _breadth_first(parents_bytes: bytes) -> _BreadthFirst:
     return _BreadthFirst(_read_only(order), _read_only(rank), tuple(levels))
 
 
+def _quadratic_to_homogeneous() -> np.ndarray:
+    """The (16, 16) map from a unit quaternion's products q_i q_j (row-major 4x4) to its 4x4
+    homogeneous rotation matrix (translation zero, [3, 3] = |q|^2 = 1).
+
+    Every entry of the rotation matrix is a quadratic form in (x, y, z, w) when written
+    without the "1 -" of the usual formula (1 = x^2 + y^2 + z^2 + w^2), so the whole matrix
+    is one outer product and one matmul: two numpy calls instead of thirty.
+    """
+    x, y, z, w = range(4)
+    terms: dict[tuple[int, int], list[tuple[float, int, int]]] = {
+        (0, 0): [(1, w, w), (1, x, x), (-1, y, y), (-1, z, z)],
+        (0, 1): [(2, x, y), (-2, z, w)],
+        (0, 2): [(2, x, z), (2, y, w)],
+        (1, 0): [(2, x, y), (2, z, w)],
+        (1, 1): [(1, w, w), (-1, x, x), (1, y, y), (-1, z, z)],
+        (1, 2): [(2, y, z), (-2, x, w)],
+        (2, 0): [(2, x, z), (-2, y, w)],
+        (2, 1): [(2, y, z), (2, x, w)],
+        (2, 2): [(1, w, w), (-1, x, x), (-1, y, y), (1, z, z)],
+        (3, 3): [(1, x, x), (1, y, y), (1, z, z), (1, w, w)],
+    }
+    matrix = np.zeros((16, 16))
+    for (row, col), products in terms.items():
+        for weight, i, j in products:
+            matrix[4 * i + j, 4 * row + col] += weight
+    matrix.setflags(write=False)
+    return matrix
+
+
+_QUADRATIC_TO_HOMOGENEOUS = _quadratic_to_homogeneous()
+
+
 def point_heights(
     parents: np.ndarray,
     site_parents: Sequence[int],
@@ -312,10 +344,10 @@ def point_heights(
     """
     plan = _breadth_first(np.asarray(parents, dtype=np.int64).tobytes())
     n_frames, n_joints = rotations.shape[:2]
-    local = np.zeros((n_frames, n_joints, 4, 4))
-    local[..., :3, :3] = matrices_from_quats(rotations[:, plan.order])
+    q = rotations[:, plan.order]
+    local = (q[..., :, None] * q[..., None, :]).reshape(n_frames, n_joints, 16) @ _QUADRATIC_TO_HOMOGENEOUS
+    local = local.reshape(n_frames, n_joints, 4, 4)
     local[..., :3, 3] = local_translations[:, plan.order]
-    local[..., 3, 3] = 1.0
     rows = np.empty((n_frames, n_joints, 4))
     rows[:, 0] = local[:, 0, 1]
     for start, stop, parent_rank in plan.levels:

@@ -7,6 +7,7 @@ costs ten times more (see MEASURED.md), and they are tested against it.
 
 from __future__ import annotations
 
+import math
 import warnings
 
 import numpy as np
@@ -55,7 +56,9 @@ def quat_normalize(q: np.ndarray) -> np.ndarray:
 _EVEN_ORDERS = frozenset({"XYZ", "YZX", "ZXY"})
 
 
-def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:
+def quats_from_euler(
+    angles: np.ndarray, order: str, *, degrees: bool = True, continuous: bool = False
+) -> np.ndarray:
     """Intrinsic Euler angles to quaternions, as BVH channels compose them.
 
     Parameters
@@ -63,6 +66,8 @@ def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) ->
     angles : array, shape (..., 3), one angle per letter of ``order``, in that order
     order : three distinct letters of XYZ, e.g. "ZXY": rotate about Z, then the new X, then
         the new Y (equal to scipy's upper-case ``from_euler(order, ...)``)
+    continuous : also make the result continuous along the first axis (time), as
+        ``make_continuous(q, axis=0)`` would, each block while it is still in cache
 
     Returns
     -------
@@ -83,6 +88,31 @@ def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) ->
     a = np.asarray(angles, dtype=np.float64)
     if a.ndim == 1:  # one rotation: the in-place steps below need arrays, not scalars
         return quats_from_euler(a[None], order, degrees=degrees)[0]
+    out = np.empty((*a.shape[:-1], 4))
+    # Blocks of the leading axis, so that the ten temporaries of a block stay in cache
+    # instead of streaming whole-clip arrays through memory: 4.8 ms instead of 7.2 for the
+    # 85,000 rotations of CMU 01_01.
+    rows = max(1, _BLOCK_ROTATIONS // max(1, math.prod(a.shape[1:-1])))
+    for start in range(0, len(a), rows):
+        block = out[start : start + rows]
+        _quats_from_euler_block(a[start : start + rows], order, degrees, block)
+        if continuous:
+            # Each row against its predecessor, the block's first against the previous
+            # block's last (already final): flip where the running parity is odd.
+            previous = out[max(start - 1, 0) : start - 1 + len(block)]
+            current = block[1:] if start == 0 else block
+            negative = np.einsum("...i,...i->...", current, previous) < 0
+            if negative.any():
+                current[np.logical_xor.accumulate(negative, axis=0)] *= -1.0
+    return out
+
+
+# Rotations converted per block by quats_from_euler: ~8,000 keep its temporaries (about
+# 0.6 MB in all) in a core's L2 cache.
+_BLOCK_ROTATIONS = 8192
+
+
+def _quats_from_euler_block(a: np.ndarray, order: str, degrees: bool, out: np.ndarray) -> None:
     shape = a.shape[:-1]
     # Component-major (3, ...) so that every operation below runs on contiguous rows.
     t = np.multiply(np.moveaxis(a, -1, 0), np.pi / 360.0 if degrees else 0.5, out=np.empty((3, *shape)))
@@ -91,7 +121,6 @@ def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) ->
     ta, tb, tc = t
     i, j, k = (_AXIS_INDEX[axis] for axis in order.upper())
     plus, minus = (np.add, np.subtract) if order.upper() in _EVEN_ORDERS else (np.subtract, np.add)
-    out = np.empty((*shape, 4))
     tatb = ta * tb
     plus(ta, tb * tc, out=out[..., i])
     minus(tb, ta * tc, out=out[..., j])
@@ -106,7 +135,6 @@ def quats_from_euler(angles: np.ndarray, order: str, *, degrees: bool = True) ->
     np.sqrt(norm, out=norm)
     out /= norm[..., None]
     out.reshape(-1, 4)[flip] *= -1.0
-    return out
 
 
 def _negative_cosine_products(half: np.ndarray) -> np.ndarray:

@@ -220,16 +220,6 @@ def _parse_header(lines: list[str], source: str | None) -> _Header:
     return _parse_header_tokens(lines, source)
 
 
-def _offset_of(words: list[str]) -> tuple[float, float, float] | None:
-    if len(words) != 4 or words[0].upper() != "OFFSET":
-        return None
-    try:
-        x, y, z = float(words[1]), float(words[2]), float(words[3])
-    except ValueError:
-        return None
-    return (x, y, z) if math.isfinite(x + y + z) else None
-
-
 def _channels_of(words: list[str]) -> tuple[str, ...] | None:
     if len(words) < 2 or not words[1].isdigit() or int(words[1]) > 6 or len(words) != 2 + int(words[1]):
         return None
@@ -244,75 +234,100 @@ def _parse_header_lines(lines: list[str]) -> tuple[_Header, int] | None:
     ``End Site``, ``}``), as every exporter writes it. This costs about one ``str.split``
     a line instead of Python work per word. Anything else, valid or not, returns None and is
     left to the word-by-word parser, which also produces the precise error messages; so this
-    path only ever returns what that parser would.
+    path only ever returns what that parser would. The checks run in the order of how often
+    each statement comes (a joint's lines, then its body), exact-case spellings are tried
+    before ``upper()``, and each distinct CHANNELS line is interpreted once (a file has one
+    or two: 100 joints cost 2 interpretations, not 100).
     """
     header = _Header()
+    names, parents, offsets, channels = header.names, header.parents, header.offsets, header.channels
     stack: list[int] = []
+    layouts: dict[tuple[str, ...], tuple[str, ...] | None] = {}
     expect = "hierarchy"
     for number, line in enumerate(lines, start=1):
         words = line.split()
         if not words:
             continue
-        key = words[0].upper()
+        first = words[0]
         if expect == "channels":
             expect = "body"
-            if key == "CHANNELS":
-                chans = _channels_of(words)
+            if first == "CHANNELS" or first.upper() == "CHANNELS":
+                key = tuple(words)
+                if key not in layouts:
+                    layouts[key] = _channels_of(words)
+                chans = layouts[key]
                 if chans is None:
                     return None
-                header.channels.append(chans)
+                channels.append(chans)
                 continue
-            header.channels.append(())
+            channels.append(())
         if expect == "body":
-            if key == "JOINT" and len(words) > 1 and stack:
-                if "{" in words or any(w.upper() == "MOTION" for w in words):
+            if len(words) == 1:
+                if first != "}":
                     return None
-                if len(header.names) >= _MAX_JOINTS:
-                    return None
-                header.parents.append(stack[-1])
-                header.names.append(" ".join(words[1:]))
-                expect = "open joint"
-            elif key == "END" and len(words) == 2 and words[1].upper() == "SITE":
-                expect = "open site"
-            elif len(words) == 1 and key == "}":
                 stack.pop()
                 expect = "body" if stack else "motion"
+                continue
+            key_word = first if first in ("JOINT", "End") else first.upper()
+            if key_word == "JOINT" and stack:
+                if len(words) == 2:
+                    name = words[1]
+                    if name == "{" or name.upper() == "MOTION":
+                        return None
+                elif "{" in words or any(w.upper() == "MOTION" for w in words):
+                    return None
+                else:
+                    name = " ".join(words[1:])
+                if len(names) >= _MAX_JOINTS:
+                    return None
+                parents.append(stack[-1])
+                names.append(name)
+                expect = "open joint"
+            elif key_word in ("End", "END") and len(words) == 2 and words[1].upper() == "SITE":
+                expect = "open site"
             else:
                 return None
         elif expect == "open joint" or expect == "open site":
-            if words != ["{"]:
+            if len(words) != 1 or first != "{":
                 return None
             if expect == "open joint":
-                stack.append(len(header.names) - 1)
+                stack.append(len(names) - 1)
                 expect = "joint offset"
             else:
                 expect = "site offset"
         elif expect == "joint offset" or expect == "site offset":
-            offset = _offset_of(words)
-            if offset is None:
+            if len(words) != 4 or (first != "OFFSET" and first.upper() != "OFFSET"):
+                return None
+            try:
+                offset = (float(words[1]), float(words[2]), float(words[3]))
+            except ValueError:
+                return None
+            if not math.isfinite(offset[0] + offset[1] + offset[2]):
                 return None
             if expect == "joint offset":
-                header.offsets.append(offset)
+                offsets.append(offset)
                 expect = "channels"
             else:
                 header.end_sites.append((stack[-1], offset))
                 expect = "close site"
         elif expect == "close site":
-            if words != ["}"]:
+            if len(words) != 1 or first != "}":
                 return None
             expect = "body"
         elif expect == "hierarchy":
-            if words != ["HIERARCHY"] and [w.upper() for w in words] != ["HIERARCHY"]:
+            if len(words) != 1 or first.upper() != "HIERARCHY":
                 return None
             expect = "root"
         elif expect == "root":
-            if key != "ROOT" or len(words) < 2 or "{" in words or any(w.upper() == "MOTION" for w in words):
+            if first.upper() != "ROOT" or len(words) < 2:
                 return None
-            header.parents.append(-1)
-            header.names.append(" ".join(words[1:]))
+            if "{" in words or any(w.upper() == "MOTION" for w in words):
+                return None
+            parents.append(-1)
+            names.append(" ".join(words[1:]))
             expect = "open joint"
         else:  # expect == "motion"
-            return (header, number) if len(words) == 1 and key == "MOTION" else None
+            return (header, number) if len(words) == 1 and first.upper() == "MOTION" else None
     return None
 
 
@@ -654,7 +669,7 @@ def _rotations(
         ((order, (joints, cols)),) = by_order.items()
         if len(joints) == n_joints:
             angles = _angle_block(values, cols, n_joints)
-            return make_continuous(quats_from_euler(angles, order), inplace=True), angles
+            return quats_from_euler(angles, order, continuous=True), angles
     rotations = np.empty((n_frames, n_joints, 4))
     rotations[:] = (0.0, 0.0, 0.0, 1.0)
     source_euler = np.zeros((n_frames, n_joints, 3))
