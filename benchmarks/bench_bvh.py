@@ -142,7 +142,8 @@ def paired_median_ms(first: Callable[[], Any], second: Callable[[], Any], repeat
     return statistics.median(times[0]) * 1e3, statistics.median(times[1]) * 1e3
 
 
-def measure_file(label: str, path: Path, repeat: int) -> list[dict[str, Any]]:
+def measure_ours(label: str, path: Path, repeat: int) -> tuple[list[dict[str, Any]], mm.Motion]:
+    """The floor and motionmodel on one file: load timed alternately with the floor, then FK."""
     floor, load = paired_median_ms(partial(floor_load, path), partial(mm.read_bvh, path), repeat)
     ours = mm.read_bvh(path)
     rows: list[dict[str, Any]] = [
@@ -155,6 +156,11 @@ def measure_file(label: str, path: Path, repeat: int) -> list[dict[str, Any]]:
             "status": "correct",
         },
     ]
+    return rows, ours
+
+
+def measure_peers(label: str, path: Path, repeat: int, ours: mm.Motion) -> list[dict[str, Any]]:
+    rows = []
     for name, make in PEERS.items():
         row: dict[str, Any] = {"file": label, "library": name, "load_ms": None, "fk_ms": None}
         try:
@@ -169,8 +175,6 @@ def measure_file(label: str, path: Path, repeat: int) -> list[dict[str, Any]]:
         except Exception as exc:  # a peer refusing a file is a result
             row["status"] = f"refused: {type(exc).__name__}: {str(exc)[:60]}"
         rows.append(row)
-    for row in rows:
-        row["load_vs_floor"] = None if row["load_ms"] is None else row["load_ms"] / floor
     return rows
 
 
@@ -179,7 +183,19 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=9)
     args = parser.parse_args()
     print(f"cores: {os.cpu_count()}, repeat: {args.repeat}, numpy {np.__version__}")
-    rows = [row for label, rel in FILES.items() for row in measure_file(label, DATA / rel, args.repeat)]
+    # The floor and motionmodel run on every file before any peer does: bvhio builds
+    # millions of Python objects, and the heap it leaves makes later large allocations
+    # page-fault (287 faults a load of the iClone clip after it, 27 before), which would
+    # tax whichever library is timed next. Peers run after, in the same order for all.
+    ours = {label: measure_ours(label, DATA / rel, args.repeat) for label, rel in FILES.items()}
+    rows = []
+    for label, rel in FILES.items():
+        file_rows, motion = ours[label]
+        file_rows = file_rows + measure_peers(label, DATA / rel, args.repeat, motion)
+        floor = file_rows[0]["load_ms"]
+        for row in file_rows:
+            row["load_vs_floor"] = None if row["load_ms"] is None else row["load_ms"] / floor
+        rows += file_rows
     _report(rows)
     _report_targets(rows)
     RESULTS.mkdir(exist_ok=True)

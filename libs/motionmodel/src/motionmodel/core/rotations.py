@@ -121,19 +121,26 @@ def _quats_from_euler_block(a: np.ndarray, order: str, degrees: bool, out: np.nd
     ta, tb, tc = t
     i, j, k = (_AXIS_INDEX[axis] for axis in order.upper())
     plus, minus = (np.add, np.subtract) if order.upper() in _EVEN_ORDERS else (np.subtract, np.add)
-    tatb = ta * tb
-    plus(ta, tb * tc, out=out[..., i])
-    minus(tb, ta * tc, out=out[..., j])
-    plus(tc, tatb, out=out[..., k])
-    minus(1.0, tatb * tc, out=out[..., 3])
-    # |q|^2 = (1 + ta^2)(1 + tb^2)(1 + tc^2), built in place in ``t``.
-    np.multiply(t, t, out=t)
-    t += 1.0
-    norm = t[0]
-    norm *= t[1]
-    norm *= t[2]
+    # |q|^2 = (1 + ta^2)(1 + tb^2)(1 + tc^2); each component is divided by |q| as it is
+    # written (one broadcast division of the interleaved (..., 4) result costs more).
+    square = np.multiply(t, t)
+    square += 1.0
+    norm = square[0]
+    norm *= square[1]
+    norm *= square[2]
     np.sqrt(norm, out=norm)
-    out /= norm[..., None]
+    tatb = ta * tb
+    part = np.multiply(tb, tc, out=square[1])
+    plus(ta, part, out=part)
+    np.divide(part, norm, out=out[..., i])
+    np.multiply(ta, tc, out=part)
+    minus(tb, part, out=part)
+    np.divide(part, norm, out=out[..., j])
+    plus(tc, tatb, out=part)
+    np.divide(part, norm, out=out[..., k])
+    tatb *= tc
+    minus(1.0, tatb, out=tatb)
+    np.divide(tatb, norm, out=out[..., 3])
     out.reshape(-1, 4)[flip] *= -1.0
 
 
