@@ -211,6 +211,8 @@ def _quietly(fn: Callable[[Any], Any], arg: Any) -> Any:
 # Issue 2's targets: every load within 1.5x of the floor, FK of the CMU clip under 5 ms.
 LOAD_TARGET = 1.5
 FK_TARGET_MS = 5.0
+# ../shared/docs/MEASURED.md: np.loadtxt of the CMU 01_01 MOTION block on the reference machine.
+REFERENCE_FLOOR_MS = 14.5
 
 
 def _report_targets(rows: list[dict[str, Any]]) -> None:
@@ -227,6 +229,14 @@ def _report_targets(rows: list[dict[str, Any]]) -> None:
         if r["file"].startswith("CMU"):
             fk = r["fk_ms"]
             print(f"target FK < {FK_TARGET_MS:g} ms, {r['file']}: {fk:.1f} ms {verdict(fk < FK_TARGET_MS)}")
+            # The FK target is absolute, and a shared machine's speed varies by 2x from hour
+            # to hour: say how fast this run's machine was against MEASURED.md's reference.
+            floor = r["load_ms"] / ratio
+            scaled = fk * REFERENCE_FLOOR_MS / floor
+            print(
+                f"  this run's floor is {floor:.1f} ms against MEASURED.md's {REFERENCE_FLOOR_MS} ms; "
+                f"FK at the reference machine's speed: {scaled:.1f} ms {verdict(scaled < FK_TARGET_MS)}"
+            )
 
 
 def _report(rows: list[dict[str, Any]]) -> None:

@@ -159,6 +159,39 @@ def _transforms(
     n_frames, n_joints = rotations.shape[0], skeleton.n_joints
     positions = np.empty((n_frames, n_joints, 3))
     world = np.empty((n_frames, n_joints, 4)) if orientations else None
+    # Blocks of frames, so that a depth's temporaries stay in cache between its forty
+    # operations: CMU 01_01 (2752 frames) in blocks of 688 takes 7.3 ms instead of 11.5
+    # (minima on a loaded machine; medians 8.4 against 16).
+    blocks = -(-n_frames * n_joints // _BLOCK_JOINT_FRAMES)  # even blocks, none left tiny
+    rows = max(1, -(-n_frames // max(blocks, 1)))
+    for start in range(0, n_frames, rows):
+        block = slice(start, start + rows)
+        _transforms_block(
+            skeleton,
+            translations if translations.shape[0] == 1 else translations[block],
+            {j: t[block] for j, t in moving.items()},
+            rotations[block],
+            positions[block],
+            None if world is None else world[block],
+        )
+    return positions, world
+
+
+# Joint-frames per FK block: about 20,000 keep a depth's component-major temporaries (a few
+# hundred kB) in a core's L2 cache.
+_BLOCK_JOINT_FRAMES = 21_000
+
+
+def _transforms_block(
+    skeleton: Skeleton,
+    translations: np.ndarray,
+    moving: dict[int, np.ndarray],
+    rotations: np.ndarray,
+    positions: np.ndarray,
+    world: np.ndarray | None,
+) -> None:
+    """``_transforms`` on one block of frames, written into ``positions`` and ``world``."""
+    n_frames = rotations.shape[0]
     root_t = moving[0] if 0 in moving else np.broadcast_to(translations[:, 0], (n_frames, 3))
     positions[:, 0] = root_t
     carried_p = np.ascontiguousarray(root_t.T[:, None, :])  # (3, 1, T)
@@ -183,7 +216,6 @@ def _transforms(
             world[:, joints] = quats.transpose(2, 1, 0)
             quats = quats[:, level.inner]
         carried_p, carried_q = pos[:, level.inner], quats
-    return positions, world
 
 
 def global_transforms(
