@@ -10,7 +10,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
-from itertools import pairwise
 
 import numpy as np
 
@@ -21,23 +20,24 @@ from motionmodel.core.skeleton import Skeleton
 
 @dataclass(frozen=True)
 class _Level:
-    """The joints at one hierarchy depth, and where their parents sit in the level above.
+    """The joints at one hierarchy depth, those with children first, and where their parents
+    sit among the previous level's carried joints.
 
-    ``parent_slot`` indexes the parent among the previous level's inner joints (those with
-    children): only their orientations and positions are carried from one level to the next.
+    Only the joints with children (the first ``n_inner``) carry their orientations and
+    positions to the next depth; putting them first makes that a slice, not a copy.
     """
 
     joints: np.ndarray
     parents: np.ndarray
     parent_slot: np.ndarray
-    inner: np.ndarray  # boolean over ``joints``: the joint has children
+    n_inner: int
 
 
 def _depth_levels(skeleton: Skeleton) -> tuple[_Level, ...]:
     return _levels_of(skeleton.parents.tobytes())
 
 
-def _read_only(values: list[int] | list[bool]) -> np.ndarray:
+def _read_only(values: list[int]) -> np.ndarray:
     array = np.asarray(values)
     array.setflags(write=False)  # shared through the cache
     return array
@@ -59,17 +59,20 @@ def _levels_of(parents_bytes: bytes) -> tuple[_Level, ...]:
     for j in range(n):
         by_depth[depth[j]].append(j)
     levels = []
-    for above, current in pairwise(by_depth):
-        # Slots among the previous level's inner joints, in file order, as carried.
-        slot = {j: i for i, j in enumerate(j for j in above if has_children[j])}
+    carried = [0]
+    for current in by_depth[1:]:
+        inner = [j for j in current if has_children[j]]
+        ordered = inner + [j for j in current if not has_children[j]]
+        slot = {j: i for i, j in enumerate(carried)}
         levels.append(
             _Level(
-                _read_only(current),
-                _read_only([parents[j] for j in current]),
-                _read_only([slot[parents[j]] for j in current]),
-                _read_only([has_children[j] for j in current]),
+                _read_only(ordered),
+                _read_only([parents[j] for j in ordered]),
+                _read_only([slot[parents[j]] for j in ordered]),
+                len(inner),
             )
         )
+        carried = inner
     return tuple(levels)
 
 
@@ -209,13 +212,14 @@ def _transforms_block(
                     v[:, i] = moving[int(j)].T
         pos = _qrot_add(parent_q, v, np.take(carried_p, level.parent_slot, axis=1))
         positions[:, joints] = pos.transpose(2, 1, 0)
-        keep = slice(None) if world is not None else level.inner
+        inner = slice(0, level.n_inner)
+        keep = slice(None) if world is not None else inner
         local_q = np.ascontiguousarray(np.take(rotations, joints[keep], axis=1).transpose(2, 1, 0))
         quats = _qmul(parent_q[:, keep], local_q)
         if world is not None:
             world[:, joints] = quats.transpose(2, 1, 0)
-            quats = quats[:, level.inner]
-        carried_p, carried_q = pos[:, level.inner], quats
+            quats = quats[:, inner]
+        carried_p, carried_q = pos[:, inner], quats
 
 
 def global_transforms(
