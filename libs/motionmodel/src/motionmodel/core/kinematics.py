@@ -196,7 +196,10 @@ def _transforms_block(
     """``_transforms`` on one block of frames, written into ``positions`` and ``world``."""
     n_frames = rotations.shape[0]
     root_t = moving[0] if 0 in moving else np.broadcast_to(translations[:, 0], (n_frames, 3))
-    positions[:, 0] = root_t
+    # Positions gather component-major, one contiguous row per joint and axis, and are
+    # transposed into the (T, J, 3) output once per block rather than once per depth.
+    gathered = np.empty((3, positions.shape[1], n_frames))
+    gathered[:, 0] = root_t.T
     carried_p = np.ascontiguousarray(root_t.T[:, None, :])  # (3, 1, T)
     carried_q = np.ascontiguousarray(rotations[:, :1].transpose(2, 1, 0))  # (4, 1, T)
     if world is not None:
@@ -211,7 +214,7 @@ def _transforms_block(
                 if int(j) in moving:
                     v[:, i] = moving[int(j)].T
         pos = _qrot_add(parent_q, v, np.take(carried_p, level.parent_slot, axis=1))
-        positions[:, joints] = pos.transpose(2, 1, 0)
+        gathered[:, joints] = pos
         inner = slice(0, level.n_inner)
         keep = slice(None) if world is not None else inner
         local_q = np.ascontiguousarray(np.take(rotations, joints[keep], axis=1).transpose(2, 1, 0))
@@ -220,6 +223,7 @@ def _transforms_block(
             world[:, joints] = quats.transpose(2, 1, 0)
             quats = quats[:, inner]
         carried_p, carried_q = pos[:, inner], quats
+    positions[...] = gathered.transpose(2, 1, 0)
 
 
 def global_transforms(
