@@ -7,5 +7,8 @@ COPY pyproject.toml uv.lock ./
 COPY libs libs
 COPY services services
 RUN uv sync --frozen --no-dev --package motionworker
+# The FK kernel (numba) compiles into a cache the unprivileged user can read and extend.
+ENV NUMBA_CACHE_DIR=/var/cache/numba
+RUN python -c "from motionmodel.core.kernels import warm_up; warm_up()" && chmod -R a+rwX /var/cache/numba
 USER nobody
 CMD ["celery", "-A", "motionworker.app", "worker", "--concurrency", "1", "--loglevel", "info"]

@@ -20,6 +20,23 @@ def test_quats_from_euler_matches_scipy_intrinsic(order: str) -> None:
     np.testing.assert_allclose(ours, sign * ref, atol=1e-12)
 
 
+@pytest.mark.parametrize("order", ORDERS)
+def test_quats_from_euler_is_the_sine_cosine_product_sign_included(order: str) -> None:
+    """Beyond +-180 degrees too: the tan form negates back where the cosines' product is
+    negative, so the quaternion is q_i(a) q_j(b) q_k(c) itself, not just the same rotation."""
+    angles = np.random.default_rng(6).uniform(-720, 720, (2000, 3))
+    angles[:4] = [[180, 0, 0], [0, -180, 90], [540, 180, -180], [90, 90, 90]]
+    half = np.radians(angles) / 2
+    product = np.zeros((len(angles), 4))
+    product[:, 3] = 1.0
+    for n, axis in enumerate(order):
+        q = np.zeros((len(angles), 4))
+        q[:, "XYZ".index(axis)] = np.sin(half[:, n])
+        q[:, 3] = np.cos(half[:, n])
+        product = rot.quat_multiply(product, q)
+    np.testing.assert_allclose(rot.quats_from_euler(angles, order), product, atol=1e-12)
+
+
 def test_expmap_round_trip_and_matrices() -> None:
     q = Rotation.random(300, random_state=2).as_quat()
     back = rot.quats_from_expmap(rot.expmap_from_quats(q))
@@ -39,7 +56,7 @@ def test_make_continuous_removes_sign_flips_only() -> None:
 
 
 @pytest.mark.parametrize("block", [1, 7, 8192])
-@pytest.mark.parametrize("shape", [(400, 6, 3), (300, 3), (1, 4, 3)])
+@pytest.mark.parametrize("shape", [(400, 6, 3), (300, 3), (1, 4, 3), (50, 2, 3, 3)])
 def test_block_by_block_conversion_and_continuity_equal_the_whole_array_ones(
     monkeypatch: pytest.MonkeyPatch, block: int, shape: tuple[int, ...]
 ) -> None:
@@ -53,6 +70,17 @@ def test_block_by_block_conversion_and_continuity_equal_the_whole_array_ones(
     monkeypatch.setattr(rot, "_BLOCK_ROTATIONS", block)
     np.testing.assert_array_equal(rot.quats_from_euler(angles, "ZXY"), whole)
     np.testing.assert_array_equal(rot.quats_from_euler(angles, "ZXY", continuous=True), continuous)
+
+
+def test_strided_and_radian_angles_convert_like_contiguous_degrees() -> None:
+    """The reader passes a strided view of the MOTION values; radians take the same path."""
+    values = np.random.default_rng(5).uniform(-400, 400, (30, 20))
+    view = np.lib.stride_tricks.as_strided(values[:, 2:], shape=(30, 3, 3), strides=(160, 48, 8))
+    expected = rot.quats_from_euler(np.ascontiguousarray(view), "YXZ")
+    np.testing.assert_array_equal(rot.quats_from_euler(view, "YXZ"), expected)
+    np.testing.assert_allclose(
+        rot.quats_from_euler(np.radians(view), "YXZ", degrees=False), expected, atol=1e-15
+    )
 
 
 def test_slerp_endpoints_and_midpoint() -> None:

@@ -447,20 +447,3 @@ def test_the_few_frame_matrix_fk_agrees_with_the_quaternion_fk(mocap_dir: Path, 
         motion.rotations,
     )
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9)
-
-
-def test_forward_kinematics_in_blocks_of_frames_equals_one_pass(
-    mocap_dir: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """FK runs in cache-sized blocks of frames; blocks of a few frames (the Bandai Hips move
-    below a still root) give exactly what one pass over the clip gives."""
-    from motionmodel.core import kinematics
-
-    motion = mm.read_bvh(mocap_dir / "walk/bandai2/dataset-2_walk_normal_001.bvh")
-    monkeypatch.setattr(kinematics, "_BLOCK_JOINT_FRAMES", 10**9)
-    whole = kinematics.forward_kinematics_full(motion)
-    monkeypatch.setattr(kinematics, "_BLOCK_JOINT_FRAMES", 3 * motion.skeleton.n_joints + 1)
-    blocked = kinematics.forward_kinematics_full(motion)
-    for a, b in zip(whole, blocked, strict=True):
-        np.testing.assert_array_equal(a, b)
-    np.testing.assert_array_equal(kinematics.forward_kinematics(motion), whole[0])

@@ -15,6 +15,7 @@ from motionapi.routers import ROUTERS, TAGS
 from motionapi.runtime import Runtime
 from motionapi.services import tenants
 from motionapi.settings import ApiSettings
+from motionmodel.core import kernels
 from motionstore.repositories import count_jobs_by_state
 from motionstore.tasks import TaskQueue
 
@@ -58,6 +59,7 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        kernels.warm_up()  # compile before the first request, not during it
         yield
         runtime.close()
 

@@ -15,6 +15,7 @@ from typing import Any
 from celery import Celery
 from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
+from motionmodel.core import kernels
 from motionstore import jobs
 from motionstore.blobs import blob_store_from_url
 from motionstore.db import make_engine, make_sessionmaker
@@ -84,6 +85,7 @@ app = worker.celery
 def _fresh_connections_after_fork(**_: Any) -> None:
     # A forked pool process must not share the parent's database connections.
     worker.engine.dispose(close=False)
+    kernels.warm_up()  # compile (or load) the FK kernel before the first job, not during it
 
 
 _reaper = PeriodicReaper(worker.reap, worker.settings.reap_interval_s)

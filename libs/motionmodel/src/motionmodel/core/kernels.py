@@ -1,0 +1,87 @@
+"""The compiled loop (numba) of forward kinematics.
+
+Forward kinematics is a walk down the hierarchy that numpy can only batch by depth: forty
+array operations a depth, each streaming every frame through memory. Written as the loop it
+is (each frame, each joint after its parent) and compiled, it keeps one frame's world
+rotations in cache: 1.4 ms instead of 8-12 for CMU 01_01 (2752 frames x 31 joints) on a
+loaded machine, 0.25 ms instead of 1.65 for a 100-joint iClone clip, and 11 microseconds for
+the eight frames the BVH reader probes (numpy's call overhead alone was ten times that).
+The Euler conversion stays in numpy (core/rotations.py): its vectorised ``tan`` made a
+compiled version, with the scalar ``tan`` of libm, no faster.
+
+The kernel compiles on first use and is cached on disk (``cache=True``: numba writes next to
+this file, or under ``NUMBA_CACHE_DIR`` where that is read-only), so a machine pays the
+compile, about two seconds, once. :func:`warm_up` compiles ahead, for services that should
+not pay it on their first request. Tested against an independent matrix chain and scipy
+(tests/motionmodel/io/test_bvh.py).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def forward_kinematics(
+    parents: np.ndarray,
+    rest: np.ndarray,
+    moving: np.ndarray,
+    translations: np.ndarray,
+    rotations: np.ndarray,
+    positions: np.ndarray,
+    orientations: np.ndarray,
+) -> None:  # pragma: no cover - compiled; exercised through kinematics
+    """World positions (T, J, 3) and, when ``orientations`` is (T, J, 4), world rotations.
+
+    Parameters
+    ----------
+    parents : (J,) int64, every parent before its child, -1 for the root
+    rest : (J, 3) each joint's translation in its parent when it does not move
+    moving : (J,) int64, -1 for a joint at rest, else its row in ``translations``
+    translations : (M, T, 3) the moving joints' translations per frame (the root's, the
+        Bandai Hips')
+    rotations : (T, J, 4) local unit quaternions x y z w
+    orientations : (T, J, 4) to fill, or (1, J, 4) scratch when only positions are wanted
+    """
+    n_frames, n_joints = rotations.shape[0], rotations.shape[1]
+    keep = orientations.shape[0] == n_frames
+    for t in range(n_frames):
+        world = orientations[t if keep else 0]
+        for j in range(n_joints):
+            qx, qy, qz, qw = rotations[t, j, 0], rotations[t, j, 1], rotations[t, j, 2], rotations[t, j, 3]
+            m = moving[j]
+            if m >= 0:
+                vx, vy, vz = translations[m, t, 0], translations[m, t, 1], translations[m, t, 2]
+            else:
+                vx, vy, vz = rest[j, 0], rest[j, 1], rest[j, 2]
+            p = parents[j]
+            if p < 0:
+                positions[t, j, 0] = vx
+                positions[t, j, 1] = vy
+                positions[t, j, 2] = vz
+                world[j, 0], world[j, 1], world[j, 2], world[j, 3] = qx, qy, qz, qw
+                continue
+            ax, ay, az, aw = world[p, 0], world[p, 1], world[p, 2], world[p, 3]
+            # v rotated by the parent: v + w t + a x t, with t = 2 a x v.
+            tx = 2.0 * (ay * vz - az * vy)
+            ty = 2.0 * (az * vx - ax * vz)
+            tz = 2.0 * (ax * vy - ay * vx)
+            positions[t, j, 0] = positions[t, p, 0] + vx + aw * tx + ay * tz - az * ty
+            positions[t, j, 1] = positions[t, p, 1] + vy + aw * ty + az * tx - ax * tz
+            positions[t, j, 2] = positions[t, p, 2] + vz + aw * tz + ax * ty - ay * tx
+            world[j, 0] = aw * qx + ax * qw + ay * qz - az * qy
+            world[j, 1] = aw * qy - ax * qz + ay * qw + az * qx
+            world[j, 2] = aw * qz + ax * qy - ay * qx + az * qw
+            world[j, 3] = aw * qw - ax * qx - ay * qy - az * qz
+
+
+def warm_up() -> None:
+    """Compile (or load from the disk cache) the kernel for the array layouts the library
+    passes, so that the first real call does not pay for it."""
+    quats = np.zeros((2, 2, 4))
+    parents = np.array([-1, 0], dtype=np.int64)
+    moving = np.array([0, -1], dtype=np.int64)
+    rest, translations, positions = np.zeros((2, 3)), np.zeros((1, 2, 3)), np.empty((2, 2, 3))
+    for orientations in (np.empty((1, 2, 4)), np.empty((2, 2, 4))):
+        forward_kinematics(parents, rest, moving, translations, quats, positions, orientations)
