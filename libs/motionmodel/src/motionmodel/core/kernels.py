@@ -22,6 +22,57 @@ import numpy as np
 from numba import njit
 
 
+@njit(cache=True, fastmath={"nsz", "contract"})
+def quats_from_tangents(
+    half: np.ndarray,
+    tangents: np.ndarray,
+    axes: np.ndarray,
+    even: bool,
+    continuous: bool,
+    out: np.ndarray,
+    start: int,
+) -> None:  # pragma: no cover - compiled; exercised through rotations.quats_from_euler
+    """Unit quaternions from Euler half angles (A, B, 3) and their tangents, into
+    ``out[start : start + A]`` (x y z w).
+
+    The closed form of q_i(a) q_j(b) q_k(c) divided through by the half-angle cosines (see
+    rotations.quats_from_euler), negated back where the cosines' product is negative, so the
+    result is the sine/cosine product itself. With ``continuous``, each quaternion along the
+    first axis is negated where it points away from the one before it in ``out`` (the previous
+    block's last row for the first, so blocks chain).
+    """
+    e = 1.0 if even else -1.0
+    i, j, k = axes[0], axes[1], axes[2]
+    limit = 0.5 * np.pi
+    for a in range(half.shape[0]):
+        row = start + a
+        for b in range(half.shape[1]):
+            ta, tb, tc = tangents[a, b, 0], tangents[a, b, 1], tangents[a, b, 2]
+            inv = 1.0 / np.sqrt((1.0 + ta * ta) * (1.0 + tb * tb) * (1.0 + tc * tc))
+            ha, hb, hc = half[a, b, 0], half[a, b, 1], half[a, b, 2]
+            if abs(ha) > limit or abs(hb) > limit or abs(hc) > limit:
+                negative = (
+                    (abs(ha) > limit and np.cos(ha) < 0.0)
+                    ^ (abs(hb) > limit and np.cos(hb) < 0.0)
+                    ^ (abs(hc) > limit and np.cos(hc) < 0.0)
+                )
+                if negative:
+                    inv = -inv
+            x = (ta + e * tb * tc) * inv
+            y = (tb - e * ta * tc) * inv
+            z = (tc + e * ta * tb) * inv
+            w = (1.0 - e * ta * tb * tc) * inv
+            if continuous and row > 0:
+                dot = x * out[row - 1, b, i] + y * out[row - 1, b, j]
+                dot += z * out[row - 1, b, k] + w * out[row - 1, b, 3]
+                if dot < 0.0:
+                    x, y, z, w = -x, -y, -z, -w
+            out[row, b, i] = x
+            out[row, b, j] = y
+            out[row, b, k] = z
+            out[row, b, 3] = w
+
+
 @njit(cache=True)
 def forward_kinematics(
     parents: np.ndarray,
@@ -80,6 +131,8 @@ def warm_up() -> None:
     """Compile (or load from the disk cache) the kernel for the array layouts the library
     passes, so that the first real call does not pay for it."""
     quats = np.zeros((2, 2, 4))
+    half = np.zeros((2, 2, 3))
+    quats_from_tangents(half, half, np.array([2, 0, 1], dtype=np.int64), True, True, quats, 0)
     parents = np.array([-1, 0], dtype=np.int64)
     moving = np.array([0, -1], dtype=np.int64)
     rest, translations, positions = np.zeros((2, 3)), np.zeros((1, 2, 3)), np.empty((2, 2, 3))

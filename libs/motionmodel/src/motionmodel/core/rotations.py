@@ -7,10 +7,11 @@ costs ten times more (see MEASURED.md), and they are tested against it.
 
 from __future__ import annotations
 
-import math
 import warnings
 
 import numpy as np
+
+from motionmodel.core import kernels
 
 _AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
 
@@ -67,7 +68,7 @@ def quats_from_euler(
     order : three distinct letters of XYZ, e.g. "ZXY": rotate about Z, then the new X, then
         the new Y (equal to scipy's upper-case ``from_euler(order, ...)``)
     continuous : also make the result continuous along the first axis (time), as
-        ``make_continuous(q, axis=0)`` would, each block while it is still in cache
+        ``make_continuous(q, axis=0)`` would, in the same pass
 
     Returns
     -------
@@ -78,90 +79,40 @@ def quats_from_euler(
     The closed form of q_i(a) q_j(b) q_k(c), with e = +1 for the cyclic orders and -1 for the
     others, divided through by cos(a/2) cos(b/2) cos(c/2): with t = tan(half angle) it is
     (ta + e tb tc, tb - e ta tc, tc + e ta tb, 1 - e ta tb tc) / sqrt((1+ta^2)(1+tb^2)(1+tc^2)).
-    One ``tan`` per angle replaces a ``sin`` and a ``cos``; numpy vectorises float64 ``tan``
-    (SIMD) but not ``sin``/``cos``: 3.9 ms instead of 6.8 on the 85,000 rotations of CMU 01_01.
-    tan stays finite at a half angle of +-90 degrees (pi/2 is not exact in floating point), so
-    there is no singular case. The division flips the sign wherever an odd number of the
-    cosines is negative (an angle beyond +-180 degrees); those quaternions are negated back,
-    so the result equals the sine/cosine product (and scipy) to rounding, sign included.
+    One ``tan`` per angle replaces a ``sin`` and a ``cos``: numpy vectorises float64 ``tan``
+    (SIMD) but not ``sin``/``cos``, and the rest (products, the norm, signs, continuity) is
+    one compiled pass (core/kernels.py) instead of twenty array operations. tan stays finite
+    at a half angle of +-90 degrees (pi/2 is not exact in floating point), so there is no
+    singular case. The division flips the sign wherever an odd number of the cosines is
+    negative (an angle beyond +-180 degrees); those quaternions are negated back, so the
+    result equals the sine/cosine product (and scipy) to rounding, sign included.
     """
     a = np.asarray(angles, dtype=np.float64)
     if a.ndim == 1:  # one rotation: the in-place steps below need arrays, not scalars
         return quats_from_euler(a[None], order, degrees=degrees)[0]
     out = np.empty((*a.shape[:-1], 4))
-    # Blocks of the leading axis, so that the ten temporaries of a block stay in cache
-    # instead of streaming whole-clip arrays through memory: 4.8 ms instead of 7.2 for the
-    # 85,000 rotations of CMU 01_01.
-    rows = max(1, _BLOCK_ROTATIONS // max(1, math.prod(a.shape[1:-1])))
+    if a.size == 0:
+        return out
+    blocks_of = a.reshape(a.shape[0], -1, 3)
+    into = out.reshape(a.shape[0], -1, 4)
+    axes = np.array([_AXIS_INDEX[axis] for axis in order.upper()], dtype=np.int64)
+    even = order.upper() in _EVEN_ORDERS
+    # numpy's vectorised tan, then one compiled pass for the rest, block by block so that
+    # the two temporaries stay in cache: 0.34 ms instead of 0.91 for the 20,800 rotations
+    # of an iClone clip, all in numpy.
+    rows = max(1, _BLOCK_ROTATIONS // blocks_of.shape[1])
+    half = np.empty((min(rows, len(a)), *blocks_of.shape[1:]))
+    tangents = np.empty_like(half)
     for start in range(0, len(a), rows):
-        block = out[start : start + rows]
-        _quats_from_euler_block(a[start : start + rows], order, degrees, block)
-        if continuous:
-            # Each row against its predecessor, the block's first against the previous
-            # block's last (already final): flip where the running parity is odd.
-            previous = out[max(start - 1, 0) : start - 1 + len(block)]
-            current = block[1:] if start == 0 else block
-            negative = np.einsum("...i,...i->...", current, previous) < 0
-            if negative.any():
-                current[np.logical_xor.accumulate(negative, axis=0)] *= -1.0
+        n = min(rows, len(a) - start)
+        np.multiply(blocks_of[start : start + n], np.pi / 360.0 if degrees else 0.5, out=half[:n])
+        np.tan(half[:n], out=tangents[:n])
+        kernels.quats_from_tangents(half[:n], tangents[:n], axes, even, continuous, into, start)
     return out
 
 
-# Rotations converted per block by quats_from_euler: ~8,000 keep its temporaries (about
-# 0.6 MB in all) in a core's L2 cache.
+# Rotations per block: ~8,000 keep the half angles and their tangents (0.4 MB) in cache.
 _BLOCK_ROTATIONS = 8192
-
-
-def _quats_from_euler_block(a: np.ndarray, order: str, degrees: bool, out: np.ndarray) -> None:
-    shape = a.shape[:-1]
-    # Component-major (3, ...) so that every operation below runs on contiguous rows.
-    t = np.multiply(np.moveaxis(a, -1, 0), np.pi / 360.0 if degrees else 0.5, out=np.empty((3, *shape)))
-    flip = _negative_cosine_products(t)
-    np.tan(t, out=t)
-    ta, tb, tc = t
-    i, j, k = (_AXIS_INDEX[axis] for axis in order.upper())
-    plus, minus = (np.add, np.subtract) if order.upper() in _EVEN_ORDERS else (np.subtract, np.add)
-    # |q|^2 = (1 + ta^2)(1 + tb^2)(1 + tc^2); each component is divided by |q| as it is
-    # written (one broadcast division of the interleaved (..., 4) result costs more).
-    square = np.multiply(t, t)
-    square += 1.0
-    norm = square[0]
-    norm *= square[1]
-    norm *= square[2]
-    np.sqrt(norm, out=norm)
-    tatb = ta * tb
-    part = np.multiply(tb, tc, out=square[1])
-    plus(ta, part, out=part)
-    np.divide(part, norm, out=out[..., i])
-    np.multiply(ta, tc, out=part)
-    minus(tb, part, out=part)
-    np.divide(part, norm, out=out[..., j])
-    plus(tc, tatb, out=part)
-    np.divide(part, norm, out=out[..., k])
-    tatb *= tc
-    minus(1.0, tatb, out=tatb)
-    np.divide(tatb, norm, out=out[..., 3])
-    out.reshape(-1, 4)[flip] *= -1.0
-
-
-def _negative_cosine_products(half: np.ndarray) -> np.ndarray:
-    """Flat indices of the rotations whose three half-angle cosines multiply to a negative.
-
-    ``half`` is (3, ...), contiguous. Only half angles beyond +-90 degrees can have a negative
-    cosine; they are rare (a few per mille of a CMU clip), so the cosines are taken only there.
-    """
-    flat = half.reshape(3, -1)
-    reach = max(-float(flat.min()), float(flat.max())) if flat.size else 0.0
-    if reach < np.pi / 2:
-        return np.zeros(0, dtype=np.intp)
-    if reach < 1.5 * np.pi:
-        # Within +-270 degrees a half angle's cosine is negative exactly beyond +-90: the
-        # parity of those, no trigonometry. (At exactly +-90 the cosine of the rounded
-        # angle is +6e-17, so ">" matches the sign the sine/cosine product gets.)
-        beyond = np.abs(flat) > np.pi / 2
-        return np.flatnonzero(beyond[0] ^ beyond[1] ^ beyond[2])
-    wide = np.flatnonzero(np.abs(flat).max(axis=0) >= np.pi / 2)
-    return wide[np.cos(flat[:, wide]).prod(axis=0) < 0]
 
 
 def euler_from_quats(quats: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:
