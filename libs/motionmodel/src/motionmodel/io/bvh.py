@@ -36,6 +36,7 @@ from motionmodel.core.skeleton import (
     Skeleton,
 )
 from motionmodel.errors import BVHParseError
+from motionmodel.io.bvh_layout import ChannelLayout, channel_layout
 from motionmodel.io.bvh_positions import detect_position_mode, position_channels
 
 Source = str | os.PathLike[str] | IO[bytes] | IO[str] | bytes
@@ -587,8 +588,9 @@ def read_bvh(
 
     channels = tuple(header.channels)
     n_frames, n_joints = header.n_frames, len(header.names)
-    rotations, source_euler = _rotations(values, channels, n_frames, n_joints)
-    positions = position_channels(values, channels)
+    layout = channel_layout(channels)
+    rotations, source_euler = _rotations(values, layout, n_joints)
+    positions = position_channels(values, layout)
     if position_mode is None:
         position_mode = detect_position_mode(
             parents, offsets_file, site_parents, site_offsets, rotations, positions
@@ -634,9 +636,7 @@ def read_bvh(
     )
 
 
-def _rotations(
-    values: np.ndarray, channels: tuple[tuple[str, ...], ...], n_frames: int, n_joints: int
-) -> tuple[np.ndarray, np.ndarray]:
+def _rotations(values: np.ndarray, layout: ChannelLayout, n_joints: int) -> tuple[np.ndarray, np.ndarray]:
     """Every joint's rotation channels as quaternions (T, J, 4), continuous in time, and the
     raw angles (T, J, 3).
 
@@ -644,68 +644,25 @@ def _rotations(
     runs once over all joints, and the raw angles are a view of ``values``: no copies, no
     identity fill that would be overwritten.
     """
-    by_order: dict[str, tuple[list[int], list[int]]] = {}
-    partial: list[tuple[int, str, list[int]]] = []
-    layouts: dict[tuple[str, ...], tuple[list[int], str]] = {}  # a file has one or two layouts
-    col = 0
-    for j, chans in enumerate(channels):
-        if chans not in layouts:
-            layouts[chans] = (
-                [i for i, c in enumerate(chans) if c in ROTATION_CHANNELS],
-                "".join(c[0] for c in chans if c in ROTATION_CHANNELS),
-            )
-        rel, order = layouts[chans]
-        rot_idx = [col + i for i in rel]
-        col += len(chans)
-        if not rot_idx:
-            continue
-        if len(order) < 3:
-            partial.append((j, order, rot_idx))
-            continue
-        joints, cols = by_order.setdefault(order, ([], []))
-        joints.append(j)
-        cols.extend(rot_idx)
-    if len(by_order) == 1 and not partial:
-        ((order, (joints, cols)),) = by_order.items()
-        if len(joints) == n_joints:
-            angles = _angle_block(values, cols, n_joints)
-            return quats_from_euler(angles, order, continuous=True), angles
+    n_frames = len(values)
+    if len(layout.euler) == 1 and not layout.partial and len(layout.euler[0].joints) == n_joints:
+        group = layout.euler[0]
+        angles = group.angles(values)
+        return quats_from_euler(angles, group.order, continuous=True), angles
     rotations = np.empty((n_frames, n_joints, 4))
     rotations[:] = (0.0, 0.0, 0.0, 1.0)
     source_euler = np.zeros((n_frames, n_joints, 3))
-    for j, order, rot_idx in partial:
+    for j, axes, columns in layout.partial:
         # Fewer than three rotation channels (hand-made files): compose the axes given.
-        for axis, i in zip(order, rot_idx, strict=True):
+        for axis, i in zip(axes, columns, strict=True):
             rotations[:, j] = quat_multiply(
                 rotations[:, j], quats_about_axis(axis, values[:, i], degrees=True)
             )
-    for order, (joints, cols) in by_order.items():
-        angles = _angle_block(values, cols, len(joints))
-        source_euler[:, joints] = angles
-        rotations[:, joints] = quats_from_euler(angles, order)
+    for group in layout.euler:
+        angles = group.angles(values)
+        source_euler[:, group.joints] = angles
+        rotations[:, group.joints] = quats_from_euler(angles, group.order)
     return make_continuous(rotations, inplace=True), source_euler
-
-
-def _angle_block(values: np.ndarray, cols: list[int], n: int) -> np.ndarray:
-    """values[:, cols] as (T, n, 3): a strided view when the joints' triples are evenly spaced.
-
-    They are in every common layout (3 rotation channels per joint, or 6 with positions
-    first), and a view saves copying the whole clip once more.
-    """
-    starts = np.asarray(cols[0::3])
-    step = int(starts[1] - starts[0]) if n > 1 else 3
-    regular = step >= 3 and np.array_equal(
-        np.asarray(cols), (starts[0] + step * np.arange(n)[:, None] + np.arange(3)).ravel()
-    )
-    if not regular:
-        return values[:, cols].reshape(len(values), n, 3)
-    item = values.strides[1]
-    return np.lib.stride_tricks.as_strided(
-        values[:, starts[0] :],
-        shape=(len(values), n, 3),
-        strides=(values.strides[0], step * item, item),
-        writeable=False,
-    )
 
 
 # --------------------------------------------------------------------------- writing

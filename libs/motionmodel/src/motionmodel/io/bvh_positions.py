@@ -16,13 +16,13 @@ import numpy as np
 
 from motionmodel.core.kinematics import point_heights
 from motionmodel.core.skeleton import PositionMode
+from motionmodel.io.bvh_layout import ChannelLayout
 
 MODES: tuple[PositionMode, PositionMode] = ("replace", "add")
 # Frames sampled, evenly over the clip, to detect the convention: the readings differ by a
 # whole bone (about a metre for the iClone roots), so a few frames decide it, and the probe's
 # FK costs in proportion.
 _PROBE_FRAMES = 8
-_AXES = ("Xposition", "Yposition", "Zposition")
 
 
 @dataclass(frozen=True)
@@ -53,28 +53,15 @@ class PositionChannels:
         return v if self.given is None else np.where(self.given, v, base)
 
 
-def position_channels(values: np.ndarray, channels: tuple[tuple[str, ...], ...]) -> PositionChannels:
+def position_channels(values: np.ndarray, layout: ChannelLayout) -> PositionChannels:
     """Gather every position channel of ``values`` (T, C) in one copy."""
-    layouts: dict[tuple[str, ...], list[int] | None] = {}
-    joints: list[int] = []
-    columns: list[list[int]] = []
-    col = 0
-    for j, chans in enumerate(channels):
-        if chans not in layouts:
-            where = [chans.index(axis) if axis in chans else -1 for axis in _AXES]
-            layouts[chans] = where if max(where) >= 0 else None
-        layout = layouts[chans]
-        if layout is not None:
-            joints.append(j)
-            columns.append([col + i if i >= 0 else -1 for i in layout])
-        col += len(chans)
-    index = np.asarray(columns, dtype=np.intp).reshape(-1, 3)
+    index = layout.position_columns
     given = index >= 0
     gathered = values[:, np.where(given, index, 0)]
     if given.all():
-        return PositionChannels(np.asarray(joints, dtype=np.intp), gathered, None)
+        return PositionChannels(layout.position_joints, gathered, None)
     gathered[:, ~given] = 0.0
-    return PositionChannels(np.asarray(joints, dtype=np.intp), gathered, given)
+    return PositionChannels(layout.position_joints, gathered, given)
 
 
 def _restates_offsets(offsets: np.ndarray, positions: PositionChannels) -> bool:
