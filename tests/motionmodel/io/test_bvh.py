@@ -447,3 +447,15 @@ def test_the_few_frame_matrix_fk_agrees_with_the_quaternion_fk(mocap_dir: Path, 
         motion.rotations,
     )
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-9)
+
+
+def test_the_probe_samples_the_frames_numpy_would() -> None:
+    """The position-convention probe picks its frames in plain Python; they are numpy's."""
+    from motionmodel.io.bvh_positions import _PROBE_FRAMES, _probe_frames, _quantile
+
+    for n in range(1, 3000):
+        expected = np.unique(np.linspace(0, n - 1, num=min(n, _PROBE_FRAMES)).astype(int)).tolist()
+        assert _probe_frames(n) == expected, n
+    values = np.random.default_rng(7).normal(size=8).tolist()
+    for q in (0.1, 0.5, 0.9):
+        assert _quantile(values, q) == np.quantile(values, q)

@@ -78,18 +78,25 @@ def _restates_offsets(offsets: np.ndarray, positions: PositionChannels) -> bool:
     return bool(np.any(deviation.max(axis=(0, 2)) <= tolerance))
 
 
-def _quantile(x: np.ndarray, q: float) -> np.ndarray:
-    """``np.quantile(x, q, axis=1)`` (linear method, same arithmetic) for a few short rows.
+def _probe_frames(n_frames: int) -> list[int]:
+    """Up to ``_PROBE_FRAMES`` frames spread evenly over the clip, first and last included:
+    the frames of ``np.unique(np.linspace(0, n - 1, k).astype(int))`` (tested for every clip
+    length to 3,000), in plain Python, where those two numpy calls cost tens of microseconds."""
+    num = min(n_frames, _PROBE_FRAMES)
+    if num <= 1:
+        return [0]
+    step = (n_frames - 1) / (num - 1)
+    return sorted({int(i * step) for i in range(num - 1)} | {n_frames - 1})
 
-    numpy's own costs tens of microseconds of argument handling a call; here it runs on
-    two rows of eight numbers.
-    """
-    s = np.sort(x, axis=1)
-    pos = q * (s.shape[1] - 1)
+
+def _quantile(values: list[float], q: float) -> float:
+    """``np.quantile(values, q)`` (linear method, the same arithmetic) of a few numbers."""
+    s = sorted(values)
+    pos = q * (len(s) - 1)
     lo = int(pos)
-    hi = min(lo + 1, s.shape[1] - 1)
+    hi = min(lo + 1, len(s) - 1)
     g = pos - lo
-    a, b = s[:, lo], s[:, hi]
+    a, b = s[lo], s[hi]
     return b - (b - a) * (1 - g) if g >= 0.5 else a + (b - a) * g
 
 
@@ -124,9 +131,7 @@ def detect_position_mode(
         return "replace"
     if _restates_offsets(offsets, positions):
         return "replace"
-    frames = np.unique(
-        np.linspace(0, rotations.shape[0] - 1, num=min(rotations.shape[0], _PROBE_FRAMES)).astype(int)
-    )
+    frames = _probe_frames(rotations.shape[0])
     n = len(frames)
     sampled = positions.values[frames]
     local = {mode: np.repeat(offsets[None], n, axis=0) for mode in MODES}
@@ -136,8 +141,11 @@ def detect_position_mode(
         # Only the root's reading differs, and the root has no parent: "add" moves every
         # point by the same vector, so one FK serves both readings.
         y = point_heights(parents, site_parents, site_offsets, local["replace"], rotations[frames])
-        shift = local["add"][0, 0, 1] - local["replace"][0, 0, 1]
-        heights = np.stack([y, y + shift])
+        shift = float(local["add"][0, 0, 1] - local["replace"][0, 0, 1])
+        low, high = y.min(axis=1).tolist(), y.max(axis=1).tolist()
+        lows = {"replace": low, "add": [v + shift for v in low]}
+        span = [h - v for h, v in zip(high, low, strict=True)]
+        spans = {"replace": span, "add": span}
     else:
         # Both readings in one batch of frames: [replace frames..., add frames...].
         both = point_heights(
@@ -147,8 +155,12 @@ def detect_position_mode(
             np.concatenate([local["replace"], local["add"]]),
             np.concatenate([rotations[frames]] * 2),
         )
-        heights = both.reshape(2, n, -1)
-    height = np.maximum(_quantile(np.ptp(heights, axis=2), 0.5), 1e-9)
-    lowest = _quantile(heights.min(axis=2), 0.1) / height
-    scores = dict(zip(MODES, 3.0 * np.maximum(-lowest, 0.0) + np.maximum(lowest, 0.0), strict=True))
+        low, high = both.min(axis=1).tolist(), both.max(axis=1).tolist()
+        lows = {"replace": low[:n], "add": low[n:]}
+        spans = {"replace": [h - v for h, v in zip(high[:n], low[:n], strict=True)]}
+        spans["add"] = [h - v for h, v in zip(high[n:], low[n:], strict=True)]
+    scores = {}
+    for mode in MODES:
+        lowest = _quantile(lows[mode], 0.1) / max(_quantile(spans[mode], 0.5), 1e-9)
+        scores[mode] = 3.0 * max(-lowest, 0.0) + max(lowest, 0.0)
     return "add" if scores["add"] < 0.5 * scores["replace"] and scores["replace"] > 0.1 else "replace"
