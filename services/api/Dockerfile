@@ -9,7 +9,7 @@ COPY libs libs
 COPY services services
 COPY migrations migrations
 RUN uv sync --frozen --no-dev --package motionapi
-# The FK kernel (numba) compiles into a cache the unprivileged user can read and extend.
+# The numba kernels compile into a cache the unprivileged user can read and extend.
 ENV NUMBA_CACHE_DIR=/var/cache/numba
 RUN python -c "from motionmodel.core.kernels import warm_up; warm_up()" && chmod -R a+rwX /var/cache/numba
 ENV MOTIONMODEL_HOST=0.0.0.0 MOTIONMODEL_PORT=8000 MOTIONMODEL_ALEMBIC_INI=/app/alembic.ini

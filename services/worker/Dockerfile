@@ -7,7 +7,7 @@ COPY pyproject.toml uv.lock ./
 COPY libs libs
 COPY services services
 RUN uv sync --frozen --no-dev --package motionworker
-# The FK kernel (numba) compiles into a cache the unprivileged user can read and extend.
+# The numba kernels compile into a cache the unprivileged user can read and extend.
 ENV NUMBA_CACHE_DIR=/var/cache/numba
 RUN python -c "from motionmodel.core.kernels import warm_up; warm_up()" && chmod -R a+rwX /var/cache/numba
 USER nobody

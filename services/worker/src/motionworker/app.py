@@ -85,7 +85,7 @@ app = worker.celery
 def _fresh_connections_after_fork(**_: Any) -> None:
     # A forked pool process must not share the parent's database connections.
     worker.engine.dispose(close=False)
-    kernels.warm_up()  # compile (or load) the FK kernel before the first job, not during it
+    kernels.warm_up()  # compile (or load) the numba kernels before the first job, not during it
 
 
 _reaper = PeriodicReaper(worker.reap, worker.settings.reap_interval_s)

@@ -12,7 +12,6 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from motionmodel.core import kernels
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import quat_rotate
 from motionmodel.core.skeleton import Skeleton
@@ -42,6 +41,8 @@ def _transforms(
         translations = np.stack(per_frame) if per_frame else np.zeros((0, n_frames, 3))
     positions = np.empty((n_frames, n_joints, 3))
     world = np.empty((n_frames if orientations else 1, n_joints, 4))
+    from motionmodel.core import kernels  # numba's import costs a second: only callers pay it
+
     kernels.forward_kinematics(
         np.asarray(parents, dtype=np.int64),
         np.ascontiguousarray(rest, dtype=np.float64),
@@ -150,6 +151,8 @@ def point_heights(
     all_rotations[:, :n_joints] = rotations
     all_rotations[:, n_joints:] = (0.0, 0.0, 0.0, 1.0)
     positions = np.empty((n_frames, n_points, 3))
+    from motionmodel.core import kernels
+
     kernels.forward_kinematics(
         np.concatenate([np.asarray(parents), np.asarray(site_parents)]).astype(np.int64),
         rest,

@@ -11,8 +11,6 @@ import warnings
 
 import numpy as np
 
-from motionmodel.core import kernels
-
 _AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
 
 
@@ -93,6 +91,8 @@ def quats_from_euler(
     out = np.empty((*a.shape[:-1], 4))
     if a.size == 0:
         return out
+    from motionmodel.core import kernels  # numba's import costs a second: only callers pay it
+
     blocks_of = a.reshape(a.shape[0], -1, 3)
     into = out.reshape(a.shape[0], -1, 4)
     axes = np.array([_AXIS_INDEX[axis] for axis in order.upper()], dtype=np.int64)
