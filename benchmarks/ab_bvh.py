@@ -1,0 +1,89 @@
+"""BVH load time of the working tree against an earlier commit, in one process.
+
+The machines here change speed by 2x within minutes, so two benchmark runs of two versions
+do not compare; this times both versions' ``read_bvh`` alternately (order swapped every
+round) beside the floor, and reports each one's median ratio to the floor and the median of
+the per-round ratios new / old.
+
+    python benchmarks/ab_bvh.py REV [--rounds N]
+
+REV's ``libs/motionmodel`` is extracted into a temporary directory as the package
+``motionmodel_rev`` (its absolute imports renamed), so both versions import side by side.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import re
+import statistics
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+from io import BytesIO
+from pathlib import Path
+
+from bench_bvh import DATA, FILES, floor_load
+
+import motionmodel.io.bvh as current
+
+ROOT = Path(__file__).resolve().parents[1]
+_IMPORT = re.compile(rb"(from |import |\")motionmodel(\.|\b)")
+
+
+def extract(rev: str, into: Path) -> None:
+    """REV's motionmodel package as ``into/motionmodel_rev``."""
+    archive = subprocess.run(
+        ["git", "archive", rev, "libs/motionmodel/src/motionmodel"], cwd=ROOT, check=True, capture_output=True
+    ).stdout
+    prefix = "libs/motionmodel/src/motionmodel"
+    with tarfile.open(fileobj=BytesIO(archive)) as tar:
+        for member in tar.getmembers():
+            if not member.isfile():
+                continue
+            target = into / "motionmodel_rev" / member.name[len(prefix) + 1 :]
+            target.parent.mkdir(parents=True, exist_ok=True)
+            data = tar.extractfile(member).read()  # type: ignore[union-attr]
+            if target.suffix == ".py":
+                # Module paths in import statements and in the lazy export table ("...").
+                data = _IMPORT.sub(rb"\1motionmodel_rev\2", data)
+            target.write_bytes(data)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
+    parser.add_argument("rev")
+    parser.add_argument("--rounds", type=int, default=101)
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        extract(args.rev, Path(tmp))
+        sys.path.insert(0, tmp)
+        old = importlib.import_module("motionmodel_rev.io.bvh")
+        print(f"old: {args.rev} ({old.__file__}), new: working tree; {args.rounds} rounds")
+        for label, rel in FILES.items():
+            path = DATA / rel
+            rounds = max(11, args.rounds // 3) if label.startswith("CMU") else args.rounds
+            floor: list[float] = []
+            times: dict[str, list[float]] = {"old": [], "new": []}
+            for i in range(rounds):
+                order = (("old", old), ("new", current)) if i % 2 else (("new", current), ("old", old))
+                start = time.perf_counter()
+                floor_load(path)
+                floor.append(time.perf_counter() - start)
+                for name, module in order:
+                    start = time.perf_counter()
+                    module.read_bvh(path)
+                    times[name].append(time.perf_counter() - start)
+            f = statistics.median(floor)
+            per_round = statistics.median(n / o for n, o in zip(times["new"], times["old"], strict=True))
+            print(
+                f"{label:28s} floor {f * 1e3:6.2f} ms   old {statistics.median(times['old']) / f:.2f}x"
+                f"   new {statistics.median(times['new']) / f:.2f}x   new/old {per_round:.3f}"
+            )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
