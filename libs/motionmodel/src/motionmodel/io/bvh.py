@@ -690,10 +690,14 @@ def _continuous_euler(quats: np.ndarray, order: str) -> np.ndarray:
     return np.where(branch[:, None], alt, e)
 
 
-def _prefer_source_angles(euler: np.ndarray, source: np.ndarray, quats: np.ndarray, order: str) -> np.ndarray:
-    """The source file's angles on every frame where they still give the motion's rotation."""
+def _prefer_source_angles(source: np.ndarray, quats: np.ndarray, order: str) -> np.ndarray:
+    """The source file's angles on every frame where they still give the motion's rotation,
+    a continuous branch elsewhere. An unchanged clip keeps its source angles on every frame,
+    and then no branch is computed at all."""
     same = np.abs(np.sum(quats_from_euler(source, order) * quats, axis=-1)) > 1.0 - 1e-12
-    out = euler.copy()
+    if same.all():
+        return np.array(source)
+    out = _continuous_euler(quats, order)
     out[same] = source[same]
     return out
 
@@ -721,9 +725,10 @@ def _channel_values(
             order = "".join(c[0] for c in rot)
             if len(order) < 3:
                 order = order + "".join(a for a in "XYZ" if a not in order)
-            euler = _continuous_euler(motion.rotations[:, j], order)
             if motion.source_euler is not None and chans == sk.channels[j] and len(rot) == 3:
-                euler = _prefer_source_angles(euler, motion.source_euler[:, j], motion.rotations[:, j], order)
+                euler = _prefer_source_angles(motion.source_euler[:, j], motion.rotations[:, j], order)
+            else:
+                euler = _continuous_euler(motion.rotations[:, j], order)
         for c in chans:
             axis = "XYZ".index(c[0])
             if c in POSITION_CHANNELS:
