@@ -55,6 +55,23 @@ def _transforms(
     return positions, world if orientations else None
 
 
+def chain_transforms(
+    parents: np.ndarray, rest: np.ndarray, moving: dict[int, np.ndarray], rotations: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """World positions (T, J, 3) and rotations (T, J, 4) of any small hierarchy.
+
+    Parameters
+    ----------
+    parents : array (J,), int, -1 for the root, every parent before its child
+    rest : array (J, 3), each joint's translation in its parent when it does not move
+    moving : joint -> (T, 3) translation per frame, for the joints that move (the root)
+    rotations : array (T, J, 4), local unit quaternions (x, y, z, w)
+    """
+    pos, quats = _transforms(parents, rest, moving, rotations, orientations=True)
+    assert quats is not None
+    return pos, quats
+
+
 def global_transforms(
     skeleton: Skeleton, local_translations: np.ndarray, rotations: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:

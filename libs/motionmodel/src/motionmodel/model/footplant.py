@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from motionmodel.analysis.contacts import SIDES, ContactThresholds, lower_envelope, point_floors, point_speeds
+from motionmodel.core.kinematics import chain_transforms
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import matrices_from_quats, quat_multiply
 from motionmodel.core.skeleton import Skeleton
@@ -208,15 +209,6 @@ def _dilate(mask: np.ndarray, k: int) -> np.ndarray:
     return counts[np.minimum(idx + k + 1, n)] > counts[np.maximum(idx - k, 0)]
 
 
-def _as_run(slots: list[int]) -> slice | np.ndarray:
-    """``slots`` as a slice when they are one slot or consecutive ones, else as an index array."""
-    if all(k == slots[0] for k in slots):
-        return slice(slots[0], slots[0] + 1)
-    if slots == list(range(slots[0], slots[0] + len(slots))):
-        return slice(slots[0], slots[-1] + 1)
-    return np.array(slots)
-
-
 @dataclass(frozen=True, eq=False)
 class LegRig:
     """What the clean-up needs of a skeleton, worked out once per model rather than per call.
@@ -226,8 +218,8 @@ class LegRig:
     skeleton : the skeleton the rig was built for
     joints : array (C,), int, the joints from the root down to each toe (the heel when a foot
         has no toe), parents before children: the only joints the clean-up needs positions of
-    levels : per depth below the root, (slots, parent slots) into ``joints`` (the root is
-        slot 0, the joints ordered by depth)
+    parent_slots : array (C,), int, each chain joint's parent's slot in ``joints`` (-1 for the
+        root, slot 0; the joints ordered by depth, so every parent comes first)
     offsets : array (C, 3), metres, the chain joints' skeleton offsets
     legs : array (2, 3), int, (hip, knee, ankle) joints of the left and right legs
     leg_slots : array (2, 4), int, slots of (hip's parent, hip, knee, ankle) per leg
@@ -239,7 +231,7 @@ class LegRig:
 
     skeleton: Skeleton
     joints: np.ndarray
-    levels: tuple[tuple[slice, slice | np.ndarray], ...]
+    parent_slots: np.ndarray
     offsets: np.ndarray
     legs: np.ndarray
     leg_slots: np.ndarray
@@ -263,17 +255,10 @@ class LegRig:
             while j >= 0 and int(j) not in needed:
                 needed.add(int(j))
                 j = skeleton.parents[j]
-        # By depth, so that every level is a run of slots and its parents (a run, or one
-        # joint) too: FK then works on views instead of gathered copies.
         depth = skeleton.depths()
         joints = np.array(sorted(needed, key=lambda j: (depth[j], j)), dtype=np.int64)
         slot = {int(j): k for k, j in enumerate(joints)}
-        levels = []
-        for d in range(1, int(depth[joints].max()) + 1):
-            at = np.flatnonzero(depth[joints] == d)
-            levels.append(
-                (slice(at[0], at[-1] + 1), _as_run([slot[int(skeleton.parents[joints[k]])] for k in at]))
-            )
+        parent_slots = np.array([slot.get(int(skeleton.parents[j]), -1) for j in joints], dtype=np.int64)
         leg_slots = np.array(
             [[slot[int(skeleton.parents[h])], slot[int(h)], slot[int(k)], slot[int(a)]] for h, k, a in chains]
         )
@@ -282,7 +267,7 @@ class LegRig:
         return cls(
             skeleton=skeleton,
             joints=joints,
-            levels=tuple(levels),
+            parent_slots=parent_slots,
             offsets=skeleton.offsets[joints],
             legs=chains,
             leg_slots=leg_slots,
@@ -294,27 +279,18 @@ class LegRig:
     def forward_kinematics(self, motion: Motion) -> tuple[np.ndarray, np.ndarray]:
         """World positions (T, C, 3), metres, and rotation matrices (T, C, 3, 3) of the chain joints.
 
-        Matrices rather than quaternions: one batched matmul per depth is a few numpy calls,
-        where a quaternion product is sixteen.
+        The chain is a hierarchy of its own (root first, parents before children), walked by
+        the compiled FK; the leg solve wants matrices, converted once at the end.
         """
-        n = motion.n_frames
-        translations = np.empty((n, len(self.joints), 3, 1))
-        translations[..., 0] = self.offsets
-        translations[:, 0, :, 0] = motion.root_pos
-        for k, j in enumerate(self.joints):
+        moving = {0: motion.root_pos}
+        for k, j in enumerate(self.joints[1:], start=1):
             moved = motion.joint_translations.get(int(j))
             if moved is not None:
-                translations[:, k, :, 0] = moved
-        local = matrices_from_quats(motion.rotations[:, self.joints])
-        frames = np.empty_like(local)
-        positions = np.empty((n, len(self.joints), 3, 1))
-        frames[:, 0] = local[:, 0]
-        positions[:, 0] = translations[:, 0]
-        for at, parents in self.levels:
-            above = frames[:, parents]
-            np.matmul(above, local[:, at], out=frames[:, at])
-            np.add(positions[:, parents], above @ translations[:, at], out=positions[:, at])
-        return positions[..., 0], frames
+                moving[k] = moved
+        positions, world = chain_transforms(
+            self.parent_slots, self.offsets, moving, motion.rotations[:, self.joints]
+        )
+        return positions, matrices_from_quats(world)
 
 
 def foot_heights(
