@@ -607,12 +607,15 @@ def read_bvh(
         effective[positions.joints[constant & below_root]] = local[0, constant & below_root]
         for i in np.flatnonzero(~constant & below_root):
             moving[int(positions.joints[i])] = local[:, i] * scale
+    # The end sites' offsets are rows of one array, read-only like the skeleton's own arrays.
+    site_metres = site_offsets * scale
+    site_metres.setflags(write=False)
     skeleton = Skeleton(
         names=tuple(header.names),
         parents=parents,
         offsets=effective * scale,
         channels=channels,
-        end_sites=tuple(map(EndSite, site_parents, site_offsets * scale)),
+        end_sites=tuple(map(EndSite, site_parents, site_metres)),
         pelvis=_find_pelvis(parents),
         unit=unit,
         metres_per_unit=scale,
