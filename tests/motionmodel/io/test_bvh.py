@@ -459,3 +459,16 @@ def test_the_probe_samples_the_frames_numpy_would() -> None:
     values = np.random.default_rng(7).normal(size=8).tolist()
     for q in (0.1, 0.5, 0.9):
         assert _quantile(values, q) == np.quantile(values, q)
+
+
+def test_chain_transforms_refuses_a_parent_after_its_child() -> None:
+    """The compiled walk reads each parent's world rotation; a parent after its child would
+    be read before it is computed, so the order is checked."""
+    from motionmodel.core.kinematics import chain_transforms
+
+    rest, rotations = np.zeros((3, 3)), np.tile([0.0, 0.0, 0.0, 1.0], (2, 3, 1))
+    pos, quats = chain_transforms(np.array([-1, 0, 1]), rest, {0: np.zeros((2, 3))}, rotations)
+    assert pos.shape == (2, 3, 3) and quats.shape == (2, 3, 4)
+    for parents in ([-1, 2, 0], [0, -1, 1], [-1, -1, 0]):
+        with pytest.raises(mm.MotionShapeError):
+            chain_transforms(np.array(parents), rest, {0: np.zeros((2, 3))}, rotations)

@@ -15,6 +15,7 @@ import numpy as np
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import quat_rotate
 from motionmodel.core.skeleton import Skeleton
+from motionmodel.errors import MotionShapeError
 
 
 def _transforms(
@@ -66,8 +67,19 @@ def chain_transforms(
     rest : array (J, 3), each joint's translation in its parent when it does not move
     moving : joint -> (T, 3) translation per frame, for the joints that move (the root)
     rotations : array (T, J, 4), local unit quaternions (x, y, z, w)
+
+    Raises
+    ------
+    MotionShapeError
+        when a parent comes after its child (the compiled walk would read a world rotation
+        it has not computed yet)
     """
-    pos, quats = _transforms(parents, rest, moving, rotations, orientations=True)
+    order = np.asarray(parents, dtype=np.int64)
+    if len(order) and (
+        order[0] != -1 or np.any(order[1:] >= np.arange(1, len(order))) or np.any(order[1:] < 0)
+    ):
+        raise MotionShapeError("chain_transforms needs the root first and every parent before its child")
+    pos, quats = _transforms(order, rest, moving, rotations, orientations=True)
     assert quats is not None
     return pos, quats
 
