@@ -22,8 +22,11 @@ import sys
 import tarfile
 import tempfile
 import time
+from collections.abc import Callable, Mapping
+from functools import partial
 from io import BytesIO
 from pathlib import Path
+from typing import Any
 
 from bench_bvh import DATA, FILES, floor_load
 
@@ -52,6 +55,20 @@ def extract(rev: str, into: Path) -> None:
             target.write_bytes(data)
 
 
+def alternate(calls: Mapping[str, Callable[[], Any]], rounds: int) -> tuple[dict[str, list[float]], float]:
+    """Seconds of each call per round, timed one after another with the order reversed every
+    round, and the median per-round ratio of "new" to "old"."""
+    times: dict[str, list[float]] = {name: [] for name in calls}
+    names = list(calls)
+    for i in range(rounds):
+        for name in names if i % 2 else names[::-1]:
+            start = time.perf_counter()
+            calls[name]()
+            times[name].append(time.perf_counter() - start)
+    ratio = statistics.median(n / o for n, o in zip(times["new"], times["old"], strict=True))
+    return times, ratio
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("rev")
@@ -65,19 +82,13 @@ def main() -> int:
         for label, rel in FILES.items():
             path = DATA / rel
             rounds = max(11, args.rounds // 3) if label.startswith("CMU") else args.rounds
-            floor: list[float] = []
-            times: dict[str, list[float]] = {"old": [], "new": []}
-            for i in range(rounds):
-                order = (("old", old), ("new", current)) if i % 2 else (("new", current), ("old", old))
-                start = time.perf_counter()
-                floor_load(path)
-                floor.append(time.perf_counter() - start)
-                for name, module in order:
-                    start = time.perf_counter()
-                    module.read_bvh(path)
-                    times[name].append(time.perf_counter() - start)
-            f = statistics.median(floor)
-            per_round = statistics.median(n / o for n, o in zip(times["new"], times["old"], strict=True))
+            calls = {
+                "floor": partial(floor_load, path),
+                "old": partial(old.read_bvh, path),
+                "new": partial(current.read_bvh, path),
+            }
+            times, per_round = alternate(calls, rounds)
+            f = statistics.median(times["floor"])
             print(
                 f"{label:28s} floor {f * 1e3:6.2f} ms   old {statistics.median(times['old']) / f:.2f}x"
                 f"   new {statistics.median(times['new']) / f:.2f}x   new/old {per_round:.3f}"

@@ -15,12 +15,12 @@ import importlib
 import statistics
 import sys
 import tempfile
-import time
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from ab_bvh import extract
+from ab_bvh import alternate, extract
 from bench_bvh import DATA
 
 CLIPS = "mocap/walk/bandai2"
@@ -51,17 +51,10 @@ def main() -> int:
         print(f"old: {args.rev}, new: working tree; {args.rounds} rounds")
         for cycles in (1, 4):
             calls = {
-                name: (synthesis.synthesize_chain, model, [synthesis.Piece(*samples[name])] * cycles)
+                name: partial(synthesis.synthesize_chain, model, [synthesis.Piece(*samples[name])] * cycles)
                 for name, (synthesis, model) in versions.items()
             }
-            times: dict[str, list[float]] = {"old": [], "new": []}
-            for i in range(args.rounds):
-                for name in ("old", "new") if i % 2 else ("new", "old"):
-                    fn, model, pieces = calls[name]
-                    start = time.perf_counter()
-                    fn(model, pieces)
-                    times[name].append(time.perf_counter() - start)
-            ratio = statistics.median(n / o for n, o in zip(times["new"], times["old"], strict=True))
+            times, ratio = alternate(calls, args.rounds)
             print(
                 f"{cycles} cycle(s): old {statistics.median(times['old']) * 1e3:.3f} ms"
                 f"   new {statistics.median(times['new']) * 1e3:.3f} ms   new/old {ratio:.3f}"

@@ -27,13 +27,14 @@ def _transforms(
     orientations: bool,
 ) -> tuple[np.ndarray, np.ndarray | None]:
     """FK from ``rest`` (J, 3) translations, overridden per frame for the ``moving`` joints:
-    a dict joint -> (T, 3), or every joint's (T, J, 3) translations at once.
+    a dict joint -> (T, 3), or the first M joints' (T, M, 3) translations at once.
 
     Returns positions (T, J, 3) and, with ``orientations``, world rotations (T, J, 4).
     """
     n_frames, n_joints = rotations.shape[:2]
     if isinstance(moving, np.ndarray):
-        rows = np.arange(n_joints, dtype=np.int64)
+        rows = np.full(n_joints, -1, dtype=np.int64)
+        rows[: moving.shape[1]] = np.arange(moving.shape[1])
         translations = np.ascontiguousarray(np.moveaxis(moving, 1, 0), dtype=np.float64)
     else:
         rows = np.full(n_joints, -1, dtype=np.int64)
@@ -174,21 +175,9 @@ def point_heights(
     n_points = n_joints + len(site_parents)
     rest = np.zeros((n_points, 3))
     rest[n_joints:] = site_offsets
-    rows = np.full(n_points, -1, dtype=np.int64)
-    rows[:n_joints] = np.arange(n_joints)
     all_rotations = np.empty((n_frames, n_points, 4))
     all_rotations[:, :n_joints] = rotations
     all_rotations[:, n_joints:] = (0.0, 0.0, 0.0, 1.0)
-    positions = np.empty((n_frames, n_points, 3))
-    from motionmodel.core import kernels
-
-    kernels.forward_kinematics(
-        np.concatenate([np.asarray(parents), np.asarray(site_parents)]).astype(np.int64),
-        rest,
-        rows,
-        np.ascontiguousarray(np.moveaxis(local_translations, 1, 0), dtype=np.float64),
-        all_rotations,
-        positions,
-        np.empty((1, n_points, 4)),
-    )
+    all_parents = np.concatenate([np.asarray(parents), np.asarray(site_parents)])
+    positions, _ = _transforms(all_parents, rest, local_translations, all_rotations, orientations=False)
     return positions[..., 1]
