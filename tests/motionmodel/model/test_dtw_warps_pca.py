@@ -11,9 +11,11 @@ from motionmodel.errors import ModelError, MotionShapeError
 from motionmodel.model.dtw import accumulated_cost, cost_matrix, dtw_path, segmented_dtw
 from motionmodel.model.pca import PCA
 from motionmodel.model.warps import (
+    SLOPE_RANGE,
     is_strictly_increasing,
     log_increments_from_warp,
     reference_times,
+    smooth_warp,
     warp_from_log_increments,
     warp_from_paths,
 )
@@ -65,13 +67,14 @@ def test_dtw_path_is_monotone_and_its_cost_is_the_optimum() -> None:
 def test_dtw_recovers_a_known_time_stretch() -> None:
     t_ref = np.linspace(0, 1, 30)
     ref = np.stack([np.sin(2 * np.pi * t_ref), np.cos(2 * np.pi * t_ref)], axis=1)
-    t_clip = np.linspace(0, 1, 45) ** 1.5  # a slow start, a fast finish
+    u = np.linspace(0, 1, 45)
+    t_clip = u + 0.08 * np.sin(2 * np.pi * u)  # a fast first half, a slow second half
     clip = np.stack([np.sin(2 * np.pi * t_clip), np.cos(2 * np.pi * t_clip)], axis=1)
     paths, _ = segmented_dtw(ref, [0, 29], clip, [0, 44])
     warp = warp_from_paths(paths, [0, 29], [0, 44])
     expected = np.interp(t_ref, t_clip, np.arange(45))
     assert is_strictly_increasing(warp)
-    assert np.abs(warp - expected).max() < 1.5
+    assert np.abs(warp - expected).max() < 1.0
 
 
 def test_segmented_dtw_lands_keyframes_on_keyframes() -> None:
@@ -81,7 +84,27 @@ def test_segmented_dtw_lands_keyframes_on_keyframes() -> None:
     paths, _ = segmented_dtw(ref, ref_keys, clip, clip_keys)
     warp = warp_from_paths(paths, ref_keys, clip_keys)
     assert is_strictly_increasing(warp)
-    np.testing.assert_allclose(warp[ref_keys], clip_keys)
+    # The ends exactly; inner keyframes within half a frame (they are detected to a frame, and
+    # pinning them exactly would kink the warp there).
+    assert warp[0] == clip_keys[0] and warp[-1] == pytest.approx(clip_keys[-1])
+    np.testing.assert_allclose(warp[ref_keys[1:-1]], clip_keys[1:-1], atol=0.5)
+
+
+def test_a_dtw_staircase_becomes_a_smooth_warp() -> None:
+    # The path a DTW of a 2x slower clip gives: each reference frame pairs with two clip
+    # frames, then a flat run and a jump; a piecewise fit keeps the kinks, ours does not.
+    ref = np.repeat(np.arange(40), 2)
+    path = np.stack([ref, np.arange(80)], axis=1)
+    path = np.concatenate([path[:30], [[14, 30], [15, 30], [16, 30]], path[33:]])
+    path = path[np.lexsort((path[:, 1], path[:, 0]))]
+    warp = smooth_warp(
+        np.array([path[path[:, 0] == r, 1].mean() for r in range(40)]), [0, 20, 39], [0, 40, 79]
+    )
+    slopes = np.diff(warp)
+    assert is_strictly_increasing(warp)
+    assert np.abs(np.diff(slopes)).max() < 0.25  # the raw path's slope jumps by 2
+    rate = 79 / 39
+    assert slopes.min() >= SLOPE_RANGE[0] * rate - 1e-9 and slopes.max() <= SLOPE_RANGE[1] * rate + 1e-9
 
 
 def test_segmented_dtw_rejects_mismatched_keyframes() -> None:

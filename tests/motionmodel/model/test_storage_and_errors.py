@@ -12,7 +12,7 @@ import pytest
 from motionmodel.core.motion import Motion
 from motionmodel.errors import ModelError
 from motionmodel.io.bvh import read_bvh
-from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.deformable import FORMAT_VERSION, DeformableModel
 from motionmodel.model.generate import generate
 from motionmodel.model.storage import load_model, model_from_bytes, model_to_bytes, save_model
 from motionmodel.model.training import train_model
@@ -33,6 +33,9 @@ def test_a_saved_model_loads_back_and_synthesises_the_same(
     )
     assert loaded.keyframes == walk_model.keyframes
     assert loaded.knob_set.names == walk_model.knob_set.names
+    assert walk_model.prior_covariance is not None and walk_model.timing_bounds is not None
+    np.testing.assert_array_equal(loaded.prior_covariance, walk_model.prior_covariance)
+    np.testing.assert_array_equal(loaded.timing_bounds, walk_model.timing_bounds)
     rng_a, rng_b = np.random.default_rng(3), np.random.default_rng(3)
     a = generate(walk_model, rng=rng_a, cycles=2, to=(1.0, 3.0)).motions[0]
     b = generate(loaded, rng=rng_b, cycles=2, to=(1.0, 3.0)).motions[0]
@@ -47,7 +50,7 @@ def test_the_file_is_plain_arrays_and_a_json_header(walk_model: DeformableModel)
     arrays = np.load(io.BytesIO(data), allow_pickle=False)
     assert all(arrays[name].dtype != object for name in arrays.files)
     header = json.loads(bytes(arrays["header"]).decode())
-    assert header["format"] == "motionmodel.deformable" and header["version"] == 1
+    assert header["format"] == "motionmodel.deformable" and header["version"] == FORMAT_VERSION
     assert header["n_ref"] == walk_model.n_ref and len(header["characters"]) == 1
 
 

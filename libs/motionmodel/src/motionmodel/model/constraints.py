@@ -319,7 +319,7 @@ def solve(
 
     def residuals(x: np.ndarray) -> np.ndarray:
         params, turns = unpack(x)
-        out = [((x[: n_sets * P].reshape(n_sets, P) - center) / sigma).ravel(), turns / SIGMA_TURN]
+        out = [model.whiten(x[: n_sets * P].reshape(n_sets, P) - center).ravel(), turns / SIGMA_TURN]
         if c.end_position is not None or c.end_heading is not None:
             end, end_yaw, _ = chain.end_pose(params[:, :m], turns)
             if c.end_position is not None:

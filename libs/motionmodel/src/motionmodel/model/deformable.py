@@ -23,7 +23,10 @@ from motionmodel.model.warps import warp_from_log_increments
 if TYPE_CHECKING:
     from motionmodel.model.knobs import KnobSet
 
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+"""Version 2 adds the joint prior covariance of (alpha, beta) and the timing bounds."""
+READABLE_VERSIONS = (1, 2)
+"""Version 1 files load with a diagonal prior and unbounded timing."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,6 +100,12 @@ class DeformableModel:
     feet : the foot plan, or None for a skeleton without feet
     knobs : the named knobs (``model.knobs.KnobSet``), or None
     info : JSON-able training facts (clip names, takes, counts, errors)
+    prior_covariance : array (m + n, m + n), the covariance of the training units' [alpha,
+        beta], or None for the diagonal of the PCA variances. Geometry and timing are
+        correlated (a longer stride goes with a slower cadence: |r| up to 0.87 on the Bandai
+        walks), and drawing them independently makes pairs no person makes
+    timing_bounds : array (2, n_ref - 1), the lowest and highest log slope ``Z(t)`` a warp may
+        have at each reference step (the training range widened by ``TIMING_MARGIN``), or None
     """
 
     action: str
@@ -111,6 +120,8 @@ class DeformableModel:
     feet: FootPlan | None = None
     knobs: KnobSet | None = None
     info: dict[str, Any] = field(default_factory=dict)
+    prior_covariance: np.ndarray | None = None
+    timing_bounds: np.ndarray | None = None
 
     # -- sizes -------------------------------------------------------------------------------
     @property
@@ -194,8 +205,15 @@ class DeformableModel:
         return flat.reshape(self.n_ref, self.layout.width)
 
     def log_increments(self, beta: np.ndarray | None = None) -> np.ndarray:
-        """``Z = t_0 + B beta``, shape (n_ref - 1,)."""
-        return self.timing.point(self._checked(beta, "beta"))
+        """``Z = t_0 + B beta`` within ``timing_bounds``, shape (n_ref - 1,).
+
+        The bounds keep a far-out beta from compressing a stretch of the reference into a
+        frame or two (a jump) or stalling it; inside the training range they change nothing.
+        """
+        z = self.timing.point(self._checked(beta, "beta"))
+        if self.timing_bounds is None:
+            return z
+        return np.clip(z, self.timing_bounds[0], self.timing_bounds[1])
 
     def warp(self, beta: np.ndarray | None = None) -> np.ndarray:
         """``W(t)``: clip frame played at each reference frame, shape (n_ref,), W[0] = 0."""
@@ -210,10 +228,32 @@ class DeformableModel:
         return self.geometry.coefficients(poses.reshape(-1) * self.column_weights)
 
     # -- the prior ---------------------------------------------------------------------------
+    @cached_property
+    def prior_factor(self) -> np.ndarray:
+        """L, lower triangular, with ``L L' = `` the prior covariance of [alpha, beta]; a draw is
+        ``L z`` for standard normal z. Read-only."""
+        if self.prior_covariance is None:
+            out = np.diag(self.sigma)
+        else:
+            out = np.linalg.cholesky(self.prior_covariance)
+        out.flags.writeable = False
+        return out
+
+    @cached_property
+    def prior_whitener(self) -> np.ndarray:
+        """``L^-1``: maps [alpha, beta] to independent unit-variance coordinates. Read-only."""
+        out = np.linalg.inv(self.prior_factor)
+        out.flags.writeable = False
+        return out
+
+    def whiten(self, params: np.ndarray) -> np.ndarray:
+        """[alpha, beta] (..., m + n) in the prior's whitened coordinates (same shape)."""
+        return np.asarray(params, dtype=np.float64) @ self.prior_whitener.T
+
     def sample(
         self, rng: np.random.Generator, *, truncate: float | None = 3.0
     ) -> tuple[np.ndarray, np.ndarray]:
-        """(alpha, beta) drawn from the prior; entries beyond ``truncate`` sigma are redrawn."""
+        """(alpha, beta) drawn from the prior; whitened entries beyond ``truncate`` are redrawn."""
         if not isinstance(rng, np.random.Generator):
             raise ModelError("sample needs a numpy Generator, e.g. np.random.default_rng(seed)")
         z = rng.standard_normal(self.n_parameters)
@@ -222,11 +262,11 @@ class DeformableModel:
             while np.any(bad):
                 z[bad] = rng.standard_normal(int(bad.sum()))
                 bad = np.abs(z) > truncate
-        p = z * self.sigma
+        p = self.prior_factor @ z
         return p[: self.m], p[self.m :]
 
     def mahalanobis(self, alpha: np.ndarray, beta: np.ndarray) -> float:
-        """``sqrt(alpha' Sa^-1 alpha + beta' Sb^-1 beta)``: distance from the mean under the prior."""
+        """``sqrt(p' C^-1 p)`` for p = [alpha, beta]: distance from the mean under the prior."""
         a, b = self.check_alpha_beta(alpha, beta)
-        z = np.concatenate([a, b]) / np.maximum(self.sigma, 1e-300)
+        z = self.whiten(np.concatenate([a, b]))
         return float(np.sqrt(z @ z))

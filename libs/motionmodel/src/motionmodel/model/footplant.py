@@ -32,6 +32,13 @@ STANCE_WINDOW = 0.15
 ENTRY_SPEED = 0.5
 """m/s: a foot is held from the first low frame it moves slower than this (the contact
 detector's entry speed)."""
+SMOOTHING = 0.05
+"""Seconds: the standard deviation of the Gaussian the corrections are smoothed with."""
+RELEASE_SPEED = 1.2
+"""m/s: a held point moving faster than this is lifting off, not sliding (the contact
+detector's stay speed, so whatever the skating measure counts as down is still held). Holding
+a toe through push-off grew corrections to 30 cm in one frame step of a prior sample, and the
+knee snapped back at release (216 m/s2)."""
 
 
 def _bend_knee(
@@ -197,6 +204,22 @@ def _corrections(
     ramp = 1.0 - (idx - last) / np.maximum(upcoming - last, 1)
     held = corr[np.maximum(last, 0), feet]
     return np.where(swing[..., None], held * ramp[..., None], corr)
+
+
+def _smoothed(corr: np.ndarray, sigma_frames: float) -> np.ndarray:
+    """The corrections (T, S, 3) low-passed along time (Gaussian, ``sigma_frames``).
+
+    A hold begins and ends with a jump in the correction's velocity (the point's slide is
+    cancelled from one frame to the next); the leg plays it as a jerk of the knee and toe
+    (measured: all-joint acceleration p99 of the mean walk 22.6 m/s2 before the clean-up, 30.4
+    after, real takes 26.4). Smoothed, the foot keeps a few millimetres of its slide for a
+    frame or two at each end of a plant, far under the skating measure's 2.5 cm per step.
+    """
+    if sigma_frames <= 0 or len(corr) < 3:
+        return corr
+    from scipy.ndimage import gaussian_filter1d
+
+    return gaussian_filter1d(corr, sigma_frames, axis=0, mode="nearest")
 
 
 def _dilate(mask: np.ndarray, k: int) -> np.ndarray:
@@ -379,11 +402,12 @@ def pin_feet(
     speed = np.minimum(np.where(heel_low, heel_v, np.inf), np.where(toe_low, toe_v, np.inf))
     # Hold the foot from when it has come (nearly) to rest, not from the first low frame:
     # a foot still sweeping forward would be frozen short of where it lands.
-    down = _held(low, speed < ENTRY_SPEED)
+    down = _held(low & (speed < RELEASE_SPEED), speed < ENTRY_SPEED)
     # Hold whichever point is down and moving least: the heel from heel strike, the toe
     # once the heel starts to peel off (while it may still be under the clearance).
     on_toe = down & toe_low & (~heel_low | (toe_v < heel_v))
     corr = _corrections(positions[:, rig.points[:2]], positions[:, rig.points[toe_cols]], down, on_toe)
+    corr = _smoothed(corr, SMOOTHING * motion.fps)
     moved = dot(corr, corr) > 1e-12
     if not np.any(moved):
         return motion

@@ -19,7 +19,13 @@ import numpy as np
 from motionmodel.analysis.keyframes import Keyframe
 from motionmodel.core.skeleton import EndSite, Skeleton
 from motionmodel.errors import ModelError
-from motionmodel.model.deformable import FORMAT_VERSION, DeformableModel, FootPlan, Subspace
+from motionmodel.model.deformable import (
+    FORMAT_VERSION,
+    READABLE_VERSIONS,
+    DeformableModel,
+    FootPlan,
+    Subspace,
+)
 from motionmodel.model.encoding import PoseLayout, SceneLayout
 from motionmodel.model.knobs import KnobSet
 
@@ -63,6 +69,10 @@ def model_to_bytes(model: DeformableModel) -> bytes:
         for name in ("mean", "components", "variance", "variance_ratio"):
             arrays[f"{prefix}_{name}"] = getattr(sub, name)
     arrays["reference_poses"] = model.reference_poses
+    if model.prior_covariance is not None:
+        arrays["prior_covariance"] = model.prior_covariance
+    if model.timing_bounds is not None:
+        arrays["timing_bounds"] = model.timing_bounds
     header: dict[str, Any] = {
         "format": FORMAT_NAME,
         "version": FORMAT_VERSION,
@@ -119,10 +129,10 @@ def model_from_bytes(data: bytes | IO[bytes], *, source: str = "<bytes>") -> Def
             raise ModelError(f"{source}: the model header is not valid JSON ({exc})") from None
         if header.get("format") != FORMAT_NAME:
             raise ModelError(f"{source}: format {header.get('format')!r}, expected {FORMAT_NAME!r}")
-        if header.get("version") != FORMAT_VERSION:
+        if header.get("version") not in READABLE_VERSIONS:
             raise ModelError(
-                f"{source}: model format version {header.get('version')}, this library reads version "
-                f"{FORMAT_VERSION}; retrain the model"
+                f"{source}: model format version {header.get('version')}, this library reads versions "
+                f"{', '.join(map(str, READABLE_VERSIONS))}; retrain the model"
             )
         characters = []
         for k, ch in enumerate(header["characters"]):
@@ -186,6 +196,8 @@ def model_from_bytes(data: bytes | IO[bytes], *, source: str = "<bytes>") -> Def
             feet=feet,
             knobs=knobs,
             info=header.get("info", {}),
+            prior_covariance=np.asarray(arrays["prior_covariance"]) if "prior_covariance" in arrays else None,
+            timing_bounds=np.asarray(arrays["timing_bounds"]) if "timing_bounds" in arrays else None,
         )
 
 

@@ -3,9 +3,12 @@
 A piece is one unit instance (its alpha, beta), optionally only one of a cycle's two steps,
 optionally bent by an extra heading change spread over it (the trajectory knob of METHOD.md
 section 9). Pieces chain end to start: each is placed so its first frame's root position and
-heading equal the previous piece's last, and the rest of the pose eases from the previous
-piece's last pose over its first frames. The output frame at time tau reads the shape at
-``W^-1(tau)``.
+heading equal the previous piece's last, and the join is inertialised (Bollo 2016, as game
+engines blend animations): the difference in pose and in velocity (per output frame, so the
+warps' slopes count) between the previous piece's end and this piece's start decays to zero
+over ``BLEND_SECONDS`` along a cubic that leaves the join with the previous piece's position
+and velocity. Root, joints and other characters all continue smoothly, and the piece's end is
+untouched. The output frame at time tau reads the shape at ``W^-1(tau)``.
 """
 
 from __future__ import annotations
@@ -24,8 +27,8 @@ from motionmodel.model.footplant import pin_feet
 from motionmodel.model.small_arrays import clamp
 
 Span = Literal["cycle", "first", "second"]
-BLEND_FRACTION = 0.3
-"""Share of a piece over which the previous piece's last pose fades out."""
+BLEND_SECONDS = 0.3
+"""How long a join's difference in pose and velocity takes to decay (at most half a piece)."""
 
 
 @dataclass(frozen=True)
@@ -104,6 +107,29 @@ def bend_path(poses: np.ndarray, offsets: np.ndarray, turn: float) -> np.ndarray
     return out
 
 
+def inertialisation(
+    previous: tuple[np.ndarray, np.ndarray], following: tuple[np.ndarray, np.ndarray], frames: float
+) -> np.ndarray:
+    """Offsets (L, D) that carry ``following`` on from the end of ``previous`` smoothly.
+
+    Each is (poses (L, D), times (L,) in output frames). With x0 the difference of the end pose
+    and the start pose and v0 that of their velocities (one-sided differences per output
+    frame), the offset at time s after the join is ``(x0 + (v0 + 3 x0 / T) s) (1 - s / T)^3``:
+    x0 and v0 at the join, zero with zero velocity and acceleration from T on. T is ``frames``,
+    at most half the following piece.
+    """
+    prev_poses, prev_t = previous
+    poses, t = following
+    x0 = prev_poses[-1] - poses[0]
+    v0 = (prev_poses[-1] - prev_poses[-2]) / max(prev_t[-1] - prev_t[-2], 1e-9) - (poses[1] - poses[0]) / max(
+        t[1] - t[0], 1e-9
+    )
+    span = min(float(frames), 0.5 * float(t[-1] - t[0]))
+    s = t - t[0]
+    fade = clamp(1.0 - s / max(span, 1e-9), 0.0, 1.0) ** 3
+    return (x0[None] + (v0 + 3.0 * x0 / max(span, 1e-9))[None] * s[:, None]) * fade[:, None]
+
+
 def play(
     model: DeformableModel,
     pieces: Sequence[Piece],
@@ -128,7 +154,7 @@ def play(
     pos = np.asarray(start, dtype=np.float64)
     yaw = float(heading)
     clock = 0.0
-    previous_last: np.ndarray | None = None
+    previous: tuple[np.ndarray, np.ndarray] | None = None
     previous_yaw_end = yaw
     for k, piece in enumerate(pieces):
         lo, hi = span_range(model, piece.span)
@@ -145,16 +171,9 @@ def play(
             wx, wz = rotate_ground(yaw, poses[:, s] - base_x, poses[:, s + 1] - base_z)
             world[:, s], world[:, s + 1] = wx + pos[0], wz + pos[1]
             world[:, s + 3] = poses[:, s + 3] + yaw
-        if previous_last is not None:
-            # Ease the rest of the pose (height, orientation, joints) out of the previous end.
-            # Character 1's position and heading already match (delta zero there); the other
-            # characters' placement eases like the rest of the pose.
-            delta = previous_last - world[0]
-            n_blend = max(2, int(BLEND_FRACTION * len(world)))
-            fade = clamp(1.0 - np.arange(len(world)) / n_blend, 0.0, 1.0)
-            fade = fade * fade * (3.0 - 2.0 * fade)
-            world += fade[:, None] * delta
         t = clock + warp - warp[0]
+        if previous is not None:
+            world = world + inertialisation(previous, (world, t), BLEND_SECONDS * model.fps)
         keep = slice(1, None) if k > 0 else slice(None)
         tracks.append(world[keep])
         times.append(t[keep])
@@ -163,7 +182,7 @@ def play(
         clock = float(t[-1])
         pos = world[-1, :2].copy()
         previous_yaw_end = float(world[-1, 3])
-        previous_last = world[-1]
+        previous = (world, t)
     track, time_axis = np.concatenate(tracks), np.concatenate(times)
     ref_axis, owners = np.concatenate(refs), np.concatenate(owner)
     # Stretch time by under half a frame so the chain lasts a whole number of frames and its

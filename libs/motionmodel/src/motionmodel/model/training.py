@@ -34,6 +34,10 @@ MIN_UNITS = 3
 """Fewest unit instances a model is trained from: two give a single direction of variation
 and no way to tell signal from noise."""
 
+TIMING_MARGIN = 0.25
+"""How far (in log slope, about 28% in rate) a warp may leave the training units' range at each
+reference step: a stretch of the unit may play that much slower or faster than any take did."""
+
 Progress = Callable[[str, float], None]
 
 
@@ -166,6 +170,28 @@ def fit_subspaces(
     return geometry, timing, g, t
 
 
+def prior_covariance(params: np.ndarray) -> np.ndarray:
+    """The covariance of the training units' [alpha, beta] (N, P), shrunk towards its diagonal.
+
+    With few units the sample covariance is noisy or singular; the shrinkage weight P / N
+    (Ledoit-Wolf's order of magnitude, capped at 1) keeps it positive definite and reduces to
+    the PCA variances alone for tiny unit sets.
+    """
+    n, size = params.shape
+    centred = params - params.mean(axis=0)
+    sample = centred.T @ centred / max(n - 1, 1)
+    shrink = min(1.0, size / max(n, 1))
+    diag = np.diag(np.maximum(np.diag(sample), 1e-12))
+    return (1.0 - shrink) * sample + shrink * diag
+
+
+def timing_bounds(warps: np.ndarray) -> np.ndarray:
+    """Per reference step, the training warps' lowest and highest log slope widened by
+    ``TIMING_MARGIN``, shape (2, n_ref - 1)."""
+    z = np.stack([log_increments_from_warp(w) for w in warps])
+    return np.stack((z.min(axis=0) - TIMING_MARGIN, z.max(axis=0) + TIMING_MARGIN))
+
+
 def train_units(
     units: Sequence[MotionUnit],
     *,
@@ -209,6 +235,18 @@ def train_units(
     geometry, timing, _, _ = fit_subspaces(alignment, layout.weights, variance)
     timer.done("pca", 0.8)
     ref = units[alignment.reference]
+    params = np.concatenate(
+        [
+            np.stack(
+                [
+                    geometry.coefficients(s.reshape(-1) * np.tile(layout.weights, ref.n_frames))
+                    for s in alignment.shapes
+                ]
+            ),
+            np.stack([timing.coefficients(log_increments_from_warp(w)) for w in alignment.warps]),
+        ],
+        axis=1,
+    )
     split = next((kf.frame for kf in ref.keyframes if kf.label == STEP_SPLIT), None)
     model = DeformableModel(
         action=action or units[0].action,
@@ -221,6 +259,8 @@ def train_units(
         timing=timing,
         reference_poses=layout.encode(ref.motions),
         feet=foot_plan(ref),
+        prior_covariance=prior_covariance(params),
+        timing_bounds=timing_bounds(alignment.warps),
         info={
             "units": len(units),
             "characters": k,
@@ -235,13 +275,6 @@ def train_units(
     if knobs:
         from motionmodel.model.knobs import fit_knobs
 
-        params = np.concatenate(
-            [
-                np.stack([model.encode_shape(s) for s in alignment.shapes]),
-                np.stack([timing.coefficients(log_increments_from_warp(w)) for w in alignment.warps]),
-            ],
-            axis=1,
-        )
         model = fit_knobs(model, units, params)
         timer.done("knobs", 0.95)
     model.info["timings_s"] = dict(timer.seconds)
