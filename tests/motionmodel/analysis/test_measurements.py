@@ -32,7 +32,7 @@ def test_sources_lists_every_bandai_walk(mocap_dir: Path) -> None:
 def test_bandai_walk_speeds_match_sources_within_5_percent(mocap_dir: Path) -> None:
     errors = {}
     for relative, expected in bandai_walk_speeds(mocap_dir).items():
-        errors[relative] = measure(clip(relative)).speed_mps / expected - 1.0
+        errors[relative] = measure(clip(relative)).median_speed_mps / expected - 1.0
     worst = max(errors, key=lambda k: abs(errors[k]))
     assert abs(errors[worst]) < 0.05, f"{worst}: {errors[worst]:+.1%}"
 

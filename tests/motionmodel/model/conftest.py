@@ -36,13 +36,13 @@ def walk_units(walk_clips: list[Motion]) -> list[MotionUnit]:
 
 
 @pytest.fixture(scope="session")
-def walk_model(walk_units: list[MotionUnit]) -> DeformableModel:
-    return train_units(walk_units, action="walk")
+def walk_model(walk_units: list[MotionUnit], walk_clips: list[Motion]) -> DeformableModel:
+    return train_units(walk_units, action="walk", takes=walk_clips)
 
 
 @pytest.fixture(scope="session")
 def run_model(run_clips: list[Motion]) -> DeformableModel:
-    return train_units(collect_units(run_clips, "run"), action="run")
+    return train_units(collect_units(run_clips, "run"), action="run", takes=run_clips)
 
 
 @pytest.fixture(scope="session")

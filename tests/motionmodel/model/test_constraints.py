@@ -7,10 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from motionmodel.analysis.measurements import skating_ratio
+from motionmodel.analysis.measurements import measure, skating_ratio
 from motionmodel.core import ops
 from motionmodel.core.kinematics import forward_kinematics
-from motionmodel.errors import ModelError
+from motionmodel.errors import ModelError, UnnaturalMotionError
 from motionmodel.model.constraints import Constraints, FootPlant, HandTarget, solve
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.generate import generate
@@ -35,9 +35,10 @@ def test_a_walk_ends_within_5_cm_of_a_point_3_to_8_m_away(walk_model: Deformable
 def test_a_given_number_of_cycles_reaches_the_point(walk_model: DeformableModel, cycles: int) -> None:
     target = (-2.0, 5.0)
     result = generate(walk_model, to=target, cycles=cycles)
-    assert result.meta["pieces"] == cycles
+    assert result.meta["pieces"] == cycles + 1  # and the settle after the last landing
     end = ops.pelvis_transforms(result.motions[0])[0][-1]
-    assert math.hypot(end[0] - target[0], end[2] - target[1]) < 0.05
+    assert math.hypot(end[0] - target[0], end[2] - target[1]) < 0.02
+    assert measure(result.motions[0]).step_count == 2 * cycles
 
 
 def test_end_heading_and_duration(walk_model: DeformableModel) -> None:
@@ -98,11 +99,14 @@ def test_bad_constraints_are_refused(walk_model: DeformableModel) -> None:
         generate(walk_model, cycles=2, steps=3)
 
 
-def test_an_implausible_request_is_refused_with_a_cycle_count(walk_model: DeformableModel) -> None:
-    with pytest.raises(
-        ModelError, match=r"implausible walk: Mahalanobis .* allowed up to .* about \d+ cycles"
-    ):
+def test_an_unreachable_request_is_refused_with_what_is_reachable(walk_model: DeformableModel) -> None:
+    reach = r"1 cycle of this walk reaches at most 2\.\d+ m; \(0, 8\) is 8\.00 m away and needs at least \d"
+    with pytest.raises(ModelError, match=reach):
         generate(walk_model, cycles=1, to=(0.0, 8.0))
-    forced = generate(walk_model, cycles=1, to=(0.0, 8.0), allow_implausible=True)
+    with pytest.raises(UnnaturalMotionError, match="jerkiest training take"):
+        generate(walk_model, cycles=1, to=(0.0, 8.0), allow_implausible=True)
+    forced = generate(walk_model, cycles=1, to=(0.0, 8.0), allow_implausible=True, allow_unnatural=True)
     distance = forced.meta["mahalanobis"]
     assert isinstance(distance, float) and distance > 8.0
+    assert forced.quality is not None and not forced.quality.natural
+    assert forced.quality.pelvis_accel_ratio > 2.0

@@ -16,7 +16,9 @@ CYCLES = 4
 
 
 def _measured(model: DeformableModel, knob: str, value: float) -> tuple[float, float]:
-    motion = generate(model, knobs={knob: value}, cycles=CYCLES).motions[0]
+    # Accuracy across the whole training range, ends included: naturalness at the ends is
+    # the quality report's business (test_naturalness), not this test's.
+    motion = generate(model, knobs={knob: value}, cycles=CYCLES, allow_unnatural=True).motions[0]
     ms = measure(motion)
     got = ms.speed_mps if knob == "speed" else ms.stride_length_m
     return got, ms.skating_ratio

@@ -48,6 +48,15 @@ class ModelError(MotionModelError, ValueError):
     """A model cannot be trained, loaded or used with the given input."""
 
 
+class UnnaturalMotionError(ModelError):
+    """A synthesis request whose output fails its quality report (``analysis.quality``); the
+    report is attached. Ask with ``allow_unnatural`` to get the motion anyway."""
+
+    def __init__(self, message: str, report: object) -> None:
+        super().__init__(message)
+        self.report = report
+
+
 class VideoError(MotionModelError, ValueError):
     """A video cannot be opened or decoded (not a video, truncated, no frames, too large)."""
 

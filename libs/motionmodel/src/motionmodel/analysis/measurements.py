@@ -47,12 +47,16 @@ class Measurements:
     Attributes
     ----------
     frames, fps, duration_s : size and length (seconds from first to last frame)
-    speed_mps : typical speed, the median over frames of the pelvis's ground-plane speed (m/s);
-        robust to the start and stop of a take. This is the figure SOURCES.md lists (within
-        0.7% on all 49 Bandai walks)
-    mean_speed_mps : ground-plane path length of the pelvis over the duration (m/s); the
-        pelvis sways and takes start and stop, so it overshoots ``speed_mps`` (by up to 8% on
-        the Bandai walks)
+    speed_mps : ground distance over time across whole gait cycles (m/s), what a user means
+        by "walk at 1.2 m/s": the pelvis's ground displacement from each landing of a foot to
+        its next, summed, over the time from the first such landing to the last
+        (`cycle_speed`); without two landings of one foot, the pelvis's ground path with its
+        sway averaged out over one second, over the duration
+    median_speed_mps : the median over frames of the pelvis's ground-plane speed (m/s), the
+        figure SOURCES.md lists (within 0.7% on all 49 Bandai walks); a pelvis that hitches
+        every step can meet it while covering more or less ground
+    mean_speed_mps : ground-plane path length of the pelvis, sway included, over the duration
+        (m/s); it overshoots ``speed_mps`` (by up to 8% on the Bandai walks)
     distance_m : that path length (m)
     step_count : foot landings (`keyframes.foot_plants`)
     stride_length_m : median distance between successive footprints of the same foot (m)
@@ -69,6 +73,7 @@ class Measurements:
     fps: float
     duration_s: float
     speed_mps: float
+    median_speed_mps: float
     mean_speed_mps: float
     distance_m: float
     step_count: int
@@ -88,7 +93,50 @@ def planar_speeds(path: np.ndarray, fps: float) -> np.ndarray:
     return np.linalg.norm(np.diff(path[:, [0, 2]], axis=0), axis=1) * fps
 
 
-def _skating_from_points(
+def smoothed_path_length(track: np.ndarray, fps: float, window: float = 1.0) -> float:
+    """Length (m) of a ground track (T, 2) with its sway averaged out over ``window`` seconds
+    (a moving mean), joined to the track's true end points."""
+    w = min(len(track), max(1, round(window * fps)))
+    if len(track) < 2:
+        return 0.0
+    if w <= 1:
+        return float(np.linalg.norm(np.diff(track, axis=0), axis=1).sum())
+    c = np.cumsum(np.vstack((np.zeros((1, 2)), track)), axis=0)
+    smooth = (c[w:] - c[:-w]) / w
+    inner = float(np.linalg.norm(np.diff(smooth, axis=0), axis=1).sum())
+    return inner + float(np.linalg.norm(smooth[0] - track[0]) + np.linalg.norm(track[-1] - smooth[-1]))
+
+
+def cycle_speed(path: np.ndarray, fps: float, landings: list[tuple[int, str]]) -> float:
+    """Ground distance over time across whole gait cycles (m/s).
+
+    Parameters
+    ----------
+    path : array (T, 3), metres, the pelvis's world positions
+    landings : (frame, side) of every foot landing (`keyframes.foot_plants`)
+
+    Per side with two landings or more, the pelvis's ground displacement from each landing to
+    the next of the same foot (one cycle, so the sway cancels), summed, over the time from the
+    first to the last; the side spanning more time counts. Without, the sway-averaged path
+    length over the whole duration (`smoothed_path_length`).
+    """
+    best: tuple[float, float] | None = None
+    for side in SIDES:
+        frames = [f for f, s in landings if s == side]
+        if len(frames) < 2:
+            continue
+        ground = path[frames][:, [0, 2]]
+        span = (frames[-1] - frames[0]) / fps
+        distance = float(np.linalg.norm(np.diff(ground, axis=0), axis=1).sum())
+        if best is None or span > best[0]:
+            best = (span, distance)
+    if best is not None and best[0] > 0:
+        return best[1] / best[0]
+    duration = (len(path) - 1) / fps
+    return smoothed_path_length(path[:, [0, 2]], fps) / duration if duration > 0 else 0.0
+
+
+def skating_from_points(
     points: Mapping[tuple[str, str], FootPoint], contacts: Mapping[str, FootContact], fps: float
 ) -> float:
     n = contacts[SIDES[0]].planted.shape[0]
@@ -134,7 +182,7 @@ def skating_ratio(
     feet = find_feet(motion.skeleton) if feet is None else feet
     pos, _ = forward_kinematics_full(motion)
     contacts = detect_contacts(motion, feet=feet, positions=pos) if contacts is None else contacts
-    return _skating_from_points(foot_points(motion, feet, pos), contacts, motion.fps)
+    return skating_from_points(foot_points(motion, feet, pos), contacts, motion.fps)
 
 
 def _stride_length(contacts: Mapping[str, FootContact], points: Mapping[tuple[str, str], FootPoint]) -> float:
@@ -217,7 +265,8 @@ def measure(
         frames=motion.n_frames,
         fps=float(motion.fps),
         duration_s=motion.duration,
-        speed_mps=float(np.median(speeds)) if speeds.size else 0.0,
+        speed_mps=cycle_speed(path, motion.fps, foot_plants(contacts)),
+        median_speed_mps=float(np.median(speeds)) if speeds.size else 0.0,
         mean_speed_mps=distance / motion.duration if motion.duration > 0 else 0.0,
         distance_m=distance,
         step_count=len(foot_plants(contacts)),
@@ -226,5 +275,5 @@ def measure(
         arm_swing_deg=_arm_swing(motion.skeleton, positions, heading),
         turn_angle_deg=_turn_angle(heading, motion.fps),
         root_height_range_m=float(np.ptp(path[:, 1])),
-        skating_ratio=_skating_from_points(points, contacts, motion.fps),
+        skating_ratio=skating_from_points(points, contacts, motion.fps),
     )

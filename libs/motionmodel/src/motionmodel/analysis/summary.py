@@ -40,7 +40,7 @@ class MotionSummary:
     height_m : the figure's height: the vertical extent of its joints and end sites, 95th
         percentile over frames (so crouching frames do not lower it), metres
     steps : foot landings (`keyframes.step_count`)
-    speed_mps : the pelvis's median ground-plane speed (`measurements.Measurements.speed_mps`)
+    speed_mps : ground distance over time across whole cycles (`measurements.Measurements.speed_mps`)
     skating_ratio : `measurements.skating_ratio`; None when the skeleton has no feet to find
     keyframes : contact changes and jump apexes, sorted by frame (none without feet)
     """

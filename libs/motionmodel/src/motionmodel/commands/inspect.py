@@ -33,7 +33,7 @@ def format_summary(summary: MotionSummary, source: str) -> str:
         f"  unit          {summary.unit}",
         f"  height        {summary.height_m:.2f} m",
         f"  steps         {summary.steps}",
-        f"  speed         {summary.speed_mps:.2f} m/s (median ground-plane speed of the pelvis)",
+        f"  speed         {summary.speed_mps:.2f} m/s (pelvis ground distance over time, whole cycles)",
         f"  skating ratio {skating}",
         f"  keyframes     {len(summary.keyframes)}",
     ]

@@ -188,5 +188,7 @@ def align_poses(
     weights = layout.weights[cols] ** 2
     rk, ck = matched_keyframes(ref_keys, keys)
     paths, cost = segmented_dtw(ref_poses[:, cols], rk, poses[:, cols], ck, weights)
-    warp = warp_from_paths(paths, rk, ck)
+    # A unit that opens and closes on the same keyframe (a gait cycle) is a cycle.
+    cyclic = len(keys) > 1 and keys[0].label == keys[-1].label
+    warp = warp_from_paths(paths, rk, ck, periodic=cyclic)
     return sample_rows(poses, warp), warp, cost

@@ -21,6 +21,7 @@ from motionmodel.model.footplant import LegRig
 from motionmodel.model.warps import warp_from_log_increments
 
 if TYPE_CHECKING:
+    from motionmodel.analysis.quality import QualityReference
     from motionmodel.model.knobs import KnobSet
 
 FORMAT_VERSION = 2
@@ -65,13 +66,24 @@ class FootPlan:
     ----------
     legs : per side, (hip, knee, ankle) joints
     toes : per side, toe joint or None
-    planted, toe_down : per side, array (n_ref,) bool
+    planted, toe_down : per side, array (n_ref,) bool, character 1's
+    others : per further character (2..K), its own planted masks per side (each character
+        walks in its own gait phase)
     """
 
     legs: dict[str, tuple[int, int, int]]
     toes: dict[str, int | None]
     planted: dict[str, np.ndarray]
     toe_down: dict[str, np.ndarray]
+    others: tuple[dict[str, np.ndarray], ...] = ()
+
+    def stance_columns(self, character: int) -> np.ndarray:
+        """array (n_ref, 2) bool: the left and right planned stance of character ``character``
+        (0-based; a character without its own plan uses character 1's)."""
+        if character == 0 or character > len(self.others):
+            return self.planted_columns
+        masks = self.others[character - 1]
+        return np.stack([np.asarray(masks[side], dtype=bool) for side in ("left", "right")], axis=1)
 
     @cached_property
     def planted_columns(self) -> np.ndarray:
@@ -149,6 +161,17 @@ class DeformableModel:
         if self.feet is None:
             return None
         return tuple(LegRig.build(c.skeleton, self.feet.legs, self.feet.toes) for c in self.layout.characters)
+
+    @cached_property
+    def quality_reference(self) -> QualityReference | None:
+        """The training takes' figures the quality report compares with, or None for a model
+        trained before there were any."""
+        data = self.info.get("quality_reference")
+        if data is None:
+            return None
+        from motionmodel.analysis.quality import QualityReference
+
+        return QualityReference.from_dict(data)
 
     @property
     def knob_set(self) -> KnobSet:

@@ -9,12 +9,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from motionmodel.analysis.quality import QualityReport, quality_report
 from motionmodel.core.motion import Motion
-from motionmodel.errors import ModelError
+from motionmodel.errors import ModelError, UnnaturalMotionError
 from motionmodel.model.constraints import Constraints, Solution, solve, suggested_cycles
 from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.feasibility import check_reach, check_solution
 from motionmodel.model.knobs import parameters_for
-from motionmodel.model.synthesis import Piece, Span, synthesize_chain
+from motionmodel.model.sampling import draw
+from motionmodel.model.synthesis import Piece, Span, settle_after, span_range, synthesize_chain
 
 MAX_PIECES = 200
 IMPLAUSIBLE_P = 1e-6
@@ -37,6 +40,7 @@ class Generated:
     pieces: list[Piece]
     solution: Solution | None = None
     meta: dict[str, object] = field(default_factory=dict)
+    quality: QualityReport | None = None
 
 
 def step_spans(steps: int, *, lead: str = "right") -> list[Span]:
@@ -81,7 +85,7 @@ def base_parameters(
     if knobs:
         p, turn = parameters_for(model, knobs)
     elif rng is not None and alpha is None and beta is None:
-        a, b = model.sample(rng)
+        a, b = draw(model, rng)
         p = np.concatenate([a, b])
     for values, offset, size, name in ((alpha, 0, model.m, "alpha"), (beta, model.m, model.n, "beta")):
         if values is None:
@@ -112,6 +116,8 @@ def generate(
     constraints: Constraints | None = None,
     clean_feet: bool = True,
     allow_implausible: bool = False,
+    allow_unnatural: bool = False,
+    settle: bool = True,
 ) -> Generated:
     """Synthesise a chain from a model.
 
@@ -129,7 +135,12 @@ def generate(
     start, start_heading_deg : where the root starts and which way the first cycle heads
     constraints : further constraints (foot plants, hand targets); merged with the above
     allow_implausible : keep a constrained solution even when it lies beyond
-        ``plausibility_limit`` (by default that is a ModelError suggesting a cycle count)
+        ``plausibility_limit`` or leaves the takes' gait range (``feasibility``); by default
+        that is a ModelError saying what is reachable
+    allow_unnatural : return the motion even when its quality report (``analysis.quality``)
+        fails; by default that is an ``UnnaturalMotionError`` carrying the report
+    settle : end with the stance after the last landing (``synthesis.settle_range``), so the
+        last step is seen planted
 
     Returns
     -------
@@ -138,6 +149,7 @@ def generate(
     if cycles is not None and steps is not None:
         raise ModelError("give cycles or steps, not both")
     heading = math.radians(start_heading_deg)
+    unit = "steps" if steps is not None else "cycles"
     if steps is not None:
         spans = step_spans(int(steps), lead=lead)
     else:
@@ -148,6 +160,8 @@ def generate(
         spans = ["cycle"] * int(cycles)
     if len(spans) > MAX_PIECES:
         raise ModelError(f"at most {MAX_PIECES} pieces per request, got {len(spans)}")
+    if settle and model.split_frame is not None:
+        spans.append(settle_after(spans[-1]))
     p, turn = base_parameters(model, knobs=knobs, alpha=alpha, beta=beta, rng=rng)
     c = constraints or Constraints()
     c = Constraints(
@@ -157,13 +171,17 @@ def generate(
         foot_plants=c.foot_plants,
         hand_targets=c.hand_targets,
     )
+    if c.end_position is not None and not allow_implausible:
+        check_reach(model, spans, start, c.end_position, unit=unit)
     solution = None
     if c.is_empty():
         a, b = model.split(p)
-        pieces = [Piece(a, b, s, turn) for s in spans]
+        pieces = [Piece(a, b, s, turn * _cycle_share(model, s)) for s in spans]
     else:
         solution = solve(model, spans, c, start=start, heading=heading, prior_center=p)
         limit = plausibility_limit(model)
+        if not allow_implausible:
+            check_solution(model, solution.pieces)
         if solution.mahalanobis > limit and not allow_implausible:
             hint = ""
             if c.end_position is not None:
@@ -182,4 +200,32 @@ def generate(
         meta["mahalanobis"] = solution.mahalanobis
     else:
         meta["mahalanobis"] = model.mahalanobis(*model.split(p))
-    return Generated(motions, pieces, solution, meta)
+    report = None
+    reference = model.quality_reference
+    if reference is not None:
+        report = quality_report(
+            motions,
+            reference,
+            mahalanobis=float(meta["mahalanobis"]),  # type: ignore[arg-type]
+            # Only a solve is held to the limit: raw parameters and draws are the client's.
+            mahalanobis_limit=plausibility_limit(model) if solution is not None else None,
+            constraint_errors=solution.errors if solution is not None else None,
+        )
+        meta["quality"] = report.to_dict()
+        if not report.natural and not allow_unnatural:
+            raise UnnaturalMotionError(
+                "the result would not move like the takes this model learned from: "
+                + "; ".join(report.problems)
+                + " (ask with allow_unnatural to get it anyway)",
+                report,
+            )
+    return Generated(motions, pieces, solution, meta, report)
+
+
+def _cycle_share(model: DeformableModel, span: Span) -> float:
+    """The share of a cycle a span plays (a knob's turn is per cycle; the settle after the last
+    landing turns no more, its join eases the turning out)."""
+    if span.startswith("settle"):
+        return 0.0
+    lo, hi = span_range(model, span)
+    return (hi - lo) / max(model.n_ref - 1, 1)

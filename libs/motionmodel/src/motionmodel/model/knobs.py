@@ -20,11 +20,10 @@ from typing import Any
 
 import numpy as np
 
-from motionmodel.analysis.contacts import find_feet
 from motionmodel.analysis.measurements import measure
 from motionmodel.core import ops
 from motionmodel.core.kinematics import forward_kinematics
-from motionmodel.errors import ContactError, ModelError
+from motionmodel.errors import ModelError
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.units import MotionUnit
 
@@ -100,21 +99,19 @@ class KnobSet:
 
 
 def unit_attributes(unit: MotionUnit) -> dict[str, float]:
-    """The knob attributes of one unit instance (character 1), as ``measure`` would report
-    them on a steady chain of this instance: frame-median speed, stride as the left foot's
-    landing-to-landing distance (the unit's first and last frames), two steps per cycle."""
+    """The knob attributes of one unit instance (character 1), as ``measure`` reports them on
+    a steady chain of this instance: stride is the ground distance the pelvis covers from the
+    unit's first frame to its last (one cycle, left landing to left landing), speed that
+    distance over the unit's duration, cadence two steps per cycle."""
     motion = unit.motions[0]
     ms = measure(motion)
     duration = motion.duration
-    try:
-        heel = find_feet(motion.skeleton)["left"].heel
-        pos = forward_kinematics(motion[0 : motion.n_frames : max(motion.n_frames - 1, 1)])
-        stride = float(np.linalg.norm(pos[-1, heel, [0, 2]] - pos[0, heel, [0, 2]]))
-    except ContactError:
-        stride = math.nan
+    pelvis = motion.skeleton.pelvis
+    pos = forward_kinematics(motion[0 : motion.n_frames : max(motion.n_frames - 1, 1)])[:, pelvis]
+    stride = float(np.linalg.norm(pos[-1, [0, 2]] - pos[0, [0, 2]]))
     h = np.unwrap(ops.headings(motion))
     return {
-        "speed": ms.speed_mps,
+        "speed": stride / duration if duration > 0 else math.nan,
         "stride": stride,
         "cadence": 120.0 / duration if duration > 0 else math.nan,
         "duration": duration,
@@ -225,11 +222,16 @@ def _exact_values(
             values.append(dist)
             rows.append(d_dist)
         elif name == "speed":
-            # Distance over duration: smooth in (alpha, beta). The frame-median speed that
-            # ``measure`` reports is met through the ratio of the two (see parameters_for).
+            # Distance over duration, as ``measure`` reports it over whole cycles.
             values.append(dist / dur)
             rows.append(d_dist / dur - dist / dur**2 * d_dur)
     return np.array(values), np.array(rows)
+
+
+def exact_attributes(model: DeformableModel, p: np.ndarray, names: Sequence[str]) -> np.ndarray:
+    """The attributes ``names`` (among duration, cadence, stride, speed) of one cycle played
+    with [alpha, beta] ``p``, computed from the parameters (no synthesis)."""
+    return _exact_values(model, p, names)[0]
 
 
 def parameters_for(
@@ -248,8 +250,6 @@ def parameters_for(
     if exact:
         goal = np.array([targets[n] for n in exact])
         p = _meet_smooth(model, p, exact, goal, iterations)
-        if "speed" in exact:
-            p = _meet_median_speed(model, p, exact, goal, iterations)
     turn = 0.0
     if "turn" in targets:
         alpha, _ = model.split(p)
@@ -272,50 +272,6 @@ def _meet_smooth(
         JS = J * var
         p = p + JS.T @ np.linalg.solve(J @ JS.T + 1e-12 * np.eye(len(names)), err)
     return p
-
-
-def _meet_median_speed(
-    model: DeformableModel, start: np.ndarray, names: Sequence[str], goal: np.ndarray, iterations: int
-) -> np.ndarray:
-    """Secant search on the mean-speed target until the frame-median speed meets the goal.
-
-    The median of a cycle's frame speeds is continuous in the parameters but only piecewise
-    smooth, so it is met in one dimension (the mean speed aimed at), each trial an exact
-    solve of the smooth attributes.
-    """
-    k = list(names).index("speed")
-    want = float(goal[k])
-
-    def trial(mean_target: float) -> tuple[np.ndarray, float]:
-        g = goal.copy()
-        g[k] = mean_target
-        p = _meet_smooth(model, start, names, g, iterations)
-        return p, median_speed(model, p) - want
-
-    m0, (p0, h0) = want, (start, median_speed(model, start) - want)
-    best, best_h = p0, abs(h0)
-    m1 = want * want / max(want + h0, 1e-9)
-    for _ in range(iterations):
-        if best_h <= 1e-3 * want:
-            break
-        p1, h1 = trial(m1)
-        if abs(h1) < best_h:
-            best, best_h = p1, abs(h1)
-        if h1 == h0:
-            break
-        m0, m1, h0 = m1, m1 - h1 * (m1 - m0) / (h1 - h0), h1
-    return best
-
-
-def median_speed(model: DeformableModel, p: np.ndarray) -> float:
-    """Frame-median ground speed of the pelvis (m/s) over one played instance, as ``measure``."""
-    from motionmodel.model.synthesis import Piece, play
-
-    alpha, beta = model.split(p)
-    # Unrounded frame times: rounding one cycle to whole frames would move the median by
-    # up to half a frame's worth (2% of a run cycle), far more than in a chain of cycles.
-    xz = play(model, [Piece(alpha, beta)], whole_frames=False).poses[:, :2]
-    return float(np.median(np.linalg.norm(np.diff(xz, axis=0), axis=1)) * model.fps)
 
 
 def _heading_change(model: DeformableModel, alpha: np.ndarray) -> float:

@@ -91,6 +91,8 @@ def model_to_bytes(model: DeformableModel) -> bytes:
         }
         for side in model.feet.planted:
             arrays[f"feet_planted_{side}"] = model.feet.planted[side]
+            for k, masks in enumerate(model.feet.others, start=2):
+                arrays[f"feet_planted_c{k}_{side}"] = masks[side]
             arrays[f"feet_toe_down_{side}"] = model.feet.toe_down[side]
     if model.knobs is not None:
         header["knobs"] = list(model.knob_set.names)
@@ -173,6 +175,11 @@ def model_from_bytes(data: bytes | IO[bytes], *, source: str = "<bytes>") -> Def
                 legs={s: (int(v[0]), int(v[1]), int(v[2])) for s, v in f["legs"].items()},
                 toes={s: (None if v is None else int(v)) for s, v in f["toes"].items()},
                 planted={s: _need(arrays, f"feet_planted_{s}", source).astype(bool) for s in f["legs"]},
+                others=tuple(
+                    {s: np.asarray(arrays[f"feet_planted_c{k}_{s}"]).astype(bool) for s in f["legs"]}
+                    for k in range(2, len(header["characters"]) + 1)
+                    if f"feet_planted_c{k}_left" in arrays
+                ),
                 toe_down={s: _need(arrays, f"feet_toe_down_{s}", source).astype(bool) for s in f["legs"]},
             )
         knobs = None

@@ -26,7 +26,9 @@ from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.footplant import pin_feet
 from motionmodel.model.small_arrays import clamp
 
-Span = Literal["cycle", "first", "second"]
+Span = Literal["cycle", "first", "second", "settle_first", "settle_second"]
+SETTLE_SECONDS = 0.2
+"""The least stance a chain ends with after its last landing (see ``settle_range``)."""
 BLEND_SECONDS = 0.3
 """How long a join's difference in pose and velocity takes to decay (at most half a piece)."""
 
@@ -39,7 +41,9 @@ class Piece:
     ----------
     alpha, beta : the instance's parameters
     span : "cycle" (the whole unit), "first" (first keyframe to the split frame: for a walk,
-        left landing to right landing, the right step) or "second" (split to end, the left step)
+        left landing to right landing, the right step), "second" (split to end, the left step),
+        or "settle_first" / "settle_second": the stance that opens "first" / "second", played
+        after a chain's last landing so the landed foot is seen planted (``settle_range``)
     turn : extra heading change over the piece, radians (positive turns left, towards +X from +Z)
     """
 
@@ -66,6 +70,7 @@ class Played:
 
 
 def span_range(model: DeformableModel, span: Span) -> tuple[int, int]:
+    """The reference frames (first, last) a span plays."""
     if span == "cycle":
         return 0, model.n_ref - 1
     if model.split_frame is None:
@@ -74,7 +79,30 @@ def span_range(model: DeformableModel, span: Span) -> tuple[int, int]:
         return 0, model.split_frame
     if span == "second":
         return model.split_frame, model.n_ref - 1
-    raise ModelError(f"span must be 'cycle', 'first' or 'second', got {span!r}")
+    if span in ("settle_first", "settle_second"):
+        return settle_range(model, span)
+    raise ModelError(
+        f"span must be 'cycle', 'first', 'second', 'settle_first' or 'settle_second', got {span!r}"
+    )
+
+
+def settle_range(model: DeformableModel, span: Span) -> tuple[int, int]:
+    """The reference frames of the stance after a landing: ``SETTLE_SECONDS`` from the start
+    of "first" (a left landing) or "second" (a right one), within that half.
+
+    A chain that ends on the frame its last foot lands ends before any contact detector can
+    see that foot down (the project's needs 0.05 s), so "four steps" would count three.
+    """
+    if span == "settle_first":
+        lo, hi = 0, int(model.split_frame or model.n_ref - 1)
+    else:
+        lo, hi = int(model.split_frame or 0), model.n_ref - 1
+    return lo, min(lo + max(2, round(SETTLE_SECONDS * model.fps)), hi)
+
+
+def settle_after(span: Span) -> Span:
+    """The settle span that follows a chain ending with ``span``."""
+    return "settle_second" if span == "first" else "settle_first"
 
 
 def rotate_ground(yaw: float | np.ndarray, x: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -206,8 +234,10 @@ def motions_from_played(model: DeformableModel, played: Played, *, clean_feet: b
         return motions
     plan, rigs = model.feet, model.leg_rigs or ()
     ref = clamp(np.round(played.ref_frames).astype(np.int64), 0, model.n_ref - 1)
-    stance = plan.planted_columns[ref]
-    return [pin_feet(m, plan.legs, plan.toes, stance, rig=rig) for m, rig in zip(motions, rigs, strict=True)]
+    return [
+        pin_feet(m, plan.legs, plan.toes, plan.stance_columns(k)[ref], rig=rig)
+        for k, (m, rig) in enumerate(zip(motions, rigs, strict=True))
+    ]
 
 
 def synthesize_chain(

@@ -11,6 +11,7 @@ import numpy as np
 
 from motionmodel.analysis.contacts import detect_contacts, find_feet
 from motionmodel.analysis.keyframes import Keyframe
+from motionmodel.analysis.quality import QualityReference
 from motionmodel.core import ops
 from motionmodel.core.motion import Motion, Scene
 from motionmodel.errors import ContactError, ModelError
@@ -21,10 +22,12 @@ from motionmodel.model.pca import PCA
 from motionmodel.model.units import (
     GAIT_ACTIONS,
     STEP_SPLIT,
+    GaitSelection,
     MotionUnit,
     cut_units,
     gait_cycles,
     largest_group,
+    merge_gait_groups,
 )
 from motionmodel.model.warps import log_increments_from_warp
 
@@ -88,8 +91,8 @@ def check_clips(clips: Sequence[Motion | Scene]) -> None:
                 )
 
 
-def collect_units(clips: Sequence[Motion | Scene], action: str) -> list[MotionUnit]:
-    """Gait cycles of every clip (walk and run), the commonest label sequence kept."""
+def select_gait_units(clips: Sequence[Motion | Scene], action: str) -> GaitSelection:
+    """Gait cycles of every clip (walk and run), all label groups merged (``merge_gait_groups``)."""
     if action not in GAIT_ACTIONS:
         raise ModelError(
             f"automatic units exist for {', '.join(GAIT_ACTIONS)}; for {action!r} cut units from "
@@ -98,7 +101,12 @@ def collect_units(clips: Sequence[Motion | Scene], action: str) -> list[MotionUn
     units: list[MotionUnit] = []
     for clip in clips:
         units += gait_cycles(_characters(clip), action=action)
-    return largest_group(units)
+    return merge_gait_groups(units)
+
+
+def collect_units(clips: Sequence[Motion | Scene], action: str) -> list[MotionUnit]:
+    """The cycles of ``select_gait_units``."""
+    return select_gait_units(clips, action).units
 
 
 def units_from_exemplars(
@@ -132,8 +140,21 @@ def units_from_exemplars(
     return largest_group(units)
 
 
-def foot_plan(reference: MotionUnit) -> FootPlan | None:
-    """Where the reference instance plants each foot, and the leg chains to pin them with."""
+STANCE_SHARE = 0.1
+"""A reference frame is in a foot's planned stance when at least this share of the training
+units has that foot down there (aligned by their warps)."""
+
+
+def foot_plan(
+    reference: MotionUnit, units: Sequence[MotionUnit] = (), warps: np.ndarray | None = None
+) -> FootPlan | None:
+    """Where the unit plants each foot on the reference axis, and the leg chains to pin them.
+
+    With the training units and their warps, a foot's planned stance is wherever
+    ``STANCE_SHARE`` of the units have it down: the clean-up then holds a foot that a
+    synthesised instance plants longer than the reference did (a slow run lands before it
+    lifts off, as a walk does). Without them, the reference's own contacts.
+    """
     motion = reference.motions[0]
     sk = motion.skeleton
     try:
@@ -141,6 +162,20 @@ def foot_plan(reference: MotionUnit) -> FootPlan | None:
     except ContactError:
         return None
     contacts = detect_contacts(motion, feet=feet)
+
+    def planned(k: int) -> dict[str, np.ndarray]:
+        own = {side: c.planted.copy() for side, c in detect_contacts(reference.motions[k], feet=feet).items()}
+        if not len(units) or warps is None:
+            return own
+        share = {side: np.zeros(reference.n_frames) for side in own}
+        for u, w in zip(units, warps, strict=True):
+            at = np.clip(np.round(w).astype(np.int64), 0, u.n_frames - 1)
+            for side, c in detect_contacts(u.motions[k], feet=feet).items():
+                share[side] += c.planted[at]
+        return {side: own[side] | (share[side] >= STANCE_SHARE * len(units)) for side in own}
+
+    planted = planned(0)
+    others = tuple(planned(k) for k in range(1, len(reference.motions)))
     legs: dict[str, tuple[int, int, int]] = {}
     for side, f in feet.items():
         knee = int(sk.parents[f.heel])
@@ -151,7 +186,8 @@ def foot_plan(reference: MotionUnit) -> FootPlan | None:
     return FootPlan(
         legs=legs,
         toes={side: f.toe for side, f in feet.items()},
-        planted={side: c.planted.copy() for side, c in contacts.items()},
+        planted=planted,
+        others=others,
         toe_down={side: (c.toe & ~c.heel) for side, c in contacts.items()},
     )
 
@@ -192,6 +228,24 @@ def timing_bounds(warps: np.ndarray) -> np.ndarray:
     return np.stack((z.min(axis=0) - TIMING_MARGIN, z.max(axis=0) + TIMING_MARGIN))
 
 
+def quality_reference(
+    units: Sequence[MotionUnit], takes: Sequence[Motion | Scene] | None = None
+) -> QualityReference:
+    """What synthesised motion is compared with: the figures of each training take (every
+    character), from the whole takes when given, else from their units pooled by take."""
+    pieces: dict[str, list[Motion]] = {}
+    if takes:
+        # Keyed like the units' sources (the take's first character's name), so an output can
+        # be compared with the takes of the units it resembles.
+        for take in takes:
+            chars = _characters(take)
+            pieces.setdefault(chars[0].name, list(chars))
+    else:
+        for u in units:
+            pieces.setdefault(u.source, []).extend(u.motions)
+    return QualityReference.from_takes(pieces)
+
+
 def train_units(
     units: Sequence[MotionUnit],
     *,
@@ -200,6 +254,7 @@ def train_units(
     reference: int | None = None,
     knobs: bool = True,
     progress: Progress | None = None,
+    takes: Sequence[Motion | Scene] | None = None,
 ) -> DeformableModel:
     """A model from unit instances of one label sequence (see ``units.cut_units``).
 
@@ -211,6 +266,9 @@ def train_units(
     reference : index of the reference instance, or None for the DTW medoid
     knobs : fit the named knobs (needs ``analysis.measurements``-style attributes)
     progress : called with (stage, fraction done) after each stage
+    takes : the whole takes the units were cut from, for the quality reference (their figures
+        as recorded, skating included, which the cycles alone under-count: run/bandai2 0.030
+        against 0.014); default: the units, pooled by take
 
     Raises
     ------
@@ -224,6 +282,9 @@ def train_units(
             "each clip gives one unit per complete left-to-left gait cycle)"
         )
     labels = {u.labels for u in units}
+    groups: dict[tuple[str, ...], int] = {}
+    for u in units:
+        groups[u.original_labels] = groups.get(u.original_labels, 0) + 1
     if len(labels) > 1:
         raise ModelError(f"units of {len(labels)} label sequences; train one model per sequence")
     check_clips([Scene.of(u.motions) if len(u.motions) > 1 else u.motions[0] for u in units])
@@ -258,7 +319,7 @@ def train_units(
         geometry=geometry,
         timing=timing,
         reference_poses=layout.encode(ref.motions),
-        feet=foot_plan(ref),
+        feet=foot_plan(ref, units, alignment.warps),
         prior_covariance=prior_covariance(params),
         timing_bounds=timing_bounds(alignment.warps),
         info={
@@ -270,13 +331,18 @@ def train_units(
             "unit_starts": [u.start for u in units],
             "variance": variance,
             "label_sequence": list(ref.labels),
+            "groups": [
+                {"labels": list(k), "units": v} for k, v in sorted(groups.items(), key=lambda kv: -kv[1])
+            ],
         },
     )
     if knobs:
         from motionmodel.model.knobs import fit_knobs
 
         model = fit_knobs(model, units, params)
-        timer.done("knobs", 0.95)
+        timer.done("knobs", 0.9)
+    model.info["quality_reference"] = quality_reference(units, takes).to_dict()
+    timer.done("quality", 0.95)
     model.info["timings_s"] = dict(timer.seconds)
     return model
 
@@ -301,13 +367,22 @@ def train_model(
     """
     check_clips(clips)
     t0 = time.perf_counter()
-    units = collect_units(clips, action)
+    selection = select_gait_units(clips, action)
+    units = selection.units
     cut = time.perf_counter() - t0
     model = train_units(
-        units, action=action, variance=variance, reference=reference, knobs=knobs, progress=progress
+        units,
+        action=action,
+        variance=variance,
+        reference=reference,
+        knobs=knobs,
+        progress=progress,
+        takes=clips,
     )
     model.info["timings_s"] = {"units": cut, **model.info["timings_s"]}
     model.info["clips"] = [_characters(c)[0].name for c in clips]
+    model.info["groups"] = selection.groups
+    model.info["left_out"] = selection.left_out
     return model
 
 

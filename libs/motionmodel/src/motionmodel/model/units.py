@@ -10,6 +10,7 @@ and would split one unit into many.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from collections import defaultdict
 from collections.abc import Mapping, Sequence
@@ -40,6 +41,8 @@ class MotionUnit:
     action : the unit's action ("walk", "run", ...)
     source : the take it was cut from (a file stem or clip name)
     start : its first frame in the take
+    group : the keyframe-label sequence it was cut with, when ``keyframes`` were reduced to
+        those shared with other groups (``merge_gait_groups``); None otherwise
     """
 
     motions: tuple[Motion, ...]
@@ -47,6 +50,7 @@ class MotionUnit:
     action: str
     source: str
     start: int
+    group: tuple[str, ...] | None = None
 
     @property
     def n_frames(self) -> int:
@@ -56,6 +60,11 @@ class MotionUnit:
     def labels(self) -> tuple[str, ...]:
         """The keyframe-label sequence that groups units."""
         return tuple(k.label for k in self.keyframes)
+
+    @property
+    def original_labels(self) -> tuple[str, ...]:
+        """The label sequence it was cut with (``group``, else ``labels``)."""
+        return self.group if self.group is not None else self.labels
 
     def key_frames(self) -> list[int]:
         """Strictly increasing keyframe frames (keyframes sharing a frame count once)."""
@@ -147,3 +156,66 @@ def largest_group(units: Sequence[MotionUnit]) -> list[MotionUnit]:
     if not units:
         raise ModelError("no units: no clip had two boundary keyframes (for a walk, two left foot landings)")
     return next(iter(group_units(units).values()))
+
+
+GAIT_SKELETON = (CYCLE_START, STEP_SPLIT, CYCLE_START)
+"""The keyframes every gait cycle has, whatever its foot-off order: left landing, right
+landing, left landing. Walks lift the trailing foot after the other lands, runs before (a
+flight), and slow runs or fast walks switch between the two within one take."""
+
+
+@dataclass(frozen=True, eq=False)
+class GaitSelection:
+    """The cycles a gait model is trained from, and what was left out.
+
+    Attributes
+    ----------
+    units : the cycles, keyframes reduced to ``GAIT_SKELETON`` when their groups differ
+    groups : per label sequence found, {"labels", "units", "kept"} (JSON-able), largest first
+    left_out : per cycle left out, {"source", "start", "labels", "reason"}
+    """
+
+    units: list[MotionUnit]
+    groups: list[dict[str, object]]
+    left_out: list[dict[str, object]]
+
+
+def merge_gait_groups(units: Sequence[MotionUnit]) -> GaitSelection:
+    """All gait cycles of an action in one model, whatever their foot-off order.
+
+    Cycles of one label sequence keep their keyframes. Otherwise every cycle with exactly one
+    right landing between its two left landings keeps just those three (``GAIT_SKELETON``,
+    what DTW then pins; the foot-offs are aligned by pose), and the others are left out with
+    the reason. Training only the largest group dropped a third of the Bandai run cycles, the
+    slowest runs (the elderly style lands before it lifts off, as a walk does).
+    """
+    if not units:
+        raise ModelError("no units: no clip had two boundary keyframes (for a walk, two left foot landings)")
+    grouped = group_units(units)
+    if len(grouped) == 1:
+        only = next(iter(grouped.values()))
+        labels = list(only[0].labels)
+        return GaitSelection(list(only), [{"labels": labels, "units": len(only), "kept": True}], [])
+    kept: list[MotionUnit] = []
+    left_out: list[dict[str, object]] = []
+    groups: list[dict[str, object]] = []
+    for key, members in grouped.items():
+        labels = list(key[1:])
+        usable = labels[0] == CYCLE_START and labels[-1] == CYCLE_START and labels.count(STEP_SPLIT) == 1
+        groups.append({"labels": labels, "units": len(members), "kept": usable})
+        for u in members:
+            if not usable:
+                left_out.append(
+                    {
+                        "source": u.source,
+                        "start": u.start,
+                        "labels": labels,
+                        "reason": f"{labels.count(STEP_SPLIT)} right landings between the left ones, not one",
+                    }
+                )
+                continue
+            keys = tuple(k for k in u.keyframes if k.label in GAIT_SKELETON)
+            kept.append(dataclasses.replace(u, keyframes=keys, group=tuple(labels)))
+    if not kept:
+        raise ModelError("no gait cycle has one right landing between two left ones")
+    return GaitSelection(kept, groups, left_out)

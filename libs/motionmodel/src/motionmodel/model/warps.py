@@ -16,7 +16,7 @@ SLOPE_RANGE = (0.5, 2.0)
 """Bounds on a fitted warp's slope, as multiples of the clip's mean rate (clip frames per
 reference frame over the whole unit). Smooth fits of the 227 Bandai walk cycles' DTW paths stay
 within 0.6-1.7 of the mean rate; the bounds only stop a degenerate path from folding time."""
-SMOOTHNESS = 30.0
+SMOOTHNESS = 300.0
 """Weight of the slope-change penalty against the fit to the DTW path (per reference frame,
 in frames squared). The DTW staircase's steps are one frame; this weight averages them over
 about sqrt(30) ~ 5 reference frames, the scale of a gait phase (a tenth of a cycle)."""
@@ -47,6 +47,7 @@ def smooth_warp(
     *,
     smoothness: float = SMOOTHNESS,
     slope_range: tuple[float, float] = SLOPE_RANGE,
+    periodic: bool = False,
 ) -> np.ndarray:
     """The smooth, strictly increasing warp closest to ``targets``, keyframes near keyframes.
 
@@ -62,6 +63,9 @@ def smooth_warp(
     ----------
     targets : array, shape (n_ref,), clip frame paired with each reference frame (from DTW)
     ref_keys, clip_keys : matching keyframes, strictly increasing, first 0 and n_ref - 1 / last
+    periodic : the unit is a cycle (it ends where its next instance begins), so its last slope
+        is also smoothed against its first: chained cycles then keep their pace across the
+        join instead of ending on whatever slope DTW's boundary left
 
     Returns
     -------
@@ -79,13 +83,17 @@ def smooth_warp(
     cum = np.tril(np.ones((n - 1, n - 1)))
     data = cum
     smooth = np.sqrt(smoothness) * (np.eye(n - 2, n - 1, 1) - np.eye(n - 2, n - 1))
+    if periodic and n > 2:
+        wrap = np.zeros((1, n - 1))
+        wrap[0, 0], wrap[0, -1] = np.sqrt(smoothness), -np.sqrt(smoothness)
+        smooth = np.vstack((smooth, wrap))
     # The last keyframe is weighted like a hundred inner ones: the final scaling then hardly
     # changes a slope.
     key_w = np.full(len(rk) - 1, KEY_WEIGHT)
     key_w[-1] = 100.0 * KEY_WEIGHT
     keys = key_w[:, None] * cum[rk[1:] - 1]
     A = np.vstack((data, smooth, keys))
-    b = np.concatenate((y[1:] - ck[0], np.zeros(n - 2), key_w * (ck[1:] - ck[0])))
+    b = np.concatenate((y[1:] - ck[0], np.zeros(len(smooth)), key_w * (ck[1:] - ck[0])))
     lo, hi = slope_range
     d = lsq_linear(A, b, bounds=(lo * rate, hi * rate), method="bvls").x
     d *= (ck[-1] - ck[0]) / d.sum()
@@ -98,6 +106,7 @@ def warp_from_paths(
     clip_keys: Sequence[int],
     *,
     smoothness: float = SMOOTHNESS,
+    periodic: bool = False,
 ) -> np.ndarray:
     """A smooth, strictly increasing warp from segment DTW paths, ``W[ref_keys] == clip_keys``.
 
@@ -105,7 +114,7 @@ def warp_from_paths(
     ----------
     paths : per segment, (L, 2) absolute (ref frame, clip frame) pairs, as from ``segmented_dtw``
     ref_keys, clip_keys : the keyframes the segments run between
-    smoothness : see ``smooth_warp``
+    smoothness, periodic : see ``smooth_warp``
 
     Returns
     -------
@@ -114,7 +123,7 @@ def warp_from_paths(
     if len(paths) != len(ref_keys) - 1 or len(ref_keys) != len(clip_keys):
         raise MotionShapeError("need one path per segment between consecutive keyframes")
     targets = _mean_clip_frame(paths, ref_keys[-1] + 1)
-    return smooth_warp(targets, ref_keys, clip_keys, smoothness=smoothness)
+    return smooth_warp(targets, ref_keys, clip_keys, smoothness=smoothness, periodic=periodic)
 
 
 def log_increments_from_warp(warp: np.ndarray) -> np.ndarray:
