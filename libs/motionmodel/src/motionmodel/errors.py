@@ -68,5 +68,13 @@ class GLTFParseError(MotionParseError):
     """A glTF/GLB file is malformed or uses a feature the reader does not support."""
 
 
+class FBXExportError(MotionModelError):
+    """The FBX export tool (Blender) failed or ran out of time."""
+
+
+class FBXToolMissing(FBXExportError):
+    """The FBX export tool is not installed; the message says what to install."""
+
+
 class ContactError(MotionModelError, ValueError):
     """A skeleton's feet cannot be found, or contacts cannot be computed for a motion."""
