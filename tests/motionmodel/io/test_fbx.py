@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import json
-import os
-import shutil
 import subprocess
 import tempfile
 from pathlib import Path
@@ -20,6 +18,7 @@ from motionmodel.errors import FBXExportError, FBXToolMissing, GLTFParseError
 from motionmodel.io.bvh import read_bvh
 from motionmodel.io.fbx import fbx_bytes, fbx_from_glb
 from motionmodel.io.glb_container import pack_glb
+from tests.system_tools import system_tool
 
 INSPECT = Path(__file__).with_name("blender_inspect_fbx.py")
 WALK = "walk/bandai2/dataset-2_walk_normal_001.bvh"
@@ -27,14 +26,7 @@ TOLERANCE_M = 1e-4
 
 
 def blender() -> str:
-    """Blender on PATH; skips without it, fails under CI=true (which must run these tests)."""
-    found = shutil.which("blender")
-    if found is None:
-        message = "Blender not installed (apt-get install blender python3-numpy; .ci/prepare-machine does)"
-        if os.environ.get("CI", "").lower() == "true":
-            pytest.fail(message + " (CI=true: the FBX tests must run)", pytrace=False)
-        pytest.skip(message)
-    return found
+    return system_tool("blender", install="apt-get install blender python3-numpy")
 
 
 def inspect_fbx(data: bytes, fps: float, frames: list[int], tmp_path: Path) -> list[dict[str, Any]]:

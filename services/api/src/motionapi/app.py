@@ -8,7 +8,7 @@ from contextlib import asynccontextmanager
 
 from fastapi import FastAPI
 
-from motionapi import docs, problems
+from motionapi import docs, problems, viewer
 from motionapi.limits import BodyLimitMiddleware
 from motionapi.metrics import Metrics, MetricsMiddleware
 from motionapi.routers import ROUTERS, TAGS
@@ -93,6 +93,7 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
     for router in ROUTERS:
         app.include_router(router)
     docs.install(app)
+    viewer.install(app)
     app.add_middleware(BodyLimitMiddleware, limit_for=_limits(settings))
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
     return app
