@@ -21,7 +21,9 @@ def test_inspect_json(mocap_dir: Path, capsys: pytest.CaptureFixture[str]) -> No
     assert main(["inspect", str(mocap_dir / WALK), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert tuple(out) == SUMMARY_KEYS
-    assert out == json.loads(json.dumps(summarize_motion(clip(WALK)).to_dict()))
+    expected = json.loads(json.dumps(summarize_motion(clip(WALK)).to_dict()))
+    assert expected["fps"] == pytest.approx(30.00003) and out["fps"] == 30.0  # the file's nominal rate
+    assert out == {**expected, "fps": 30.0}
     assert out["joints"] == 22 and out["frames"] == 273 and out["unit"] == "cm" and out["steps"] == 15
 
 
@@ -30,6 +32,12 @@ def test_inspect_text(mocap_dir: Path, capsys: pytest.CaptureFixture[str]) -> No
     text = capsys.readouterr().out
     assert "joints        31" in text and "inch/0.45" in text and "steps" in text
     assert "left_heel_strike" in text
+
+
+def test_inspect_prints_the_rate_the_file_means(mocap_dir: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # iClone writes Frame Time 0.016667: 59.9988 fps, printed "59.9988" by a plain %g.
+    assert main(["inspect", str(mocap_dir / "walk/cmu07_iclone/007_01.bvh")]) == 0
+    assert " at 60 fps (" in capsys.readouterr().out
 
 
 def test_inspect_reports_a_missing_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -8,6 +8,7 @@ import sys
 from typing import Any
 
 from motionmodel.analysis.summary import MotionSummary, summarize_motion
+from motionmodel.core.framerate import format_fps, nominal_fps
 from motionmodel.io.formats import read_motion
 
 
@@ -29,7 +30,7 @@ def format_summary(summary: MotionSummary, source: str) -> str:
     lines = [
         f"{source}",
         f"  joints        {summary.joints}",
-        f"  frames        {summary.frames} at {summary.fps:g} fps ({summary.duration_s:.2f} s)",
+        f"  frames        {summary.frames} at {format_fps(summary.fps)} fps ({summary.duration_s:.2f} s)",
         f"  unit          {summary.unit}",
         f"  height        {summary.height_m:.2f} m",
         f"  steps         {summary.steps}",
@@ -44,7 +45,8 @@ def format_summary(summary: MotionSummary, source: str) -> str:
 def run(args: argparse.Namespace) -> int:
     summary = summarize_motion(read_motion(args.file))
     if args.json:
-        json.dump(summary.to_dict(), sys.stdout)
+        # The file's nominal rate (30.0, not the 30.00003 its six-decimal frame time gives).
+        json.dump({**summary.to_dict(), "fps": float(nominal_fps(summary.fps))}, sys.stdout)
         sys.stdout.write("\n")
     else:
         print(format_summary(summary, args.file))

@@ -6,6 +6,7 @@ import argparse
 import logging
 from pathlib import Path
 
+from motionmodel.core.framerate import format_fps
 from motionmodel.core.motion import Motion, Scene
 from motionmodel.errors import MotionShapeError
 
@@ -47,7 +48,8 @@ def _load(paths: list[Path]) -> Motion | Scene:
         return motions[0]
     rates = {round(m.fps, 6) for m in motions}
     if len(rates) > 1:
-        raise MotionShapeError(f"inputs shown together must share one frame rate, got {sorted(rates)} fps")
+        shown = ", ".join(format_fps(r) for r in sorted(rates))
+        raise MotionShapeError(f"inputs shown together must share one frame rate, got {shown} fps")
     n = min(m.n_frames for m in motions)
     if any(m.n_frames != n for m in motions):
         log.info("cutting every input to the shortest, %d frames", n)

@@ -6,6 +6,9 @@ import argparse
 import logging
 from pathlib import Path
 
+from motionmodel.commands.progress import ProgressBar
+from motionmodel.core.framerate import format_fps
+
 log = logging.getLogger(__name__)
 
 
@@ -59,19 +62,23 @@ def run(args: argparse.Namespace) -> int:
         else None
     )
 
-    def progress(done: int, total: int) -> None:
-        log.info("frame %d/%s", done, total or "?")
+    with ProgressBar("track", unit="frames") as bar:
 
-    result = track_video(
-        args.video,
-        detector=args.detector,
-        fps=args.fps,
-        stride=args.stride,
-        start=args.start,
-        stop=args.stop,
-        ground=ground,
-        progress=progress,
-    )
+        def progress(done: int, total: int) -> None:
+            bar(done, total)
+            if not bar.enabled:
+                log.info("frame %d/%s", done, total or "?")
+
+        result = track_video(
+            args.video,
+            detector=args.detector,
+            fps=args.fps,
+            stride=args.stride,
+            start=args.start,
+            stop=args.stop,
+            ground=ground,
+            progress=progress,
+        )
     info = result.info
     meta = {
         "video": str(args.video),
@@ -89,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     if args.mot:
         write_mot(result.tracks, args.mot)
     print(
-        f"{len(result.tracks)} tracks over {result.frames_processed} frames "
-        f"({result.frames_per_second():.1f} frames/s) -> {args.output}"
+        f"{len(result.tracks)} tracks over {result.frames_processed} frames at {format_fps(info.fps)} fps "
+        f"(tracked at {result.frames_per_second():.1f} frames/s) -> {args.output}"
     )
     return 0
