@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -16,6 +17,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
 import motionmodel
@@ -123,3 +125,59 @@ def test_make_run_then_curl(make_run: str, mocap_dir: Path, tmp_path: Path) -> N
     assert job["state"] == "succeeded" and job["result"]["imported"] == 20, job
     assert any(s == "running" and 0 < p < 1 for s, p in states), states
     assert curl_json(f"{base}/v1/motions?job_id={job['id']}&limit=100")[1]["total"] == 20
+
+
+def readme_flow() -> str:
+    """The shell block of the README's "Using the service" section, exactly as written there."""
+    text = (REPO_ROOT / "README.md").read_text(encoding="utf-8")
+    section = text[text.index("## Using the service") :]
+    match = re.search(r"```sh\n(.*?)```", section, flags=re.S)
+    assert match, "README.md: no ```sh block under 'Using the service'"
+    return match.group(1)
+
+
+def test_the_readme_curl_flow_runs_as_written(make_run: str, data_root: Path, tmp_path: Path) -> None:
+    # Minutes of work (a 32-clip import, training, tracking 795 frames): CI runs it, people may.
+    if os.environ.get("CI", "").lower() != "true":
+        pytest.skip("the README flow trains a model and tracks a video (minutes); CI=true runs it")
+    for tool in ("jq", "zip", "bash"):
+        if shutil.which(tool) is None:
+            pytest.fail(f"the README flow needs {tool} (.ci/prepare-machine installs it)")
+    env = {
+        **os.environ,
+        "MOTIONMODEL_PORT": make_run.rsplit(":", 1)[1],
+        "MOTIONMODEL_DATA_DIR": str(data_root),
+    }
+    result = subprocess.run(
+        ["bash", "-c", "set -euo pipefail\n" + readme_flow()],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=1500,
+        check=False,
+    )
+    assert result.returncode == 0, f"stdout:\n{result.stdout[-4000:]}\nstderr:\n{result.stderr[-4000:]}"
+
+    walk = motionmodel.read_bvh(tmp_path / "walk.bvh")
+    assert walk.fps == pytest.approx(60.0, rel=1e-5)
+    assert all(walk.skeleton.rotation_order(j) in (None, "ZXY") for j in range(walk.n_joints))
+    assert motionmodel.read_bvh(tmp_path / "fast.bvh").n_frames > 30
+    for name, magic in [
+        ("walk.glb", b"glTF"),
+        ("to_point.glb", b"glTF"),
+        ("walk.png", b"\x89PNG"),
+        ("tracks.png", b"\x89PNG"),
+        ("walk.gif", b"GIF8"),
+    ]:
+        assert (tmp_path / name).read_bytes()[:4] == magic, name
+    assert "/viewer?src=/v1/motions/" in result.stdout
+
+    # The tracks came back on the ground in metres: PETS's walkers stay within about 30 m.
+    status, videos = curl_json(f"{make_run}/v1/videos")
+    assert status == 200 and videos["total"] == 1
+    status, tracks = curl_json(f"{make_run}/v1/videos/{videos['items'][0]['id']}/tracks")
+    assert status == 200 and tracks["meta"]["ground"] == "metres"
+    assert len(tracks["tracks"]) >= 10
+    ground = np.concatenate([np.array(t["ground"]) for t in tracks["tracks"]])
+    assert np.isfinite(ground).all() and np.abs(ground).max() < 30.0
