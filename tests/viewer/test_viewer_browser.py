@@ -13,14 +13,15 @@ import time
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
+from urllib.parse import quote
 
 import cv2
 import httpx
 import numpy as np
 import pytest
 import uvicorn
-from fastapi import Response
+from fastapi import Body, Response
 
 from motionapi.app import create_app
 from motionapi.services import tenants
@@ -81,6 +82,15 @@ def server(mocap_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterato
     scene_glb = glb_bytes(Scene.of([first, second], ["anna", "ben"]))
     app.add_api_route("/test/scene.glb", lambda: Response(scene_glb, media_type="model/gltf-binary"))
 
+    # As a synthesis is asked for: POSTed JSON (here: how many characters) in, GLB out.
+    def synthesize(body: Annotated[dict[str, int], Body()]) -> Response:
+        motions = [first, second][: body["characters"]]
+        return Response(
+            glb_bytes(Scene.of(motions, ["anna", "ben"][: len(motions)])), media_type="model/gltf-binary"
+        )
+
+    app.add_api_route("/test/synthesize", synthesize, methods=["POST"])
+
     port = free_port()
     uv = uvicorn.Server(uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="on"))
     thread = threading.Thread(target=uv.run, daemon=True)
@@ -134,8 +144,8 @@ def read_png(path: Path) -> np.ndarray:
     return image
 
 
-def viewer_url(server: Server, *sources: str, key: bool = True) -> str:
-    query = "&".join(f"src={s}" for s in sources)
+def viewer_url(server: Server, *sources: str, key: bool = True, bodies: tuple[str, ...] = ()) -> str:
+    query = "&".join([*(f"src={s}" for s in sources), *(f"body={quote(b)}" for b in bodies)])
     return f"{server.base_url}/viewer?{query}" + (f"#key={server.key}" if key else "")
 
 
@@ -199,6 +209,13 @@ def test_several_motions_and_a_multi_character_glb(server: Server, tmp_path: Pat
     image = read_png(tmp_path / "scene.png")
     assert_not_empty(image)
     assert coloured(image, channel=2) > 200 and coloured(image, channel=0) > 200  # orange anna, blue ben
+
+
+def test_a_synthesis_is_posted_its_body(server: Server) -> None:
+    state = viewer_state(viewer_url(server, "/test/synthesize", bodies=('{"characters": 1}',)))
+    assert_plays_and_moves(state, characters=1)
+    state = viewer_state(viewer_url(server, "/test/synthesize", bodies=("{not json",)))
+    assert state["status"] == "error" and "not JSON" in state["error"]
 
 
 def test_without_a_key_the_page_asks_for_one(server: Server) -> None:

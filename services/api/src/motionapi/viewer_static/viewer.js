@@ -2,6 +2,9 @@
 // with a timeline, play/pause and each character's ground path.
 //
 //   /viewer?src=/v1/motions/ID/glb&src=/v1/motions/OTHER/glb#key=API_KEY
+//   /viewer?src=/v1/models/ID/synthesize&body={"knobs":{"speed":1.3}}#key=API_KEY
+//
+// The k-th `body` (JSON) is POSTed to the k-th `src`; a src without one is fetched with GET.
 //
 // The API key travels in the URL fragment, which browsers never send to a server (so it stays
 // out of access logs, proxies and Referer headers); the page moves it to sessionStorage (this
@@ -22,6 +25,7 @@ const PATH_HEIGHT_M = 0.005; // just above the grid, so the line is not z-fighti
 const $ = (id) => document.getElementById(id);
 const params = new URLSearchParams(location.search);
 const sources = params.getAll("src");
+const bodies = params.getAll("body");
 const state = {
   status: "loading",
   sources,
@@ -68,7 +72,7 @@ function takeKeyFromFragment() {
   history.replaceState(null, "", location.pathname + location.search + (rest ? `#${rest}` : ""));
 }
 
-async function fetchGlb(src) {
+async function fetchGlb(src, body) {
   const url = new URL(src, location.href);
   if (url.origin !== location.origin) {
     throw new Error(`src ${src} is not on this server: the viewer loads only its own origin's URLs`);
@@ -76,7 +80,17 @@ async function fetchGlb(src) {
   const headers = { Accept: "model/gltf-binary" };
   const key = sessionStorage.getItem(KEY_STORAGE);
   if (key) headers.Authorization = `Bearer ${key}`;
-  const response = await fetch(url, { headers, credentials: "omit", referrerPolicy: "no-referrer" });
+  const init = { headers, credentials: "omit", referrerPolicy: "no-referrer" };
+  if (body) {
+    try {
+      JSON.parse(body);
+    } catch (error) {
+      throw new Error(`the body for ${src} is not JSON (${error.message})`);
+    }
+    Object.assign(init, { method: "POST", body });
+    headers["Content-Type"] = "application/json";
+  }
+  const response = await fetch(url, init);
   if (response.status === 401) throw new NeedsKey(`${src}: this server wants an API key`);
   if (!response.ok) {
     let detail = response.statusText;
@@ -149,11 +163,11 @@ async function main() {
   }
   const loader = new GLTFLoader();
   const loaded = [];
-  for (const src of sources) {
+  for (const [k, src] of sources.entries()) {
     let buffer;
     for (;;) {
       try {
-        buffer = await fetchGlb(src);
+        buffer = await fetchGlb(src, bodies[k]);
         break;
       } catch (error) {
         if (!(error instanceof NeedsKey)) throw error;
