@@ -2,7 +2,9 @@
 
 FBX is a closed format whose only complete writer is Autodesk's SDK; Blender's exporter is the
 open one studios already trust (Mixamo-style rigs, Unity and Unreal import it), so we drive it
-rather than write FBX ourselves. The GLB from :mod:`motionmodel.io.gltf` is imported with
+rather than write FBX ourselves. Debian's assimp 5.2 (``assimp export x.glb x.fbx``) is far
+smaller, but Blender rejects its binary FBX of our walk ("failed to read nested block
+sentinel") and does not read its ASCII FBX at all. The GLB from :mod:`motionmodel.io.gltf` is imported with
 Blender's glTF importer and written back as FBX 7.4 binary with every frame baked, Y up, metres.
 The tool runs as a subprocess with a time limit in a temporary folder that is always removed.
 

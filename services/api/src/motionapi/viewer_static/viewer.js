@@ -12,7 +12,8 @@
 // is sent only to this page's own origin: a src on another host is refused.
 //
 // #viewer-state holds a JSON summary (status, characters, time, skinned bounds over time, paths)
-// that the headless-browser test reads; it is cheap (written a few times a second).
+// that the headless-browser test reads; it is cheap (written ten times a second, the first 64
+// bounds samples kept).
 import * as THREE from "three";
 import { GLTFLoader } from "three/addons/loaders/GLTFLoader.js";
 import { OrbitControls } from "three/addons/controls/OrbitControls.js";
@@ -319,14 +320,16 @@ async function main() {
     state.time = time;
     state.status = playing ? "playing" : "paused";
     state.clock_s += dt;
-    if (state.clock_s >= nextSample && state.samples.length < MAX_SAMPLES) {
+    if (state.clock_s >= nextSample) {
       nextSample = state.clock_s + SAMPLE_EVERY_S;
-      const boxes = meshes.map((mesh) => {
-        mesh.computeBoundingBox(); // with the bones' current pose applied (SkinnedMesh)
-        box.copy(mesh.boundingBox).applyMatrix4(mesh.matrixWorld);
-        return [...box.min.toArray(), ...box.max.toArray()].map((v) => +v.toFixed(4));
-      });
-      state.samples.push({ time: +time.toFixed(4), boxes });
+      if (state.samples.length < MAX_SAMPLES) {
+        const boxes = meshes.map((mesh) => {
+          mesh.computeBoundingBox(); // with the bones' current pose applied (SkinnedMesh)
+          box.copy(mesh.boundingBox).applyMatrix4(mesh.matrixWorld);
+          return [...box.min.toArray(), ...box.max.toArray()].map((v) => +v.toFixed(4));
+        });
+        state.samples.push({ time: +time.toFixed(4), boxes });
+      }
       publish();
     }
   });
