@@ -35,6 +35,8 @@ from motionstore.db import Base
 from motionstore.tasks import JobMessage, TaskSpec
 from tests.viewer.browser import chromium_page
 
+pytestmark = pytest.mark.integration  # a real server over HTTP and a real browser
+
 WALKS = ("walk/bandai2/dataset-2_walk_normal_001.bvh", "walk/bandai2/dataset-2_walk_active_001.bvh")
 BACKGROUND_BGR = np.array([0x27, 0x21, 0x1D])  # scene.background 0x1d2127
 
