@@ -53,6 +53,7 @@ _PUBLIC = {
     "generate": "motionmodel.model.generate",
     "save_model": "motionmodel.model.storage",
     "load_model": "motionmodel.model.storage",
+    "retarget": "motionmodel.retarget.api",
     "write_preview_png": "motionmodel.render.preview",
     "write_preview_animation": "motionmodel.render.animation",
     "track_video": "motionmodel.tracking.pipeline",
@@ -67,6 +68,7 @@ _PUBLIC = {
     "TrajectoryParseError": "motionmodel.errors",
     "ModelError": "motionmodel.errors",
     "ContactError": "motionmodel.errors",
+    "RetargetError": "motionmodel.errors",
     "VideoError": "motionmodel.errors",
     "TrackingError": "motionmodel.errors",
     "HomographyError": "motionmodel.errors",
@@ -88,6 +90,7 @@ __all__ = [
     "MotionModelError",
     "MotionParseError",
     "MotionShapeError",
+    "RetargetError",
     "Scene",
     "Skeleton",
     "TrackingError",
@@ -117,6 +120,7 @@ __all__ = [
     "read_motion",
     "read_trajectories",
     "resample",
+    "retarget",
     "save_model",
     "scene_from_glb",
     "skating_ratio",
@@ -152,6 +156,7 @@ if TYPE_CHECKING:
         MotionModelError,
         MotionParseError,
         MotionShapeError,
+        RetargetError,
         TrackingError,
         TrajectoryParseError,
         VideoError,
@@ -168,6 +173,7 @@ if TYPE_CHECKING:
     from motionmodel.model.storage import load_model, save_model
     from motionmodel.model.training import train_model
     from motionmodel.render.animation import write_preview_animation
+    from motionmodel.retarget.api import retarget
     from motionmodel.render.preview import write_preview_png
     from motionmodel.tracking.ground import Homography
     from motionmodel.tracking.pipeline import TrackingResult, track_video

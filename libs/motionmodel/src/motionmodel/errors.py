@@ -70,3 +70,8 @@ class GLTFParseError(MotionParseError):
 
 class ContactError(MotionModelError, ValueError):
     """A skeleton's feet cannot be found, or contacts cannot be computed for a motion."""
+
+
+class RetargetError(MotionModelError, ValueError):
+    """A motion cannot be moved onto a skeleton: joints that cannot be matched, a bad joint map
+    or rig file."""

@@ -1,0 +1,299 @@
+"""Pose transfer: world bone rotations re-expressed through the two rest poses, and the root.
+
+Each matched joint gets an anatomical frame in each rest pose: its bone's direction (towards
+the next matched joint) and a body axis across it, the body's left for the torso and legs,
+its forward for the arms (the one axis that stays across the bone in a T-pose, an A-pose and
+the Bandai and iClone rests, whose limbs lie along the spine). Rest poses disagree about
+which way a joint's local axes point, but the anatomical frame means the same in both; so a
+source joint's world rotation, carried through its own frame and back out of the target's,
+poses the target joint the same way: ``G_t = G_s A_s A_t^-1``. A bone whose matched child is
+reached through joints the other skeleton does not have (CMU's ``Neck`` under ``Neck1``) is
+then swung onto the source's actual direction to that child, so joint positions follow the
+source even where the chains differ. Unmatched target joints keep their rest rotation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from motionmodel.core.kinematics import forward_kinematics_full
+from motionmodel.core.motion import Motion
+from motionmodel.core.rotations import (
+    make_continuous,
+    matrices_from_quats,
+    quat_conjugate,
+    quat_multiply,
+    quat_normalize,
+    quat_rotate,
+    quats_from_matrices,
+)
+from motionmodel.errors import RetargetError
+from motionmodel.retarget.joint_map import SIDES, Correspondence
+from motionmodel.retarget.rig import Rig
+
+_EPS = 1e-9
+
+# Per role: the role its bone points to (None: it continues its parent role's bone), the body
+# axis across it, and whether its direction is re-aimed at the source's matched child.
+_BONES: dict[str, tuple[tuple[str, ...], str, bool]] = {
+    "hips": (("chest",), "left", False),
+    "spine": (("chest",), "left", True),
+    "chest": (("neck", "head"), "shoulders", True),
+    "neck": (("head",), "left", True),
+    "head": ((), "left", False),
+}
+for _side in SIDES:
+    _BONES.update(
+        {
+            f"{_side}_shoulder": ((f"{_side}_upper_arm",), "forward", True),
+            f"{_side}_upper_arm": ((f"{_side}_forearm",), "forward", True),
+            f"{_side}_forearm": ((f"{_side}_hand",), "forward", True),
+            f"{_side}_hand": ((), "forward", False),
+            f"{_side}_thigh": ((f"{_side}_shin",), "left", True),
+            f"{_side}_shin": ((f"{_side}_foot",), "left", True),
+            f"{_side}_foot": ((f"{_side}_toe",), "left", True),
+            f"{_side}_toe": ((), "left", False),
+        }
+    )
+# The role whose bone a childless role continues (the hand goes on along the forearm).
+_CONTINUES = {"head": ("neck", "chest"), **{f"{s}_{p}": (f"{s}_{q}",) for s in SIDES for p, q in (
+    ("hand", "forearm"), ("toe", "foot"), ("foot", "shin"))}}
+
+
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), _EPS)
+
+
+def _aim_child(role: str, roles: dict[str, int]) -> str | None:
+    for child in _BONES[role][0]:
+        if child in roles:
+            return child
+    return None
+
+
+@dataclass(frozen=True)
+class RestFrames:
+    """One skeleton's anatomical frames at rest, for the roles of a correspondence.
+
+    Attributes
+    ----------
+    roles : role -> joint
+    local : role -> array (4,), the anatomical frame in the joint's own axes (a unit quaternion)
+    leg_length : metres, mean over both legs of thigh plus shin
+    hip_offset : array (3,), metres, the midpoint of the two thighs in the hips joint's axes
+    """
+
+    roles: dict[str, int]
+    local: dict[str, np.ndarray]
+    leg_length: float
+    hip_offset: np.ndarray
+
+    @classmethod
+    def of(cls, rig: Rig, roles: dict[str, int]) -> RestFrames:
+        pos, world = rig.rest_transforms()
+        left = _unit(pos[roles["left_thigh"]] - pos[roles["right_thigh"]])
+        up = pos[roles["chest"]] - pos[roles["hips"]]
+        up = _unit(up - np.dot(up, left) * left)
+        axes = {"left": left, "forward": np.cross(left, up)}
+        shoulders = pos[roles.get("left_upper_arm", -1)] - pos[roles.get("right_upper_arm", -1)]
+        axes["shoulders"] = shoulders if np.linalg.norm(shoulders) > _EPS else left
+        local = {}
+        for role, joint in roles.items():
+            primary = _primary(role, roles, pos, up)
+            frame = _frame(primary, axes[_BONES[role][1]], fallback=axes["forward"])
+            local[role] = quat_multiply(quat_conjugate(world[joint]), quats_from_matrices(frame))
+        lengths = [
+            np.linalg.norm(pos[roles[f"{s}_shin"]] - pos[roles[f"{s}_thigh"]])
+            + np.linalg.norm(pos[roles[f"{s}_foot"]] - pos[roles[f"{s}_shin"]])
+            for s in SIDES
+        ]
+        leg = float(np.mean(lengths))
+        if not leg > 1e-4:
+            raise RetargetError(f"rig {rig.name!r}: its legs have no length, so nothing to scale by")
+        mid = 0.5 * (pos[roles["left_thigh"]] + pos[roles["right_thigh"]])
+        hip_offset = quat_rotate(quat_conjugate(world[roles["hips"]]), mid - pos[roles["hips"]])
+        return cls(roles, local, leg, hip_offset)
+
+
+def _primary(role: str, roles: dict[str, int], pos: np.ndarray, up: np.ndarray) -> np.ndarray:
+    """The rest direction of ``role``'s bone: towards its matched child, else along the bone it
+    continues, else up."""
+    child = _aim_child(role, roles)
+    if child is not None:
+        v = pos[roles[child]] - pos[roles[role]]
+        if np.linalg.norm(v) > 1e-6:
+            return _unit(v)
+    for parent in _CONTINUES.get(role, ()):
+        if parent in roles:
+            v = pos[roles[role]] - pos[roles[parent]]
+            if np.linalg.norm(v) > 1e-6:
+                return _unit(v)
+    return up
+
+
+def _frame(primary: np.ndarray, across: np.ndarray, *, fallback: np.ndarray) -> np.ndarray:
+    """A rotation matrix (3, 3) whose columns are ``primary``, ``across`` made orthogonal to
+    it, and their cross product; ``fallback`` stands in for an ``across`` along the bone."""
+    side = across - np.dot(across, primary) * primary
+    if np.linalg.norm(side) < 1e-3 * max(np.linalg.norm(across), _EPS):
+        side = fallback - np.dot(fallback, primary) * primary
+    side = _unit(side)
+    return np.stack([primary, side, np.cross(primary, side)], axis=1)
+
+
+def _swing(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Shortest rotations (..., 4) taking unit vectors ``a`` onto ``b`` (..., 3)."""
+    w = 1.0 + np.sum(a * b, axis=-1, keepdims=True)
+    q = np.concatenate([np.cross(a, b), w], axis=-1)
+    # Opposite vectors: any half turn about an axis across them.
+    opposite = w[..., 0] < 1e-9
+    if np.any(opposite):
+        axis = np.cross(a[opposite], [1.0, 0.0, 0.0])
+        weak = np.linalg.norm(axis, axis=-1) < 1e-6
+        axis[weak] = np.cross(a[opposite][weak], [0.0, 1.0, 0.0])
+        q[opposite] = np.concatenate([_unit(axis), np.zeros((len(axis), 1))], axis=-1)
+    return quat_normalize(q)
+
+
+def world_rotations(
+    source: Motion,
+    kinematics: tuple[np.ndarray, np.ndarray],
+    rig: Rig,
+    match: Correspondence,
+    frames: tuple[RestFrames, RestFrames],
+) -> np.ndarray:
+    """The target's world joint rotations (T, J, 4) posed like the source.
+
+    Parameters
+    ----------
+    kinematics : the source's forward kinematics, positions (T, Js, 3) and rotations (T, Js, 4)
+    frames : the source's and the target's `RestFrames` for ``match``
+    """
+    s_pos, s_world = kinematics
+    s_frames, t_frames = frames
+    n, sk = source.n_frames, rig.skeleton
+    rest = rig.rest_rotations
+    mapped: dict[int, np.ndarray] = {}
+    for role, (s, t) in match.roles.items():
+        offset = quat_multiply(s_frames.local[role], quat_conjugate(t_frames.local[role]))
+        q = quat_multiply(s_world[:, s], offset)
+        child = _aim_child(role, match.roles) if _BONES[role][2] else None
+        if child is not None:
+            s_child = match.source(child)
+            actual = s_pos[:, s_child] - s_pos[:, s]
+            length = np.linalg.norm(actual, axis=-1)
+            if np.all(length > 1e-6):
+                # Where the target bone points now: its rest primary, carried by q.
+                primary = quat_rotate(q, np.broadcast_to(_rest_primary(t_frames, role), (n, 3)))
+                q = quat_multiply(_swing(primary, actual / length[:, None]), q)
+        mapped[t] = q
+    extra_offsets = _extra_offsets(source, rig, match)
+    for (s, t), offset in extra_offsets.items():
+        mapped.setdefault(t, quat_multiply(s_world[:, s], offset))
+    world = np.empty((n, sk.n_joints, 4))
+    for j in range(sk.n_joints):
+        if j in mapped:
+            world[:, j] = mapped[j]
+            continue
+        parent = int(sk.parents[j])
+        world[:, j] = rest[j] if parent < 0 else quat_multiply(world[:, parent], rest[j])
+    return world
+
+
+def _rest_primary(frames: RestFrames, role: str) -> np.ndarray:
+    """The role's bone direction in its joint's own axes: the anatomical frame's first axis."""
+    return matrices_from_quats(frames.local[role])[:, 0]
+
+
+def _extra_offsets(source: Motion, rig: Rig, match: Correspondence) -> dict[tuple[int, int], np.ndarray]:
+    """For the explicit map's extra pairs: the rest-to-rest world offset ``R_s^-1 R_t``, so the
+    target joint turns from its rest pose as the source joint turns from its own."""
+    if not match.extra:
+        return {}
+    from motionmodel.retarget.rig import Rig as _Rig
+
+    _, s_world = _Rig.of(source.skeleton).rest_transforms()
+    _, t_world = rig.rest_transforms()
+    return {(s, t): quat_multiply(quat_conjugate(s_world[s]), t_world[t]) for s, t in match.extra}
+
+
+def local_rotations(rig: Rig, world: np.ndarray) -> np.ndarray:
+    """World rotations (T, J, 4) to rotations local to each parent, continuous in time."""
+    parents = rig.skeleton.parents
+    local = world.copy()
+    has_parent = parents >= 0
+    local[:, has_parent] = quat_multiply(quat_conjugate(world[:, parents[has_parent]]), world[:, has_parent])
+    return make_continuous(quat_normalize(local), axis=0)
+
+
+def hip_midpoint(positions: np.ndarray, match: Correspondence, which: int) -> np.ndarray:
+    """The midpoint of the two thighs (T, 3), metres, of the source (``which`` 0) or target (1)."""
+    left, right = match.roles["left_thigh"][which], match.roles["right_thigh"][which]
+    return 0.5 * (positions[:, left] + positions[:, right])
+
+
+def scale_points(points: np.ndarray, origin: np.ndarray, scale: float) -> np.ndarray:
+    """Source points (T, ..., 3) as the target's world sees them: their ground-plane offset
+    from ``origin`` (3,) (the source's first hip midpoint, which stays put) and their height
+    above the floor (y = 0) times ``scale``, the legs' length ratio, so strides keep the step
+    count and the root its height in leg lengths."""
+    out = points * scale
+    out[..., [0, 2]] += (1.0 - scale) * origin[[0, 2]]
+    return out
+
+
+def place_root(rig: Rig, world: np.ndarray, hips: int, hip_offset: np.ndarray, hip_mid: np.ndarray) -> tuple[
+    np.ndarray, dict[int, np.ndarray]
+]:
+    """The target's root position (T, 3) and moving joint translations that put its thighs'
+    midpoint on ``hip_mid`` (T, 3).
+
+    The translation goes to the hips joint; joints above it (Bandai's ``joint_Root``) keep
+    their rest pose, so the hips' local translation is its world one seen from that frame.
+    """
+    sk = rig.skeleton
+    target = hip_mid - quat_rotate(world[:, hips], np.broadcast_to(hip_offset, hip_mid.shape))
+    if hips == 0:
+        return target, {}
+    n = len(hip_mid)
+    rest_pos, rest_world = rig.rest_transforms()
+    parent = int(sk.parents[hips])
+    local = quat_rotate(quat_conjugate(rest_world[parent]), target - rest_pos[parent])
+    return np.broadcast_to(sk.offsets[0], (n, 3)).copy(), {hips: local}
+
+
+@dataclass(frozen=True, eq=False)
+class Transfer:
+    """A pose transfer's result and what the clean-up needs of it.
+
+    Attributes
+    ----------
+    motion : the source's motion on the rig's skeleton, feet not yet cleaned up
+    scale : the target's leg length over the source's
+    origin : array (3,), metres, the source's first hip midpoint, the fixed point of the scaling
+    source_positions : array (T, Js, 3), metres, the source's forward kinematics
+    """
+
+    motion: Motion
+    scale: float
+    origin: np.ndarray
+    source_positions: np.ndarray
+
+
+def transfer(source: Motion, rig: Rig, match: Correspondence) -> Transfer:
+    """The source motion on the rig's skeleton, before the clean-up (see `retarget`): world
+    rotations through the rest frames, the thighs' midpoint on the source's, scaled."""
+    kinematics = forward_kinematics_full(source)
+    s_roles = {r: s for r, (s, _) in match.roles.items()}
+    t_roles = {r: t for r, (_, t) in match.roles.items()}
+    frames = RestFrames.of(Rig.of(source.skeleton), s_roles), RestFrames.of(rig, t_roles)
+    world = world_rotations(source, kinematics, rig, match, frames)
+    scale = frames[1].leg_length / frames[0].leg_length
+    mid = hip_midpoint(kinematics[0], match, 0)
+    root_pos, translations = place_root(
+        rig, world, t_roles["hips"], frames[1].hip_offset, scale_points(mid, mid[0], scale)
+    )
+    motion = Motion(rig.skeleton, source.fps, root_pos, local_rotations(rig, world), translations, source.name)
+    return Transfer(motion, scale, mid[0].copy(), kinematics[0])
