@@ -4,14 +4,20 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+import numpy as np
+
+from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.motion import Motion
 from motionmodel.core.ops import concatenate, resample
 from motionmodel.errors import RetargetError
 from motionmodel.retarget.api import retarget
+from motionmodel.retarget.cleanup import keep_planted
+from motionmodel.retarget.joint_map import correspond
 
-BLEND_SECONDS = 0.25
-"""Default cross-fade at the join: long enough to hide a pose jump at 30 fps (8 frames),
-short enough to keep the end of a step."""
+BLEND_SECONDS = 0.5
+"""Default cross-fade at the join, seconds. The pick-up starts with its right hand at the
+chest: blended over 0.25 s from a walk's swinging arm it moved 21 cm a frame, faster than
+any hand in either clip; over 0.5 s no joint does."""
 
 
 def chain_after(
@@ -24,7 +30,9 @@ def chain_after(
     """``before`` followed by ``action`` performed on ``before``'s skeleton.
 
     The action is retargeted (`retarget`), resampled to ``before``'s frame rate, placed where
-    and facing how ``before`` ends and cross-faded over ``blend_seconds`` (`core.ops.concatenate`).
+    and facing how ``before`` ends and cross-faded over ``blend_seconds``
+    (`core.ops.concatenate`); then the feet planted in the result are held still from the
+    blend on (`cleanup.keep_planted`), so ``before`` stays as it was up to the blend.
 
     Returns
     -------
@@ -36,5 +44,10 @@ def chain_after(
     if abs(moved.fps - before.fps) > 1e-6 * before.fps:
         moved = resample(moved, before.fps)
     blend = min(round(blend_seconds * before.fps), before.n_frames, moved.n_frames)
-    # The Bandai clips' 30.00003 fps: the resampled action carries that exact rate already.
-    return concatenate(before, moved.with_arrays(fps=before.fps), blend_frames=blend)
+    joined = concatenate(before, moved.with_arrays(fps=before.fps), blend_frames=blend)
+    # A cross-fade from mid-stride into a stance drags the planted foot across to where the
+    # action's is: from the blend on, hold every foot the contact detector sees down in the
+    # joined motion, however fast the fade moves it (up to the detector's stay speed).
+    match = correspond(joined.skeleton, joined.skeleton)
+    start = before.n_frames - blend
+    return keep_planted(joined, joined, match, forward_kinematics(joined), hold_speed=np.inf, from_frame=start)

@@ -17,6 +17,7 @@ import numpy as np
 from motionmodel.analysis.contacts import ContactThresholds, FootJoints, contacts_from_points, foot_points
 from motionmodel.core.kinematics import forward_kinematics_full
 from motionmodel.core.motion import Motion
+from motionmodel.core.rotations import quat_conjugate, quat_multiply
 from motionmodel.model.footplant import pin_feet, two_bone_ik
 from motionmodel.retarget.joint_map import SIDES, Correspondence
 
@@ -83,6 +84,8 @@ def reach_effectors(
     the transfer posed them.
     """
     positions, orientations = forward_kinematics_full(motion)
+    motion = _bend_straight_knees(motion, match, positions, orientations)
+    positions, orientations = forward_kinematics_full(motion)
     targets = effector_targets(source_positions, positions, match, scaled_feet, rest)
     parents = motion.skeleton.parents
     chains, goals = [], []
@@ -100,8 +103,54 @@ def reach_effectors(
     return motion.with_arrays(rotations=rotations)
 
 
-def keep_planted(motion: Motion, source: Motion, match: Correspondence, source_positions: np.ndarray) -> Motion:
-    """``motion`` with each foot held still while the source's was planted (``pin_feet``).
+KNEE_HINT = 1e-3
+"""Radians a dead-straight knee is bent before the leg IK (see `_bend_straight_knees`)."""
+
+
+def _bend_straight_knees(
+    motion: Motion, match: Correspondence, positions: np.ndarray, orientations: np.ndarray
+) -> Motion:
+    """``motion`` with every (nearly) straight leg bent by `KNEE_HINT` the way knees bend.
+
+    A straight leg has no bend plane, and the leg IK (the foot clean-up's too) would bend it
+    about the hip's local x axis, which points anywhere on another rig, or in whatever plane
+    rounding leaves it: a Bandai frame with a dead-straight knee swung CMU's knee 2.5 cm
+    sideways, and back onto Bandai 5.5 cm. Bent a milliradian forward about the body's
+    left-right axis, the leg keeps its pose and the IK its plane.
+    """
+    rotations = None
+    left = positions[:, match.target("left_thigh")] - positions[:, match.target("right_thigh")]
+    left /= np.maximum(np.linalg.norm(left, axis=-1, keepdims=True), 1e-12)
+    for side in SIDES:
+        hip, knee, ankle = _chain(match, side, "leg", 1)
+        upper, lower = positions[:, knee] - positions[:, hip], positions[:, ankle] - positions[:, knee]
+        sine = np.linalg.norm(np.cross(upper, lower), axis=-1) / np.maximum(
+            np.linalg.norm(upper, axis=-1) * np.linalg.norm(lower, axis=-1), 1e-12
+        )
+        straight = np.flatnonzero(sine < 2.0 * KNEE_HINT)
+        if straight.size == 0:
+            continue
+        rotations = motion.rotations.copy() if rotations is None else rotations
+        # A world turn r about the knee is the local turn G^-1 r G of the knee's parent frame G.
+        turn = np.concatenate([left[straight] * np.sin(0.5 * KNEE_HINT), np.full((len(straight), 1), np.cos(0.5 * KNEE_HINT))], axis=1)
+        parent = orientations[straight, hip]
+        local = quat_multiply(quat_conjugate(parent), quat_multiply(turn, parent))
+        rotations[straight, knee] = quat_multiply(local, rotations[straight, knee])
+    return motion if rotations is None else motion.with_arrays(rotations=rotations)
+
+
+def keep_planted(
+    motion: Motion,
+    source: Motion,
+    match: Correspondence,
+    source_positions: np.ndarray,
+    *,
+    hold_speed: float = HOLD_SPEED,
+    from_frame: int = 0,
+) -> Motion:
+    """``motion`` with each foot held still while the source's was planted (``pin_feet``):
+    in contact, and its point slower than ``hold_speed`` (m/s), from frame ``from_frame`` on
+    (the frames before it are left as they are).
 
     Returns the motion unchanged when a target leg is not a hip-knee-ankle chain (the leg IK
     needs one).
@@ -121,7 +170,7 @@ def keep_planted(motion: Motion, source: Motion, match: Correspondence, source_p
         [
             np.logical_or.reduce(
                 [
-                    getattr(contacts[side], kind) & (points[side, kind].speed < HOLD_SPEED)
+                    getattr(contacts[side], kind) & (points[side, kind].speed < hold_speed)
                     for kind in ("heel", "toe")
                     if (side, kind) in points
                 ]
@@ -130,10 +179,12 @@ def keep_planted(motion: Motion, source: Motion, match: Correspondence, source_p
         ],
         axis=1,
     )
+    stance[:from_frame] = False
     legs = {side: _chain(match, side, "leg", 1) for side in SIDES}
     toes = {side: match.target(f"{side}_toe") if match.has(f"{side}_toe") else None for side in SIDES}
     if not all(_is_chain(motion.skeleton.parents, legs[side]) for side in SIDES):
         return motion
+    motion = _bend_straight_knees(motion, match, *forward_kinematics_full(motion))
     # No widening of the stance: these are the source's own contacts, not a plan a synthesised
     # foot may miss by a few frames (a held foot would be dragged behind after lift-off).
     return pin_feet(motion, legs, toes, stance, window=0.0)

@@ -232,8 +232,8 @@ class Correspondence:
     Attributes
     ----------
     roles : role -> (source joint, target joint), for every role both skeletons have
-    extra : (source joint, target joint) pairs of the explicit map that play no role
-        (fingers, twist bones ...): their rotations are carried over too
+    extra : (source joint, target joint) pairs that play no role (fingers, twist bones ...),
+        from the explicit map or sharing one name: their rotations are carried over too
     """
 
     roles: dict[str, tuple[int, int]]
@@ -316,4 +316,11 @@ def correspond(source: Skeleton, target: Skeleton, joint_map: Mapping[str, str] 
         if missing:
             raise _missing_error(which, skeleton, family, missing)
     shared = {r: (s_roles[r], t_roles[r]) for r in ROLES if r in s_roles and r in t_roles}
+    # Joints of one name in both (fingers, twist and face bones of one family) go along too.
+    used_s = {s for s, _ in shared.values()} | {s for s, _ in extra}
+    used_t = {t for _, t in shared.values()} | {t for _, t in extra}
+    for s, name in enumerate(source.names):
+        t = target.find(name)
+        if t is not None and s not in used_s and t not in used_t and t > 0:
+            extra.append((s, t))
     return Correspondence(shared, tuple(extra))

@@ -24,13 +24,19 @@ class Rig:
     skeleton : the joint hierarchy (offsets in metres)
     rest_rotations : array, shape (J, 4), unit quaternions (x, y, z, w), each joint's local
         rotation in the rest pose: identity for a BVH skeleton (its rest pose is the offsets
-        alone), the nodes' own rotations for a glTF skin (its bind pose)
+        alone), the bind pose for a glTF skin
+    hold_rotations : array, shape (J, 4), or None: the local rotations joints no source joint
+        drives are held at (the rest pose's when None). A BVH rig holds them as its file's
+        first frame does: a rest pose of bare offsets can be far from any pose the rig is
+        animated in (iClone's face turns 90 degrees about the neck through the
+        ``CC_Base_FacialBone`` rotation that every frame of its files carries).
     name : where it came from, for messages
     """
 
     skeleton: Skeleton
     rest_rotations: np.ndarray
     name: str = ""
+    hold_rotations: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         rest = np.asarray(self.rest_rotations, dtype=np.float64)
@@ -42,6 +48,16 @@ class Rig:
         if not np.all(np.isfinite(norms)) or np.any(np.abs(norms - 1.0) > 1e-3):
             raise RetargetError(f"rig {self.name!r}: rest_rotations must be unit quaternions")
         object.__setattr__(self, "rest_rotations", rest / norms[:, None])
+        if self.hold_rotations is not None:
+            hold = np.asarray(self.hold_rotations, dtype=np.float64)
+            if hold.shape != rest.shape:
+                raise RetargetError(f"rig {self.name!r}: hold_rotations must be {rest.shape}, got {hold.shape}")
+            object.__setattr__(self, "hold_rotations", hold / np.linalg.norm(hold, axis=1, keepdims=True))
+
+    @property
+    def held(self) -> np.ndarray:
+        """The local rotations (J, 4) of joints no source joint drives."""
+        return self.rest_rotations if self.hold_rotations is None else self.hold_rotations
 
     @classmethod
     def of(cls, skeleton: Skeleton, name: str = "") -> Rig:
@@ -103,14 +119,16 @@ def _bind_rotations(ibm: np.ndarray, joints: list[int], order: list[int], parent
 
 
 def read_rig(path: str | PathLike[str]) -> Rig:
-    """A target rig from a ``.bvh`` file (its skeleton; the frames are ignored) or a ``.glb``
-    file (its first skin's skeleton and bind pose)."""
+    """A target rig from a ``.bvh`` file (its skeleton, and its first frame for the joints no
+    source joint drives) or a ``.glb`` file (its first skin's skeleton and bind pose)."""
     p = Path(path)
     suffix = p.suffix.lower()
     if suffix == ".bvh":
         from motionmodel.io.bvh import read_bvh
 
-        return Rig.of(read_bvh(p).skeleton, name=str(p))
+        motion = read_bvh(p)
+        rig = Rig.of(motion.skeleton, name=str(p))
+        return Rig(rig.skeleton, rig.rest_rotations, rig.name, hold_rotations=motion.rotations[0])
     if suffix == ".glb":
         return rig_from_glb(p)
     raise MotionParseError(

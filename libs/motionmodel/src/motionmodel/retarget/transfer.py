@@ -9,7 +9,8 @@ source joint's world rotation, carried through its own frame and back out of the
 poses the target joint the same way: ``G_t = G_s A_s A_t^-1``. A bone whose matched child is
 reached through joints the other skeleton does not have (CMU's ``Neck`` under ``Neck1``) is
 then swung onto the source's actual direction to that child, so joint positions follow the
-source even where the chains differ. Unmatched target joints keep their rest rotation.
+source even where the chains differ. Unmatched target joints keep their rest rotation, or
+the rig's held one below the matched joints (`Rig.held`: fingers, face).
 """
 
 from __future__ import annotations
@@ -41,8 +42,8 @@ _BONES: dict[str, tuple[tuple[str, ...], str, bool]] = {
     "hips": (("chest",), "left", False),
     "spine": (("chest",), "left", True),
     "chest": (("neck", "head"), "shoulders", True),
-    "neck": (("head",), "left", True),
-    "head": ((), "left", False),
+    "neck": (("head",), "shoulders", True),
+    "head": ((), "shoulders", False),
 }
 for _side in SIDES:
     _BONES.update(
@@ -174,13 +175,16 @@ def world_rotations(
     s_pos, s_world = kinematics
     s_frames, t_frames = frames
     n, sk = source.n_frames, rig.skeleton
-    rest = rig.rest_rotations
+    rest = _held_rotations(rig, set(t for _, t in match.roles.values()))
     mapped: dict[int, np.ndarray] = {}
+    driven = {t for _, t in match.extra}
     for role, (s, t) in match.roles.items():
         offset = quat_multiply(s_frames.local[role], quat_conjugate(t_frames.local[role]))
         q = quat_multiply(s_world[:, s], offset)
         child = _aim_child(role, match.roles) if _BONES[role][2] else None
-        if child is not None:
+        # A target joint between this one and the child that turns with a source joint of its
+        # own (iClone's NeckTwist02 onto iClone) already bends the bone as the source's does.
+        if child is not None and not driven.intersection(_between(sk.parents, t, match.target(child))):
             s_child = match.source(child)
             actual = s_pos[:, s_child] - s_pos[:, s]
             length = np.linalg.norm(actual, axis=-1)
@@ -200,6 +204,27 @@ def world_rotations(
         parent = int(sk.parents[j])
         world[:, j] = rest[j] if parent < 0 else quat_multiply(world[:, parent], rest[j])
     return world
+
+
+def _held_rotations(rig: Rig, driven: set[int]) -> np.ndarray:
+    """Local rotations (J, 4) of the joints no role drives: the rig's held pose (`Rig.held`)
+    for those with no driven joint below them (fingers, face), the rest pose for those
+    between driven joints (CMU's LHipJoint), whose rest the rest frames were measured in."""
+    parents = rig.skeleton.parents
+    above_driven = np.zeros(len(parents), dtype=bool)
+    for j in range(len(parents) - 1, 0, -1):
+        if above_driven[j] or j in driven:
+            above_driven[parents[j]] = True
+    return np.where(above_driven[:, None], rig.rest_rotations, rig.held)
+
+
+def _between(parents: np.ndarray, top: int, bottom: int) -> list[int]:
+    """The joints strictly between ``bottom`` and its ancestor ``top``."""
+    out, j = [], int(parents[bottom])
+    while j >= 0 and j != top:
+        out.append(j)
+        j = int(parents[j])
+    return out
 
 
 def _rest_primary(frames: RestFrames, role: str) -> np.ndarray:
