@@ -200,6 +200,22 @@ def test_retargeted_glbs_pass_the_khronos_validator(walks_on: dict[str, Motion],
         assert (report["numErrors"], report["numWarnings"]) == (0, 0), (file, report["messages"])
 
 
+@pytest.mark.parametrize(
+    "rig_path",
+    [*RIGS.values(), "walk/cmu07_iclone/007_01.bvh", WALK],
+    ids=[*RIGS, "iclone_boneroot", "bandai"],
+)
+def test_a_retargeted_bvh_reads_back_as_written(
+    walk: Motion, mocap_dir: Path, tmp_path: Path, rig_path: str
+) -> None:
+    # Where the translation goes matters: on Bandai's Hips below a still joint_Root, on the
+    # root of the iClone files whose CC_Base_Hip has no position channels (RL_BoneRoot).
+    out = retarget(mm.resample(walk, 10.0), read_rig(mocap_dir / rig_path))
+    mm.write_bvh(out, tmp_path / "out.bvh")
+    back = read_bvh(tmp_path / "out.bvh")
+    assert np.abs(forward_kinematics(back) - forward_kinematics(out)).max() < 1e-4
+
+
 def test_the_face_of_an_iclone_rig_looks_where_it_walks(walk: Motion, walks_on: dict[str, Motion]) -> None:
     # iClone's face turns through CC_Base_FacialBone, a joint no source drives: the rig file's
     # own pose holds it (a bare rest pose would turn the eyes 90 degrees, to the side).
@@ -217,7 +233,9 @@ def test_retargeting_onto_its_own_skeleton_gives_the_motion_back(walk: Motion) -
     same = retarget(walk, walk.skeleton)
     leg = target_leg(walk, Rig.of(walk.skeleton))
     error = np.linalg.norm(forward_kinematics(same) - forward_kinematics(walk), axis=-1)
-    legs = [walk.skeleton.index(n) for n in ("LowerLeg_L", "Foot_L", "Toes_L", "LowerLeg_R", "Foot_R", "Toes_R")]
+    legs = [
+        walk.skeleton.index(n) for n in ("LowerLeg_L", "Foot_L", "Toes_L", "LowerLeg_R", "Foot_R", "Toes_R")
+    ]
     body = np.setdiff1d(np.arange(walk.n_joints), legs)
     # The arm IK keeps an elbow a hair short of straight (footplant's 0.9999 of the reach):
     # 1 mm at the right elbow of this walk's straightest arm swing.
@@ -236,7 +254,9 @@ def test_a_glb_rig_is_the_skeleton_it_was_written_from(walk: Motion, mocap_dir: 
     rig = rig_from_glb(tmp_path / "cmu.glb")
     assert rig.skeleton.names == cmu.skeleton.names
     # The nodes hold the clip's first frame; the bind pose (its rest) is what counts.
-    np.testing.assert_allclose(rig.rest_rotations, np.tile([0.0, 0.0, 0.0, 1.0], (cmu.n_joints, 1)), atol=1e-6)
+    np.testing.assert_allclose(
+        rig.rest_rotations, np.tile([0.0, 0.0, 0.0, 1.0], (cmu.n_joints, 1)), atol=1e-6
+    )
     from_glb, from_bvh = retarget(walk, rig), retarget(walk, cmu.skeleton)
     assert np.abs(forward_kinematics(from_glb) - forward_kinematics(from_bvh)).max() < 1e-3
 
@@ -263,7 +283,7 @@ def test_a_rest_pose_with_rotations_retargets_like_the_same_pose_in_offsets(
 
 def test_rig_files_that_cannot_be_rigs_are_refused(tmp_path: Path, walk: Motion) -> None:
     (tmp_path / "rig.txt").write_text("hello")
-    with pytest.raises(mm.MotionParseError, match="rig must be one of .bvh, .glb"):
+    with pytest.raises(mm.MotionParseError, match=r"rig must be one of \.bvh, \.glb"):
         read_rig(tmp_path / "rig.txt")
     (tmp_path / "broken.glb").write_bytes(b"glTF-not-really")
     with pytest.raises(mm.GLTFParseError):
@@ -301,16 +321,22 @@ def test_the_pickup_chains_after_a_bandai_walk(pickup: Motion, walk: Motion) -> 
     # foot hold has a bend plane: a fraction of a millimetre at the ankle).
     start = walk.n_frames - blend
     np.testing.assert_allclose(positions[:start], forward_kinematics(walk)[:start], atol=1e-3)
+
     # No jump at the join: no joint moves further in a frame across it than the joints of
     # the two clips do anywhere in them (the walk's swinging feet, the pick-up's lifted arm).
     def fastest(p: np.ndarray) -> float:
         return float(np.linalg.norm(np.diff(p, axis=0), axis=-1).max())
 
     join = slice(walk.n_frames - blend - 2, walk.n_frames + 2)
-    assert fastest(positions[join]) <= max(fastest(forward_kinematics(walk)), fastest(forward_kinematics(moved)))
+    assert fastest(positions[join]) <= max(
+        fastest(forward_kinematics(walk)), fastest(forward_kinematics(moved))
+    )
     # The pick-up starts where the walk's pelvis stands.
     path = mm.planar_root_path(chained)
-    assert np.linalg.norm(path[walk.n_frames - blend] - mm.planar_root_path(walk)[walk.n_frames - blend]) < 0.05
+    assert (
+        np.linalg.norm(path[walk.n_frames - blend] - mm.planar_root_path(walk)[walk.n_frames - blend]) < 0.05
+    )
+
     # No more sliding frame steps than the two clips hold (the blend's were held still).
     def sliding_steps(m: Motion) -> float:
         return skating_ratio(m) * (m.n_frames - 1)
@@ -323,20 +349,48 @@ def test_the_pickup_chains_after_a_bandai_walk(pickup: Motion, walk: Motion) -> 
 
 
 def test_cli_retargets_onto_a_bvh_and_a_glb_rig(mocap_dir: Path, tmp_path: Path, walk: Motion) -> None:
-    assert main(["retarget", str(mocap_dir / WALK), str(tmp_path / "on_cmu.bvh"), "--rig", str(mocap_dir / RIGS["cmu"])]) == 0
+    assert (
+        main(
+            [
+                "retarget",
+                str(mocap_dir / WALK),
+                str(tmp_path / "on_cmu.bvh"),
+                "--rig",
+                str(mocap_dir / RIGS["cmu"]),
+            ]
+        )
+        == 0
+    )
     on_cmu = read_bvh(tmp_path / "on_cmu.bvh")
     expected = retarget(walk, read_rig(mocap_dir / RIGS["cmu"]))
     assert on_cmu.skeleton.names == expected.skeleton.names
     assert np.abs(forward_kinematics(on_cmu) - forward_kinematics(expected)).max() < 1e-3
     write_glb(read_bvh(mocap_dir / RIGS["mixamo"]), tmp_path / "mixamo.glb")
-    assert main(["retarget", str(mocap_dir / WALK), str(tmp_path / "on_mixamo.glb"), "--rig", str(tmp_path / "mixamo.glb")]) == 0
+    assert (
+        main(
+            [
+                "retarget",
+                str(mocap_dir / WALK),
+                str(tmp_path / "on_mixamo.glb"),
+                "--rig",
+                str(tmp_path / "mixamo.glb"),
+            ]
+        )
+        == 0
+    )
     assert mm.read_glb_motion(tmp_path / "on_mixamo.glb").n_frames == walk.n_frames
 
 
 def test_cli_takes_a_joint_map_and_reports_bad_ones(
     mocap_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    args = ["retarget", str(mocap_dir / WALK), str(tmp_path / "out.bvh"), "--rig", str(mocap_dir / RIGS["cmu"])]
+    args = [
+        "retarget",
+        str(mocap_dir / WALK),
+        str(tmp_path / "out.bvh"),
+        "--rig",
+        str(mocap_dir / RIGS["cmu"]),
+    ]
     (tmp_path / "map.json").write_text(json.dumps({"Foot_L": "LeftFoot"}))
     assert main([*args, "--map", str(tmp_path / "map.json")]) == 0
     (tmp_path / "bad.json").write_text('{"Foot_L": ')

@@ -173,8 +173,8 @@ if TYPE_CHECKING:
     from motionmodel.model.storage import load_model, save_model
     from motionmodel.model.training import train_model
     from motionmodel.render.animation import write_preview_animation
-    from motionmodel.retarget.api import retarget
     from motionmodel.render.preview import write_preview_png
+    from motionmodel.retarget.api import retarget
     from motionmodel.tracking.ground import Homography
     from motionmodel.tracking.pipeline import TrackingResult, track_video
 

@@ -20,7 +20,9 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("input", metavar="IN", help="the source motion (.bvh, .amc, .glb)")
     parser.add_argument("output", metavar="OUT", help="the file to write, e.g. out.bvh or out.glb")
-    parser.add_argument("--rig", required=True, metavar="RIG", help="the target skeleton: a .bvh or .glb file")
+    parser.add_argument(
+        "--rig", required=True, metavar="RIG", help="the target skeleton: a .bvh or .glb file"
+    )
     parser.add_argument(
         "--map",
         dest="joint_map",
@@ -36,14 +38,20 @@ def read_joint_map(path: str | Path) -> dict[str, str]:
     try:
         data = json.loads(p.read_text(encoding="utf-8"))
     except json.JSONDecodeError as exc:
-        raise RetargetError(f"{p}: line {exc.lineno}, column {exc.colno}: not valid JSON ({exc.msg})") from None
+        raise RetargetError(
+            f"{p}: line {exc.lineno}, column {exc.colno}: not valid JSON ({exc.msg})"
+        ) from None
     except UnicodeDecodeError:
         raise RetargetError(f"{p}: not a UTF-8 text file") from None
     if not isinstance(data, dict):
-        raise RetargetError(f"{p}: expected a JSON object of source joint -> target joint, got {type(data).__name__}")
+        raise RetargetError(
+            f"{p}: expected a JSON object of source joint -> target joint, got {type(data).__name__}"
+        )
     bad = [f"{k!r}: {v!r}" for k, v in data.items() if not isinstance(v, str)]
     if bad:
-        raise RetargetError(f"{p}: every value must be a target joint name (a string); not {', '.join(bad[:5])}")
+        raise RetargetError(
+            f"{p}: every value must be a target joint name (a string); not {', '.join(bad[:5])}"
+        )
     return {str(k): str(v) for k, v in data.items()}
 
 

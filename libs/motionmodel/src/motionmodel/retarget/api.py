@@ -54,5 +54,4 @@ def retarget(
     }
     rests = (motion.skeleton.rest_positions(), rig.rest_transforms()[0])
     out = reach_effectors(moved.motion, moved.source_positions, match, feet, rests)
-    out = keep_planted(out, motion, match, moved.source_positions)
-    return out
+    return keep_planted(out, motion, match, moved.source_positions)

@@ -50,4 +50,6 @@ def chain_after(
     # joined motion, however fast the fade moves it (up to the detector's stay speed).
     match = correspond(joined.skeleton, joined.skeleton)
     start = before.n_frames - blend
-    return keep_planted(joined, joined, match, forward_kinematics(joined), hold_speed=np.inf, from_frame=start)
+    return keep_planted(
+        joined, joined, match, forward_kinematics(joined), hold_speed=np.inf, from_frame=start
+    )

@@ -21,7 +21,9 @@ def _path_length(rest: np.ndarray, parents: np.ndarray, top: int, bottom: int) -
     return total
 
 
-def effector_errors(source: Motion, target: Motion, match: Correspondence, rig: Rig | None = None) -> dict[str, np.ndarray]:
+def effector_errors(
+    source: Motion, target: Motion, match: Correspondence, rig: Rig | None = None
+) -> dict[str, np.ndarray]:
     """Per end effector, its distance (T,), metres, from where the source's puts it.
 
     Each end is compared where the two bodies can agree on it: a foot in the world, against
@@ -42,7 +44,9 @@ def effector_errors(source: Motion, target: Motion, match: Correspondence, rig: 
     s_rest, t_rest = source.skeleton.rest_positions(), rig.rest_transforms()[0]
     s_roles = {r: s for r, (s, _) in match.roles.items()}
     t_roles = {r: t for r, (_, t) in match.roles.items()}
-    scale = RestFrames.of(rig, t_roles).leg_length / RestFrames.of(Rig.of(source.skeleton), s_roles).leg_length
+    scale = (
+        RestFrames.of(rig, t_roles).leg_length / RestFrames.of(Rig.of(source.skeleton), s_roles).leg_length
+    )
     out: dict[str, np.ndarray] = {}
     mid = hip_midpoint(ps, match, 0)
     for side in SIDES:

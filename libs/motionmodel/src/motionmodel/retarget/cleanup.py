@@ -132,7 +132,10 @@ def _bend_straight_knees(
             continue
         rotations = motion.rotations.copy() if rotations is None else rotations
         # A world turn r about the knee is the local turn G^-1 r G of the knee's parent frame G.
-        turn = np.concatenate([left[straight] * np.sin(0.5 * KNEE_HINT), np.full((len(straight), 1), np.cos(0.5 * KNEE_HINT))], axis=1)
+        turn = np.concatenate(
+            [left[straight] * np.sin(0.5 * KNEE_HINT), np.full((len(straight), 1), np.cos(0.5 * KNEE_HINT))],
+            axis=1,
+        )
         parent = orientations[straight, hip]
         local = quat_multiply(quat_conjugate(parent), quat_multiply(turn, parent))
         rotations[straight, knee] = quat_multiply(local, rotations[straight, knee])

@@ -26,11 +26,10 @@ from motionmodel.errors import RetargetError
 SIDES = ("left", "right")
 LIMB_PARTS = ("shoulder", "upper_arm", "forearm", "hand", "thigh", "shin", "foot", "toe")
 TORSO_ROLES = ("hips", "spine", "chest", "neck", "head")
-ROLES = TORSO_ROLES + tuple(f"{side}_{part}" for side in SIDES for part in LIMB_PARTS)
+ROLES = (*TORSO_ROLES, *(f"{side}_{part}" for side in SIDES for part in LIMB_PARTS))
 
-REQUIRED = ("hips", "chest", "head") + tuple(
-    f"{side}_{part}" for side in SIDES for part in ("upper_arm", "forearm", "hand", "thigh", "shin", "foot")
-)
+_REQUIRED_PARTS = ("upper_arm", "forearm", "hand", "thigh", "shin", "foot")
+REQUIRED = ("hips", "chest", "head", *(f"{side}_{part}" for side in SIDES for part in _REQUIRED_PARTS))
 """Roles both skeletons must have: the body without collar bones, spine, neck and toes."""
 
 # Per family: the hips and head names, then each limb part's name with "{S}" for the side token,
@@ -160,9 +159,9 @@ def _family_roles(skeleton: Skeleton, family: _Family) -> dict[str, int]:
         for part, patterns in parts.items():
             for pattern in patterns:
                 n = pattern.replace("{S}", token)
-                j = lookup.get(n, lookup.get(n.replace("_", "")))
-                if j is not None:
-                    roles[f"{side}_{part}"] = j
+                found = lookup.get(n, lookup.get(n.replace("_", "")))
+                if found is not None:
+                    roles[f"{side}_{part}"] = found
                     break
     return roles
 
@@ -259,11 +258,11 @@ def _missing_error(which: str, skeleton: Skeleton, family: str | None, missing: 
     )
 
 
-def _explicit(
-    joint_map: Mapping[str, str], source: Skeleton, target: Skeleton
-) -> list[tuple[int, int]]:
+def _explicit(joint_map: Mapping[str, str], source: Skeleton, target: Skeleton) -> list[tuple[int, int]]:
     if not isinstance(joint_map, Mapping):
-        raise RetargetError(f"joint_map must map source joint names to target joint names, got {type(joint_map).__name__}")
+        raise RetargetError(
+            f"joint_map must map source joint names to target joint names, got {type(joint_map).__name__}"
+        )
     pairs, problems = [], []
     for s_name, t_name in joint_map.items():
         if not isinstance(s_name, str) or not isinstance(t_name, str):
@@ -281,11 +280,15 @@ def _explicit(
     targets = [t for _, t in pairs]
     if len(set(targets)) != len(targets):
         twice = sorted({target.names[t] for t in targets if targets.count(t) > 1})
-        raise RetargetError(f"joint map: target joints {', '.join(twice)} are mapped from more than one source joint")
+        raise RetargetError(
+            f"joint map: target joints {', '.join(twice)} are mapped from more than one source joint"
+        )
     return pairs
 
 
-def correspond(source: Skeleton, target: Skeleton, joint_map: Mapping[str, str] | None = None) -> Correspondence:
+def correspond(
+    source: Skeleton, target: Skeleton, joint_map: Mapping[str, str] | None = None
+) -> Correspondence:
     """The matched joints of two skeletons: roles from the naming families, overridden and
     extended by ``joint_map`` (source joint name -> target joint name).
 
@@ -320,7 +323,7 @@ def correspond(source: Skeleton, target: Skeleton, joint_map: Mapping[str, str] 
     used_s = {s for s, _ in shared.values()} | {s for s, _ in extra}
     used_t = {t for _, t in shared.values()} | {t for _, t in extra}
     for s, name in enumerate(source.names):
-        t = target.find(name)
-        if t is not None and s not in used_s and t not in used_t and t > 0:
-            extra.append((s, t))
+        same = target.find(name)
+        if same is not None and s not in used_s and same not in used_t and same > 0:
+            extra.append((s, same))
     return Correspondence(shared, tuple(extra))

@@ -51,7 +51,9 @@ class Rig:
         if self.hold_rotations is not None:
             hold = np.asarray(self.hold_rotations, dtype=np.float64)
             if hold.shape != rest.shape:
-                raise RetargetError(f"rig {self.name!r}: hold_rotations must be {rest.shape}, got {hold.shape}")
+                raise RetargetError(
+                    f"rig {self.name!r}: hold_rotations must be {rest.shape}, got {hold.shape}"
+                )
             object.__setattr__(self, "hold_rotations", hold / np.linalg.norm(hold, axis=1, keepdims=True))
 
     @property
@@ -93,14 +95,24 @@ def rig_from_glb(source: str | PathLike[str] | bytes, skin: int = 0) -> Rig:
     scales = np.array([nodes[n].get("scale", [1.0, 1.0, 1.0]) for n in order], dtype=np.float64)
     if np.any(np.abs(scales - 1.0) > 1e-4):
         bad = [skeleton.names[k] for k in np.flatnonzero(np.any(np.abs(scales - 1.0) > 1e-4, axis=1))]
-        raise RetargetError(f"{where}: joints {', '.join(bad[:8])} have a scale other than 1; apply the scale first")
+        raise RetargetError(
+            f"{where}: joints {', '.join(bad[:8])} have a scale other than 1; apply the scale first"
+        )
     ibm_index = asset._get("skins", skin).get("inverseBindMatrices")
     if ibm_index is not None:
-        rotations = _bind_rotations(asset.accessor(int(ibm_index)), [int(j) for j in asset._get("skins", skin)["joints"]], order, parents, where)
+        rotations = _bind_rotations(
+            asset.accessor(int(ibm_index)),
+            [int(j) for j in asset._get("skins", skin)["joints"]],
+            order,
+            parents,
+            where,
+        )
     return Rig(skeleton, rotations, name=fspath(source) if isinstance(source, str | PathLike) else "GLB")
 
 
-def _bind_rotations(ibm: np.ndarray, joints: list[int], order: list[int], parents: np.ndarray, where: str) -> np.ndarray:
+def _bind_rotations(
+    ibm: np.ndarray, joints: list[int], order: list[int], parents: np.ndarray, where: str
+) -> np.ndarray:
     """Local rest rotations (J, 4) of the joints in ``order`` from the skin's inverse bind
     matrices (listed in the skin's ``joints`` order)."""
     from motionmodel.core.rotations import quat_conjugate, quat_multiply, quats_from_matrices

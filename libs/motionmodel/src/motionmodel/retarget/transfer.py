@@ -15,6 +15,7 @@ the rig's held one below the matched joints (`Rig.held`: fingers, face).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -59,15 +60,22 @@ for _side in SIDES:
         }
     )
 # The role whose bone a childless role continues (the hand goes on along the forearm).
-_CONTINUES = {"head": ("neck", "chest"), **{f"{s}_{p}": (f"{s}_{q}",) for s in SIDES for p, q in (
-    ("hand", "forearm"), ("toe", "foot"), ("foot", "shin"))}}
+_CONTINUES = {
+    "head": ("neck", "chest"),
+    **{
+        f"{s}_{p}": (f"{s}_{q}",)
+        for s in SIDES
+        for p, q in (("hand", "forearm"), ("toe", "foot"), ("foot", "shin"))
+    },
+}
 
 
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.maximum(np.linalg.norm(v, axis=-1, keepdims=True), _EPS)
 
 
-def _aim_child(role: str, roles: dict[str, int]) -> str | None:
+def _aim_child(role: str, roles: Mapping[str, object]) -> str | None:
+    """The matched role ``role``'s bone points to, or None."""
     for child in _BONES[role][0]:
         if child in roles:
             return child
@@ -100,11 +108,14 @@ class RestFrames:
         axes = {"left": left, "forward": np.cross(left, up)}
         shoulders = pos[roles.get("left_upper_arm", -1)] - pos[roles.get("right_upper_arm", -1)]
         axes["shoulders"] = shoulders if np.linalg.norm(shoulders) > _EPS else left
-        local = {}
-        for role, joint in roles.items():
-            primary = _primary(role, roles, pos, up)
-            frame = _frame(primary, axes[_BONES[role][1]], fallback=axes["forward"])
-            local[role] = quat_multiply(quat_conjugate(world[joint]), quats_from_matrices(frame))
+        names = list(roles)
+        joints = np.array([roles[r] for r in names], dtype=np.int64)
+        primary = np.stack([_primary(role, roles, pos, up) for role in names])
+        across = np.stack([axes[_BONES[role][1]] for role in names])
+        # All frames in one conversion: scipy's per-call cost was most of a short clip's time.
+        frames = quats_from_matrices(_frames(primary, across, fallback=axes["forward"]))
+        quats = quat_multiply(quat_conjugate(world[joints]), frames)
+        local = dict(zip(names, quats, strict=True))
         lengths = [
             np.linalg.norm(pos[roles[f"{s}_shin"]] - pos[roles[f"{s}_thigh"]])
             + np.linalg.norm(pos[roles[f"{s}_foot"]] - pos[roles[f"{s}_shin"]])
@@ -134,14 +145,19 @@ def _primary(role: str, roles: dict[str, int], pos: np.ndarray, up: np.ndarray) 
     return up
 
 
-def _frame(primary: np.ndarray, across: np.ndarray, *, fallback: np.ndarray) -> np.ndarray:
-    """A rotation matrix (3, 3) whose columns are ``primary``, ``across`` made orthogonal to
-    it, and their cross product; ``fallback`` stands in for an ``across`` along the bone."""
-    side = across - np.dot(across, primary) * primary
-    if np.linalg.norm(side) < 1e-3 * max(np.linalg.norm(across), _EPS):
-        side = fallback - np.dot(fallback, primary) * primary
+def _frames(primary: np.ndarray, across: np.ndarray, *, fallback: np.ndarray) -> np.ndarray:
+    """Rotation matrices (K, 3, 3) whose columns are ``primary`` (K, 3), ``across`` (K, 3)
+    made orthogonal to it, and their cross product; ``fallback`` (3,) stands in for an
+    ``across`` along the bone."""
+
+    def off_bone(v: np.ndarray) -> np.ndarray:
+        return v - np.sum(v * primary, axis=-1, keepdims=True) * primary
+
+    side = off_bone(across)
+    along = np.linalg.norm(side, axis=-1) < 1e-3 * np.maximum(np.linalg.norm(across, axis=-1), _EPS)
+    side[along] = off_bone(np.broadcast_to(fallback, primary.shape))[along]
     side = _unit(side)
-    return np.stack([primary, side, np.cross(primary, side)], axis=1)
+    return np.stack([primary, side, np.cross(primary, side)], axis=-1)
 
 
 def _swing(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -175,24 +191,33 @@ def world_rotations(
     s_pos, s_world = kinematics
     s_frames, t_frames = frames
     n, sk = source.n_frames, rig.skeleton
-    rest = _held_rotations(rig, set(t for _, t in match.roles.values()))
-    mapped: dict[int, np.ndarray] = {}
+    rest = _held_rotations(rig, {t for _, t in match.roles.values()})
     driven = {t for _, t in match.extra}
-    for role, (s, t) in match.roles.items():
-        offset = quat_multiply(s_frames.local[role], quat_conjugate(t_frames.local[role]))
-        q = quat_multiply(s_world[:, s], offset)
+    roles = list(match.roles)
+    s_joints = np.array([match.source(r) for r in roles], dtype=np.int64)
+    t_joints = np.array([match.target(r) for r in roles], dtype=np.int64)
+    s_local = np.stack([s_frames.local[r] for r in roles])
+    offsets = quat_multiply(s_local, quat_conjugate(np.stack([t_frames.local[r] for r in roles])))
+    q = quat_multiply(s_world[:, s_joints], offsets)
+    # The bones re-aimed at the source's matched child, all at once.
+    aimed, children = [], []
+    for k, role in enumerate(roles):
         child = _aim_child(role, match.roles) if _BONES[role][2] else None
         # A target joint between this one and the child that turns with a source joint of its
         # own (iClone's NeckTwist02 onto iClone) already bends the bone as the source's does.
-        if child is not None and not driven.intersection(_between(sk.parents, t, match.target(child))):
-            s_child = match.source(child)
-            actual = s_pos[:, s_child] - s_pos[:, s]
-            length = np.linalg.norm(actual, axis=-1)
-            if np.all(length > 1e-6):
-                # Where the target bone points now: its rest primary, carried by q.
-                primary = quat_rotate(q, np.broadcast_to(_rest_primary(t_frames, role), (n, 3)))
-                q = quat_multiply(_swing(primary, actual / length[:, None]), q)
-        mapped[t] = q
+        if child is None or driven.intersection(_between(sk.parents, int(t_joints[k]), match.target(child))):
+            continue
+        actual = s_pos[:, match.source(child)] - s_pos[:, s_joints[k]]
+        if np.all(np.linalg.norm(actual, axis=-1) > 1e-6):
+            aimed.append(k)
+            children.append(match.source(child))
+    if aimed:
+        actual = _unit(s_pos[:, children] - s_pos[:, s_joints[aimed]])
+        rest_primary = np.stack([_rest_primary(t_frames, roles[k]) for k in aimed])
+        # Where the target bones point now: their rest primaries, carried by q.
+        primary = quat_rotate(q[:, aimed], np.broadcast_to(rest_primary, actual.shape))
+        q[:, aimed] = quat_multiply(_swing(primary, actual), q[:, aimed])
+    mapped: dict[int, np.ndarray] = {int(t): q[:, k] for k, t in enumerate(t_joints)}
     extra_offsets = _extra_offsets(source, rig, match)
     for (s, t), offset in extra_offsets.items():
         mapped.setdefault(t, quat_multiply(s_world[:, s], offset))
@@ -269,14 +294,17 @@ def scale_points(points: np.ndarray, origin: np.ndarray, scale: float) -> np.nda
     return out
 
 
-def place_root(rig: Rig, world: np.ndarray, hips: int, hip_offset: np.ndarray, hip_mid: np.ndarray) -> tuple[
-    np.ndarray, dict[int, np.ndarray]
-]:
+def place_root(
+    rig: Rig, world: np.ndarray, hips: int, hip_offset: np.ndarray, hip_mid: np.ndarray
+) -> tuple[np.ndarray, dict[int, np.ndarray]]:
     """The target's root position (T, 3) and moving joint translations that put its thighs'
     midpoint on ``hip_mid`` (T, 3).
 
-    The translation goes to the hips joint; joints above it (Bandai's ``joint_Root``) keep
-    their rest pose, so the hips' local translation is its world one seen from that frame.
+    Joints above the hips (Bandai's ``joint_Root``, iClone's ``RL_BoneRoot``) keep their
+    rest pose. The translation goes to the hips joint as its local one, seen from that frame,
+    unless the hips has no position channels and the file root has (iClone files with an
+    ``RL_BoneRoot``): then the root moves, carrying the hips, so a BVH written from the result
+    keeps it.
     """
     sk = rig.skeleton
     target = hip_mid - quat_rotate(world[:, hips], np.broadcast_to(hip_offset, hip_mid.shape))
@@ -284,6 +312,8 @@ def place_root(rig: Rig, world: np.ndarray, hips: int, hip_offset: np.ndarray, h
         return target, {}
     n = len(hip_mid)
     rest_pos, rest_world = rig.rest_transforms()
+    if sk.has_position_channels(0) and not sk.has_position_channels(hips):
+        return target - (rest_pos[hips] - rest_pos[0]), {}
     parent = int(sk.parents[hips])
     local = quat_rotate(quat_conjugate(rest_world[parent]), target - rest_pos[parent])
     return np.broadcast_to(sk.offsets[0], (n, 3)).copy(), {hips: local}
@@ -320,5 +350,7 @@ def transfer(source: Motion, rig: Rig, match: Correspondence) -> Transfer:
     root_pos, translations = place_root(
         rig, world, t_roles["hips"], frames[1].hip_offset, scale_points(mid, mid[0], scale)
     )
-    motion = Motion(rig.skeleton, source.fps, root_pos, local_rotations(rig, world), translations, source.name)
+    motion = Motion(
+        rig.skeleton, source.fps, root_pos, local_rotations(rig, world), translations, source.name
+    )
     return Transfer(motion, scale, mid[0].copy(), kinematics[0])
