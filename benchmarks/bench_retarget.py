@@ -30,9 +30,8 @@ from motionmodel.io.bvh import read_bvh
 from motionmodel.retarget import correspond, read_rig, retarget
 from motionmodel.retarget.check import effector_errors
 from motionmodel.retarget.cleanup import keep_planted, reach_effectors
-from motionmodel.retarget.joint_map import SIDES
 from motionmodel.retarget.rig import Rig
-from motionmodel.retarget.transfer import RestFrames, scale_points, transfer
+from motionmodel.retarget.transfer import RestFrames, transfer
 
 WALK = "mocap/walk/bandai2/dataset-2_walk_normal_001.bvh"
 CASES = {
@@ -47,16 +46,11 @@ def stages(source: Motion, rig: Rig) -> dict[str, Any]:
     """The four stages of `retarget` as separate calls, each with what it needs precomputed."""
     match = correspond(source.skeleton, rig.skeleton)
     moved = transfer(source, rig, match)
-    feet = {
-        side: scale_points(moved.source_positions[:, match.source(f"{side}_foot")], moved.origin, moved.scale)
-        for side in SIDES
-    }
-    rests = (source.skeleton.rest_positions(), rig.rest_transforms()[0])
-    reached = reach_effectors(moved.motion, moved.source_positions, match, feet, rests)
+    reached = reach_effectors(moved, match, source.skeleton, rig)
     return {
         "match": partial(correspond, source.skeleton, rig.skeleton),
         "transfer": partial(transfer, source, rig, match),
-        "limb IK": partial(reach_effectors, moved.motion, moved.source_positions, match, feet, rests),
+        "limb IK": partial(reach_effectors, moved, match, source.skeleton, rig),
         "foot hold": partial(keep_planted, reached, source, match, moved.source_positions),
     }
 

@@ -8,9 +8,9 @@ from os import PathLike
 from motionmodel.core.motion import Motion
 from motionmodel.core.skeleton import Skeleton
 from motionmodel.retarget.cleanup import keep_planted, reach_effectors
-from motionmodel.retarget.joint_map import SIDES, correspond
+from motionmodel.retarget.joint_map import correspond
 from motionmodel.retarget.rig import Rig, as_rig
-from motionmodel.retarget.transfer import scale_points, transfer
+from motionmodel.retarget.transfer import transfer
 
 
 def retarget(
@@ -48,10 +48,5 @@ def retarget(
     rig = as_rig(target_skeleton)
     match = correspond(motion.skeleton, rig.skeleton, joint_map)
     moved = transfer(motion, rig, match)
-    feet = {
-        side: scale_points(moved.source_positions[:, match.source(f"{side}_foot")], moved.origin, moved.scale)
-        for side in SIDES
-    }
-    rests = (motion.skeleton.rest_positions(), rig.rest_transforms()[0])
-    out = reach_effectors(moved.motion, moved.source_positions, match, feet, rests)
+    out = reach_effectors(moved, match, motion.skeleton, rig)
     return keep_planted(out, motion, match, moved.source_positions)

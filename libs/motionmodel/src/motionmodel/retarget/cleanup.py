@@ -18,8 +18,11 @@ from motionmodel.analysis.contacts import ContactThresholds, FootJoints, contact
 from motionmodel.core.kinematics import forward_kinematics_full
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import quat_conjugate, quat_multiply
+from motionmodel.core.skeleton import Skeleton
 from motionmodel.model.footplant import pin_feet, two_bone_ik
 from motionmodel.retarget.joint_map import SIDES, Correspondence
+from motionmodel.retarget.rig import Rig
+from motionmodel.retarget.transfer import Transfer, scale_points
 
 HOLD_SPEED = 0.1
 """m/s: a source foot point in contact and slower than this is held still on the target. The
@@ -71,18 +74,21 @@ def effector_targets(
     return out
 
 
-def reach_effectors(
-    motion: Motion,
-    source_positions: np.ndarray,
-    match: Correspondence,
-    scaled_feet: dict[str, np.ndarray],
-    rest: tuple[np.ndarray, np.ndarray],
-) -> Motion:
-    """``motion`` with every arm and leg solved so its end lands on `effector_targets`.
+def reach_effectors(moved: Transfer, match: Correspondence, source: Skeleton, rig: Rig) -> Motion:
+    """The transferred motion with every arm and leg solved so its end lands on
+    `effector_targets`: the feet on the source's scaled by the legs' ratio
+    (`transfer.scale_points`), the hands on the source's reach from the shoulder.
 
     Limbs whose three joints are not parent, child and grandchild in the target are left as
     the transfer posed them.
     """
+    source_positions = moved.source_positions
+    scaled_feet = {
+        side: scale_points(source_positions[:, match.source(f"{side}_foot")], moved.origin, moved.scale)
+        for side in SIDES
+    }
+    rest = (source.rest_positions(), rig.rest_transforms()[0])
+    motion = moved.motion
     positions, orientations = forward_kinematics_full(motion)
     motion = _bend_straight_knees(motion, match, positions, orientations)
     positions, orientations = forward_kinematics_full(motion)
