@@ -342,6 +342,17 @@ def test_the_pickup_chains_after_a_bandai_walk(pickup: Motion, walk: Motion) -> 
         return skating_ratio(m) * (m.n_frames - 1)
 
     assert sliding_steps(chained) <= sliding_steps(walk) + sliding_steps(moved) + 1e-9
+
+    # After the hold is let go (1 s), the pick-up stands as it does on its own: the feet as
+    # far apart as there (held for good, the walk's stride stayed as a 40 cm wide stance).
+    def feet_apart(p: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(
+            p[:, walk.skeleton.index("Foot_L")] - p[:, walk.skeleton.index("Foot_R")], axis=-1
+        )
+
+    after = start + blend + round(1.0 * walk.fps)
+    own = forward_kinematics(moved)[after - start :]
+    assert np.abs(feet_apart(positions[after:]) - feet_apart(own)).max() < 0.03
     assert glb_bytes(chained)[:4] == b"glTF"
 
 

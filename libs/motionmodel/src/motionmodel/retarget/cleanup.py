@@ -154,12 +154,14 @@ def keep_planted(
     match: Correspondence,
     source_positions: np.ndarray,
     *,
-    hold_speed: float = HOLD_SPEED,
-    from_frame: int = 0,
+    hold_speed: float | np.ndarray = HOLD_SPEED,
+    allowed: np.ndarray | None = None,
 ) -> Motion:
     """``motion`` with each foot held still while the source's was planted (``pin_feet``):
-    in contact, and its point slower than ``hold_speed`` (m/s), from frame ``from_frame`` on
-    (the frames before it are left as they are).
+    in contact, and its point slower than ``hold_speed`` (m/s; one value, or one per frame
+    (T,)), and on the frames ``allowed``
+    ((T,) bool, default all). A hold ends where ``allowed`` does, and its correction fades
+    out over the frames to the next hold (``footplant.pin_feet``).
 
     Returns the motion unchanged when a target leg is not a hip-knee-ankle chain (the leg IK
     needs one).
@@ -188,7 +190,8 @@ def keep_planted(
         ],
         axis=1,
     )
-    stance[:from_frame] = False
+    if allowed is not None:
+        stance &= np.asarray(allowed, dtype=bool)[:, None]
     legs = {side: _chain(match, side, "leg", 1) for side in SIDES}
     toes = {side: match.target(f"{side}_toe") if match.has(f"{side}_toe") else None for side in SIDES}
     if not all(_is_chain(motion.skeleton.parents, legs[side]) for side in SIDES):
