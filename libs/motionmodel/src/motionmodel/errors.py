@@ -70,3 +70,50 @@ class GLTFParseError(MotionParseError):
 
 class ContactError(MotionModelError, ValueError):
     """A skeleton's feet cannot be found, or contacts cannot be computed for a motion."""
+
+
+class CommandError(MotionModelError, ValueError):
+    """A command script or plan cannot be understood or cannot be carried out.
+
+    ``offset`` and ``end`` are character offsets into the script (``script[offset:end]`` is
+    ``word``); a plan sent as JSON has ``path`` (a JSON pointer) instead. ``expected`` lists
+    what would have been understood there (words, actions, point names).
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        offset: int | None = None,
+        end: int | None = None,
+        word: str | None = None,
+        expected: tuple[str, ...] = (),
+        path: str | None = None,
+    ) -> None:
+        self.message = message
+        self.offset = offset
+        self.end = end
+        self.word = word
+        self.expected = tuple(expected)
+        self.path = path
+        where = []
+        if offset is not None:
+            where.append(f"offset {offset}" + (f" ({word!r})" if word else ""))
+        if path is not None:
+            where.append(path)
+        text = f"{', '.join(where)}: {message}" if where else message
+        if self.expected:
+            shown = ", ".join(self.expected[:40]) + (", ..." if len(self.expected) > 40 else "")
+            text += f"; understood: {shown}"
+        super().__init__(text)
+
+    def to_dict(self) -> dict[str, object]:
+        """The error's fields as JSON-ready values (for a problem+json body)."""
+        return {
+            "message": self.message,
+            "offset": self.offset,
+            "end": self.end,
+            "word": self.word,
+            "path": self.path,
+            "expected": list(self.expected),
+        }
