@@ -374,24 +374,25 @@ class _Parser:
         name_lexemes: list[Lexeme | None] = []
         for clause in _split(lexemes, (lx_.CHARSEP,)):
             k = 0
-            while k < len(clause) and clause[k].kind == lx_.FILLER:
-                k += 1
-            name_lx = None
-            if (
-                k + 1 < len(clause)
-                and clause[k + 1].kind == lx_.COLON
-                and _IDENTIFIER.fullmatch(clause[k].text)
-            ):
-                name_lx = clause[k]  # "A: walk", and also "S: wave" where S is a word too
-                k += 2
-            elif k + 1 < len(clause) and clause[k].kind == lx_.NAME:
-                head = _split(clause[k + 1 :], (lx_.THEN,))
-                if not head or not any(lx.kind == lx_.VERB for lx in head[0]):
-                    raise self._unknown_word(clause[k])
-                name_lx = clause[k]  # "A walks to P"
-                k += 1
-            elif k < len(clause) and clause[k].kind == lx_.COLON:
-                raise _error("a character's name comes before ':'", clause[k], ("A: walk to P",))
+            if len(clause) > 1 and clause[1].kind == lx_.COLON and _IDENTIFIER.fullmatch(clause[0].text):
+                k = 2  # "A: walk", also "S: wave" where S is a word too
+                name_lx: Lexeme | None = clause[0]
+            else:
+                while k < len(clause) and clause[k].kind == lx_.FILLER:
+                    k += 1  # "character A walks"
+                name_lx = None
+                if k + 1 < len(clause) and clause[k].kind == lx_.NAME:
+                    head = []
+                    for lx in clause[k + 1 :]:
+                        if lx.kind == lx_.THEN:
+                            break
+                        head.append(lx)
+                    if not any(lx.kind == lx_.VERB for lx in head):
+                        raise self._unknown_word(clause[k])
+                    name_lx = clause[k]  # "A walks to P"
+                    k += 1
+                elif k < len(clause) and clause[k].kind == lx_.COLON:
+                    raise _error("a character's name comes before ':'", clause[k], ("A: walk to P",))
             rest = clause[k:] if name_lx is not None else clause
             colon = next((lx for lx in rest if lx.kind == lx_.COLON), None)
             if colon is not None:
@@ -400,7 +401,7 @@ class _Parser:
             if not groups:
                 raise _error("this character has nothing to do", name_lx or clause[0], self.understood)
             segments = tuple(self.segment(g) for g in groups)
-            characters.append(CharacterPlan(None if name_lx is None else str(name_lx.value), segments))
+            characters.append(CharacterPlan(None if name_lx is None else name_lx.text, segments))
             name_lexemes.append(name_lx)
 
         def name_error(i: int) -> CommandError:
