@@ -317,8 +317,8 @@ def test_describe_writes_both_languages():
 
 def test_the_vocabulary_file():
     vocabulary = default_vocabulary()
-    for name, knob in vocabulary.knobs.items():
-        assert name in KNOB_UNITS, name  # every knob a script names is one the models have
+    # every knob a script names is one the models have
+    assert set(vocabulary.knobs) <= set(KNOB_UNITS)
     # every synonym of every action reads back as that action alone, in both languages
     for name, words in vocabulary.actions.items():
         for word in (*words.en, *words.zh):
