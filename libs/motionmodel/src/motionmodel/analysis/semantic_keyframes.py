@@ -1,4 +1,4 @@
-"""Semantic keyframes of non-cyclic actions: a raised hand's top, wave strokes, a bow's deepest point, strikes.
+"""Semantic keyframes of non-cyclic actions: a raised hand's top, wave strokes, a bow's depth, strikes.
 
 Also standing (the pose every command starts and ends in) and where an action begins and ends
 inside a take. All of it is measured from joint positions relative to the body, so a tall and
@@ -121,11 +121,11 @@ def find_body(skeleton: Skeleton) -> BodyJoints:
     head = _find(skeleton, HEAD_STEMS, None)
     hands = {side: _find(skeleton, HAND_STEMS, side) for side in SIDES}
     missing = [n for n, j in (("head", head), *((f"{s} hand", hands[s]) for s in SIDES)) if j is None]
-    if missing:
+    if missing or head is None:
         raise ContactError(f"no {', '.join(missing)} joint found by name among {', '.join(skeleton.names)}")
     return BodyJoints(
         skeleton.pelvis,
-        int(head),
+        head,
         {s: int(j) for s, j in hands.items() if j is not None},
         find_feet(skeleton),
     )
