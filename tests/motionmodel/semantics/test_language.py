@@ -159,6 +159,8 @@ def test_scene_points_allow_multi_word_and_chinese_names():
         ("walk to A to B", "to", "already has a place"),
         ("walk 2.5 steps", "2.5 steps", "whole numbers"),
         ("walk 0 steps", "0 steps", "between 1 and 100"),
+        ("walk -3 steps", "-3 steps", "cannot be negative"),
+        ("turn left -45 degrees", "-45 degrees", "cannot be negative"),
         ("walk 101 steps", "101 steps", "between 1 and 100"),
         ("wave for 0 seconds", "0 seconds", "duration"),
         ("walk four", "four", "needs a unit"),

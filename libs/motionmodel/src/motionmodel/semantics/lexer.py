@@ -192,10 +192,17 @@ def _vocabulary_tables(vocabulary: Vocabulary) -> tuple[dict, dict]:
 
 def build_lexicon(vocabulary: Vocabulary, points: Collection[str] | None = None) -> Lexicon:
     """The phrase tables for ``vocabulary``; the scene's ``points`` are names, matched before words."""
+    return _lexicon(vocabulary, frozenset(points or ()))
+
+
+@functools.lru_cache(maxsize=64)
+def _lexicon(vocabulary: Vocabulary, points: frozenset[str]) -> Lexicon:
+    # Cached: a scene's points repeat across requests, and building the tables is most of
+    # the cost of parsing a short script.
     en_base, zh_base = _vocabulary_tables(vocabulary)
     en, zh = dict(en_base), dict(zh_base)
     names: dict[str, str] = {}
-    for p in points or ():
+    for p in sorted(points):
         key = " ".join(p.lower().split())
         names[key] = p
         if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*( [A-Za-z_][A-Za-z0-9_]*)*", key):

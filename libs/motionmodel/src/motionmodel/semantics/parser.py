@@ -155,8 +155,10 @@ class _Parser:
             )
         value = float(num.value)
         whole = Lexeme(lx_.NUM, value, self.text[num.start : unit.end], num.start, unit.end)
+        if value < 0:
+            raise _error(f"{unit.value} cannot be negative", whole)
         if unit.value in ("steps", "times"):
-            if value != int(value) or value < 0:
+            if value != int(value):
                 raise _error(f"{unit.value} are counted in whole numbers", whole)
             if unit.value == "steps":
                 parts.once("steps", (int(value), whole), whole)
