@@ -108,6 +108,12 @@ def test_the_papers_example():
         ),
         ("say goodbye", Segment("bye")),
         ("走到达点A", Segment("walk", target=Target(point="A"))),  # 走|到达, not 走到|达
+        ("转身", Segment("turn", facing=Facing(turn=180.0))),
+        ("向后转", Segment("turn", facing=Facing(turn=180.0))),
+        ("站着等三秒", Segment("stand", duration=3.0)),  # the same action twice is one
+        ("捡起A点的物体", Segment("pick_up", target=Target(point="A"))),
+        ("walk forward 3 steps", Segment("walk", steps=3)),
+        ("向前走三步", Segment("walk", steps=3)),
     ],
 )
 def test_phrases(script, expected):
@@ -304,7 +310,7 @@ def test_describe_writes_both_languages():
     assert describe(plan, "en") == "walk four steps to A, then pick up the object at B"
     plan = parse("A walks to P; B waves with the left hand three times")
     assert describe(plan) == "A: walk to P; B: wave with the left hand three times"
-    assert describe(plan, "zh") == "A：走到达点P；B：用左手挥手三次"
+    assert describe(plan, "zh") == "A：走到点P；B：用左手挥手三次"
     with pytest.raises(CommandError, match="cannot be written"):
         describe(
             Plan(

@@ -11,6 +11,9 @@ from motionmodel.semantics.plan import Facing, Knob, Plan, Segment, Target
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 
 _IDENTIFIER = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
+_LETTER = re.compile(r"[A-Z][0-9]*")
+_LOOSE_SPACE = re.compile(r"(?<=[A-Za-z0-9_)]) (?![A-Za-z0-9_(.])")
+"""A space after a Latin name is needed only where a Latin letter, a digit or a bracket follows."""
 _ZH_DIGITS = "零一二三四五六七八九"
 _RESERVED = {
     phrase
@@ -63,7 +66,8 @@ def _check_name(name: str, what: str) -> None:
 def _place_en(t: Target) -> str:
     if t.point is not None:
         _check_name(t.point, "the point")
-        return t.point
+        # "to the door" for a common noun, "to A" for a letter
+        return f"the {t.point}" if t.point.islower() and t.point.isalpha() else t.point
     x, z = t.position or (0.0, 0.0)
     return f"({_num(x)}, {_num(z)})"
 
@@ -180,14 +184,19 @@ def describe_segment(segment: Segment, vocabulary: Vocabulary, lang: str) -> str
     if segment.steps is not None:
         parts.append(f"{_zh_int(segment.steps)}步")
     if segment.target is not None and kind == "locomotion":
-        parts.append(_place_zh(segment.target, "到达点" if segment.target.point else "到"))
+        letter = segment.target.point is not None and _LETTER.fullmatch(segment.target.point)
+        # 走四步到达点A (the paper's words), 走到点A, 跑到门口
+        parts.append(
+            _place_zh(segment.target, ("到达" if segment.steps else "到") + ("点" if letter else ""))
+        )
     if segment.facing is not None and kind in ("locomotion", "stand") and segment.facing.toward is not None:
         parts.append(_place_zh(segment.facing.toward, "面向"))
     if segment.repetitions is not None:
         parts.append(f"{_zh_int(segment.repetitions)}次")
     if segment.duration is not None:
         parts.append(f"{_zh_amount(segment.duration)}秒")
-    return ("".join(parts).rstrip() + (" " + " ".join(explicit) if explicit else "")).strip()
+    text = "".join(parts).rstrip() + (" " + " ".join(explicit) if explicit else "")
+    return _LOOSE_SPACE.sub("", text.strip())
 
 
 def describe(plan: Plan, language: str = "en", *, vocabulary: Vocabulary | None = None) -> str:

@@ -88,6 +88,9 @@ GRAMMAR_EN: dict[str, tuple[str, Any]] = {
     "times": (UNIT, "times"),
     "the": (FILLER, None), "point": (FILLER, None), "with": (FILLER, None), "using": (FILLER, None),
     "character": (FILLER, None), "please": (FILLER, None),
+    # walking forward is what walking is
+    "forward": (FILLER, None), "forwards": (FILLER, None), "ahead": (FILLER, None),
+    "straight": (FILLER, None), "straight ahead": (FILLER, None),
     "then": (THEN, None), "and": (THEN, None), "and then": (THEN, None), "after that": (THEN, None),
     "next": (THEN, None), "afterwards": (THEN, None),
 }  # fmt: skip
@@ -100,10 +103,13 @@ GRAMMAR_ZH: dict[str, tuple[str, Any]] = {
     "向": (TOWARD, None), "朝": (TOWARD, None), "对着": (TOWARD, None), "对": (TOWARD, None),
     "面向": (FACE, None), "面对": (FACE, None), "朝向": (FACE, None),
     "左": (DIR, "left"), "右": (DIR, "right"), "后": (DIR, "around"),
+    "转身": (DIR, "around"), "掉头": (DIR, "around"), "回头": (DIR, "around"),
+    "向前": (FILLER, None), "往前": (FILLER, None), "一直": (FILLER, None), "笔直": (FILLER, None),
     "左手": (SIDE, "left"), "右手": (SIDE, "right"), "双手": (SIDE, "both"), "两只手": (SIDE, "both"),
     "左脚": (SIDE, "left"), "右脚": (SIDE, "right"), "左腿": (SIDE, "left"), "右腿": (SIDE, "right"),
     "为": (IS, None), "是": (IS, None), "乘以": (TIMES, None), "乘": (TIMES, None), "倍": (FILLER, None),
     "点": (FILLER, None), "处": (FILLER, None), "用": (FILLER, None), "地": (FILLER, None),
+    "的": (FILLER, None),
     "持续": (FOR, None), "请": (FILLER, None), "角色": (FILLER, None), "人物": (FILLER, None),
     "然后": (THEN, None), "接着": (THEN, None), "之后": (THEN, None), "再": (THEN, None),
     "随后": (THEN, None), "并": (THEN, None), "和": (THEN, None),

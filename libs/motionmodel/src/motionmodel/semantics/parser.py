@@ -199,7 +199,8 @@ class _Parser:
             lx = group[k]
             kind = lx.kind
             if kind == lx_.VERB:
-                parts.once("verb", lx, lx)
+                if parts.verb is None or parts.verb.value != lx.value:
+                    parts.once("verb", lx, lx)  # the same action twice ("站着等") is one
             elif kind == lx_.NUM:
                 k = self._number(group, k, parts)
                 continue
@@ -225,6 +226,11 @@ class _Parser:
                 parts.once("obj", lx, lx)
             elif kind == lx_.FILLER:
                 pass
+            elif kind == lx_.NAME and k + 1 < len(group) and group[k + 1].text in ("点", "处"):
+                # "A点" names a place by itself ("捡起A点的物体"): read as "在A点"
+                at = Lexeme(lx_.AT, None, lx.text, lx.start, lx.end)
+                k = self._place([*group[:k], at, *group[k:]], k, parts) - 1
+                continue
             elif kind == lx_.NAME:
                 raise self._unknown_word(lx, next_lx=group[k + 1] if k + 1 < len(group) else None)
             elif kind == lx_.COORD:
