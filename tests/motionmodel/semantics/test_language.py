@@ -204,6 +204,9 @@ def test_unknown_actions_and_points_list_what_there_is():
     assert info.value.word == "wave" and info.value.offset == 16
     assert info.value.expected == ("run", "walk")
     with pytest.raises(CommandError) as info:
+        parse("走到A，然后跳舞", actions=["walk", "run"])
+    assert (info.value.offset, info.value.word, info.value.expected) == (6, "跳舞", ("run", "walk"))
+    with pytest.raises(CommandError) as info:
         parse("走到C", points=["A", "B"])
     assert info.value.offset == 2 and info.value.word == "C" and info.value.expected == ("A", "B")
     with pytest.raises(CommandError, match="no action 'fly'"):

@@ -149,7 +149,6 @@ class Lexicon:
     zh: dict[str, list[tuple[str, Any]]]
     en_longest: int
     zh_longest: int
-    points: dict[str, str]
 
 
 def _split_preposition(phrase: str, table: dict[str, tuple[str, Any]], lang: str) -> tuple[str, str] | None:
@@ -207,10 +206,8 @@ def _lexicon(vocabulary: Vocabulary, points: frozenset[str]) -> Lexicon:
     # the cost of parsing a short script.
     en_base, zh_base = _vocabulary_tables(vocabulary)
     en, zh = dict(en_base), dict(zh_base)
-    names: dict[str, str] = {}
     for p in sorted(points):
         key = " ".join(p.lower().split())
-        names[key] = p
         if re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*( [A-Za-z_][A-Za-z0-9_]*)*", key):
             en[tuple(key.split())] = [(NAME, p)]
             en[("the", *key.split())] = [(NAME, p)]
@@ -221,7 +218,6 @@ def _lexicon(vocabulary: Vocabulary, points: frozenset[str]) -> Lexicon:
         zh=zh,
         en_longest=max(len(k) for k in en),
         zh_longest=max(len(k) for k in zh),
-        points=names,
     )
 
 

@@ -373,7 +373,15 @@ class _Parser:
                 word=text[MAX_SCRIPT_CHARS : MAX_SCRIPT_CHARS + 20],
             )
         lexicon = build_lexicon(self.vocabulary, self.points)
-        lexemes = lex(text, lexicon, self.vocabulary)
+        try:
+            lexemes = lex(text, lexicon, self.vocabulary)
+        except CommandError as err:
+            if err.word is None or not err.message.startswith("unknown word"):
+                raise
+            # the lexer knows the vocabulary, not which of its actions this model set has
+            raise CommandError(
+                err.message, offset=err.offset, end=err.end, word=err.word, expected=self.understood
+            ) from None
         if not any(lx.kind not in (lx_.THEN, lx_.CHARSEP) for lx in lexemes):
             raise CommandError(
                 "the script says nothing to do", offset=0, end=len(text), word=text, expected=self.understood
