@@ -1,8 +1,9 @@
 """Semantic keyframes of non-cyclic actions: a raised hand's top, wave strokes, a bow's depth, strikes.
 
 Also standing (the pose every command starts and ends in) and where an action begins and ends
-inside a take. All of it is measured from joint positions relative to the body, so a tall and
-a short character, or a take facing north or east, read alike. The thresholds were set on the
+inside a take. Everything is measured relative to the body (heights against the pelvis, head
+and elbow, distances from the pelvis, sideways along the hips), so a take facing north reads
+like one facing east; distances are metres, for adult actors. The thresholds were set on the
 Bandai Namco takes in ``mocap/misc`` (their values are in `SemanticThresholds`).
 """
 
@@ -57,9 +58,10 @@ class SemanticThresholds:
         than the take's median: the punches 0.28 and 0.42, the other gestures' hands up to 0.31
         (a waving arm sweeping out; strikes are looked for in punch takes only)
     foot_reach : m; the same for a kick's foot: the kick 0.71, the steps of walks, turns and
-        slashes 0.20-0.31 ...
+        slashes 0.18-0.31 ...
     kick_lift : m; ... and the foot this far above its lowest height (the kick 1.05, a walking
-        toe 0.10-0.12), with the other foot planted (running feet lift 0.6 m, in flight)
+        toe 0.10-0.12), with the other foot planted (running feet lift 0.6 m, never with the
+        other foot planted in the runs here)
     still_speed : m/s; standing still means every joint slower than this
     min_duration : s; the shortest raise, bow or standing span
     """
