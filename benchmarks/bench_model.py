@@ -1,5 +1,6 @@
 """The deformable motion model: training time per stage, synthesis and constraint-solve latency,
-and reconstruction error beside DFKI's morphablegraphs.
+reconstruction error beside DFKI's morphablegraphs, and how natural the synthesis is beside the
+same model with linear time normalisation.
 
 Peer: DFKI morphablegraphs (Motion Graphs++ style functional PCA on B-splines plus a GMM) was
 measured on this machine on 16 cycles cut from ``walk/bandai2`` normal walks (two per take):
@@ -37,6 +38,7 @@ from typing import Any  # noqa: E402
 import numpy as np  # noqa: E402
 
 from motionmodel.core.motion import Motion  # noqa: E402
+from motionmodel.errors import ModelError  # noqa: E402
 from motionmodel.io.bvh import read_bvh  # noqa: E402
 from motionmodel.model.alignment import sample_rows  # noqa: E402
 from motionmodel.model.constraints import Constraints, solve, suggested_cycles  # noqa: E402
@@ -203,6 +205,101 @@ def bench_constraints(model: DeformableModel) -> dict[str, Any]:
     }
 
 
+def _naturalness_cases(model: DeformableModel) -> dict[str, dict[str, Any]]:
+    sweep = (0.8, 1.0, 1.2, 1.4) if model.action == "walk" else (2.5, 3.0, 3.5)
+    cases: dict[str, dict[str, Any]] = {"mean": {"cycles": 4}}
+    cases.update({f"speed={v:g}": {"knobs": {"speed": v}, "cycles": 4} for v in sweep})
+    cases.update({f"draw {s}": {"rng": np.random.default_rng(s), "cycles": 4} for s in range(20)})
+    if model.action == "walk":
+        for steps in (2, 4, 6, 8, 10):
+            d = 0.62 * steps
+            angle = math.radians(60.0 if steps >= 5 else 30.0)
+            cases[f"{steps} steps to a point"] = {
+                "steps": steps,
+                "to": (d * math.sin(angle), d * math.cos(angle)),
+            }
+    return cases
+
+
+def _naturalness_of(model: DeformableModel) -> dict[str, Any]:
+    rows: dict[str, dict[str, Any]] = {}
+    for name, kwargs in _naturalness_cases(model).items():
+        try:
+            result = generate(model, allow_unnatural=True, **kwargs)
+        except ModelError as exc:
+            rows[name] = {"refused": str(exc)}
+            continue
+        q = result.quality
+        assert q is not None
+        rows[name] = {
+            "natural": q.natural,
+            "pelvis_to_median": q.pelvis_accel_ratio_to_median,
+            "joints_to_median": q.joint_accel_ratio_to_median,
+            "pelvis_to_speed_matched": q.pelvis_accel_ratio,
+            "joints_to_speed_matched": q.joint_accel_ratio,
+            "skating": q.skating,
+            "speed_mps": q.speed_mps,
+        }
+    done = [r for r in rows.values() if "natural" in r]
+    return {
+        "cases": rows,
+        "natural": sum(bool(r["natural"]) for r in done),
+        "judged": len(done),
+        "max_pelvis_to_median": max(r["pelvis_to_median"] for r in done),
+        "max_joints_to_median": max(r["joints_to_median"] for r in done),
+        "median_pelvis_to_median": statistics.median(r["pelvis_to_median"] for r in done),
+        "median_joints_to_median": statistics.median(r["joints_to_median"] for r in done),
+        "max_skating": max(r["skating"] for r in done),
+    }
+
+
+def bench_naturalness(walk: list[Motion], run: list[Motion], repeat: int) -> dict[str, Any]:
+    """Issue 10's measures on ours and on the in-run peer (the same PCA, linear time
+    normalisation instead of DTW), every output judged by the same quality report; and the
+    report's own cost beside the synthesis it judges (alternating, one process)."""
+    out: dict[str, Any] = {}
+    for action, clips in (("walk", walk), ("run", run)):
+        units = collect_units(clips, action)
+        ours = train_units(units, action=action, takes=clips)
+        peer = train_units(units, action=action, takes=clips, linear_time=True)
+        out[action] = {"ours": _naturalness_of(ours), "linear_time_peer": _naturalness_of(peer)}
+        if action == "walk":
+            from motionmodel.analysis.quality import quality_report
+
+            reference = ours.quality_reference
+            assert reference is not None
+            a, b = ours.split(np.zeros(ours.n_parameters))
+            costs = {}
+            for cycles in (1, 4):
+                pieces = [Piece(a, b)] * cycles
+                motions = synthesize_chain(ours, pieces)
+                synth_ms, report_ms = _alternating_ms(
+                    partial(synthesize_chain, ours, pieces),
+                    partial(quality_report, motions, reference),
+                    repeat,
+                )
+                costs[f"{cycles}_cycles"] = {
+                    "synthesis_ms": synth_ms,
+                    "report_ms": report_ms,
+                    "report_ms_per_cycle": report_ms / cycles,
+                }
+            out["report_cost"] = costs
+    return out
+
+
+def _alternating_ms(a: Callable[[], object], b: Callable[[], object], repeat: int) -> tuple[float, float]:
+    """Medians (ms) of two calls timed alternately, so a slow spell of the machine hits both."""
+    ta, tb = [], []
+    for _ in range(max(repeat, 100)):
+        t = time.perf_counter()
+        a()
+        ta.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        b()
+        tb.append(time.perf_counter() - t)
+    return 1000.0 * statistics.median(ta), 1000.0 * statistics.median(tb)
+
+
 def bench_peer_sets(walk_units: list[MotionUnit], repeat: int) -> dict[str, Any]:
     """Our figures the way the peer was scored, on its two sets, and the linear baseline."""
     sets = {
@@ -346,6 +443,33 @@ def _markdown(result: dict[str, Any]) -> str:
             f"(train 2.2-4.0 s, sample 2.7-3.8 ms); linear-time PCA here {base['train_at_m_cm']:.2f} cm "
             f"training-set, {base['loto_at_m_cm']:.2f} cm leave-one-take-out (m={base['m']:.0f}) |"
         )
+    nat = result.get("naturalness")
+    if nat:
+        lines += [
+            "",
+            "Naturalness (issue 10): acceleration p99 as a ratio to the median of the training takes, "
+            "over the mean, a speed sweep, 20 prior draws and steps to points; every output judged by "
+            "analysis.quality. Peer: the same PCA with linear time normalisation, in this run.",
+            "",
+            "| model | natural | pelvis p99 / median (median, max) | joints p99 / median (median, max) "
+            "| skating max |",
+            "|---|---|---|---|---|",
+        ]
+        for action in ("walk", "run"):
+            for who in ("ours", "linear_time_peer"):
+                n = nat[action][who]
+                lines.append(
+                    f"| {action}, {who} | {n['natural']} of {n['judged']} "
+                    f"| {n['median_pelvis_to_median']:.2f}, "
+                    f"{n['max_pelvis_to_median']:.2f} | {n['median_joints_to_median']:.2f}, "
+                    f"{n['max_joints_to_median']:.2f} | {n['max_skating']:.3f} |"
+                )
+        for k, c in nat["report_cost"].items():
+            lines.append(
+                f"- quality report, {k.replace('_', ' ')}: {c['report_ms']:.3f} ms "
+                f"({c['report_ms_per_cycle']:.3f} ms per cycle; target < 0.2) beside synthesis "
+                f"{c['synthesis_ms']:.3f} ms"
+            )
     lines += ["", "Ratios (ours / peer; below 1 is better for us):", ""]
     for name, key in (("16_normal", "train_error_16_cm"), ("14_styles", "train_error_14_styles_cm")):
         p = ps[name]
@@ -365,8 +489,25 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=30)
     parser.add_argument("--requests", type=int, default=200, help="HTTP synthesis requests")
+    parser.add_argument("--only", choices=("naturalness",), help="run one part (the others are skipped)")
     args = parser.parse_args(argv)
     walk, run = _clips("walk/bandai2"), _clips("run/bandai2")
+    if args.only == "naturalness":
+        nat = bench_naturalness(walk, run, args.repeat)
+        RESULTS.mkdir(exist_ok=True)
+        (RESULTS / "bench_model_naturalness.json").write_text(json.dumps(nat, indent=2, default=float))
+        print(
+            json.dumps(
+                {
+                    a: {w: {k: v for k, v in n.items() if k != "cases"} for w, n in nat[a].items()}
+                    for a in ("walk", "run")
+                },
+                indent=1,
+                default=float,
+            )
+        )
+        print(json.dumps(nat["report_cost"], indent=1))
+        return 0
     training = bench_training(walk, run)
     walk_units = collect_units(walk, "walk")
     model = train_units(walk_units, action="walk")
@@ -376,6 +517,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "synthesis": bench_synthesis(model, args.repeat),
         "constraints": bench_constraints(model),
         "peer_sets": bench_peer_sets(walk_units, args.repeat),
+        "naturalness": bench_naturalness(walk, run, args.repeat),
         "http": bench_http(args.requests),
     }
     RESULTS.mkdir(exist_ok=True)

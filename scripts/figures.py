@@ -6,7 +6,12 @@ Trains on ``walk/bandai2`` and ``run/bandai2`` and writes PNGs:
   the 95% line and m, n marked;
 - ``knob_<action>_<knob>.png``: the knob swept across its training range: asked against measured
   (``analysis.measurements.measure`` on a four-cycle chain), and side views of the pose at the
-  unit's step split for five values.
+  unit's step split for five values;
+- ``pelvis_<action>.png``: the pelvis's ground speed and acceleration per frame (finite
+  differences of the written joint positions) of syntheses (the mean, a speed knob, a prior
+  draw, steps to a point) beside a real take;
+- ``warps_<action>.png``: the warp slopes of every training cycle (clip frames per reference
+  frame over the cycle's mean rate), with the slope bounds.
 
     python scripts/figures.py [--out benchmarks/results/figures]
 """
@@ -62,7 +67,7 @@ def variance_figure(model: DeformableModel, path: Path) -> None:
 
 def _chain_value(model: DeformableModel, knob: str, value: float) -> tuple[float, np.ndarray]:
     """Measured value of a four-cycle chain at the knob value, and the split-frame pose (J, 3)."""
-    result = generate(model, knobs={knob: value}, cycles=4)
+    result = generate(model, knobs={knob: value}, cycles=4, allow_unnatural=True)
     motion = result.motions[0]
     ms = measure(motion)
     field = MEASURED.get(knob)
@@ -109,6 +114,72 @@ def knob_figure(model: DeformableModel, knob: str, path: Path) -> None:
     plt.close(fig)
 
 
+def _pelvis_curves(motion: object) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Time (s), ground speed (m/s) and acceleration magnitude (m/s2) of the pelvis."""
+    from motionmodel.core.motion import Motion
+
+    assert isinstance(motion, Motion)
+    p = forward_kinematics(motion)[:, motion.skeleton.pelvis]
+    speed = np.linalg.norm(np.diff(p[:, [0, 2]], axis=0), axis=1) * motion.fps
+    acc = np.linalg.norm(p[2:] - 2 * p[1:-1] + p[:-2], axis=1) * motion.fps**2
+    return np.arange(len(speed)) / motion.fps, speed, acc
+
+
+def pelvis_figure(model: DeformableModel, real: object, path: Path) -> None:
+    fast = 1.0 if model.action == "walk" else 3.0
+    runs = {
+        f"real take ({getattr(real, 'name', '')})": real,
+        "mean, 4 cycles": generate(model, cycles=4).motions[0],
+        f"speed={fast:g}, 4 cycles": generate(model, knobs={"speed": fast}, cycles=4).motions[0],
+        "prior draw (seed 3), 4 cycles": generate(
+            model, rng=np.random.default_rng(3), cycles=4, allow_unnatural=True
+        ).motions[0],
+    }
+    if model.action == "walk":
+        runs["8 steps to (1, 4.5)"] = generate(model, steps=8, to=(1.0, 4.5), allow_unnatural=True).motions[0]
+    fig, (ax, ay) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
+    for k, (label, motion) in enumerate(runs.items()):
+        t, speed, acc = _pelvis_curves(motion)
+        keep = t <= 4.5
+        style = {"color": "k", "lw": 2.0} if k == 0 else {"lw": 1.2}
+        ax.plot(t[keep], speed[keep], label=label, **style)
+        ay.plot(t[1:][keep[1:]], acc[keep[1:]], **style)
+    ax.set_ylabel("pelvis ground speed (m/s)")
+    ax.legend(fontsize=8, loc="upper right")
+    ax.set_title(f"{model.action}: pelvis per frame, synthesis beside a real take (first 4.5 s)")
+    ay.set_ylabel("pelvis acceleration (m/s2)")
+    ay.set_xlabel("time (s)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def warps_figure(clips: list, action: str, path: Path) -> None:
+    from motionmodel.model.alignment import align_units
+    from motionmodel.model.encoding import PoseLayout, SceneLayout
+    from motionmodel.model.training import collect_units
+    from motionmodel.model.warps import SLOPE_RANGE
+
+    units = collect_units(clips, action)
+    layout = SceneLayout((PoseLayout.from_motions([u.motions[0] for u in units]),))
+    warps = align_units(units, layout).warps
+    slopes = np.diff(warps, axis=1)
+    rel = slopes / (warps[:, -1:] / (warps.shape[1] - 1))
+    fig, ax = plt.subplots(figsize=(8, 4))
+    x = np.arange(rel.shape[1]) + 0.5
+    ax.plot(x, rel.T, color="C0", alpha=0.15, lw=0.8)
+    ax.plot(x, np.median(rel, axis=0), color="k", lw=2, label="median")
+    for bound in SLOPE_RANGE:
+        ax.axhline(bound, color="grey", ls="--", lw=1)
+    ax.set_xlabel("reference frame")
+    ax.set_ylabel("warp slope / the cycle's mean rate")
+    ax.set_title(f"{action}: warp slopes of {len(units)} training cycles (bounds dashed)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -123,9 +194,15 @@ def main() -> int:
         clips = [read_bvh(f) for f in sorted((DATA / "mocap" / action / "bandai2").glob("*.bvh"))]
         model = train_model(clips, action=action)
         variance_figure(model, out / f"variance_{action}.png")
+        real = next(c for c in clips if f"_{action}_normal_001" in c.name)
+        pelvis_figure(model, real, out / f"pelvis_{action}.png")
+        warps_figure(clips, action, out / f"warps_{action}.png")
         for knob in model.knob_set.names:
             knob_figure(model, knob, out / f"knob_{action}_{knob}.png")
-        print(f"{action}: wrote {out}/variance_{action}.png and {len(model.knob_set.names)} knob sweeps")
+        print(
+            f"{action}: wrote {out}/variance_{action}.png, pelvis_{action}.png, warps_{action}.png and "
+            f"{len(model.knob_set.names)} knob sweeps"
+        )
     return 0
 
 

@@ -24,6 +24,7 @@ output's frame rate):
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Mapping, Sequence
@@ -35,7 +36,7 @@ import numpy as np
 from motionmodel.analysis.contacts import (
     SIDES,
     ContactThresholds,
-    contact_intervals,
+    FootJoints,
     contacts_from_points,
     find_feet,
     foot_points,
@@ -44,6 +45,7 @@ from motionmodel.analysis.keyframes import foot_plants
 from motionmodel.analysis.measurements import cycle_speed, skating_from_points
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.motion import Motion
+from motionmodel.core.skeleton import Skeleton
 from motionmodel.errors import ContactError, MotionModelError
 
 ACCELERATION_RATIO_LIMIT = 1.2
@@ -56,6 +58,18 @@ HEADING_TOLERANCE_DEG = 2.0
 DURATION_TOLERANCE_S = 0.05
 
 
+def percentile_99(values: np.ndarray) -> float:
+    """``np.percentile(values, 99)`` (linear interpolation) by one partial sort: the report runs
+    on every synthesis, and numpy's general quantile costs several times more here."""
+    v = np.ravel(values)
+    pos = 0.99 * (len(v) - 1)
+    k = int(pos)
+    if k + 1 >= len(v):
+        return float(np.max(v))
+    part = np.partition(v, (k, k + 1))
+    return float(part[k] + (pos - k) * (part[k + 1] - part[k]))
+
+
 def acceleration_p99(motion: Motion, positions: np.ndarray | None = None) -> tuple[float, float]:
     """(pelvis, all joints) 99th percentile of the acceleration's magnitude, m/s2.
 
@@ -65,9 +79,30 @@ def acceleration_p99(motion: Motion, positions: np.ndarray | None = None) -> tup
     pos = forward_kinematics(motion) if positions is None else positions
     if len(pos) < 3:
         return math.nan, math.nan
-    acc = np.linalg.norm(pos[2:] - 2.0 * pos[1:-1] + pos[:-2], axis=-1) * motion.fps**2
-    pelvis = acc[:, motion.skeleton.pelvis]
-    return float(np.percentile(pelvis, 99)), float(np.percentile(acc, 99))
+    d = pos[2:] - 2.0 * pos[1:-1] + pos[:-2]
+    acc = np.sqrt(np.einsum("tjk,tjk->tj", d, d)) * motion.fps**2
+    return percentile_99(acc[:, motion.skeleton.pelvis]), percentile_99(acc)
+
+
+@functools.lru_cache(maxsize=64)
+def _feet_of(skeleton: Skeleton) -> dict[str, FootJoints] | None:
+    """The skeleton's feet (``find_feet``, a name search worth caching), None without any."""
+    try:
+        return find_feet(skeleton)
+    except ContactError:
+        return None
+
+
+def _largest_drift(position: np.ndarray, mask: np.ndarray) -> float:
+    """Largest ground distance (m) of a point from where each of its contacts began."""
+    if not mask.any():
+        return 0.0
+    idx = np.arange(len(mask))
+    starts = mask.copy()
+    starts[1:] &= ~mask[:-1]
+    begun = np.maximum.accumulate(np.where(starts, idx, 0))
+    d = position[:, [0, 2]] - position[begun][:, [0, 2]]
+    return float(np.sqrt(np.max(np.einsum("tk,tk->t", d, d)[mask])))
 
 
 @dataclass(frozen=True)
@@ -82,9 +117,8 @@ def _feet_figures(motion: Motion, positions: np.ndarray) -> _Feet:
     """Speed (distance over time across cycles), skating ratio and the largest ground drift in
     metres of a heel or toe over one of its contacts; no feet: the path's speed, no sliding."""
     path = positions[:, motion.skeleton.pelvis]
-    try:
-        feet = find_feet(motion.skeleton)
-    except ContactError:
+    feet = _feet_of(motion.skeleton)
+    if feet is None:
         return _Feet(cycle_speed(path, motion.fps, []), 0.0, 0.0)
     thresholds = ContactThresholds()
     points = foot_points(motion, feet, positions, thresholds)
@@ -93,11 +127,8 @@ def _feet_figures(motion: Motion, positions: np.ndarray) -> _Feet:
     for side in SIDES:
         for kind in ("heel", "toe"):
             p = points.get((side, kind))
-            if p is None:
-                continue
-            for a, b in contact_intervals(getattr(contacts[side], kind)):
-                ground = p.position[a:b, [0, 2]]
-                drift = max(drift, float(np.linalg.norm(ground - ground[0], axis=1).max()))
+            if p is not None:
+                drift = max(drift, _largest_drift(p.position, getattr(contacts[side], kind)))
     landings = foot_plants(contacts)
     return _Feet(
         cycle_speed(path, motion.fps, landings),
@@ -155,8 +186,8 @@ def take_figures(source: str, motions: Sequence[Motion]) -> TakeFigures:
         source=source,
         speed_mps=float(np.average(speeds, weights=np.maximum(weights, 1e-9))),
         speed_range=(float(min(cycles)), float(max(cycles))),
-        pelvis_accel_p99=float(np.percentile(np.concatenate(pelvis), 99)),
-        joint_accel_p99=float(np.percentile(np.concatenate(joints), 99)),
+        pelvis_accel_p99=percentile_99(np.concatenate(pelvis)),
+        joint_accel_p99=percentile_99(np.concatenate(joints)),
         skating=float(np.average(skating, weights=np.maximum(steps, 1))),
     )
 
@@ -181,7 +212,7 @@ class QualityReference:
     def from_dict(cls, data: Mapping[str, Any]) -> QualityReference:
         return cls(tuple(TakeFigures(**{**t, "speed_range": tuple(t["speed_range"])}) for t in data["takes"]))
 
-    @property
+    @functools.cached_property
     def median_accel(self) -> tuple[float, float]:
         """(pelvis, joints) median over the takes of their acceleration p99."""
         return (

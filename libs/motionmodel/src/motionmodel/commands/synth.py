@@ -4,8 +4,12 @@
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from motionmodel.analysis.quality import QualityReport
 
 
 def _knob(text: str) -> tuple[str, float]:
@@ -90,6 +94,14 @@ def register(subparsers: Any) -> None:
         "--start-heading", type=float, default=0.0, metavar="DEG", help="start heading (default 0)"
     )
     parser.add_argument(
+        "--allow-unnatural",
+        action="store_true",
+        help="write the motion even when its quality report fails (by default that is an error)",
+    )
+    parser.add_argument(
+        "--report", metavar="FILE.json", help="write the quality report (also when the request is refused)"
+    )
+    parser.add_argument(
         "-o",
         "--output",
         required=True,
@@ -99,35 +111,69 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=run)
 
 
+def quality_lines(report: QualityReport) -> list[str]:
+    """The quality report as the lines ``synth`` prints."""
+    verdict = "natural" if report.natural else "NOT natural: " + "; ".join(report.problems)
+    return [
+        f"  quality       {verdict}",
+        f"  speed         {report.speed_mps:.2f} m/s (ground distance over time, whole cycles)",
+        f"  acceleration  pelvis p99 {report.pelvis_accel_p99:.1f} m/s2 = "
+        f"{report.pelvis_accel_ratio:.2f}x the jerkiest take of its speed, "
+        f"{report.pelvis_accel_ratio_to_median:.2f}x the takes' median",
+        f"                all joints p99 {report.joint_accel_p99:.1f} m/s2 = "
+        f"{report.joint_accel_ratio:.2f}x, {report.joint_accel_ratio_to_median:.2f}x the median",
+        f"  feet          skating {report.skating:.1%} (allowed {report.skating_limit:.1%}), "
+        f"largest plant drift {100 * report.foot_plant_residual_m:.1f} cm",
+    ]
+
+
+def _write_report(path: str | None, report: QualityReport | None) -> None:
+    if path and report is not None:
+        Path(path).write_text(json.dumps(report.to_dict(), indent=2) + "\n", encoding="utf-8")
+
+
 def run(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from motionmodel.core.framerate import format_fps
+    from motionmodel.errors import UnnaturalMotionError
     from motionmodel.io.bvh import write_bvh
     from motionmodel.model.generate import generate
     from motionmodel.model.storage import load_model
 
     model = load_model(args.model)
-    result = generate(
-        model,
-        knobs=dict(args.knob) or None,
-        alpha=args.alpha,
-        beta=args.beta,
-        rng=np.random.default_rng(args.seed) if args.seed is not None else None,
-        cycles=args.cycles,
-        steps=args.steps,
-        to=args.to,
-        end_heading_deg=args.heading,
-        duration=args.duration,
-        start=args.start,
-        start_heading_deg=args.start_heading,
-    )
+    try:
+        result = generate(
+            model,
+            knobs=dict(args.knob) or None,
+            alpha=args.alpha,
+            beta=args.beta,
+            rng=np.random.default_rng(args.seed) if args.seed is not None else None,
+            cycles=args.cycles,
+            steps=args.steps,
+            to=args.to,
+            end_heading_deg=args.heading,
+            duration=args.duration,
+            start=args.start,
+            start_heading_deg=args.start_heading,
+            allow_unnatural=args.allow_unnatural,
+        )
+    except UnnaturalMotionError as exc:
+        from motionmodel.analysis.quality import QualityReport
+
+        _write_report(args.report, exc.report if isinstance(exc.report, QualityReport) else None)
+        raise
     out = Path(args.output)
     for k, motion in enumerate(result.motions):
         path = out if k == 0 else out.with_name(f"{out.stem}_{k + 1}{out.suffix}")
         write_bvh(motion, path)
     errors = result.meta.get("constraint_errors")
     print(
-        f"{out}: {result.motions[0].n_frames} frames at {model.fps:g} fps, {len(result.pieces)} pieces, "
-        f"Mahalanobis {result.meta['mahalanobis']:.2f}" + (f", constraint errors {errors}" if errors else "")
+        f"{out}: {result.motions[0].n_frames} frames at {format_fps(model.fps)} fps, {len(result.pieces)} "
+        f"pieces, Mahalanobis {result.meta['mahalanobis']:.2f}"
+        + (f", constraint errors {errors}" if errors else "")
     )
+    if result.quality is not None:
+        print("\n".join(quality_lines(result.quality)))
+    _write_report(args.report, result.quality)
     return 0

@@ -51,21 +51,42 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from motionmodel.commands.progress import ProgressBar
     from motionmodel.io.formats import read_motion
     from motionmodel.model.report import training_report
     from motionmodel.model.storage import save_model
-    from motionmodel.model.training import check_clips, collect_units, train_units
+    from motionmodel.model.training import check_clips, select_gait_units, train_units
 
-    clips = [read_motion(f) for f in args.files]
+    with ProgressBar("read", unit="clips") as bar:
+        clips = []
+        for k, f in enumerate(args.files):
+            clips.append(read_motion(f))
+            bar(k + 1, len(args.files))
     check_clips(clips)
-    units = collect_units(clips, args.action)
-    model = train_units(units, action=args.action, variance=args.variance)
+    selection = select_gait_units(clips, args.action)
+    units = selection.units
+    with ProgressBar("train", unit="%") as bar:
+        model = train_units(
+            units,
+            action=args.action,
+            variance=args.variance,
+            takes=clips,
+            progress=lambda _stage, fraction: bar(round(100 * fraction), 100),
+        )
     model.info["clips"] = [Path(f).name for f in args.files]
+    model.info["groups"] = selection.groups
+    model.info["left_out"] = selection.left_out
     save_model(model, args.output)
     print(
         f"{args.output}: {args.action} model from {len(units)} cycles of {len(clips)} clips, "
         f"m={model.m} geometry and n={model.n} timing components at {args.variance:.0%} variance"
     )
+    for group in selection.groups:
+        labels = ", ".join(str(label) for label in group["labels"])  # type: ignore[attr-defined]
+        kept = "kept" if group["kept"] else "left out"
+        print(f"  {group['units']:4d} cycles {kept}: {labels}")
+    for row in selection.left_out[:10]:
+        print(f"  left out {row['source']} frame {row['start']}: {row['reason']}")
     if args.report:
         logger.info("computing the leave-one-take-out error (one retraining per take)")
         report = training_report(model, units)

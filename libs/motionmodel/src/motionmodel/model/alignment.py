@@ -138,6 +138,7 @@ def align_units(
     layout: SceneLayout,
     *,
     reference: int | None = None,
+    linear: bool = False,
 ) -> Alignment:
     """Align every instance to the reference (given, or the medoid).
 
@@ -146,6 +147,8 @@ def align_units(
     units : instances of one unit (one label sequence), K characters each
     layout : the pose-vector layout
     reference : index of the reference instance, or None for the medoid
+    linear : re-time each instance linearly onto the reference's length instead of by DTW
+        (the baseline a warp model is measured against: PCA on time-normalised cycles)
 
     Returns
     -------
@@ -165,6 +168,10 @@ def align_units(
     warps = np.empty((len(units), n_ref))
     costs = np.empty(len(units))
     for i, (u, p) in enumerate(zip(units, poses, strict=True)):
+        if linear:
+            warps[i] = np.linspace(0.0, len(p) - 1.0, n_ref)
+            shapes[i], costs[i] = sample_rows(p, warps[i]), 0.0
+            continue
         shapes[i], warps[i], costs[i] = align_poses(layout, poses[reference], ref.keyframes, p, u.keyframes)
     return Alignment(reference, shapes, warps, costs)
 

@@ -255,6 +255,7 @@ def train_units(
     knobs: bool = True,
     progress: Progress | None = None,
     takes: Sequence[Motion | Scene] | None = None,
+    linear_time: bool = False,
 ) -> DeformableModel:
     """A model from unit instances of one label sequence (see ``units.cut_units``).
 
@@ -269,6 +270,8 @@ def train_units(
     takes : the whole takes the units were cut from, for the quality reference (their figures
         as recorded, skating included, which the cycles alone under-count: run/bandai2 0.030
         against 0.014); default: the units, pooled by take
+    linear_time : time-normalise the units linearly instead of aligning them by DTW (a
+        baseline for benchmarks: the timing model then only learns each unit's length)
 
     Raises
     ------
@@ -291,7 +294,7 @@ def train_units(
     k = len(units[0].motions)
     layout = SceneLayout(tuple(PoseLayout.from_motions([u.motions[c] for u in units]) for c in range(k)))
     timer.done("layout", 0.2)
-    alignment = align_units(units, layout, reference=reference)
+    alignment = align_units(units, layout, reference=reference, linear=linear_time)
     timer.done("alignment", 0.6)
     geometry, timing, _, _ = fit_subspaces(alignment, layout.weights, variance)
     timer.done("pca", 0.8)

@@ -14,12 +14,16 @@ from motionmodel.errors import MotionShapeError
 
 SLOPE_RANGE = (0.5, 2.0)
 """Bounds on a fitted warp's slope, as multiples of the clip's mean rate (clip frames per
-reference frame over the whole unit). Smooth fits of the 227 Bandai walk cycles' DTW paths stay
-within 0.6-1.7 of the mean rate; the bounds only stop a degenerate path from folding time."""
+reference frame over the whole unit). The smooth fits of the 231 Bandai walk cycles stay within
+0.75-1.45 of their mean rate (``make figures``: warps_walk.png); the bounds only stop a
+degenerate path from folding time."""
 SMOOTHNESS = 300.0
 """Weight of the slope-change penalty against the fit to the DTW path (per reference frame,
-in frames squared). The DTW staircase's steps are one frame; this weight averages them over
-about sqrt(30) ~ 5 reference frames, the scale of a gait phase (a tenth of a cycle)."""
+in frames squared). Chosen by how the synthesised pelvis moves (METHOD.md section 4), on
+Gaussian prior draws of the Bandai walk model (straight walks), counting the draws whose
+acceleration p99 exceeded 1.2x the median of the takes nearest their speed: 4 of 8 at 30, 4 of
+12 at 100, 2 of 12 at 300, 0 of 20 at 300 once cycles are fitted as periodic. Leave-one-take-out
+error at m: 1.39 cm at 300."""
 KEY_WEIGHT = 3.0
 """Weight of the inner keyframes against one reference frame's fit to the path. Contact
 keyframes are detected to a frame; pinning the warp exactly on them puts a kink of up to a
