@@ -492,6 +492,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--only", choices=("naturalness",), help="run one part (the others are skipped)")
     args = parser.parse_args(argv)
     walk, run = _clips("walk/bandai2"), _clips("run/bandai2")
+    if args.only == "loto":
+        # Issue 10: leave-one-take-out error at m on the straight walks of walk/bandai2 (one
+        # retraining per take; 30-40 minutes on a loaded 2-core machine).
+        straight = [c for c in walk if "_walk_" in c.name and "turn" not in c.name]
+        report = error_report(collect_units(straight, "walk"), variance=0.95)
+        print(json.dumps(report, indent=1, default=float))
+        return 0
     if args.only == "naturalness":
         nat = bench_naturalness(walk, run, args.repeat)
         RESULTS.mkdir(exist_ok=True)
