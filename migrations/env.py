@@ -6,15 +6,15 @@ import logging.config
 
 from alembic import context
 
-from motionstore import models  # noqa: F401  (registers the tables on Base.metadata)
 from motionstore.config import StoreSettings
-from motionstore.db import Base, make_engine
+from motionstore.db import make_engine
+from motionstore.tables import metadata
 
 config = context.config
 if config.config_file_name is not None and config.attributes.get("configure_logging", True):
     logging.config.fileConfig(config.config_file_name, disable_existing_loggers=False)
 
-target_metadata = Base.metadata
+target_metadata = metadata
 
 
 def database_url() -> str:

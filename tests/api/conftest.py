@@ -14,8 +14,8 @@ from motionapi.app import create_app
 from motionapi.runtime import Runtime
 from motionapi.services import tenants
 from motionapi.settings import ApiSettings
-from motionstore.db import Base
-from motionstore.tasks import JobMessage, TaskSpec
+from motionstore.base import JobMessage, TaskSpec
+from motionstore.tables import metadata
 from motionworker.pipelines import import_motions
 from motionworker.runner import run_job
 
@@ -80,7 +80,7 @@ def api(tmp_path: Path) -> Iterator[Api]:
     queue = RecordingQueue()
     app = create_app(settings, queue=queue)
     runtime: Runtime = app.state.runtime
-    Base.metadata.create_all(runtime.engine)
+    metadata.create_all(runtime.engine)
     with runtime.sessions() as session:
         key = tenants.create_key(session=session, tenant_name="acme")
         other = tenants.create_key(session=session, tenant_name="globex")

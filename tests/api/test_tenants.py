@@ -8,8 +8,8 @@ import pytest
 import sqlalchemy
 from sqlalchemy import text
 
-from motionstore.models import Tenant
-from motionstore.repositories import TenantRepository
+from motionstore.tenants.repository import TenantRepository
+from motionstore.tenants.tables import Tenant
 from tests.api.conftest import Api
 
 
@@ -59,7 +59,7 @@ def test_bootstrap_key_makes_tenant_default(tmp_path: Path) -> None:
     from fastapi.testclient import TestClient
 
     from motionapi.app import create_app
-    from motionstore.db import Base
+    from motionstore.tables import metadata
     from tests.api.conftest import RecordingQueue, make_settings
 
     settings = make_settings(tmp_path, bootstrap_api_key="script-key", auto_migrate=True)
@@ -69,7 +69,7 @@ def test_bootstrap_key_makes_tenant_default(tmp_path: Path) -> None:
             assert (
                 client.get("/v1/motions", headers={"Authorization": "Bearer script-key"}).status_code == 200
             )
-    assert set(Base.metadata.tables) <= set(sqlalchemy.inspect(app.state.runtime.engine).get_table_names())
+    assert set(metadata.tables) <= set(sqlalchemy.inspect(app.state.runtime.engine).get_table_names())
 
 
 def _zip(path: Path) -> bytes:
@@ -85,10 +85,11 @@ def _zip(path: Path) -> bytes:
 def test_bootstrap_race_between_replicas(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Two replicas starting together: the second one's insert loses, it re-reads and succeeds."""
     from motionapi.services import tenants
-    from motionstore.db import Base, make_engine, make_sessionmaker
+    from motionstore.db import make_engine, make_sessionmaker
+    from motionstore.tables import metadata
 
     engine = make_engine(f"sqlite:///{tmp_path / 'race.sqlite3'}")
-    Base.metadata.create_all(engine)
+    metadata.create_all(engine)
     sessions = make_sessionmaker(engine)
     original = TenantRepository.by_name
     stale_reads: list[str] = []

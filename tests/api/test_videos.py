@@ -11,7 +11,7 @@ import httpx
 import numpy as np
 import pytest
 
-from motionstore.videos import TRACK_VIDEO
+from motionstore.videos.tasks import TRACK_VIDEO
 from motionworker.pipelines import track_video
 from motionworker.runner import run_job
 from tests.api.conftest import Api
@@ -192,7 +192,7 @@ def test_bad_trajectory_file_names_the_line(api: Api) -> None:
 
 
 def test_task_contract_is_registered() -> None:
-    from motionstore.tasks import REGISTRY, spec_for_kind
+    from motionstore.base import REGISTRY, spec_for_kind
 
     assert REGISTRY[TRACK_VIDEO.name] is TRACK_VIDEO
     assert spec_for_kind("videos.track") is TRACK_VIDEO

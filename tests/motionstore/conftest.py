@@ -9,15 +9,16 @@ import pytest
 from sqlalchemy.engine import Engine
 from sqlalchemy.orm import Session
 
-from motionstore.db import Base, make_engine, make_sessionmaker
-from motionstore.models import Tenant
-from motionstore.repositories import TenantRepository
+from motionstore.db import make_engine, make_sessionmaker
+from motionstore.tables import metadata
+from motionstore.tenants.repository import TenantRepository
+from motionstore.tenants.tables import Tenant
 
 
 @pytest.fixture
 def engine(tmp_path: Path) -> Iterator[Engine]:
     engine = make_engine(f"sqlite:///{tmp_path / 'store.sqlite3'}")
-    Base.metadata.create_all(engine)
+    metadata.create_all(engine)
     yield engine
     engine.dispose()
 

@@ -11,8 +11,10 @@ from sqlalchemy.engine import Engine
 from sqlalchemy.orm import Session
 
 from motionstore import jobs
-from motionstore.db import make_sessionmaker, utcnow
-from motionstore.models import Job, Tenant
+from motionstore.base import utcnow
+from motionstore.db import make_sessionmaker
+from motionstore.jobs.tables import Job
+from motionstore.tenants.tables import Tenant
 
 STALE = dt.timedelta(minutes=5)
 
@@ -64,7 +66,7 @@ def test_cancel_makes_the_running_worker_stop(session: Session, tenant: Tenant) 
 
 def test_illegal_transition_is_refused() -> None:
     with pytest.raises(jobs.IllegalTransition, match="succeeded -> running"):
-        jobs._transition(None, None, source=[jobs.JobState.SUCCEEDED], target=jobs.JobState.RUNNING)  # type: ignore[arg-type]
+        jobs.lifecycle._transition(None, None, source=[jobs.JobState.SUCCEEDED], target=jobs.JobState.RUNNING)  # type: ignore[arg-type]
 
 
 def dead_pid() -> int:

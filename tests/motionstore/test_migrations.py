@@ -11,7 +11,8 @@ from alembic.autogenerate import compare_metadata
 from alembic.config import Config
 from alembic.migration import MigrationContext
 
-from motionstore.db import Base, make_engine
+from motionstore.db import make_engine
+from motionstore.tables import metadata
 from tests.conftest import REPO_ROOT
 from tests.integration.infra import temporary_database
 
@@ -35,7 +36,7 @@ def schema_diff(url: str) -> list[object]:
     engine = make_engine(url)
     try:
         with engine.connect() as conn:
-            return list(compare_metadata(MigrationContext.configure(conn), Base.metadata))
+            return list(compare_metadata(MigrationContext.configure(conn), metadata))
     finally:
         engine.dispose()
 
@@ -43,12 +44,12 @@ def schema_diff(url: str) -> list[object]:
 def round_trip(url: str) -> None:
     config = alembic_config(url)
     command.upgrade(config, "head")
-    assert tables(url) == set(Base.metadata.tables)
+    assert tables(url) == set(metadata.tables)
     assert schema_diff(url) == []
     command.downgrade(config, "base")
     assert tables(url) == set()
     command.upgrade(config, "head")
-    assert tables(url) == set(Base.metadata.tables)
+    assert tables(url) == set(metadata.tables)
 
 
 def test_sqlite_upgrade_downgrade_upgrade(tmp_path: Path) -> None:

@@ -8,10 +8,12 @@ import pytest
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
-from motionstore import keys
 from motionstore.errors import Conflict, NotFound
-from motionstore.models import ApiKey, Job, Tenant
-from motionstore.repositories import JobRepository, TenantRepository
+from motionstore.jobs.repository import JobRepository
+from motionstore.jobs.tables import Job
+from motionstore.tenants import keys
+from motionstore.tenants.repository import TenantRepository
+from motionstore.tenants.tables import ApiKey, Tenant
 
 
 def test_key_is_stored_hashed_and_authenticates(session: Session, tenant: Tenant) -> None:

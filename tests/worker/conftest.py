@@ -14,9 +14,10 @@ from sqlalchemy.orm import Session, sessionmaker
 
 from motionstore import jobs
 from motionstore.blobs import LocalDiskBlobStore
-from motionstore.db import Base, make_engine, make_sessionmaker
-from motionstore.repositories import TenantRepository
-from motionstore.tasks import IMPORT_MOTIONS, ImportMotionsParams
+from motionstore.db import make_engine, make_sessionmaker
+from motionstore.motions.tasks import IMPORT_MOTIONS, ImportMotionsParams
+from motionstore.tables import metadata
+from motionstore.tenants.repository import TenantRepository
 
 
 @dataclass
@@ -48,7 +49,7 @@ class Store:
 @pytest.fixture
 def store(tmp_path: Path) -> Iterator[Store]:
     engine = make_engine(f"sqlite:///{tmp_path / 'w.sqlite3'}")
-    Base.metadata.create_all(engine)
+    metadata.create_all(engine)
     sessions = make_sessionmaker(engine)
     with sessions() as session:
         tenant = TenantRepository(session).create("acme")

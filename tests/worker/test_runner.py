@@ -18,7 +18,8 @@ import pytest
 from sqlalchemy import func, select
 
 from motionstore import jobs
-from motionstore.models import Job, Motion
+from motionstore.jobs.tables import Job
+from motionstore.motions.tables import Motion
 from motionworker import webhooks
 from motionworker.pipelines import import_motions
 from motionworker.runner import JobContext, JobLost, run_job

@@ -1,7 +1,8 @@
-"""Persistence shared by the API and the worker.
+"""Persistence shared by the API and the worker, one package per resource.
 
-Tables (``models``), repositories (``repositories``), blob storage (``blobs``), the job state
-machine (``jobs``) and the task contracts (``tasks``). Nothing here imports the API or the worker:
-both import this package, which is how they share tables and task names without importing each
-other.
+``base`` (declarative base, generic ``Page``, task contract machinery), ``db`` (engine and
+sessions), ``errors``, ``config``; then ``tenants``, ``blobs``, ``motions``, ``jobs``,
+``motion_models``, ``videos``, ``trajectories``: each holds its ``tables``, a tenant-scoped
+``repository`` and, where it has background work, its ``tasks`` contract. ``tables`` gathers every
+table on one metadata. Nothing here imports the API or the worker.
 """

@@ -16,8 +16,8 @@ from motionapi.runtime import Runtime
 from motionapi.services import tenants
 from motionapi.settings import ApiSettings
 from motionmodel.core import kernels
-from motionstore.repositories import count_jobs_by_state
-from motionstore.tasks import TaskQueue
+from motionstore.base import TaskQueue
+from motionstore.jobs.repository import count_jobs_by_state
 
 log = logging.getLogger(__name__)
 

@@ -11,11 +11,11 @@ from sqlalchemy.orm import Session
 
 from motionapi.runtime import Runtime
 from motionapi.settings import ApiSettings
+from motionstore.base import TaskQueue
 from motionstore.blobs import BlobStore
 from motionstore.errors import Unauthorized
-from motionstore.models import Tenant
-from motionstore.repositories import TenantRepository
-from motionstore.tasks import TaskQueue
+from motionstore.tenants.repository import TenantRepository
+from motionstore.tenants.tables import Tenant
 
 _bearer = HTTPBearer(auto_error=False, description="an API key: `Authorization: Bearer mmk_...`")
 

@@ -18,7 +18,7 @@ class JobStateCollector(Collector):
         self.count_by_state = count_by_state
 
     def collect(self) -> Iterator[Metric]:
-        from motionstore.models import JOB_STATES
+        from motionstore.jobs.tables import JOB_STATES
 
         family = GaugeMetricFamily("motionmodel_jobs", "Jobs by state", labels=["state"])
         counts = self.count_by_state()

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from celery import Celery
 
-from motionstore.tasks import JobMessage, TaskSpec, celery_config
+from motionstore.base import JobMessage, TaskSpec, celery_config
 
 
 class CeleryQueue:
-    """A :class:`motionstore.tasks.TaskQueue` backed by a Celery producer."""
+    """A :class:`motionstore.base.TaskQueue` backed by a Celery producer."""
 
     def __init__(self, broker_url: str) -> None:
         self.app = Celery("motionapi", set_as_current=False)

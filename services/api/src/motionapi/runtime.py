@@ -9,9 +9,9 @@ from sqlalchemy.orm import Session, sessionmaker
 
 from motionapi.queue import CeleryQueue
 from motionapi.settings import ApiSettings
+from motionstore.base import TaskQueue
 from motionstore.blobs import BlobStore, blob_store_from_url
 from motionstore.db import make_engine, make_sessionmaker
-from motionstore.tasks import TaskQueue
 
 
 @dataclass

@@ -17,10 +17,10 @@ from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
 from motionmodel.core import kernels
 from motionstore import jobs
+from motionstore.base import JobMessage, celery_config, spec_for_kind
 from motionstore.blobs import blob_store_from_url
 from motionstore.db import make_engine, make_sessionmaker
-from motionstore.models import Job
-from motionstore.tasks import JobMessage, celery_config, spec_for_kind
+from motionstore.jobs.tables import Job
 from motionworker import webhooks
 from motionworker.reaper import PeriodicReaper
 from motionworker.runner import Pipeline, run_job

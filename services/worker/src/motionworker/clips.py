@@ -6,7 +6,7 @@ import motionmodel
 from motionmodel.analysis.summary import summarize_motion
 from motionmodel.errors import MotionModelError, MotionParseError
 from motionstore.errors import FileProblem
-from motionstore.ingest import ParsedClip
+from motionstore.motions.ingest import ParsedClip
 
 
 def parse_clip(member: str, data: bytes, *, name: str) -> ParsedClip | FileProblem:

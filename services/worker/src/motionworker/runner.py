@@ -18,7 +18,7 @@ from sqlalchemy.orm import Session, sessionmaker
 from motionstore import jobs
 from motionstore.blobs import BlobStore
 from motionstore.errors import DomainError
-from motionstore.models import Job
+from motionstore.jobs.tables import Job
 
 log = logging.getLogger(__name__)
 

@@ -1,4 +1,4 @@
-"""Binds each task name of ``motionstore.tasks.REGISTRY`` to its pipeline (add yours to PIPELINES)."""
+"""Binds each task name of ``motionstore.base.REGISTRY`` to its pipeline (add yours to PIPELINES)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,10 @@ from collections.abc import Callable
 
 from celery import Celery
 
-from motionstore.model_tasks import TRAIN_MODEL
-from motionstore.tasks import IMPORT_MOTIONS, REGISTRY
-from motionstore.videos import TRACK_VIDEO
+from motionstore.base import REGISTRY
+from motionstore.motion_models.tasks import TRAIN_MODEL
+from motionstore.motions.tasks import IMPORT_MOTIONS
+from motionstore.videos.tasks import TRACK_VIDEO
 from motionworker.pipelines import import_motions, track_video, train_model
 from motionworker.runner import Pipeline
 

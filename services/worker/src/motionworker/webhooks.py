@@ -15,7 +15,7 @@ from typing import Any
 
 import httpx
 
-from motionstore.models import Job
+from motionstore.jobs.tables import Job
 
 log = logging.getLogger(__name__)
 

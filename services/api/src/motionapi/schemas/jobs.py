@@ -8,7 +8,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from motionstore.models import Job
+from motionstore.jobs.tables import Job
 
 
 class JobError(BaseModel):

@@ -8,7 +8,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from motionstore.model_tables import MotionModelRow
+from motionstore.motion_models.tables import MotionModelRow
 
 MODEL_EXAMPLE: dict[str, Any] = {
     "id": "0b7c5d4e-1111-4a2b-9c3d-5e6f7a8b9c0d",

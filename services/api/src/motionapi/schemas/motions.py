@@ -8,7 +8,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from motionstore.models import Motion
+from motionstore.motions.tables import Motion
 
 SUMMARY_EXAMPLE: dict[str, Any] = {
     "joints": 22,

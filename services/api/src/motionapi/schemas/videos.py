@@ -9,8 +9,9 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from motionapi.schemas.jobs import JOB_EXAMPLE, JobOut
-from motionstore.models import Job
-from motionstore.videos import TrajectorySet, Video
+from motionstore.jobs.tables import Job
+from motionstore.trajectories.tables import TrajectorySet
+from motionstore.videos.tables import Video
 
 VIDEO_EXAMPLE: dict[str, Any] = {
     "id": "5a1c7e7e-2f0b-4c1e-9b7e-2d4c8a9f0e11",

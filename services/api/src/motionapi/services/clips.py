@@ -10,7 +10,7 @@ from typing import Any, BinaryIO
 import motionmodel
 from motionmodel.errors import MotionModelError, MotionParseError
 from motionstore.errors import FileProblem, InvalidInput, UnsupportedMediaType
-from motionstore.ingest import ParsedClip
+from motionstore.motions.ingest import ParsedClip
 
 BVH_TYPES = frozenset(
     {

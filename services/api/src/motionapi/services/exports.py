@@ -11,7 +11,7 @@ import motionmodel
 from motionapi.services import motions
 from motionmodel.core.motion import Motion, Scene
 from motionstore.blobs import BlobStore
-from motionstore.models import Tenant
+from motionstore.tenants.tables import Tenant
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,8 @@ from __future__ import annotations
 from sqlalchemy import text
 from sqlalchemy.engine import Engine
 
+from motionstore.base import TaskQueue
 from motionstore.errors import Unavailable
-from motionstore.tasks import TaskQueue
 
 
 def check_ready(*, engine: Engine, queue: TaskQueue) -> dict[str, str]:

@@ -7,10 +7,11 @@ import uuid
 from sqlalchemy.orm import Session
 
 from motionstore import jobs
+from motionstore.base import JobMessage, Page, TaskQueue, TaskSpec
 from motionstore.errors import Conflict, Unavailable
-from motionstore.models import Job, Tenant
-from motionstore.repositories import JobRepository, Page
-from motionstore.tasks import JobMessage, TaskQueue, TaskSpec
+from motionstore.jobs.repository import JobRepository
+from motionstore.jobs.tables import Job
+from motionstore.tenants.tables import Tenant
 
 
 def enqueue(*, session: Session, queue: TaskQueue, task: TaskSpec, job: Job) -> None:

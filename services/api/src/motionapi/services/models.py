@@ -21,13 +21,14 @@ from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.generate import generate
 from motionmodel.model.storage import model_from_bytes
 from motionstore import jobs
+from motionstore.base import Page, TaskQueue
 from motionstore.errors import FileProblem, InvalidInput
-from motionstore.model_repository import KeyframeRepository, MotionModelRepository
-from motionstore.model_tables import MotionModelRow
-from motionstore.model_tasks import TRAIN_MODEL, TrainModelParams
-from motionstore.models import Job, Tenant
-from motionstore.repositories import MotionRepository, Page
-from motionstore.tasks import TaskQueue
+from motionstore.jobs.tables import Job
+from motionstore.motion_models.repository import MotionModelRepository
+from motionstore.motion_models.tables import MotionModelRow
+from motionstore.motion_models.tasks import TRAIN_MODEL, TrainModelParams
+from motionstore.motions.repository import KeyframeRepository, MotionRepository
+from motionstore.tenants.tables import Tenant
 
 CACHE_SIZE = 16
 

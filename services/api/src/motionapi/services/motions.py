@@ -10,12 +10,17 @@ from sqlalchemy.orm import Session
 from motionapi.services import archives, clips
 from motionapi.services.clips import Upload
 from motionapi.services.jobs import enqueue
-from motionstore import ingest, jobs
+from motionstore import jobs
+from motionstore.base import Page, TaskQueue
 from motionstore.blobs import BlobStore
+from motionstore.blobs.repository import BlobRepository
 from motionstore.errors import FileProblem, InvalidInput
-from motionstore.models import Job, Motion, Tenant
-from motionstore.repositories import BlobRepository, MotionRepository, Page
-from motionstore.tasks import IMPORT_MOTIONS, ImportMotionsParams, TaskQueue
+from motionstore.jobs.tables import Job
+from motionstore.motions import ingest
+from motionstore.motions.repository import MotionRepository
+from motionstore.motions.tables import Motion
+from motionstore.motions.tasks import IMPORT_MOTIONS, ImportMotionsParams
+from motionstore.tenants.tables import Tenant
 
 ZIP_TYPES = frozenset({"application/zip", "application/x-zip-compressed", "application/octet-stream"})
 

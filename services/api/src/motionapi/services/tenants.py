@@ -5,10 +5,10 @@ from __future__ import annotations
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from motionstore import keys
 from motionstore.errors import Conflict
-from motionstore.models import Tenant
-from motionstore.repositories import TenantRepository
+from motionstore.tenants import keys
+from motionstore.tenants.repository import TenantRepository
+from motionstore.tenants.tables import Tenant
 
 DEFAULT_TENANT = "default"
 

@@ -16,10 +16,11 @@ from motionapi.services.clips import Upload
 from motionapi.services.videos import spooled_to_disk
 from motionmodel.errors import HomographyError, MotionModelError, MotionParseError
 from motionstore.blobs import BlobStore
+from motionstore.blobs.repository import BlobRepository
 from motionstore.errors import FileProblem, InvalidInput
-from motionstore.models import Tenant
-from motionstore.repositories import BlobRepository
-from motionstore.videos import TrajectorySet, TrajectorySetRepository
+from motionstore.tenants.tables import Tenant
+from motionstore.trajectories.repository import TrajectorySetRepository
+from motionstore.trajectories.tables import TrajectorySet
 
 FORMATS = ("auto", "eth", "ucy", "frame-id-x-y", "mot", "tracks-json")
 

@@ -23,7 +23,9 @@ from motionapi.services.clips import Upload
 from motionapi.services.jobs import enqueue
 from motionmodel.errors import HomographyError, VideoError
 from motionstore import jobs
+from motionstore.base import Page, TaskQueue
 from motionstore.blobs import BlobStore
+from motionstore.blobs.repository import BlobRepository
 from motionstore.errors import (
     Conflict,
     FileProblem,
@@ -31,10 +33,12 @@ from motionstore.errors import (
     LimitExceeded,
     UnsupportedMediaType,
 )
-from motionstore.models import Job, Tenant
-from motionstore.repositories import BlobRepository, JobRepository, Page
-from motionstore.tasks import TaskQueue
-from motionstore.videos import TRACK_VIDEO, TrackVideoParams, Video, VideoRepository
+from motionstore.jobs.repository import JobRepository
+from motionstore.jobs.tables import Job
+from motionstore.tenants.tables import Tenant
+from motionstore.videos.repository import VideoRepository
+from motionstore.videos.tables import Video
+from motionstore.videos.tasks import TRACK_VIDEO, TrackVideoParams
 
 VIDEO_TYPES_PREFIX = "video/"
 VIDEO_TYPES = frozenset({"application/octet-stream", "application/mp4", "application/x-matroska"})

@@ -15,10 +15,10 @@ from typing import Any
 
 from sqlalchemy.exc import IntegrityError
 
-from motionstore import ingest
 from motionstore.errors import FileProblem
-from motionstore.repositories import MotionRepository
-from motionstore.tasks import ImportMotionsParams
+from motionstore.motions import ingest
+from motionstore.motions.repository import MotionRepository
+from motionstore.motions.tasks import ImportMotionsParams
 from motionworker.clips import parse_clip
 from motionworker.runner import JobContext, JobFailed
 

@@ -21,8 +21,9 @@ from motionmodel.io.trajectories import tracks_to_dict
 from motionmodel.tracking.ground import GroundMapper, Homography, read_tsai_calibration
 from motionmodel.tracking.paths import per_frame_kinematics
 from motionmodel.tracking.pipeline import track_video
-from motionstore.repositories import BlobRepository
-from motionstore.videos import TrackVideoParams, Video
+from motionstore.blobs.repository import BlobRepository
+from motionstore.videos.tables import Video
+from motionstore.videos.tasks import TrackVideoParams
 from motionworker.runner import JobContext, JobFailed
 
 

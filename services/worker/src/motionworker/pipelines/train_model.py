@@ -17,11 +17,11 @@ from motionmodel.model.report import training_report
 from motionmodel.model.storage import model_to_bytes
 from motionmodel.model.training import check_clips, collect_units, train_units
 from motionstore.errors import NotFound
-from motionstore.model_repository import MotionModelRepository
-from motionstore.model_tables import MotionModelRow
-from motionstore.model_tasks import TrainModelParams
-from motionstore.models import Motion as MotionRow
-from motionstore.repositories import MotionRepository
+from motionstore.motion_models.repository import MotionModelRepository
+from motionstore.motion_models.tables import MotionModelRow
+from motionstore.motion_models.tasks import TrainModelParams
+from motionstore.motions.repository import MotionRepository
+from motionstore.motions.tables import Motion as MotionRow
 from motionworker.runner import JobContext, JobFailed
 
 MAX_CLIPS = 500

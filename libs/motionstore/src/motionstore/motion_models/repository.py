@@ -1,16 +1,15 @@
-"""Tenant-scoped access to trained models and labelled keyframes."""
+"""Tenant-scoped access to trained motion models."""
 
 from __future__ import annotations
 
 import uuid
-from typing import Any
 
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session, undefer
 
+from motionstore.base import Page
 from motionstore.errors import NotFound
-from motionstore.model_tables import MotionKeyframes, MotionModelRow
-from motionstore.repositories import Page
+from motionstore.motion_models.tables import MotionModelRow
 
 
 class MotionModelRepository:
@@ -47,7 +46,7 @@ class MotionModelRepository:
         self.session.flush()
         return row
 
-    def list(self, *, offset: int, limit: int, action: str | None = None) -> Page:
+    def list(self, *, offset: int, limit: int, action: str | None = None) -> Page[MotionModelRow]:
         query = select(MotionModelRow).where(MotionModelRow.tenant_id == self.tenant_id)
         if action is not None:
             query = query.where(MotionModelRow.action == action)
@@ -56,25 +55,3 @@ class MotionModelRepository:
             query.order_by(MotionModelRow.created_at.desc(), MotionModelRow.id).offset(offset).limit(limit)
         ).all()
         return Page(items=list(items), total=total)
-
-
-class KeyframeRepository:
-    """Labelled keyframes per motion, for one tenant."""
-
-    def __init__(self, session: Session, tenant_id: uuid.UUID) -> None:
-        self.session = session
-        self.tenant_id = tenant_id
-
-    def get(self, motion_id: uuid.UUID) -> list[dict[str, Any]] | None:
-        row = self.session.get(MotionKeyframes, motion_id)
-        return None if row is None or row.tenant_id != self.tenant_id else list(row.keyframes)
-
-    def put(self, motion_id: uuid.UUID, keyframes: list[dict[str, Any]]) -> MotionKeyframes:
-        row = self.session.get(MotionKeyframes, motion_id)
-        if row is None:
-            row = MotionKeyframes(motion_id=motion_id, tenant_id=self.tenant_id, keyframes=keyframes)
-            self.session.add(row)
-        else:
-            row.keyframes = keyframes
-        self.session.flush()
-        return row

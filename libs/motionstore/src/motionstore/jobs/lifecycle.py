@@ -24,8 +24,8 @@ from typing import Any
 from sqlalchemy import select, update
 from sqlalchemy.orm import Session
 
-from motionstore.db import utcnow
-from motionstore.models import Job
+from motionstore.base import utcnow
+from motionstore.jobs.tables import Job
 
 
 class JobState(StrEnum):

@@ -1,4 +1,4 @@
-"""Task contract of model training (see ``motionstore.tasks``): name, kind, params."""
+"""Task contract of model training (see ``motionstore.base``): name, kind, params."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
-from motionstore.tasks import TaskSpec, register
+from motionstore.base import TaskSpec, register
 
 
 class TrainModelParams(BaseModel):

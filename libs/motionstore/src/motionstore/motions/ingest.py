@@ -17,8 +17,10 @@ from typing import Any
 from sqlalchemy.orm import Session
 
 from motionstore.blobs import BlobStore
-from motionstore.models import Blob, Motion
-from motionstore.repositories import BlobRepository, MotionRepository, skeleton_fingerprint
+from motionstore.blobs.repository import BlobRepository
+from motionstore.blobs.tables import Blob
+from motionstore.motions.repository import MotionRepository, skeleton_fingerprint
+from motionstore.motions.tables import Motion
 
 BVH_CONTENT_TYPE = "application/x-bvh"
 

@@ -1,5 +1,4 @@
-"""Tables of the deformable motion models: trained models (arrays as one blob) and the keyframes
-users label on exemplar motions."""
+"""The ``motion_models`` table: trained deformable models, their report and their arrays."""
 
 from __future__ import annotations
 
@@ -10,7 +9,8 @@ from typing import Any
 from sqlalchemy import Float, ForeignKey, Index, Integer, LargeBinary, String, Uuid
 from sqlalchemy.orm import Mapped, mapped_column
 
-from motionstore.db import Base, JSONType, UTCDateTime, utcnow
+from motionstore.base import Base, JSONType, UTCDateTime, utcnow
+from motionstore.jobs import tables as _jobs  # noqa: F401  (the table the foreign keys name)
 
 
 class MotionModelRow(Base):
@@ -36,16 +36,3 @@ class MotionModelRow(Base):
     report: Mapped[dict[str, Any]] = mapped_column(JSONType)
     data: Mapped[bytes] = mapped_column(LargeBinary, deferred=True)
     created_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
-
-
-class MotionKeyframes(Base):
-    """Keyframes a user labelled on one motion (exemplars for semi-automatic labelling)."""
-
-    __tablename__ = "motion_keyframes"
-
-    motion_id: Mapped[uuid.UUID] = mapped_column(
-        ForeignKey("motions.id", ondelete="CASCADE"), primary_key=True
-    )
-    tenant_id: Mapped[uuid.UUID] = mapped_column(ForeignKey("tenants.id", ondelete="CASCADE"), index=True)
-    keyframes: Mapped[list[dict[str, Any]]] = mapped_column(JSONType)
-    updated_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow, onupdate=utcnow)

@@ -1,0 +1,1 @@
+"""Trained deformable motion models: the table, the repository, the training task contract."""

@@ -1,0 +1,102 @@
+"""Tenant-scoped access to motions and their labelled keyframes; a foreign row is NotFound."""
+
+from __future__ import annotations
+
+import hashlib
+import uuid
+from collections.abc import Sequence
+from typing import Any
+
+from sqlalchemy import func, select
+from sqlalchemy.orm import Session
+
+from motionstore.base import Page
+from motionstore.errors import NotFound
+from motionstore.motions.tables import Motion, MotionKeyframes, MotionLabel
+
+
+def skeleton_fingerprint(names: Sequence[str], parents: Sequence[int]) -> str:
+    """A short stable id for a skeleton's topology (joint names and parents, not bone lengths)."""
+    text = ";".join(f"{n}<{p}" for n, p in zip(names, parents, strict=True))
+    return "sk_" + hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+class MotionRepository:
+    """Motions of one tenant."""
+
+    def __init__(self, session: Session, tenant_id: uuid.UUID) -> None:
+        self.session = session
+        self.tenant_id = tenant_id
+
+    def get(self, motion_id: uuid.UUID) -> Motion:
+        motion = self.session.get(Motion, motion_id)
+        if motion is None or motion.tenant_id != self.tenant_id:
+            raise NotFound(f"no motion {motion_id}")
+        return motion
+
+    def exists(self, motion_id: uuid.UUID) -> bool:
+        return self.session.scalar(select(Motion.id).where(Motion.id == motion_id)) is not None
+
+    def add(self, motion: Motion, labels: Sequence[str] = ()) -> Motion:
+        motion.tenant_id = self.tenant_id
+        motion.label_rows = [MotionLabel(label=label) for label in sorted(set(labels))]
+        self.session.add(motion)
+        self.session.flush()
+        return motion
+
+    def set_labels(self, motion: Motion, labels: Sequence[str]) -> None:
+        wanted = sorted(set(labels))
+        motion.label_rows = [row for row in motion.label_rows if row.label in wanted]
+        have = {row.label for row in motion.label_rows}
+        motion.label_rows.extend(MotionLabel(label=label) for label in wanted if label not in have)
+        self.session.flush()
+
+    def list(
+        self,
+        *,
+        offset: int,
+        limit: int,
+        label: str | None = None,
+        skeleton: str | None = None,
+        source_job_id: uuid.UUID | None = None,
+    ) -> Page[Motion]:
+        query = select(Motion).where(Motion.tenant_id == self.tenant_id)
+        if label is not None:
+            query = query.where(
+                Motion.id.in_(select(MotionLabel.motion_id).where(MotionLabel.label == label))
+            )
+        if skeleton is not None:
+            query = query.where(Motion.skeleton == skeleton)
+        if source_job_id is not None:
+            query = query.where(Motion.source_job_id == source_job_id)
+        total = self.session.scalar(select(func.count()).select_from(query.subquery())) or 0
+        items = self.session.scalars(
+            query.order_by(Motion.created_at, Motion.id).offset(offset).limit(limit)
+        ).all()
+        return Page(items=list(items), total=total)
+
+    def delete(self, motion: Motion) -> None:
+        self.session.delete(motion)
+        self.session.flush()
+
+
+class KeyframeRepository:
+    """Labelled keyframes per motion, for one tenant."""
+
+    def __init__(self, session: Session, tenant_id: uuid.UUID) -> None:
+        self.session = session
+        self.tenant_id = tenant_id
+
+    def get(self, motion_id: uuid.UUID) -> list[dict[str, Any]] | None:
+        row = self.session.get(MotionKeyframes, motion_id)
+        return None if row is None or row.tenant_id != self.tenant_id else list(row.keyframes)
+
+    def put(self, motion_id: uuid.UUID, keyframes: list[dict[str, Any]]) -> MotionKeyframes:
+        row = self.session.get(MotionKeyframes, motion_id)
+        if row is None:
+            row = MotionKeyframes(motion_id=motion_id, tenant_id=self.tenant_id, keyframes=keyframes)
+            self.session.add(row)
+        else:
+            row.keyframes = keyframes
+        self.session.flush()
+        return row

@@ -1,0 +1,1 @@
+"""Tenants: the table of tenants and API keys, key generation and digests, the repository."""

@@ -1,0 +1,1 @@
+"""Pedestrian paths uploaded directly: the table and the repository."""

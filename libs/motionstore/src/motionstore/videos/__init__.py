@@ -1,0 +1,1 @@
+"""Crowd videos: the table, the repository, the tracking task contract."""
