@@ -12,8 +12,8 @@ from fastapi.testclient import TestClient
 
 from motionapi.app import create_app
 from motionapi.runtime import Runtime
-from motionapi.services import tenants
 from motionapi.settings import ApiSettings
+from motionapi.tenants import service as tenants
 from motionstore.base import JobMessage, TaskSpec
 from motionstore.tables import metadata
 from motionworker.pipelines import import_motions

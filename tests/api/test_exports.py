@@ -9,11 +9,12 @@ from pathlib import Path
 import cv2
 import numpy as np
 import pytest
-from fastapi import HTTPException
 
 import motionmodel
-from motionapi.routers.exports import negotiate
+from motionapi.formats import negotiate
+from motionapi.problems import domain_error_response
 from motionmodel.io.glb_read import animation_times, read_glb, skin_world_positions
+from motionstore.errors import NotAcceptable
 from tests.api import test_models_api
 from tests.api.conftest import Api
 from tests.api.test_motions_flow import upload
@@ -86,9 +87,9 @@ def test_negotiate_picks_the_best_offered_format(
 
 @pytest.mark.parametrize(("requested", "accept"), [("obj", None), (None, "text/html"), (None, "image/png")])
 def test_negotiate_refuses_what_is_not_offered(requested: str | None, accept: str | None) -> None:
-    with pytest.raises(HTTPException) as info:
+    with pytest.raises(NotAcceptable) as info:
         negotiate(requested, accept, ("glb", "bvh", "gif"), "glb")
-    assert info.value.status_code == 406
+    assert domain_error_response(info.value).status_code == 406
 
 
 def test_bvh_download_in_another_rotation_order_and_rate(api: Api, bandai2_clips: list[Path]) -> None:

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import pytest
 
-from motionapi.services.models import CACHE
 from motionmodel.core import ops
 from motionmodel.io.bvh import read_bvh
 from motionworker.pipelines import train_model
@@ -78,12 +77,13 @@ def test_synthesize_returns_bvh_from_the_cache(trained: tuple[Api, str, list[str
     assert facts["pieces"] == 3 and facts["characters"] == 1
     motion = read_bvh(r.content)
     assert motion.n_frames == facts["frames"] and motion.skeleton.unit == "cm"
-    loads = CACHE.loads
+    cache = api.runtime.models
+    loads = cache.loads
     r = api.client.post(
         f"/v1/models/{model_id}/synthesize", headers=api.auth(), json={"to": [2.0, 4.0], "seed": 3}
     )
     assert r.status_code == 200, r.text
-    assert CACHE.loads == loads  # served from the per-process cache
+    assert cache.loads == loads  # served from the runtime's cache
     end = ops.pelvis_transforms(read_bvh(r.content))[0][-1]
     assert math.hypot(end[0] - 2.0, end[2] - 4.0) < 0.05
 

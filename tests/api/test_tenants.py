@@ -84,7 +84,7 @@ def _zip(path: Path) -> bytes:
 
 def test_bootstrap_race_between_replicas(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """Two replicas starting together: the second one's insert loses, it re-reads and succeeds."""
-    from motionapi.services import tenants
+    from motionapi.tenants import service as tenants
     from motionstore.db import make_engine, make_sessionmaker
     from motionstore.tables import metadata
 

@@ -36,6 +36,24 @@ class StoreSettings(BaseSettings):
         description="a running job whose worker on another host is silent this long is re-queued",
     )
 
+    db_pool_size: int = Field(
+        default=10, ge=1, le=1000, description="database connections each process keeps open"
+    )
+    db_max_overflow: int = Field(
+        default=20, ge=0, le=1000, description="connections opened beyond the pool under load"
+    )
+    db_pool_timeout_s: float = Field(
+        default=10.0, gt=0, le=600, description="how long a request waits for a free connection (then 503)"
+    )
+
+    def engine_options(self) -> dict[str, float | int]:
+        """Keyword arguments of :func:`motionstore.db.make_engine` for the pool settings."""
+        return {
+            "pool_size": self.db_pool_size,
+            "max_overflow": self.db_max_overflow,
+            "pool_timeout": self.db_pool_timeout_s,
+        }
+
     @field_validator("database_url")
     @classmethod
     def _known_database(cls, value: str) -> str:

@@ -23,9 +23,13 @@ def make_engine(url: str, **kwargs: Any) -> Engine:
     """An engine for ``url`` (``sqlite:///path`` or ``postgresql+psycopg://...``).
 
     SQLite connections get WAL, a busy timeout and foreign keys; Postgres connections are
-    pre-pinged so a restarted database does not fail the first request.
+    pre-pinged so a restarted database does not fail the first request. ``pool_size``,
+    ``max_overflow`` and ``pool_timeout`` (from the settings) bound the connections per process.
     """
     if url.startswith("sqlite"):
+        if url in ("sqlite://", "sqlite:///:memory:"):
+            # One shared in-memory connection: there is no pool to size.
+            kwargs = {k: v for k, v in kwargs.items() if not k.startswith(("pool_", "max_overflow"))}
         engine = create_engine(url, connect_args={"check_same_thread": False}, **kwargs)
         event.listen(engine, "connect", _sqlite_pragmas)
         return engine

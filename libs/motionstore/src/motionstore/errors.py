@@ -47,6 +47,12 @@ class UnsupportedMediaType(DomainError):
     code = "unsupported-media-type"
 
 
+class NotAcceptable(DomainError):
+    """None of the formats the client accepts is one the operation can answer in."""
+
+    code = "not-acceptable"
+
+
 class Unavailable(DomainError):
     """A dependency (database, broker) cannot be reached right now."""
 

@@ -11,8 +11,8 @@ import argparse
 import sys
 
 from motionapi.migrate import upgrade_head
-from motionapi.services import tenants
 from motionapi.settings import load_settings
+from motionapi.tenants import service as tenants
 from motionstore.db import make_engine, make_sessionmaker
 from motionstore.errors import DomainError
 
@@ -32,7 +32,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "migrate":
         upgrade_head(settings.database_url)
         return 0
-    engine = make_engine(settings.database_url)
+    engine = make_engine(settings.database_url, **settings.engine_options())
     try:
         with make_sessionmaker(engine)() as session:
             if args.command == "create-tenant":

@@ -11,10 +11,10 @@ from fastapi import FastAPI
 from motionapi import docs, problems
 from motionapi.limits import BodyLimitMiddleware
 from motionapi.metrics import Metrics, MetricsMiddleware
-from motionapi.routers import ROUTERS, TAGS
+from motionapi.routes import ROUTERS, TAGS
 from motionapi.runtime import Runtime
-from motionapi.services import tenants
 from motionapi.settings import ApiSettings
+from motionapi.tenants import service as tenants
 from motionmodel.core import kernels
 from motionstore.base import TaskQueue
 from motionstore.jobs.repository import count_jobs_by_state

@@ -14,13 +14,18 @@ from typing import Any
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
+from sqlalchemy.exc import DBAPIError, OperationalError
+from sqlalchemy.exc import TimeoutError as PoolTimeout
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from motionapi.uploads import bad_file
+from motionmodel.errors import MotionModelError
 from motionstore.errors import (
     Conflict,
     DomainError,
     InvalidInput,
     LimitExceeded,
+    NotAcceptable,
     NotFound,
     Unauthorized,
     Unavailable,
@@ -37,6 +42,7 @@ STATUS: dict[type[DomainError], tuple[int, str]] = {
     LimitExceeded: (413, "Content too large"),
     Unauthorized: (401, "Unauthorized"),
     UnsupportedMediaType: (415, "Unsupported media type"),
+    NotAcceptable: (406, "Not acceptable"),
     InvalidInput: (422, "Invalid input"),
     Unavailable: (503, "Service unavailable"),
 }
@@ -72,7 +78,11 @@ def domain_error_response(exc: DomainError, instance: str | None = None) -> JSON
     status, title = next(
         (value for cls, value in STATUS.items() if isinstance(exc, cls)), (400, "Bad request")
     )
-    headers = {"WWW-Authenticate": 'Bearer realm="motionmodel"'} if isinstance(exc, Unauthorized) else None
+    headers: dict[str, str] | None = None
+    if isinstance(exc, Unauthorized):
+        headers = {"WWW-Authenticate": 'Bearer realm="motionmodel"'}
+    elif isinstance(exc, Unavailable):
+        headers = {"Retry-After": str(RETRY_AFTER_S)}
     extra = dict(exc.extra)
     if isinstance(exc, InvalidInput):
         extra["errors"] = [p.to_dict() for p in exc.problems]
@@ -82,6 +92,14 @@ def domain_error_response(exc: DomainError, instance: str | None = None) -> JSON
 async def _domain(request: Request, exc: Exception) -> JSONResponse:
     assert isinstance(exc, DomainError)
     return domain_error_response(exc, request.url.path)
+
+
+async def _library(request: Request, exc: Exception) -> JSONResponse:
+    # The library's errors are bad input (ValueError subclasses); one that no service turned into
+    # an InvalidInput naming its file still answers 422, never 500.
+    assert isinstance(exc, MotionModelError)
+    log.info("library error on %s %s: %s", request.method, request.url.path, exc)
+    return domain_error_response(bad_file("request", exc), request.url.path)
 
 
 async def _http(request: Request, exc: Exception) -> JSONResponse:
@@ -107,6 +125,34 @@ async def _validation(request: Request, exc: Exception) -> JSONResponse:
     )
 
 
+# Seconds a client should wait before retrying a 503 (a restarting database or broker is
+# usually back within this long; the pool timeout is a setting of its own).
+RETRY_AFTER_S = 5
+
+
+def unavailable_response(detail: str, instance: str | None = None) -> JSONResponse:
+    """503 problem+json with ``Retry-After``."""
+    return problem(
+        503,
+        Unavailable.code,
+        "Service unavailable",
+        detail,
+        instance=instance,
+        headers={"Retry-After": str(RETRY_AFTER_S)},
+    )
+
+
+async def _database(request: Request, exc: Exception) -> JSONResponse:
+    # A lost connection (OperationalError, or any DBAPI error flagged as a disconnect) or an
+    # exhausted pool is the database being unavailable, not a bug: 503, so clients retry.
+    if isinstance(exc, (PoolTimeout, OperationalError)) or (
+        isinstance(exc, DBAPIError) and exc.connection_invalidated
+    ):
+        log.warning("database unavailable on %s %s: %s", request.method, request.url.path, exc)
+        return unavailable_response("the database is unreachable or busy; retry shortly", request.url.path)
+    return await _unexpected(request, exc)
+
+
 async def _unexpected(request: Request, exc: Exception) -> JSONResponse:
     log.exception("unhandled error on %s %s", request.method, request.url.path)
     return problem(500, "internal", "Internal server error", "an unexpected error occurred; it was logged")
@@ -115,8 +161,11 @@ async def _unexpected(request: Request, exc: Exception) -> JSONResponse:
 def install(app: FastAPI) -> None:
     """Register the handlers on ``app``."""
     app.add_exception_handler(DomainError, _domain)
+    app.add_exception_handler(MotionModelError, _library)
     app.add_exception_handler(StarletteHTTPException, _http)
     app.add_exception_handler(RequestValidationError, _validation)
+    app.add_exception_handler(PoolTimeout, _database)
+    app.add_exception_handler(DBAPIError, _database)
     app.add_exception_handler(Exception, _unexpected)
 
 

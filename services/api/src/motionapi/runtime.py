@@ -1,4 +1,4 @@
-"""The process-wide objects a request needs: engine, sessions, blob store, task queue."""
+"""The process-wide objects a request needs: engine, sessions, blob store, task queue, model cache."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from sqlalchemy.engine import Engine
 from sqlalchemy.orm import Session, sessionmaker
 
+from motionapi.motion_models.cache import ModelCache
 from motionapi.queue import CeleryQueue
 from motionapi.settings import ApiSettings
 from motionstore.base import TaskQueue
@@ -16,21 +17,25 @@ from motionstore.db import make_engine, make_sessionmaker
 
 @dataclass
 class Runtime:
+    """What one API process holds: settings, engine and sessions, blobs, queue, loaded models."""
+
     settings: ApiSettings
     engine: Engine
     sessions: sessionmaker[Session]
     blobs: BlobStore
     queue: TaskQueue
+    models: ModelCache
 
     @classmethod
     def from_settings(cls, settings: ApiSettings, *, queue: TaskQueue | None = None) -> Runtime:
-        engine = make_engine(settings.database_url)
+        engine = make_engine(settings.database_url, **settings.engine_options())
         return cls(
             settings=settings,
             engine=engine,
             sessions=make_sessionmaker(engine),
             blobs=blob_store_from_url(settings.blob_store, engine=engine),
             queue=queue or CeleryQueue(settings.broker_url),
+            models=ModelCache(settings.model_cache_size),
         )
 
     def close(self) -> None:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 from pydantic import Field, SecretStr, ValidationError
 
 from motionstore.config import StoreSettings, describe_validation_error
@@ -30,6 +28,9 @@ class ApiSettings(StoreSettings):
         default=None, description="when set, tenant 'default' is created with this key at start"
     )
     auto_migrate: bool = Field(default=False, description="run Alembic upgrade head at start (embedded mode)")
+    model_cache_size: int = Field(
+        default=16, ge=1, le=4096, description="trained models each API process keeps loaded for synthesis"
+    )
     log_level: str = Field(default="info", pattern="^(critical|error|warning|info|debug)$")
 
 
@@ -43,8 +44,3 @@ def load_settings() -> ApiSettings:
         return ApiSettings()
     except ValidationError as exc:
         raise SettingsError(describe_validation_error(exc)) from None
-
-
-@lru_cache(maxsize=1)
-def get_settings() -> ApiSettings:
-    return load_settings()

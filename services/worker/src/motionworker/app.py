@@ -35,7 +35,7 @@ class Worker:
 
     def __init__(self, settings: WorkerSettings) -> None:
         self.settings = settings
-        self.engine = make_engine(settings.database_url)
+        self.engine = make_engine(settings.database_url, **settings.engine_options())
         self.sessions = make_sessionmaker(self.engine)
         self.blobs = blob_store_from_url(settings.blob_store, engine=self.engine)
         self.celery = Celery("motionworker", set_as_current=True)

@@ -7,11 +7,10 @@ from typing import Annotated
 
 from fastapi import APIRouter, File, Form, Request, Response, UploadFile, status
 
-from motionapi.deps import BlobsDep, SessionDep, TenantDep
-from motionapi.routers.openapi import example, problems
-from motionapi.routers.uploads import optional_upload, require_multipart, upload_of
-from motionapi.schemas.videos import TRAJECTORY_SET_EXAMPLE, TrajectorySetOut
-from motionapi.services import trajectories as service
+from motionapi.deps import BlobsDep, SessionDep, TenantDep, optional_upload, require_multipart, upload_of
+from motionapi.openapi import example, problems
+from motionapi.trajectories import service
+from motionapi.trajectories.schemas import TRAJECTORY_SET_EXAMPLE, TrajectorySetOut
 
 router = APIRouter(prefix="/v1/trajectories", tags=["videos"])
 

@@ -8,9 +8,9 @@ from typing import Annotated, Literal
 from fastapi import APIRouter, Query
 
 from motionapi.deps import SessionDep, TenantDep
-from motionapi.routers.openapi import example, problems
-from motionapi.schemas.jobs import JOB_EXAMPLE, JobOut, JobPage
-from motionapi.services import jobs as service
+from motionapi.jobs import service
+from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut, JobPage
+from motionapi.openapi import example, problems
 
 router = APIRouter(prefix="/v1/jobs", tags=["jobs"])
 

@@ -130,27 +130,3 @@ class UnitOut(BaseModel):
 
 class UnitList(BaseModel):
     items: list[UnitOut]
-
-
-class KeyframeIn(BaseModel):
-    frame: int = Field(ge=0)
-    label: str = Field(min_length=1, max_length=100)
-
-
-class KeyframesBody(BaseModel):
-    """Keyframes a user labelled on a motion (exemplars for semi-automatic labelling)."""
-
-    keyframes: list[KeyframeIn] = Field(max_length=10_000)
-
-    model_config = ConfigDict(
-        json_schema_extra={
-            "examples": [
-                {
-                    "keyframes": [
-                        {"frame": 31, "label": "left_foot_strike"},
-                        {"frame": 50, "label": "right_foot_strike"},
-                    ]
-                }
-            ]
-        }
-    )

@@ -1,4 +1,4 @@
-"""/v1/models (train, list, report, synthesize), /v1/units, /v1/motions/{id}/keyframes."""
+"""/v1/models: train (a job), list, report, synthesise; /v1/units: the units they were trained on."""
 
 from __future__ import annotations
 
@@ -8,13 +8,13 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Header, Query, Response, status
 
-from motionapi.deps import QueueDep, SessionDep, TenantDep
-from motionapi.routers.exports import negotiate
-from motionapi.routers.openapi import example, problems
-from motionapi.schemas.jobs import JOB_EXAMPLE, JobOut
-from motionapi.schemas.models import (
+from motionapi import formats
+from motionapi.deps import ModelsDep, QueueDep, SessionDep, TenantDep
+from motionapi.formats import FORMATS, negotiate
+from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
+from motionapi.motion_models import service
+from motionapi.motion_models.schemas import (
     MODEL_EXAMPLE,
-    KeyframesBody,
     ModelDetail,
     ModelOut,
     ModelPage,
@@ -23,20 +23,18 @@ from motionapi.schemas.models import (
     UnitList,
     UnitOut,
 )
-from motionapi.services import exports
-from motionapi.services import models as service
-from motionapi.services.exports import FORMATS
+from motionapi.openapi import example, problems
 
-router = APIRouter(prefix="/v1/models", tags=["models"])
-units_router = APIRouter(prefix="/v1/units", tags=["models"])
-keyframes_router = APIRouter(prefix="/v1/motions", tags=["motions"])
+# One router for the resource: /v1/models and its read-only view /v1/units (what the models
+# were trained on), so the prefix is on each path.
+router = APIRouter(prefix="/v1", tags=["models"])
 
 BVH_SAMPLE = "HIERARCHY\nROOT joint_Root\n{\n..."
 SYNTH_FORMATS = ("bvh", "glb", "gif", "png", "zip")
 
 
 @router.post(
-    "",
+    "/models",
     status_code=status.HTTP_202_ACCEPTED,
     response_model=JobOut,
     summary="Train a deformable motion model in the background",
@@ -58,7 +56,7 @@ def start_training(
 
 
 @router.get(
-    "",
+    "/models",
     response_model=ModelPage,
     summary="List models",
     responses={
@@ -79,7 +77,7 @@ def list_models(
 
 
 @router.get(
-    "/{model_id}",
+    "/models/{model_id}",
     response_model=ModelDetail,
     summary="Get a model and its training report",
     responses={
@@ -94,7 +92,7 @@ def get_model(model_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Mo
 
 
 @router.post(
-    "/{model_id}/synthesize",
+    "/models/{model_id}/synthesize",
     response_class=Response,
     summary="Synthesise a motion as BVH, GLB, GIF, PNG or a zip of BVH",
     responses={
@@ -115,6 +113,7 @@ def synthesize(
     model_id: uuid.UUID,
     body: SynthesizeRequest,
     session: SessionDep,
+    models: ModelsDep,
     tenant: TenantDep,
     requested: Annotated[
         str | None,
@@ -134,17 +133,17 @@ def synthesize(
     preview, or a zip of one BVH per character; anything else is a 406."""
     fmt = negotiate(requested, accept, SYNTH_FORMATS, "bvh")
     motions, facts = service.synthesize_motions(
-        session=session, tenant=tenant, model_id=model_id, request=body
+        session=session, cache=models, tenant=tenant, model_id=model_id, request=body
     )
     return Response(
-        content=exports.encode(exports.characters(motions), fmt),
+        content=formats.encode(formats.characters(motions), fmt),
         media_type=fmt.media_type,
         headers={"X-MotionModel-Synthesis": json.dumps(facts, separators=(",", ":"))},
     )
 
 
-@units_router.get(
-    "",
+@router.get(
+    "/units",
     response_model=UnitList,
     summary="List motion units",
     responses={
@@ -170,22 +169,3 @@ def list_units(session: SessionDep, tenant: TenantDep) -> UnitList:
     """Every unit a model was trained on: its action, keyframe-label sequence (for a walk,
     left foot landing to left foot landing) and how many instances from how many takes."""
     return UnitList(items=[UnitOut(**u) for u in service.list_units(session=session, tenant=tenant)])
-
-
-@keyframes_router.put(
-    "/{motion_id}/keyframes",
-    response_model=KeyframesBody,
-    summary="Label a motion's keyframes",
-    responses={
-        **example(200, "the stored keyframes", {"keyframes": [{"frame": 31, "label": "left_foot_strike"}]}),
-        **problems(401, 404, 422),
-    },
-)
-def put_keyframes(
-    motion_id: uuid.UUID, body: KeyframesBody, session: SessionDep, tenant: TenantDep
-) -> KeyframesBody:
-    """Replace the motion's labelled keyframes (exemplars for semi-automatic labelling: the
-    same labels are then found on other clips by the Lee et al. frame distance). Frames
-    beyond the clip are a 422."""
-    stored = service.put_keyframes(session=session, tenant=tenant, motion_id=motion_id, body=body)
-    return KeyframesBody.model_validate({"keyframes": stored})

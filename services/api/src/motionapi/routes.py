@@ -4,19 +4,14 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
-from motionapi.routers import exports, health, jobs, models, motions, trajectories, videos
+from motionapi.health.router import router as health
+from motionapi.jobs.router import router as jobs
+from motionapi.motion_models.router import router as motion_models
+from motionapi.motions.router import router as motions
+from motionapi.trajectories.router import router as trajectories
+from motionapi.videos.router import router as videos
 
-ROUTERS: tuple[APIRouter, ...] = (
-    health.router,
-    motions.router,
-    exports.router,
-    jobs.router,
-    models.router,
-    models.units_router,
-    models.keyframes_router,
-    videos.router,
-    trajectories.router,
-)
+ROUTERS: tuple[APIRouter, ...] = (health, motions, jobs, motion_models, videos, trajectories)
 
 TAGS = [
     {

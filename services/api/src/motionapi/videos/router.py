@@ -7,11 +7,19 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile, status
 
-from motionapi.deps import BlobsDep, QueueDep, SessionDep, SettingsDep, TenantDep
-from motionapi.routers.openapi import example, problems
-from motionapi.routers.uploads import optional_upload, require_multipart, upload_of
-from motionapi.schemas.videos import VIDEO_EXAMPLE, VideoOut, VideoPage
-from motionapi.services import videos as service
+from motionapi.deps import (
+    BlobsDep,
+    QueueDep,
+    SessionDep,
+    SettingsDep,
+    TenantDep,
+    optional_upload,
+    require_multipart,
+    upload_of,
+)
+from motionapi.openapi import example, problems
+from motionapi.videos import service
+from motionapi.videos.schemas import VIDEO_EXAMPLE, VideoOut, VideoPage
 
 router = APIRouter(prefix="/v1/videos", tags=["videos"])
 

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import tempfile
-from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
-from typing import Any, BinaryIO
+from typing import Any
 
 import motionmodel
+from motionapi.uploads import Upload, bad_file
 from motionmodel.errors import MotionModelError, MotionParseError
-from motionstore.errors import FileProblem, InvalidInput, UnsupportedMediaType
+from motionstore.errors import FileProblem, InvalidInput
 from motionstore.motions.ingest import ParsedClip
 
 BVH_TYPES = frozenset(
@@ -28,42 +28,12 @@ TEXT_TYPES = frozenset({"application/octet-stream", "text/plain"})
 ASF_TYPES = TEXT_TYPES | {"application/vnd.ms-asf"}
 
 
-@dataclass(frozen=True)
-class Upload:
-    """One uploaded file, as the framework handed it over."""
-
-    filename: str
-    content_type: str | None
-    file: BinaryIO
-
-
-def check_content_type(upload: Upload, allowed: frozenset[str], what: str) -> None:
-    media = (upload.content_type or "application/octet-stream").split(";")[0].strip().lower()
-    if media not in allowed:
-        raise UnsupportedMediaType(
-            f"{upload.filename}: content type {media!r} is not accepted for {what}; "
-            f"send one of {', '.join(sorted(allowed))}",
-            file=upload.filename,
-        )
-
-
 def summarize(motion: motionmodel.Motion) -> dict[str, Any]:
     """The fields ``motionmodel inspect`` prints (joints, frames, fps, duration_s, unit, height_m,
     steps, speed_mps, skating_ratio, keyframes)."""
     from motionmodel.analysis.summary import summarize_motion
 
     return dict(summarize_motion(motion).to_dict())
-
-
-def _problem(filename: str, exc: MotionModelError) -> InvalidInput:
-    line = column = None
-    reason = str(exc)
-    if isinstance(exc, MotionParseError):
-        line, column, reason = exc.line, exc.column, exc.message
-    return InvalidInput(
-        f"{filename}: {reason}" + (f" (line {line})" if line else ""),
-        [FileProblem(file=filename, line=line, column=column, reason=reason)],
-    )
 
 
 def stem(filename: str) -> str:
@@ -82,7 +52,7 @@ def parse_bvh(filename: str, data: bytes, *, name: str | None = None) -> ParsedC
             raise MotionParseError("the MOTION section has no frames", source=filename)
         summary = summarize(motion)
     except MotionModelError as exc:
-        raise _problem(filename, exc) from None
+        raise bad_file(filename, exc) from None
     return ParsedClip.of(motion, bvh=data, source_format="bvh", summary=summary)
 
 
@@ -106,5 +76,5 @@ def parse_asf_amc(asf: Upload, amc: Upload, *, name: str | None = None) -> Parse
         except MotionModelError as exc:
             source = getattr(exc, "source", None) or ""
             filename = asf.filename if str(source).endswith(".asf") else amc.filename
-            raise _problem(filename, exc) from None
+            raise bad_file(filename, exc) from None
     return ParsedClip.of(motion, bvh=bvh, source_format="asf+amc", summary=summary)

@@ -8,19 +8,16 @@ is damaged further in fails its job with the decoder's message, and no tracks ar
 
 from __future__ import annotations
 
-import contextlib
-import shutil
 import tempfile
 import uuid
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 
 import numpy as np
 from sqlalchemy.orm import Session
 
-from motionapi.services.clips import Upload
-from motionapi.services.jobs import enqueue
+from motionapi.jobs.service import enqueue
+from motionapi.uploads import Upload, bad_file, spooled_to_disk
 from motionmodel.errors import HomographyError, VideoError
 from motionstore import jobs
 from motionstore.base import Page, TaskQueue
@@ -70,18 +67,6 @@ def _suffix(filename: str) -> str:
     return suffix if suffix in _SAFE_SUFFIX else ".bin"
 
 
-@contextlib.contextmanager
-def spooled_to_disk(upload: Upload, suffix: str) -> Iterator[Path]:
-    """The upload's bytes in a temporary file (OpenCV reads paths, not streams); removed afterwards."""
-    upload.file.seek(0)
-    with tempfile.TemporaryDirectory(prefix="motionapi-") as tmp:
-        path = Path(tmp) / f"upload{suffix}"
-        with open(path, "wb") as out:
-            shutil.copyfileobj(upload.file, out, 1 << 20)
-        upload.file.seek(0)
-        yield path
-
-
 def _bad(filename: str, reason: str) -> InvalidInput:
     return InvalidInput(f"{filename}: {reason}", [FileProblem(file=filename, reason=reason)])
 
@@ -118,7 +103,9 @@ def _ground_params(
                 image_scale=options.image_scale,
                 order="rowcol" if options.homography_order == "rowcol" else "xy",
             )
-        except (HomographyError, UnicodeDecodeError, OSError) as exc:
+        except (HomographyError, UnicodeDecodeError) as exc:
+            raise bad_file(homography.filename, exc, path=path) from exc
+        except OSError as exc:
             raise _bad(homography.filename, str(exc).replace(str(path), homography.filename)) from exc
     if isinstance(mapper, Homography):
         return np.asarray(mapper.matrix).tolist(), False
@@ -137,7 +124,7 @@ def probe_video(upload: Upload, *, fps: float | None, limits: VideoLimits) -> di
             message = str(exc).replace(str(path), upload.filename)
             if "over the limit" in message:
                 raise LimitExceeded(message, limit_pixels=limits.max_pixels) from exc
-            raise _bad(upload.filename, message.removeprefix(f"{upload.filename}: ")) from exc
+            raise bad_file(upload.filename, exc, path=path) from exc
     info = reader.info
     duration = info.n_frames_in_file / info.fps if info.fps > 0 else 0.0
     if duration > limits.max_seconds:

@@ -1,17 +1,13 @@
-"""Motions in the formats people open: GLB, BVH, PNG and GIF previews (framework-free)."""
+"""Motion -> format: the export formats (GLB, BVH, zip of BVH, PNG and GIF previews), their encoding,
+and picking one from ``?format=`` or ``Accept`` (framework-free)."""
 
 from __future__ import annotations
 
-import uuid
 from dataclasses import dataclass
 
-from sqlalchemy.orm import Session
-
 import motionmodel
-from motionapi.services import motions
 from motionmodel.core.motion import Motion, Scene
-from motionstore.blobs import BlobStore
-from motionstore.tenants.tables import Tenant
+from motionstore.errors import NotAcceptable
 
 
 @dataclass(frozen=True)
@@ -86,26 +82,42 @@ def characters(motions: list[Motion]) -> Motion | Scene:
     return Scene.of(motions, [f"character_{k + 1}" for k in range(len(motions))])
 
 
-def export_motion(
-    *,
-    session: Session,
-    blobs: BlobStore,
-    tenant: Tenant,
-    motion_id: uuid.UUID,
-    fmt: Format,
-    poses: int = 8,
-    fps: float = 15.0,
-    size: int = 320,
-    rotation_order: str | None = None,
-    bvh_fps: float | None = None,
-) -> Export:
-    """A stored motion in ``fmt``. BVH is the uploaded file itself, byte for byte, unless a
-    ``rotation_order`` or a frame rate (``bvh_fps``) asks for it rewritten."""
-    row, data = motions.motion_bvh(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id)
-    if fmt.name == "bvh" and (rotation_order is not None or bvh_fps is not None):
-        motion = motionmodel.read_bvh(data, name=row.name)
-        data = motionmodel.format_bvh(motion, rotation_order=rotation_order, fps=bvh_fps).encode()
-    elif fmt.name != "bvh":
-        motion = motionmodel.read_bvh(data, name=row.name)
-        data = encode(motion, fmt, poses=poses, fps=fps, size=size)
-    return Export(data, fmt, safe_filename(row.name, fmt.suffix))
+def _accepted(accept: str) -> list[tuple[float, int, str]]:
+    """The media ranges of an Accept header as (q, order, range), best first."""
+    ranges = []
+    for order, part in enumerate(accept.split(",")):
+        media, *params = (p.strip() for p in part.split(";"))
+        q = 1.0
+        for param in params:
+            key, _, value = param.partition("=")
+            if key.strip() == "q":
+                try:
+                    q = float(value)
+                except ValueError:
+                    q = 0.0
+        if media and q > 0:
+            ranges.append((-q, order, media.lower()))
+    return [(-q, order, media) for q, order, media in sorted(ranges)]
+
+
+def negotiate(requested: str | None, accept: str | None, offered: tuple[str, ...], default: str) -> Format:
+    """The format to answer in: ``?format=`` if given, else the best match of ``Accept``.
+
+    Raises a 406 when neither names one of ``offered`` (``*/*`` or no header gives ``default``).
+    """
+    if requested is not None:
+        if requested not in offered:
+            raise NotAcceptable(f"format must be one of {', '.join(offered)}, got {requested!r}")
+        return FORMATS[requested]
+    if not accept:
+        return FORMATS[default]
+    for _, _, media in _accepted(accept):
+        if media in ("*/*", "*"):
+            return FORMATS[default]
+        for name in offered:
+            fmt = FORMATS[name]
+            kind = fmt.media_type.split("/")[0]
+            if media in (fmt.media_type, f"{kind}/*"):
+                return fmt
+    types = ", ".join(FORMATS[n].media_type for n in offered)
+    raise NotAcceptable(f"cannot answer with any type in Accept: {accept!r}; offered: {types}")

@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import uuid
 from collections.abc import Sequence
+from typing import Any
 
 from sqlalchemy.orm import Session
 
-from motionapi.services import archives, clips
-from motionapi.services.clips import Upload
-from motionapi.services.jobs import enqueue
+import motionmodel
+from motionapi.formats import Export, Format, encode, safe_filename
+from motionapi.jobs.service import enqueue
+from motionapi.motions import archives, clips
+from motionapi.motions.schemas import KeyframesBody
+from motionapi.uploads import Upload, check_content_type
 from motionstore import jobs
 from motionstore.base import Page, TaskQueue
 from motionstore.blobs import BlobStore
@@ -17,7 +21,7 @@ from motionstore.blobs.repository import BlobRepository
 from motionstore.errors import FileProblem, InvalidInput
 from motionstore.jobs.tables import Job
 from motionstore.motions import ingest
-from motionstore.motions.repository import MotionRepository
+from motionstore.motions.repository import KeyframeRepository, MotionRepository
 from motionstore.motions.tables import Motion
 from motionstore.motions.tasks import IMPORT_MOTIONS, ImportMotionsParams
 from motionstore.tenants.tables import Tenant
@@ -50,11 +54,11 @@ def upload_motion(
     """Validate one clip (a BVH, or an ASF with its AMC) and store it. Nothing is stored if invalid."""
     labels = _clean_labels(labels)
     if bvh is not None and asf is None and amc is None:
-        clips.check_content_type(bvh, clips.BVH_TYPES, "a BVH file")
+        check_content_type(bvh, clips.BVH_TYPES, "a BVH file")
         clip = clips.parse_bvh(bvh.filename, bvh.file.read(), name=name)
     elif bvh is None and asf is not None and amc is not None:
-        clips.check_content_type(asf, clips.ASF_TYPES, "an ASF file")
-        clips.check_content_type(amc, clips.TEXT_TYPES, "an AMC file")
+        check_content_type(asf, clips.ASF_TYPES, "an ASF file")
+        check_content_type(amc, clips.TEXT_TYPES, "an AMC file")
         clip = clips.parse_asf_amc(asf, amc, name=name)
     else:
         raise InvalidInput(
@@ -131,7 +135,7 @@ def start_batch_import(
         raise InvalidInput(
             "callback_url must be an http(s) URL", [FileProblem(file="callback_url", reason="not http(s)")]
         )
-    clips.check_content_type(archive, ZIP_TYPES, "a zip archive")
+    check_content_type(archive, ZIP_TYPES, "a zip archive")
     members = archives.check_archive(
         archive.filename, archive.file, max_files=max_files, max_uncompressed_bytes=max_uncompressed_bytes
     )
@@ -160,3 +164,47 @@ def start_batch_import(
         raise
     enqueue(session=session, queue=queue, task=IMPORT_MOTIONS, job=job)
     return job
+
+
+def export_motion(
+    *,
+    session: Session,
+    blobs: BlobStore,
+    tenant: Tenant,
+    motion_id: uuid.UUID,
+    fmt: Format,
+    poses: int = 8,
+    fps: float = 15.0,
+    size: int = 320,
+    rotation_order: str | None = None,
+    bvh_fps: float | None = None,
+) -> Export:
+    """A stored motion in ``fmt``. BVH is the uploaded file itself, byte for byte, unless a
+    ``rotation_order`` or a frame rate (``bvh_fps``) asks for it rewritten."""
+    row, data = motion_bvh(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id)
+    if fmt.name == "bvh" and (rotation_order is not None or bvh_fps is not None):
+        motion = motionmodel.read_bvh(data, name=row.name)
+        data = motionmodel.format_bvh(motion, rotation_order=rotation_order, fps=bvh_fps).encode()
+    elif fmt.name != "bvh":
+        motion = motionmodel.read_bvh(data, name=row.name)
+        data = encode(motion, fmt, poses=poses, fps=fps, size=size)
+    return Export(data, fmt, safe_filename(row.name, fmt.suffix))
+
+
+def put_keyframes(
+    *, session: Session, tenant: Tenant, motion_id: uuid.UUID, body: KeyframesBody
+) -> list[dict[str, Any]]:
+    """Store a motion's labelled keyframes (replacing earlier ones); frames must be in the clip."""
+    motion = MotionRepository(session, tenant.id).get(motion_id)
+    bad = [k for k in body.keyframes if k.frame >= motion.n_frames]
+    if bad:
+        raise InvalidInput(
+            f"{len(bad)} keyframes lie beyond the motion's last frame {motion.n_frames - 1}",
+            [FileProblem(file="keyframes", reason=f"{k.label!r} at frame {k.frame}") for k in bad],
+        )
+    keyframes = sorted(
+        ({"frame": k.frame, "label": k.label} for k in body.keyframes), key=lambda k: (k["frame"], k["label"])
+    )
+    KeyframeRepository(session, tenant.id).put(motion_id, keyframes)
+    session.commit()
+    return keyframes

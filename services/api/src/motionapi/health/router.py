@@ -6,8 +6,8 @@ from fastapi import APIRouter, Request, Response
 from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
 
 from motionapi.deps import RuntimeDep
-from motionapi.routers.openapi import example, problems
-from motionapi.services import health as service
+from motionapi.health import service
+from motionapi.openapi import example, problems
 
 router = APIRouter(tags=["operations"])
 

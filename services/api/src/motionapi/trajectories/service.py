@@ -12,9 +12,8 @@ from typing import Any
 import numpy as np
 from sqlalchemy.orm import Session
 
-from motionapi.services.clips import Upload
-from motionapi.services.videos import spooled_to_disk
-from motionmodel.errors import HomographyError, MotionModelError, MotionParseError
+from motionapi.uploads import Upload, bad_file, spooled_to_disk
+from motionmodel.errors import MotionModelError
 from motionstore.blobs import BlobStore
 from motionstore.blobs.repository import BlobRepository
 from motionstore.errors import FileProblem, InvalidInput
@@ -56,18 +55,8 @@ def _parse(upload: Upload, fmt: str, vsp_to_world: Upload | None) -> tuple[Traje
             detected = tio.detect_trajectory_format(path) if fmt == "auto" else fmt
             kwargs = {"vsp_to_world": matrix} if detected == "ucy" else {}
             tracks = tio.read_trajectories(path, fmt=detected, **kwargs)
-        except (MotionParseError, HomographyError) as exc:
-            line = getattr(exc, "line", None)
-            reason = getattr(exc, "message", str(exc)).replace(str(path), upload.filename)
-            raise InvalidInput(
-                f"{upload.filename}: {reason}" + (f" (line {line})" if line else ""),
-                [FileProblem(file=upload.filename, reason=reason, line=line)],
-            ) from exc
         except (MotionModelError, UnicodeDecodeError) as exc:
-            reason = str(exc).replace(str(path), upload.filename)
-            raise InvalidInput(
-                f"{upload.filename}: {reason}", [FileProblem(file=upload.filename, reason=reason)]
-            ) from exc
+            raise bad_file(upload.filename, exc, path=path) from exc
     return tracks, detected
 
 

@@ -1,19 +1,19 @@
 """Deformable motion models: train (a job), list, read the report, synthesise (synchronously,
-from a per-process cache), list units, label keyframes."""
+from the runtime's model cache), list units."""
 
 from __future__ import annotations
 
 import math
-import threading
 import uuid
-from collections import OrderedDict
 from typing import Any
 
 import numpy as np
 from sqlalchemy.orm import Session
 
-from motionapi.schemas.models import KeyframesBody, SynthesizeRequest, TrainRequest
-from motionapi.services.jobs import enqueue
+from motionapi.jobs.service import enqueue
+from motionapi.motion_models.cache import ModelCache
+from motionapi.motion_models.schemas import SynthesizeRequest, TrainRequest
+from motionapi.uploads import bad_file
 from motionmodel.core.motion import Motion as MotionClip
 from motionmodel.errors import MotionModelError
 from motionmodel.io.bvh import format_bvh
@@ -27,37 +27,8 @@ from motionstore.jobs.tables import Job
 from motionstore.motion_models.repository import MotionModelRepository
 from motionstore.motion_models.tables import MotionModelRow
 from motionstore.motion_models.tasks import TRAIN_MODEL, TrainModelParams
-from motionstore.motions.repository import KeyframeRepository, MotionRepository
+from motionstore.motions.repository import MotionRepository
 from motionstore.tenants.tables import Tenant
-
-CACHE_SIZE = 16
-
-
-class ModelCache:
-    """Loaded models by id, least recently used dropped past ``size``. Models never change once
-    stored, so an entry is valid for as long as the row exists (the tenant check comes first)."""
-
-    def __init__(self, size: int = CACHE_SIZE) -> None:
-        self.size = size
-        self._models: OrderedDict[uuid.UUID, DeformableModel] = OrderedDict()
-        self._lock = threading.Lock()
-        self.loads = 0
-
-    def get(self, model_id: uuid.UUID, load: Any) -> DeformableModel:
-        with self._lock:
-            if model_id in self._models:
-                self._models.move_to_end(model_id)
-                return self._models[model_id]
-        model = load()
-        with self._lock:
-            self.loads += 1
-            self._models[model_id] = model
-            while len(self._models) > self.size:
-                self._models.popitem(last=False)
-        return model
-
-
-CACHE = ModelCache()
 
 
 def start_training(*, session: Session, queue: TaskQueue, tenant: Tenant, request: TrainRequest) -> Job:
@@ -108,30 +79,37 @@ def get_model(*, session: Session, tenant: Tenant, model_id: uuid.UUID) -> Motio
     return MotionModelRepository(session, tenant.id).get(model_id)
 
 
-def loaded_model(*, session: Session, tenant: Tenant, model_id: uuid.UUID) -> DeformableModel:
+def loaded_model(
+    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID
+) -> DeformableModel:
     """The model, from the cache or (once per process) from its stored arrays."""
     repo = MotionModelRepository(session, tenant.id)
     if not repo.exists(model_id):
         repo.get(model_id)  # raises NotFound with the usual message
-    return CACHE.get(
+    model = cache.get(
         model_id, lambda: model_from_bytes(repo.get(model_id, with_data=True).data, source=str(model_id))
     )
+    # End the read transaction: the connection goes back to the pool before synthesis runs.
+    session.commit()
+    return model
 
 
 def synthesize(
-    *, session: Session, tenant: Tenant, model_id: uuid.UUID, request: SynthesizeRequest
+    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID, request: SynthesizeRequest
 ) -> tuple[str, dict[str, Any]]:
     """BVH text of the synthesised motion (character 1; a K-character model's others follow as
     further BVH documents only through the library) and facts about it."""
-    motions, facts = synthesize_motions(session=session, tenant=tenant, model_id=model_id, request=request)
+    motions, facts = synthesize_motions(
+        session=session, cache=cache, tenant=tenant, model_id=model_id, request=request
+    )
     return format_bvh(motions[0]), facts
 
 
 def synthesize_motions(
-    *, session: Session, tenant: Tenant, model_id: uuid.UUID, request: SynthesizeRequest
+    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID, request: SynthesizeRequest
 ) -> tuple[list[MotionClip], dict[str, Any]]:
     """Every synthesised character (one per character of the model) and facts about them."""
-    model = loaded_model(session=session, tenant=tenant, model_id=model_id)
+    model = loaded_model(session=session, cache=cache, tenant=tenant, model_id=model_id)
     try:
         result = generate(
             model,
@@ -149,7 +127,7 @@ def synthesize_motions(
             start_heading_deg=request.start_heading,
         )
     except MotionModelError as exc:
-        raise InvalidInput(str(exc), [FileProblem(file="body", reason=str(exc))]) from None
+        raise bad_file("body", exc) from None
     motion = result.motions[0]
     facts: dict[str, Any] = {
         "frames": motion.n_frames,
@@ -180,22 +158,3 @@ def list_units(*, session: Session, tenant: Tenant) -> list[dict[str, Any]]:
             }
         )
     return out
-
-
-def put_keyframes(
-    *, session: Session, tenant: Tenant, motion_id: uuid.UUID, body: KeyframesBody
-) -> list[dict[str, Any]]:
-    """Store a motion's labelled keyframes (replacing earlier ones); frames must be in the clip."""
-    motion = MotionRepository(session, tenant.id).get(motion_id)
-    bad = [k for k in body.keyframes if k.frame >= motion.n_frames]
-    if bad:
-        raise InvalidInput(
-            f"{len(bad)} keyframes lie beyond the motion's last frame {motion.n_frames - 1}",
-            [FileProblem(file="keyframes", reason=f"{k.label!r} at frame {k.frame}") for k in bad],
-        )
-    keyframes = sorted(
-        ({"frame": k.frame, "label": k.label} for k in body.keyframes), key=lambda k: (k["frame"], k["label"])
-    )
-    KeyframeRepository(session, tenant.id).put(motion_id, keyframes)
-    session.commit()
-    return keyframes

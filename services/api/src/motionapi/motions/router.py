@@ -3,16 +3,25 @@
 from __future__ import annotations
 
 import uuid
-from typing import Annotated
+from typing import Annotated, Any
 
 from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile, status
 
-from motionapi.deps import BlobsDep, QueueDep, SessionDep, SettingsDep, TenantDep
-from motionapi.routers.openapi import example, problems
-from motionapi.routers.uploads import optional_upload, require_multipart, upload_of
-from motionapi.schemas.jobs import JOB_EXAMPLE, JobOut
-from motionapi.schemas.motions import MOTION_EXAMPLE, MotionOut, MotionPage, MotionPatch
-from motionapi.services import motions as service
+from motionapi.deps import (
+    BlobsDep,
+    QueueDep,
+    SessionDep,
+    SettingsDep,
+    TenantDep,
+    optional_upload,
+    require_multipart,
+    upload_of,
+)
+from motionapi.formats import FORMATS, Export
+from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
+from motionapi.motions import service
+from motionapi.motions.schemas import MOTION_EXAMPLE, KeyframesBody, MotionOut, MotionPage, MotionPatch
+from motionapi.openapi import example, problems
 
 router = APIRouter(prefix="/v1/motions", tags=["motions"])
 
@@ -170,7 +179,8 @@ def download_bvh(
     """The clip as BVH: the uploaded bytes as they were (ASF/AMC uploads as converted BVH), or
     rewritten in another rotation order and/or frame rate."""
     if rotation_order is not None or fps is not None:
-        from motionapi.services.exports import FORMATS, export_motion
+        from motionapi.formats import FORMATS
+        from motionapi.motions.service import export_motion
 
         export = export_motion(
             session=session,
@@ -223,3 +233,105 @@ def delete_motion(motion_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, te
     """Delete the motion and its stored BVH."""
     service.delete_motion(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id)
     return Response(status_code=204)
+
+
+def _send(export: Export, *, inline: bool = False) -> Response:
+    disposition = "inline" if inline else "attachment"
+    return Response(
+        export.data,
+        media_type=export.format.media_type,
+        headers={"Content-Disposition": f'{disposition}; filename="{export.filename}"'},
+    )
+
+
+def _binary(media: str, description: str) -> dict[int | str, Any]:
+    return {
+        200: {
+            "description": description,
+            "content": {media: {"schema": {"type": "string", "format": "binary"}}},
+        }
+    }
+
+
+@router.get(
+    "/{motion_id}/glb",
+    response_class=Response,
+    summary="Download a motion as GLB (binary glTF 2.0)",
+    responses={**_binary("model/gltf-binary", "a skinned, animated figure"), **problems(401, 404)},
+)
+def download_glb(motion_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, tenant: TenantDep) -> Response:
+    """The clip as a GLB file: one node per joint, a skin and a box mesh per bone so viewers show a
+    figure, one animation (every joint's rotation, the root's translation, LINEAR, seconds).
+    Metres, +Y up, facing +Z. Opens in Blender, three.js, Babylon.js and glTF viewers."""
+    fmt = FORMATS["glb"]
+    return _send(
+        service.export_motion(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id, fmt=fmt)
+    )
+
+
+@router.get(
+    "/{motion_id}/preview.png",
+    response_class=Response,
+    summary="A still preview: key poses and the root path",
+    responses={**_binary("image/png", "the preview image"), **problems(401, 404, 422)},
+)
+def preview_png(
+    motion_id: uuid.UUID,
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    poses: Annotated[int, Query(ge=1, le=16, description="how many key poses")] = 8,
+) -> Response:
+    """A strip of key poses seen from the side (walking left to right) above a top view of the
+    root path, as PNG."""
+    export = service.export_motion(
+        session=session, blobs=blobs, tenant=tenant, motion_id=motion_id, fmt=FORMATS["png"], poses=poses
+    )
+    return _send(export, inline=True)
+
+
+@router.get(
+    "/{motion_id}/preview.gif",
+    response_class=Response,
+    summary="An animated preview: stick figures from the side and the front",
+    responses={**_binary("image/gif", "the looping animation"), **problems(401, 404, 422)},
+)
+def preview_gif(
+    motion_id: uuid.UUID,
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    fps: Annotated[float, Query(gt=0, le=30, description="frames per second of the GIF")] = 15.0,
+    size: Annotated[int, Query(ge=64, le=640, description="pixels per view (the GIF is 2 views wide)")] = 320,
+) -> Response:
+    """The clip as a looping GIF: the figure from the side and from the front, the camera
+    following it."""
+    export = service.export_motion(
+        session=session,
+        blobs=blobs,
+        tenant=tenant,
+        motion_id=motion_id,
+        fmt=FORMATS["gif"],
+        fps=fps,
+        size=size,
+    )
+    return _send(export, inline=True)
+
+
+@router.put(
+    "/{motion_id}/keyframes",
+    response_model=KeyframesBody,
+    summary="Label a motion's keyframes",
+    responses={
+        **example(200, "the stored keyframes", {"keyframes": [{"frame": 31, "label": "left_foot_strike"}]}),
+        **problems(401, 404, 422),
+    },
+)
+def put_keyframes(
+    motion_id: uuid.UUID, body: KeyframesBody, session: SessionDep, tenant: TenantDep
+) -> KeyframesBody:
+    """Replace the motion's labelled keyframes (exemplars for semi-automatic labelling: the
+    same labels are then found on other clips by the Lee et al. frame distance). Frames
+    beyond the clip are a 422."""
+    stored = service.put_keyframes(session=session, tenant=tenant, motion_id=motion_id, body=body)
+    return KeyframesBody.model_validate({"keyframes": stored})

@@ -98,3 +98,27 @@ class MotionPatch(BaseModel):
     labels: list[str] | None = Field(default=None, max_length=50)
 
     model_config = ConfigDict(json_schema_extra={"examples": [{"labels": ["walk", "elderly"]}]})
+
+
+class KeyframeIn(BaseModel):
+    frame: int = Field(ge=0)
+    label: str = Field(min_length=1, max_length=100)
+
+
+class KeyframesBody(BaseModel):
+    """Keyframes a user labelled on a motion (exemplars for semi-automatic labelling)."""
+
+    keyframes: list[KeyframeIn] = Field(max_length=10_000)
+
+    model_config = ConfigDict(
+        json_schema_extra={
+            "examples": [
+                {
+                    "keyframes": [
+                        {"frame": 31, "label": "left_foot_strike"},
+                        {"frame": 50, "label": "right_foot_strike"},
+                    ]
+                }
+            ]
+        }
+    )

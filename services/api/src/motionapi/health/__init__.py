@@ -1,0 +1,1 @@
+"""Liveness, readiness and metrics: a service and one router."""

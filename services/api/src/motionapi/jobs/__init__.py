@@ -1,0 +1,1 @@
+"""The jobs resource: schemas, a framework-free service, one router."""

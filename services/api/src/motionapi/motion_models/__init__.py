@@ -1,0 +1,1 @@
+"""The motion_models resource: schemas, a framework-free service, one router."""

@@ -1,0 +1,1 @@
+"""The motions resource: schemas, a framework-free service, one router."""

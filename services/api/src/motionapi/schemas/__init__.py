@@ -1,1 +1,0 @@
-"""Request and response bodies (pydantic), one module per resource."""

@@ -1,0 +1,1 @@
+"""The trajectories resource: schemas, a framework-free service, one router."""

@@ -1,0 +1,1 @@
+"""The videos resource: schemas, a framework-free service, one router."""
