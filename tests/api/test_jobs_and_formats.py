@@ -98,7 +98,26 @@ def test_callback_url_is_checked_and_kept(api: Api, bandai2_clips: list[Path]) -
     )
     assert bad.status_code == 422 and bad.json()["errors"][0]["file"] == "callback_url"
     assert api.stored_blobs() == [] and api.queue.sent == []
-    good = api.client.post(
-        "/v1/motions:batch", headers=api.auth(), files=files, data={"callback_url": "http://127.0.0.1:9/hook"}
-    )
-    assert good.status_code == 202 and good.json()["callback_url"] == "http://127.0.0.1:9/hook"
+    url = "https://93.184.215.14:8443/hook"  # a public address
+    good = api.client.post("/v1/motions:batch", headers=api.auth(), files=files, data={"callback_url": url})
+    assert good.status_code == 202 and good.json()["callback_url"] == url
+
+
+def test_every_hostile_callback_url_is_refused_and_nothing_is_stored(
+    api: Api, bandai2_clips: list[Path]
+) -> None:
+    from tests.motionstore.test_callbacks import HOSTILE
+
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w") as archive:
+        archive.write(bandai2_clips[0], bandai2_clips[0].name)
+    files = {"archive": ("a.zip", buffer.getvalue(), "application/zip")}
+    for url in HOSTILE:
+        r = api.client.post("/v1/motions:batch", headers=api.auth(), files=files, data={"callback_url": url})
+        error = r.json()["errors"][0]
+        assert r.status_code == 422 and "callback_url" in error.get("file", error.get("field")), url
+        assert r.headers["content-type"] == "application/problem+json"
+        train = api.client.post("/v1/models", headers=api.auth(), json={"label": "walk", "callback_url": url})
+        error = train.json()["errors"][0]
+        assert train.status_code == 422 and "callback_url" in error.get("file", error.get("field")), url
+    assert api.stored_blobs() == [] and api.queue.sent == []

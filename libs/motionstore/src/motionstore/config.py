@@ -8,6 +8,8 @@ from __future__ import annotations
 from pydantic import Field, ValidationError, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from motionstore.callbacks import AllowList
+
 ENV_PREFIX = "MOTIONMODEL_"
 
 
@@ -46,6 +48,12 @@ class StoreSettings(BaseSettings):
         default=10.0, gt=0, le=600, description="how long a request waits for a free connection (then 503)"
     )
 
+    webhook_allow: str = Field(
+        default="",
+        max_length=10_000,
+        description="comma-separated host names and CIDR networks callbacks may reach although not public",
+    )
+
     def engine_options(self) -> dict[str, float | int]:
         """Keyword arguments of :func:`motionstore.db.make_engine` for the pool settings."""
         return {
@@ -60,6 +68,16 @@ class StoreSettings(BaseSettings):
         if not value.startswith(("sqlite", "postgresql")):
             raise ValueError("expected sqlite:///<path> or postgresql+psycopg://<user>@<host>/<db>")
         return value
+
+    @field_validator("webhook_allow")
+    @classmethod
+    def _known_allow_list(cls, value: str) -> str:
+        AllowList.parse(value.split(","))  # a ValueError names the bad entry
+        return value
+
+    def callback_allow_list(self) -> AllowList:
+        """The ``webhook_allow`` entries, parsed."""
+        return AllowList.parse(self.webhook_allow.split(","))
 
     @field_validator("blob_store")
     @classmethod

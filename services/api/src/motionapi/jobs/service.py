@@ -8,6 +8,7 @@ from sqlalchemy.orm import Session
 
 from motionstore import jobs
 from motionstore.base import JobMessage, Page, TaskQueue, TaskSpec
+from motionstore.callbacks import AllowList, check_callback_url
 from motionstore.errors import Conflict, Unavailable
 from motionstore.jobs.repository import JobRepository
 from motionstore.jobs.tables import Job
@@ -24,6 +25,18 @@ def enqueue(*, session: Session, queue: TaskQueue, task: TaskSpec, job: Job) -> 
     except Exception as exc:
         jobs.fail(session, job.id, code="broker-unavailable", message=f"could not queue the job: {exc}")
         raise Unavailable(f"the job queue is unreachable: {exc}") from exc
+
+
+def checked_callback(url: str | None, *, allow: AllowList | None) -> str | None:
+    """``url`` if it may be a job's callback (public http(s), no credentials, length-limited, or
+    allowed by ``MOTIONMODEL_WEBHOOK_ALLOW``), else :class:`InvalidInput` naming ``callback_url``.
+
+    A literal address or a name that resolves is judged by its addresses; a name that does not
+    resolve yet is accepted, because the worker checks again before every delivery.
+    """
+    if url is None:
+        return None
+    return check_callback_url(url, allow=allow, require_resolution=False).url
 
 
 def get_job(*, session: Session, tenant: Tenant, job_id: uuid.UUID) -> Job:

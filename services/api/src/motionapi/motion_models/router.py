@@ -9,7 +9,7 @@ from typing import Annotated, Literal
 from fastapi import APIRouter, Header, Query, Response, status
 
 from motionapi import formats
-from motionapi.deps import ModelsDep, QueueDep, SessionDep, TenantDep
+from motionapi.deps import ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
 from motionapi.formats import FORMATS, negotiate
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
 from motionapi.motion_models import service
@@ -44,13 +44,24 @@ SYNTH_FORMATS = ("bvh", "glb", "gif", "png", "zip")
     },
 )
 def start_training(
-    body: TrainRequest, response: Response, session: SessionDep, queue: QueueDep, tenant: TenantDep
+    body: TrainRequest,
+    response: Response,
+    session: SessionDep,
+    queue: QueueDep,
+    tenant: TenantDep,
+    settings: SettingsDep,
 ) -> JobOut:
     """Train on the given motions (or every motion with a label): cut into gait cycles, align
     by segment-wise DTW, geometry and timing PCA, named knobs. Poll `GET /v1/jobs/{id}` (the
     `Location` header); its stages are units, layout, alignment, pca, knobs, report, and its
     result holds the `model_id`."""
-    job = service.start_training(session=session, queue=queue, tenant=tenant, request=body)
+    job = service.start_training(
+        session=session,
+        queue=queue,
+        tenant=tenant,
+        request=body,
+        callback_allow=settings.callback_allow_list(),
+    )
     response.headers["Location"] = f"/v1/jobs/{job.id}"
     return JobOut.of(job)
 

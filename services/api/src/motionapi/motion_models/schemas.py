@@ -8,6 +8,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from motionstore.callbacks import MAX_URL_LENGTH
 from motionstore.motion_models.tables import MotionModelRow
 
 MODEL_EXAMPLE: dict[str, Any] = {
@@ -34,7 +35,11 @@ class TrainRequest(BaseModel):
     leave_one_take_out: bool = Field(
         False, description="also compute the leave-one-take-out error (retrains once per take: slow)"
     )
-    callback_url: str | None = Field(None, max_length=2000)
+    callback_url: str | None = Field(
+        None,
+        max_length=MAX_URL_LENGTH,
+        description="public http(s) URL POSTed a signed body when the job ends",
+    )
 
     model_config = ConfigDict(
         json_schema_extra={"examples": [{"label": "walk", "action": "walk", "variance": 0.95}]}

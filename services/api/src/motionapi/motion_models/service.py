@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from sqlalchemy.orm import Session
 
-from motionapi.jobs.service import enqueue
+from motionapi.jobs.service import checked_callback, enqueue
 from motionapi.motion_models.cache import ModelCache
 from motionapi.motion_models.schemas import SynthesizeRequest, TrainRequest
 from motionapi.uploads import bad_file
@@ -22,6 +22,7 @@ from motionmodel.model.generate import generate
 from motionmodel.model.storage import model_from_bytes
 from motionstore import jobs
 from motionstore.base import Page, TaskQueue
+from motionstore.callbacks import AllowList
 from motionstore.errors import FileProblem, InvalidInput
 from motionstore.jobs.tables import Job
 from motionstore.motion_models.repository import MotionModelRepository
@@ -31,12 +32,16 @@ from motionstore.motions.repository import MotionRepository
 from motionstore.tenants.tables import Tenant
 
 
-def start_training(*, session: Session, queue: TaskQueue, tenant: Tenant, request: TrainRequest) -> Job:
+def start_training(
+    *,
+    session: Session,
+    queue: TaskQueue,
+    tenant: Tenant,
+    request: TrainRequest,
+    callback_allow: AllowList | None = None,
+) -> Job:
     """Commit a queued training job and send its task (503, and the job failed, if the broker is down)."""
-    if request.callback_url is not None and not request.callback_url.startswith(("http://", "https://")):
-        raise InvalidInput(
-            "callback_url must be an http(s) URL", [FileProblem(file="callback_url", reason="not http(s)")]
-        )
+    callback_url = checked_callback(request.callback_url, allow=callback_allow)
     motions = MotionRepository(session, tenant.id)
     missing = [str(m) for m in request.motion_ids if not motions.exists(m)]
     if missing:
@@ -63,7 +68,7 @@ def start_training(*, session: Session, queue: TaskQueue, tenant: Tenant, reques
         tenant_id=tenant.id,
         kind=TRAIN_MODEL.kind,
         params=params.model_dump(mode="json"),
-        callback_url=request.callback_url,
+        callback_url=callback_url,
     )
     enqueue(session=session, queue=queue, task=TRAIN_MODEL, job=job)
     return job

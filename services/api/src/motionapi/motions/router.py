@@ -22,6 +22,7 @@ from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
 from motionapi.motions import service
 from motionapi.motions.schemas import MOTION_EXAMPLE, KeyframesBody, MotionOut, MotionPage, MotionPatch
 from motionapi.openapi import example, problems
+from motionstore.callbacks import MAX_URL_LENGTH
 
 router = APIRouter(prefix="/v1/motions", tags=["motions"])
 
@@ -88,7 +89,11 @@ def batch_import(
     archive: Annotated[UploadFile, File(description="a zip of .bvh files")],
     labels: Annotated[list[str], Form(description="labels given to every imported clip")] = [],  # noqa: B006
     callback_url: Annotated[
-        str | None, Form(description="POSTed a signed JSON body when the job ends")
+        str | None,
+        Form(
+            max_length=MAX_URL_LENGTH,
+            description="POSTed a signed JSON body when the job ends (public http(s))",
+        ),
     ] = None,
 ) -> JobOut:
     """Upload a zip of BVH clips; a job imports them in the worker. Poll `GET /v1/jobs/{id}`
@@ -103,6 +108,7 @@ def batch_import(
         archive=upload_of(archive),
         labels=labels,
         callback_url=callback_url,
+        callback_allow=settings.callback_allow_list(),
         max_files=settings.max_batch_files,
         max_uncompressed_bytes=settings.max_batch_uncompressed_bytes,
     )

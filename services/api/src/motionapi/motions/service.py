@@ -10,7 +10,7 @@ from sqlalchemy.orm import Session
 
 import motionmodel
 from motionapi.formats import Export, Format, encode, safe_filename
-from motionapi.jobs.service import enqueue
+from motionapi.jobs.service import checked_callback, enqueue
 from motionapi.motions import archives, clips
 from motionapi.motions.schemas import KeyframesBody
 from motionapi.uploads import Upload, check_content_type
@@ -18,6 +18,7 @@ from motionstore import jobs
 from motionstore.base import Page, TaskQueue
 from motionstore.blobs import BlobStore
 from motionstore.blobs.repository import BlobRepository
+from motionstore.callbacks import AllowList
 from motionstore.errors import FileProblem, InvalidInput
 from motionstore.jobs.tables import Job
 from motionstore.motions import ingest
@@ -126,15 +127,13 @@ def start_batch_import(
     archive: Upload,
     labels: Sequence[str] = (),
     callback_url: str | None = None,
+    callback_allow: AllowList | None = None,
     max_files: int,
     max_uncompressed_bytes: int,
 ) -> Job:
     """Check the zip, store it, commit a queued job and send its task. 503 if the broker is down
     (the job is then marked failed, and the zip deleted)."""
-    if callback_url is not None and not callback_url.startswith(("http://", "https://")):
-        raise InvalidInput(
-            "callback_url must be an http(s) URL", [FileProblem(file="callback_url", reason="not http(s)")]
-        )
+    callback_url = checked_callback(callback_url, allow=callback_allow)
     check_content_type(archive, ZIP_TYPES, "a zip archive")
     members = archives.check_archive(
         archive.filename, archive.file, max_files=max_files, max_uncompressed_bytes=max_uncompressed_bytes

@@ -20,6 +20,7 @@ from motionapi.deps import (
 from motionapi.openapi import example, problems
 from motionapi.videos import service
 from motionapi.videos.schemas import VIDEO_EXAMPLE, VideoOut, VideoPage
+from motionstore.callbacks import MAX_URL_LENGTH
 
 router = APIRouter(prefix="/v1/videos", tags=["videos"])
 
@@ -57,7 +58,11 @@ def upload_video(
         float, Form(description="video size relative to the image the calibration was made for")
     ] = 1.0,
     callback_url: Annotated[
-        str | None, Form(description="POSTed a signed JSON body when the job ends")
+        str | None,
+        Form(
+            max_length=MAX_URL_LENGTH,
+            description="POSTed a signed JSON body when the job ends (public http(s))",
+        ),
     ] = None,
 ) -> VideoOut:
     """Upload a video (part `file`); it is probed at once (a file that is not a video, or over
@@ -83,6 +88,7 @@ def upload_video(
             max_seconds=settings.max_video_seconds, max_pixels=settings.max_video_pixels
         ),
         callback_url=callback_url,
+        callback_allow=settings.callback_allow_list(),
     )
     response.headers["Location"] = f"/v1/videos/{video.id}"
     return VideoOut.of(video, job)

@@ -16,13 +16,14 @@ from pathlib import Path, PurePosixPath
 import numpy as np
 from sqlalchemy.orm import Session
 
-from motionapi.jobs.service import enqueue
+from motionapi.jobs.service import checked_callback, enqueue
 from motionapi.uploads import Upload, bad_file, spooled_to_disk
 from motionmodel.errors import HomographyError, VideoError
 from motionstore import jobs
 from motionstore.base import Page, TaskQueue
 from motionstore.blobs import BlobStore
 from motionstore.blobs.repository import BlobRepository
+from motionstore.callbacks import AllowList
 from motionstore.errors import (
     Conflict,
     FileProblem,
@@ -153,6 +154,7 @@ def start_tracking(
     options: TrackingOptions,
     limits: VideoLimits,
     callback_url: str | None = None,
+    callback_allow: AllowList | None = None,
 ) -> tuple[Video, Job]:
     """Probe and store the video, commit its row and a queued tracking job, send the task.
 
@@ -165,8 +167,7 @@ def start_tracking(
             "send video/* or application/octet-stream",
             file=video.filename,
         )
-    if callback_url is not None and not callback_url.startswith(("http://", "https://")):
-        raise _bad("callback_url", "must be an http(s) URL")
+    callback_url = checked_callback(callback_url, allow=callback_allow)
     _check_options(options)
     matrix, needs_calibration_blob = _ground_params(homography, options)
     props = probe_video(video, fps=options.fps, limits=limits)
