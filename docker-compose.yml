@@ -80,7 +80,6 @@ services:
     command: ["celery", "-A", "motionworker.app", "worker", "--concurrency", "1", "--loglevel", "info"]
     environment:
       <<: *motionmodel-env
-      MOTIONMODEL_WEBHOOK_SECRET: ${MOTIONMODEL_WEBHOOK_SECRET:-}
     depends_on:
       migrate:
         condition: service_completed_successfully

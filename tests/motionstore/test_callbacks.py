@@ -58,7 +58,7 @@ def test_a_name_is_judged_by_every_address_it_resolves_to() -> None:
     def rebinding(host: str, port: int) -> list[str]:
         return ["93.184.215.14", "10.0.0.7"]
 
-    with pytest.raises(InvalidInput, match="resolves to 10.0.0.7"):
+    with pytest.raises(InvalidInput, match=r"resolves to 10\.0\.0\.7"):
         check_callback_url("https://hooks.example.com/x", resolve=rebinding)
     target = check_callback_url("https://hooks.example.com/x", resolve=lambda h, p: ["93.184.215.14"])
     assert target.addresses == ("93.184.215.14",) and target.port == 443

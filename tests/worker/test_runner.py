@@ -11,6 +11,7 @@ import subprocess
 import sys
 import threading
 import uuid
+from collections.abc import Iterator
 from http.server import BaseHTTPRequestHandler, HTTPServer
 from typing import Any, ClassVar
 
@@ -18,8 +19,10 @@ import pytest
 from sqlalchemy import func, select
 
 from motionstore import jobs
+from motionstore.callbacks import AllowList
 from motionstore.jobs.tables import Job
 from motionstore.motions.tables import Motion
+from motionstore.tenants.tables import Tenant
 from motionworker import webhooks
 from motionworker.pipelines import import_motions
 from motionworker.runner import JobContext, JobLost, run_job
@@ -159,34 +162,107 @@ def test_lost_job_does_not_notify(store: Store, clips: dict[str, bytes]) -> None
 
 
 class Receiver(BaseHTTPRequestHandler):
-    received: ClassVar[list[tuple[dict[str, str], bytes]]] = []
+    received: ClassVar[list[tuple[str, dict[str, str], bytes]]] = []
+    # path -> (status, Location) answered instead of 204
+    answers: ClassVar[dict[str, tuple[int, str | None]]] = {}
 
     def do_POST(self) -> None:
         body = self.rfile.read(int(self.headers["Content-Length"]))
-        Receiver.received.append((dict(self.headers), body))
-        self.send_response(204)
+        Receiver.received.append((self.path, dict(self.headers), body))
+        status, location = Receiver.answers.get(self.path, (204, None))
+        self.send_response(status)
+        if location:
+            self.send_header("Location", location)
+        self.send_header("Content-Length", "0")
         self.end_headers()
 
     def log_message(self, *args: object) -> None:
         pass
 
 
-def test_callback_is_signed(store: Store, clips: dict[str, bytes]) -> None:
+@pytest.fixture
+def receiver() -> Iterator[str]:
+    Receiver.received.clear()
+    Receiver.answers.clear()
     server = HTTPServer(("127.0.0.1", 0), Receiver)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     try:
-        url = f"http://127.0.0.1:{server.server_port}/hook"
-        job_id = store.queue_import(dict(list(clips.items())[:1]), callback_url=url)
-        secret = b"shh"
-        outcome = run(
-            store, job_id, on_finished=lambda job: webhooks.send_callback(job, secret=secret, timeout_s=5)
-        )
-        assert outcome == "succeeded"
+        yield f"http://127.0.0.1:{server.server_port}"
     finally:
         server.shutdown()
-    (headers, body), *_ = Receiver.received
+
+
+LOOPBACK = AllowList.parse(["127.0.0.1"])
+
+
+def test_callback_is_signed_with_the_tenants_secret(
+    store: Store, clips: dict[str, bytes], receiver: str
+) -> None:
+    url = f"{receiver}/hook"
+    job_id = store.queue_import(dict(list(clips.items())[:1]), callback_url=url)
+    finished: list[Job] = []
+    assert run(store, job_id, on_finished=finished.append) == "succeeded"
+    with store.sessions() as session:
+        secret = session.get_one(Tenant, finished[0].tenant_id).webhook_secret.encode()
+    assert len(secret) == 64
+    outcome = webhooks.deliver(
+        url, webhooks.job_event(finished[0]), secret=secret, timeout_s=5, allow=LOOPBACK
+    )
+    assert outcome.delivered, outcome
+    (_, headers, body), *_ = Receiver.received
     event = json.loads(body)
     assert event["event"] == "job.succeeded" and event["job"]["id"] == str(job_id)
     expected = hmac.new(secret, headers["X-MotionModel-Timestamp"].encode() + b"." + body, hashlib.sha256)
     assert headers["X-MotionModel-Signature"] == "sha256=" + expected.hexdigest()
+
+
+def test_a_loopback_callback_is_never_posted_unless_allowed(receiver: str) -> None:
+    outcome = webhooks.deliver(f"{receiver}/hook", {"event": "x"}, secret=b"k", timeout_s=5)
+    assert not outcome.delivered and not outcome.retry and "not a public address" in outcome.detail
+    assert Receiver.received == []
+
+
+def test_a_redirect_is_checked_like_the_first_url(receiver: str) -> None:
+    Receiver.answers["/hook"] = (307, "http://169.254.169.254/latest/meta-data/")
+    outcome = webhooks.deliver(f"{receiver}/hook", {"event": "x"}, secret=b"k", timeout_s=5, allow=LOOPBACK)
+    assert not outcome.delivered and "169.254.169.254" in outcome.detail
+    assert [path for path, _, _ in Receiver.received] == ["/hook"]
+    Receiver.answers["/hook"] = (308, "/moved")
+    assert webhooks.deliver(f"{receiver}/hook", {}, secret=b"k", timeout_s=5, allow=LOOPBACK).delivered
+
+
+def test_server_errors_are_retried_client_errors_are_not(receiver: str) -> None:
+    Receiver.answers["/busy"] = (503, None)
+    Receiver.answers["/gone"] = (410, None)
+    busy = webhooks.deliver(f"{receiver}/busy", {}, secret=b"k", timeout_s=5, allow=LOOPBACK)
+    gone = webhooks.deliver(f"{receiver}/gone", {}, secret=b"k", timeout_s=5, allow=LOOPBACK)
+    assert (busy.delivered, busy.retry) == (False, True) and (gone.delivered, gone.retry) == (False, False)
+    assert [webhooks.backoff_s(n, base_s=5, cap_s=30) for n in (1, 2, 3, 4, 5)] == [5, 10, 20, 30, 30]
+
+
+def test_the_callback_task_retries_until_delivered_then_gives_up_at_the_cap() -> None:
+    from celery import Celery
+
+    from motionworker.tasks import CALLBACK_TASK, register_callback_task
+
+    app = Celery("callback-test", set_as_current=False)
+    app.conf.task_always_eager = True  # retries run at once, in-process
+    script: list[webhooks.Delivery] = []
+    calls: list[uuid.UUID] = []
+
+    def deliver(job_id: uuid.UUID) -> webhooks.Delivery | None:
+        calls.append(job_id)
+        return script.pop(0)
+
+    register_callback_task(app, deliver, max_attempts=3, backoff=lambda attempt: 0.0)
+    down, up = webhooks.Delivery(False, True, "HTTP 503"), webhooks.Delivery(True, False, "HTTP 204")
+    script[:] = [down, up]
+    assert app.tasks[CALLBACK_TASK].apply(kwargs={"job_id": str(uuid.uuid4())}).result == "delivered"
+    assert len(calls) == 2
+    script[:] = [down, down, down, up]
+    assert app.tasks[CALLBACK_TASK].apply(kwargs={"job_id": str(uuid.uuid4())}).result == "given-up"
+    assert len(calls) == 5  # three attempts, not four
+    script[:] = [webhooks.Delivery(False, False, "HTTP 410")]
+    assert app.tasks[CALLBACK_TASK].apply(kwargs={"job_id": str(uuid.uuid4())}).result == "given-up"
+    assert len(calls) == 6

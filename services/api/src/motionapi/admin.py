@@ -3,6 +3,7 @@
 python -m motionapi.admin migrate
 python -m motionapi.admin create-tenant acme
 python -m motionapi.admin create-key acme --name ci     # prints the key once
+python -m motionapi.admin webhook-secret acme [--rotate] # the key that signs acme's callbacks
 """
 
 from __future__ import annotations
@@ -26,6 +27,9 @@ def main(argv: list[str] | None = None) -> int:
     key = sub.add_parser("create-key", help="create an API key for a tenant (created if missing); prints it")
     key.add_argument("tenant")
     key.add_argument("--name", default="", help="a note for the key, e.g. who holds it")
+    secret = sub.add_parser("webhook-secret", help="print a tenant's callback signing secret")
+    secret.add_argument("tenant")
+    secret.add_argument("--rotate", action="store_true", help="replace it with a new one first")
     args = parser.parse_args(argv)
 
     settings = load_settings()
@@ -38,6 +42,8 @@ def main(argv: list[str] | None = None) -> int:
             if args.command == "create-tenant":
                 created = tenants.create_tenant(session=session, name=args.name)
                 print(created.id)
+            elif args.command == "webhook-secret":
+                print(tenants.webhook_secret(session=session, tenant_name=args.tenant, rotate=args.rotate))
             else:
                 print(tenants.create_key(session=session, tenant_name=args.tenant, key_name=args.name))
     except DomainError as exc:

@@ -21,11 +21,12 @@ from motionstore.base import JobMessage, celery_config, spec_for_kind
 from motionstore.blobs import blob_store_from_url
 from motionstore.db import make_engine, make_sessionmaker
 from motionstore.jobs.tables import Job
+from motionstore.tenants.tables import Tenant
 from motionworker import webhooks
 from motionworker.reaper import PeriodicReaper
 from motionworker.runner import Pipeline, run_job
 from motionworker.settings import WorkerSettings, load_settings
-from motionworker.tasks import register_tasks
+from motionworker.tasks import CALLBACK_TASK, register_callback_task, register_tasks
 
 log = logging.getLogger(__name__)
 
@@ -41,6 +42,14 @@ class Worker:
         self.celery = Celery("motionworker", set_as_current=True)
         self.celery.conf.update(celery_config(settings.broker_url))
         register_tasks(self.celery, self.run)
+        register_callback_task(
+            self.celery,
+            self.callback,
+            max_attempts=settings.webhook_max_attempts,
+            backoff=lambda attempt: webhooks.backoff_s(
+                attempt, base_s=settings.webhook_backoff_s, cap_s=settings.webhook_backoff_cap_s
+            ),
+        )
 
     def run(self, job_id: uuid.UUID, pipeline: Pipeline) -> str:
         return run_job(
@@ -53,11 +62,24 @@ class Worker:
         )
 
     def notify(self, job: Job) -> None:
-        secret = self.settings.webhook_secret
-        webhooks.send_callback(
-            job,
-            secret=secret.get_secret_value().encode() if secret else None,
+        """Queue the job's callback (its own task: delivery never holds this pipeline)."""
+        if job.callback_url:
+            self.celery.send_task(CALLBACK_TASK, kwargs={"job_id": str(job.id)}, queue="default")
+
+    def callback(self, job_id: uuid.UUID) -> webhooks.Delivery | None:
+        """One delivery attempt of a finished job's callback (None: no callback to send)."""
+        with self.sessions() as session:
+            job = session.get(Job, job_id)
+            if job is None or not job.callback_url:
+                return None
+            tenant = session.get_one(Tenant, job.tenant_id)
+            url, event, secret = job.callback_url, webhooks.job_event(job), tenant.webhook_secret
+        return webhooks.deliver(
+            url,
+            event,
+            secret=secret.encode(),
             timeout_s=self.settings.webhook_timeout_s,
+            allow=self.settings.callback_allow_list(),
         )
 
     def resend(self, job: Job) -> None:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from pydantic import Field, SecretStr, ValidationError
+from pydantic import Field, ValidationError
 
 from motionstore.config import StoreSettings, describe_validation_error
 
@@ -10,10 +10,16 @@ from motionstore.config import StoreSettings, describe_validation_error
 class WorkerSettings(StoreSettings):
     """What the worker reads from its environment. See ``StoreSettings`` for the shared part."""
 
-    webhook_secret: SecretStr | None = Field(
-        default=None, description="HMAC-SHA256 key signing job callbacks (X-MotionModel-Signature)"
+    webhook_timeout_s: float = Field(
+        default=5.0, gt=0, le=60, description="longest one callback attempt may take"
     )
-    webhook_timeout_s: float = Field(default=10.0, gt=0)
+    webhook_max_attempts: int = Field(
+        default=6, ge=1, le=50, description="attempts per callback before it is given up (logged)"
+    )
+    webhook_backoff_s: float = Field(
+        default=5.0, gt=0, le=3600, description="wait before the first retry; doubles each time"
+    )
+    webhook_backoff_cap_s: float = Field(default=600.0, gt=0, le=86400, description="longest wait")
     reap_on_start: bool = Field(
         default=True, description="re-queue jobs of dead workers when a worker starts"
     )

@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
+import logging
 import uuid
 from collections.abc import Callable
 
-from celery import Celery
+from celery import Celery, Task
 
 from motionstore.base import REGISTRY
 from motionstore.motion_models.tasks import TRAIN_MODEL
@@ -13,6 +14,9 @@ from motionstore.motions.tasks import IMPORT_MOTIONS
 from motionstore.videos.tasks import TRACK_VIDEO
 from motionworker.pipelines import import_motions, track_video, train_model
 from motionworker.runner import Pipeline
+from motionworker.webhooks import Delivery
+
+log = logging.getLogger(__name__)
 
 PIPELINES: dict[str, Pipeline] = {
     IMPORT_MOTIONS.name: import_motions.run,
@@ -21,6 +25,11 @@ PIPELINES: dict[str, Pipeline] = {
 }
 
 RunFn = Callable[[uuid.UUID, Pipeline], str]
+
+# Job callbacks are the worker's own task (the API never sends it): the runner queues one when a
+# job with a callback_url ends.
+CALLBACK_TASK = "motionmodel.jobs.callback"
+CallbackFn = Callable[[uuid.UUID], Delivery | None]
 
 
 def register_tasks(app: Celery, run: RunFn) -> None:
@@ -34,3 +43,22 @@ def register_tasks(app: Celery, run: RunFn) -> None:
             return run(uuid.UUID(job_id), _pipeline)
 
         app.task(name=name, acks_late=True, reject_on_worker_lost=True, ignore_result=True)(task)
+
+
+def register_callback_task(
+    app: Celery, deliver: CallbackFn, *, max_attempts: int, backoff: Callable[[int], float]
+) -> None:
+    """The callback task: one attempt per run; a retryable failure is retried after
+    ``backoff(attempt)`` seconds until ``max_attempts``, then given up with a warning."""
+
+    @app.task(name=CALLBACK_TASK, bind=True, acks_late=True, ignore_result=True, max_retries=max_attempts - 1)
+    def callback(self: Task, job_id: str) -> str:
+        outcome = deliver(uuid.UUID(job_id))
+        if outcome is None or outcome.delivered:
+            return "delivered" if outcome else "none"
+        attempt = self.request.retries + 1
+        if outcome.retry and attempt < max_attempts:
+            log.info("callback of job %s: attempt %d failed (%s); retrying", job_id, attempt, outcome.detail)
+            raise self.retry(countdown=backoff(attempt))
+        log.warning("callback of job %s given up after %d attempt(s): %s", job_id, attempt, outcome.detail)
+        return "given-up"

@@ -7,7 +7,7 @@ from sqlalchemy.orm import Session
 
 from motionstore.errors import Conflict
 from motionstore.tenants import keys
-from motionstore.tenants.tables import ApiKey, Tenant
+from motionstore.tenants.tables import ApiKey, Tenant, new_webhook_secret
 
 
 class TenantRepository:
@@ -23,6 +23,12 @@ class TenantRepository:
         self.session.add(tenant)
         self.session.flush()
         return tenant
+
+    def rotate_webhook_secret(self, tenant: Tenant) -> str:
+        """Give ``tenant`` a new callback signing secret (the old one stops at once); returns it."""
+        tenant.webhook_secret = new_webhook_secret()
+        self.session.flush()
+        return tenant.webhook_secret
 
     def by_name(self, name: str) -> Tenant | None:
         return self.session.scalar(select(Tenant).where(Tenant.name == name))

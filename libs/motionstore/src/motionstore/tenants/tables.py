@@ -3,12 +3,18 @@
 from __future__ import annotations
 
 import datetime as dt
+import secrets
 import uuid
 
 from sqlalchemy import ForeignKey, String, Uuid
 from sqlalchemy.orm import Mapped, mapped_column, relationship
 
 from motionstore.base import Base, UTCDateTime, utcnow
+
+
+def new_webhook_secret() -> str:
+    """64 hex characters (256 bits) from the OS's CSPRNG."""
+    return secrets.token_hex(32)
 
 
 class Tenant(Base):
@@ -18,6 +24,8 @@ class Tenant(Base):
 
     id: Mapped[uuid.UUID] = mapped_column(Uuid, primary_key=True, default=uuid.uuid4)
     name: Mapped[str] = mapped_column(String(100), unique=True)
+    # HMAC-SHA256 key of the tenant's job callbacks: created with the tenant, rotatable.
+    webhook_secret: Mapped[str] = mapped_column(String(64), default=lambda: new_webhook_secret())
     created_at: Mapped[dt.datetime] = mapped_column(UTCDateTime, default=utcnow)
 
     api_keys: Mapped[list[ApiKey]] = relationship(back_populates="tenant", cascade="all, delete-orphan")

@@ -5,7 +5,7 @@ from __future__ import annotations
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from motionstore.errors import Conflict
+from motionstore.errors import Conflict, NotFound
 from motionstore.tenants import keys
 from motionstore.tenants.repository import TenantRepository
 from motionstore.tenants.tables import Tenant
@@ -17,6 +17,18 @@ def create_tenant(*, session: Session, name: str) -> Tenant:
     tenant = TenantRepository(session).create(name)
     session.commit()
     return tenant
+
+
+def webhook_secret(*, session: Session, tenant_name: str, rotate: bool = False) -> str:
+    """The tenant's callback signing secret; with ``rotate``, a new one replaces it first."""
+    repo = TenantRepository(session)
+    tenant = repo.by_name(tenant_name)
+    if tenant is None:
+        raise NotFound(f"no tenant {tenant_name!r}")
+    if rotate:
+        repo.rotate_webhook_secret(tenant)
+        session.commit()
+    return tenant.webhook_secret
 
 
 def create_key(*, session: Session, tenant_name: str, key_name: str = "") -> str:
