@@ -12,7 +12,8 @@ class MotionShapeError(MotionModelError, ValueError):
 
 
 class MotionParseError(MotionModelError, ValueError):
-    """A motion file could not be read. Carries the file, line and column when known."""
+    """A motion file could not be read. Carries the file, line, column and field when known,
+    and what was expected there."""
 
     def __init__(
         self,
@@ -21,11 +22,15 @@ class MotionParseError(MotionModelError, ValueError):
         line: int | None = None,
         column: int | None = None,
         source: str | None = None,
+        field: str | None = None,
+        expected: str | None = None,
     ) -> None:
         self.message = message
         self.line = line
         self.column = column
         self.source = source
+        self.field = field
+        self.expected = expected
         where = []
         if source:
             where.append(str(source))
@@ -38,6 +43,23 @@ class MotionParseError(MotionModelError, ValueError):
 
 class BVHParseError(MotionParseError):
     """A BVH file is malformed."""
+
+
+class ClipLimitError(MotionParseError):
+    """A motion file is well formed but outside the sanity bounds it was checked against
+    (frame time, joint count, depth, bone lengths, size); ``field`` names what, ``expected``
+    the bound."""
+
+
+class ExportLimitError(MotionModelError, ValueError):
+    """An export would exceed its output bounds (values or bytes), or an option is out of
+    range; ``field`` names the option or bound, ``expected`` what is allowed."""
+
+    def __init__(self, message: str, *, field: str | None = None, expected: str | None = None) -> None:
+        self.message = message
+        self.field = field
+        self.expected = expected
+        super().__init__(message)
 
 
 class ASFAMCParseError(MotionParseError):

@@ -165,15 +165,28 @@ def _parse_asf(text: str, source: str) -> _ASF:
     )
 
 
-def _skeleton_from_asf(asf: _ASF) -> tuple[Skeleton, list[str]]:
-    """Joints in depth-first order: the root, then one per bone (at the bone's start)."""
+def _skeleton_from_asf(asf: _ASF, source: str) -> tuple[Skeleton, list[str]]:
+    """Joints in depth-first order: the root, then one per bone (at the bone's start).
+
+    An explicit stack, so any depth works; a bone reached twice (two parents, or a cycle in
+    the :hierarchy) is an error rather than a loop.
+    """
     names = ["root"]
     parents = [-1]
     offsets = [asf.root_position * asf.length_scale]
     end_sites: list[EndSite] = []
     order: list[str] = []
-
-    def visit(bone_name: str, parent_index: int, parent_bone: _Bone | None) -> None:
+    seen: set[str] = set()
+    stack: list[tuple[str, int, _Bone | None]] = [(c, 0, None) for c in reversed(asf.children["root"])]
+    while stack:
+        bone_name, parent_index, parent_bone = stack.pop()
+        if bone_name in seen:
+            raise ASFAMCParseError(
+                f"bone {bone_name!r} appears twice in the :hierarchy (two parents, or a cycle)",
+                line=asf.bones[bone_name].line,
+                source=source,
+            )
+        seen.add(bone_name)
         bone = asf.bones[bone_name]
         index = len(names)
         names.append(bone_name)
@@ -182,13 +195,9 @@ def _skeleton_from_asf(asf: _ASF) -> tuple[Skeleton, list[str]]:
         start = parent_bone.direction * parent_bone.length * asf.length_scale if parent_bone else np.zeros(3)
         offsets.append(start)
         kids = asf.children.get(bone_name, [])
-        for child in kids:
-            visit(child, index, bone)
+        stack.extend((child, index, bone) for child in reversed(kids))
         if not kids:
             end_sites.append(EndSite(index, bone.direction * bone.length * asf.length_scale))
-
-    for child in asf.children["root"]:
-        visit(child, 0, None)
     rot = ("Zrotation", "Yrotation", "Xrotation")
     channels = tuple(
         (("Xposition", "Yposition", "Zposition", *rot) if i == 0 else rot) for i in range(len(names))
@@ -260,10 +269,41 @@ def read_asf_amc(
     ASFAMCParseError
         naming the file, line and what was expected.
     """
-    asf_source, amc_source = str(asf_path), str(amc_path)
-    asf = _parse_asf(Path(asf_path).read_text(errors="replace"), asf_source)
-    skeleton, bone_order = _skeleton_from_asf(asf)
-    frames = _parse_amc(Path(amc_path).read_text(errors="replace"), amc_source, {"root", *asf.bones})
+    return motion_from_asf_amc_text(
+        Path(asf_path).read_text(errors="replace"),
+        Path(amc_path).read_text(errors="replace"),
+        asf_source=str(asf_path),
+        amc_source=str(amc_path),
+        fps=fps,
+        name=Path(amc_path).stem if name is None else name,
+    )
+
+
+def motion_from_asf_amc_text(
+    asf_text: str,
+    amc_text: str,
+    *,
+    asf_source: str,
+    amc_source: str,
+    fps: float = 120.0,
+    name: str = "",
+    max_bones: int | None = None,
+) -> Motion:
+    """An ASF skeleton's and an AMC motion's text into a :class:`Motion`; see :func:`read_asf_amc`.
+
+    ``asf_source`` and ``amc_source`` are the names errors cite; ``max_bones`` refuses a larger
+    skeleton before the AMC text is read.
+    """
+    asf = _parse_asf(asf_text, asf_source)
+    if max_bones is not None and len(asf.bones) + 1 > max_bones:
+        raise ASFAMCParseError(
+            f"{len(asf.bones) + 1:,} joints (bones and the root); expected at most {max_bones:,}",
+            source=asf_source,
+            field="bonedata",
+            expected=f"at most {max_bones:,} joints",
+        )
+    skeleton, bone_order = _skeleton_from_asf(asf, asf_source)
+    frames = _parse_amc(amc_text, amc_source, {"root", *asf.bones})
     n = len(frames)
     to_rad = np.pi / 180.0 if asf.degrees else 1.0
 
@@ -317,6 +357,4 @@ def read_asf_amc(
         m = Rotation.from_euler("".join(d[1] for d in rot_dofs), angles)
         rotations[:, j] = (c * m * c.inv()).as_quat()
 
-    if name is None:
-        name = Path(amc_path).stem
     return Motion(skeleton, fps, root_pos, make_continuous(rotations, inplace=True), {}, name)

@@ -14,6 +14,7 @@ import io
 import math
 import os
 import re
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import IO
@@ -58,21 +59,42 @@ _HEIGHT_RANGES: list[tuple[str, float, float]] = [
     ("mm", 1000.0, 3000.0),
 ]
 _CHANNEL_NAMES = {c.lower(): c for c in POSITION_CHANNELS + ROTATION_CHANNELS}
-_MAX_JOINTS = 10_000
+MAX_JOINTS = 10_000
+# Frame counts above 10**12 are no clip (and Python refuses to convert 4,300+ digit strings).
+_MAX_FRAME_DIGITS = 12
+# Channel counts, by their only valid spellings: str.isdigit accepts superscripts ("⁶"), int() does not.
+_CHANNEL_COUNTS = {str(n): n for n in range(7)}
 _TOKEN = re.compile(r"\S+")
 
 
 # --------------------------------------------------------------------------- header parsing
 @dataclass
-class _Header:
+class BVHHeader:
+    """A BVH file's HIERARCHY and MOTION header, in the file's units, with the lines they are on.
+
+    ``read_bvh`` hands it to its ``check_header`` hook before reading any frame data, so that a
+    caller can refuse a file by its header alone (``motionmodel.io.checked`` does).
+    """
+
     names: list[str] = field(default_factory=list)
     parents: list[int] = field(default_factory=list)
     offsets: list[tuple[float, float, float]] = field(default_factory=list)
     channels: list[tuple[str, ...]] = field(default_factory=list)
     end_sites: list[tuple[int, tuple[float, float, float]]] = field(default_factory=list)
+    joint_lines: list[int] = field(default_factory=list)  # 1-based line of each joint's name
+    site_lines: list[int] = field(default_factory=list)  # 1-based line of each End Site's OFFSET
     n_frames: int = 0
     frame_time: float = 0.0
+    frames_line: int = 0  # 1-based line of the frame count
+    frame_time_line: int = 0  # 1-based line of the frame time
     data_line: int = 0  # 0-based index of the first MOTION data line
+
+    @property
+    def n_channels(self) -> int:
+        return sum(len(c) for c in self.channels)
+
+
+_Header = BVHHeader
 
 
 class _Tokens:
@@ -115,10 +137,11 @@ class _Tokens:
             first -= 1
         return _column_of_value(self.lines[line - 1], k - first)
 
-    def error(self, message: str, k: int | None = None) -> BVHParseError:
+    def error(self, message: str, k: int | None = None, **what: str) -> BVHParseError:
+        """The error at word ``k`` (or after the last word read); ``what`` is field and expected."""
         if k is None:
-            return BVHParseError(message, line=self.last_line, column=None, source=self.source)
-        return BVHParseError(message, line=self.line_of[k], column=self.column(k), source=self.source)
+            return BVHParseError(message, line=self.last_line, column=None, source=self.source, **what)
+        return BVHParseError(message, line=self.line_of[k], column=self.column(k), source=self.source, **what)
 
     def next(self, expected: str) -> int:
         """Index of the next word (consumed)."""
@@ -167,10 +190,11 @@ def _parse_channels(tokens: _Tokens) -> tuple[str, ...]:
     tokens.expect("CHANNELS")
     count_k = tokens.next("channel count")
     count_text = tokens.words[count_k]
-    if not count_text.isdigit() or int(count_text) > 6:
-        raise tokens.error(f"expected a channel count from 0 to 6, found {count_text!r}", count_k)
+    count = _CHANNEL_COUNTS.get(count_text)
+    if count is None:
+        raise tokens.error(f"expected a channel count from 0 to 6, found {count_text[:40]!r}", count_k)
     names = []
-    for _ in range(int(count_text)):
+    for _ in range(count):
         k = tokens.next("a channel name")
         name = _CHANNEL_NAMES.get(tokens.words[k].lower())
         if name is None:
@@ -185,50 +209,62 @@ def _parse_channels(tokens: _Tokens) -> tuple[str, ...]:
     return tuple(names)
 
 
-def _parse_joint(tokens: _Tokens, header: _Header, parent: int, name_k: int) -> None:
-    if len(header.names) >= _MAX_JOINTS:
-        raise tokens.error(f"more than {_MAX_JOINTS} joints", name_k)
-    index = len(header.names)
-    header.names.append(tokens.name_from(name_k))
-    header.parents.append(parent)
-    tokens.expect("{")
-    header.offsets.append(_parse_offset(tokens))
-    header.channels.append(_parse_channels(tokens) if tokens.peek_upper() == "CHANNELS" else ())
-    while True:
+def _parse_joints(tokens: _Tokens, header: _Header, root_k: int, max_joints: int) -> None:
+    """The root joint and everything below it, with an explicit stack (no recursion, so any
+    depth parses: limiting depth is the caller's decision)."""
+    stack: list[int] = []
+
+    def open_joint(name_k: int) -> None:
+        if len(header.names) >= max_joints:
+            raise tokens.error(
+                f"more than {max_joints} joints",
+                name_k,
+                field="JOINT",
+                expected=f"at most {max_joints} joints",
+            )
+        header.joint_lines.append(tokens.line_of[name_k])
+        header.parents.append(stack[-1] if stack else -1)
+        stack.append(len(header.names))
+        header.names.append(tokens.name_from(name_k))
+        tokens.expect("{")
+        header.offsets.append(_parse_offset(tokens))
+        header.channels.append(_parse_channels(tokens) if tokens.peek_upper() == "CHANNELS" else ())
+
+    open_joint(root_k)
+    while stack:
         k = tokens.next("JOINT, End Site or '}'")
         word = tokens.words[k].upper()
         if word == "}":
-            return
-        if word == "JOINT":
-            _parse_joint(tokens, header, index, tokens.next("a joint name"))
+            stack.pop()
+        elif word == "JOINT":
+            open_joint(tokens.next("a joint name"))
         elif word == "END":
             tokens.expect("Site")
             tokens.expect("{")
-            header.end_sites.append((index, _parse_offset(tokens)))
+            header.end_sites.append((stack[-1], _parse_offset(tokens)))
+            header.site_lines.append(tokens.line_of[tokens.pos - 4])
             tokens.expect("}")
         else:
-            raise tokens.error(f"expected JOINT, End Site or '}}', found {tokens.words[k]!r}", k)
+            raise tokens.error(f"expected JOINT, End Site or '}}', found {tokens.words[k][:40]!r}", k)
 
 
-def _parse_header(lines: list[str], source: str | None) -> _Header:
-    fast = _parse_header_lines(lines)
+def _parse_header(lines: list[str], source: str | None, max_joints: int = MAX_JOINTS) -> _Header:
+    fast = _parse_header_lines(lines, source, max_joints)
     if fast is not None:
         header, motion_line = fast
-        header.n_frames, header.frame_time, header.data_line = _parse_motion_header(
-            lines, motion_line, source
-        )
+        _parse_motion_header(lines, motion_line, source, header)
         return header
-    return _parse_header_tokens(lines, source)
+    return _parse_header_tokens(lines, source, max_joints)
 
 
 def _channels_of(words: list[str]) -> tuple[str, ...] | None:
-    if len(words) < 2 or not words[1].isdigit() or int(words[1]) > 6 or len(words) != 2 + int(words[1]):
+    if len(words) < 2 or len(words) != 2 + _CHANNEL_COUNTS.get(words[1], -9):
         return None
     names = tuple(_CHANNEL_NAMES.get(w.lower(), "") for w in words[2:])
     return names if all(names) and len(set(names)) == len(names) else None
 
 
-def _parse_header_lines(lines: list[str]) -> tuple[_Header, int] | None:
+def _parse_header_lines(lines: list[str], source: str | None, max_joints: int) -> tuple[_Header, int] | None:
     """The hierarchy read line by line when it has the usual layout, else None.
 
     One statement per line (``JOINT name``, ``{``, ``OFFSET x y z``, ``CHANNELS n ...``,
@@ -242,6 +278,7 @@ def _parse_header_lines(lines: list[str]) -> tuple[_Header, int] | None:
     """
     header = _Header()
     names, parents, offsets, channels = header.names, header.parents, header.offsets, header.channels
+    joint_lines = header.joint_lines
     stack: list[int] = []
     layouts: dict[tuple[str, ...], tuple[str, ...] | None] = {}
     expect = "hierarchy"
@@ -279,10 +316,19 @@ def _parse_header_lines(lines: list[str]) -> tuple[_Header, int] | None:
                     return None
                 else:
                     name = " ".join(words[1:])
-                if len(names) >= _MAX_JOINTS:
-                    return None
+                if len(names) >= max_joints:
+                    # Every line so far was valid, so the word-by-word parser would stop here too.
+                    raise BVHParseError(
+                        f"more than {max_joints} joints",
+                        line=number,
+                        column=_column_of_value(line, 1),
+                        source=source,
+                        field="JOINT",
+                        expected=f"at most {max_joints} joints",
+                    )
                 parents.append(stack[-1])
                 names.append(name)
+                joint_lines.append(number)
                 expect = "open joint"
             elif key_word in ("End", "END") and len(words) == 2 and words[1].upper() == "SITE":
                 expect = "open site"
@@ -310,6 +356,7 @@ def _parse_header_lines(lines: list[str]) -> tuple[_Header, int] | None:
                 expect = "channels"
             else:
                 header.end_sites.append((stack[-1], offset))
+                header.site_lines.append(number)
                 expect = "close site"
         elif expect == "close site":
             if len(words) != 1 or first != "}":
@@ -326,33 +373,34 @@ def _parse_header_lines(lines: list[str]) -> tuple[_Header, int] | None:
                 return None
             parents.append(-1)
             names.append(" ".join(words[1:]))
+            joint_lines.append(number)
             expect = "open joint"
         else:  # expect == "motion"
             return (header, number) if len(words) == 1 and first.upper() == "MOTION" else None
     return None
 
 
-def _parse_header_tokens(lines: list[str], source: str | None) -> _Header:
+def _parse_header_tokens(lines: list[str], source: str | None, max_joints: int) -> _Header:
     tokens = _Tokens(lines, source)
     first = tokens.next("HIERARCHY")
     if tokens.words[first].upper() != "HIERARCHY":
         raise tokens.error(f"not a BVH file: expected 'HIERARCHY', found {tokens.words[first][:40]!r}", first)
     header = _Header()
     tokens.expect("ROOT")
-    _parse_joint(tokens, header, -1, tokens.next("the root joint's name"))
+    _parse_joints(tokens, header, tokens.next("the root joint's name"), max_joints)
     k = tokens.next("MOTION")
     word = tokens.words[k].upper()
     if word == "ROOT":
         raise tokens.error("files with several ROOT hierarchies are not supported", k)
     if word != "MOTION":
         raise tokens.error(f"expected 'MOTION' after the hierarchy, found {tokens.words[k]!r}", k)
-    motion_line = tokens.line_of[k]  # 1-based
-    header.n_frames, header.frame_time, header.data_line = _parse_motion_header(lines, motion_line, source)
+    _parse_motion_header(lines, tokens.line_of[k], source, header)
     return header
 
 
-def _parse_motion_header(lines: list[str], motion_line: int, source: str | None) -> tuple[int, float, int]:
-    """Read 'Frames: N' and 'Frame Time: dt' after MOTION; return them and the data start."""
+def _parse_motion_header(lines: list[str], motion_line: int, source: str | None, header: _Header) -> None:
+    """Read 'Frames: N' and 'Frame Time: dt' after MOTION (1-based ``motion_line``) into
+    ``header``, with their lines and where the data start."""
     words: list[tuple[str, int]] = []
     i = motion_line  # 0-based index of the line after MOTION
     while i < len(lines) and len(words) < 5:
@@ -366,18 +414,24 @@ def _parse_motion_header(lines: list[str], motion_line: int, source: str | None)
         line = words[0][1] if words else motion_line + 1
         raise fail("expected 'Frames: N' after MOTION", line)
     frames_text, frames_line = words[1]
-    if not frames_text.isdigit():
-        raise fail(f"expected a whole number of frames, found {frames_text!r}", frames_line)
+    if not (frames_text.isascii() and frames_text.isdigit()):
+        raise fail(f"expected a whole number of frames, found {frames_text[:40]!r}", frames_line)
+    if len(frames_text) > _MAX_FRAME_DIGITS:
+        raise fail(
+            f"frame count of {len(frames_text)} digits; expected at most {_MAX_FRAME_DIGITS}", frames_line
+        )
     if len(words) < 5 or words[2][0].lower() != "frame" or words[3][0].lower() != "time:":
         raise fail("expected 'Frame Time: seconds' after the frame count", words[-1][1])
     time_text, time_line = words[4]
     try:
         frame_time = float(time_text)
     except ValueError:
-        raise fail(f"expected the frame time in seconds, found {time_text!r}", time_line) from None
-    if not (np.isfinite(frame_time) and frame_time > 0):
-        raise fail(f"frame time must be a positive number of seconds, found {time_text!r}", time_line)
-    return int(frames_text), frame_time, time_line  # data starts on the line after Frame Time
+        raise fail(f"expected the frame time in seconds, found {time_text[:40]!r}", time_line) from None
+    if not (math.isfinite(frame_time) and frame_time > 0):
+        raise fail(f"frame time must be a positive number of seconds, found {time_text[:40]!r}", time_line)
+    header.n_frames, header.frame_time = int(frames_text), frame_time
+    header.frames_line, header.frame_time_line = frames_line, time_line
+    header.data_line = time_line  # data start on the line after Frame Time
 
 
 # --------------------------------------------------------------------------- motion block
@@ -525,10 +579,10 @@ def _find_pelvis(parents: np.ndarray) -> int:
 
 
 # --------------------------------------------------------------------------- public API
-def _read_text(source: Source) -> tuple[str, str | None]:
+def _read_text(source: Source, source_name: str | None = None) -> tuple[str, str | None]:
     name: str | None
     if isinstance(source, bytes):
-        raw, name = source, None
+        raw, name = source, source_name
     elif isinstance(source, str | os.PathLike):
         path = Path(source)
         name = str(path)
@@ -537,8 +591,9 @@ def _read_text(source: Source) -> tuple[str, str | None]:
         name = getattr(source, "name", None)
         data = source.read()
         if isinstance(data, str):
-            return data, str(name) if name else None
+            return data, source_name or (str(name) if name else None)
         raw = data
+    name = source_name or name
     if b"\x00" in raw[:65536]:
         raise BVHParseError("not a BVH file: binary data (NUL bytes)", line=1, source=name)
     try:
@@ -554,6 +609,9 @@ def read_bvh(
     unit: str | None = None,
     position_mode: PositionMode | None = None,
     name: str | None = None,
+    source_name: str | None = None,
+    max_joints: int = MAX_JOINTS,
+    check_header: Callable[[BVHHeader, str], None] | None = None,
 ) -> Motion:
     """Read a BVH file into a :class:`Motion` (metres, quaternions).
 
@@ -564,22 +622,28 @@ def read_bvh(
         from the skeleton's height when None
     position_mode : "replace" (position channels are the joint's translation) or "add" (they
         displace it from its OFFSET); detected when None from where the feet land
-    name : the motion's name; the file's stem by default
+    name : the motion's name; the stem of ``source_name`` by default
+    source_name : the file name errors cite; the path's (or the file object's name) by default
+    max_joints : refuse a hierarchy with more joints, as soon as the parser reaches one more
+    check_header : called with the parsed header and the length unit before any frame data are
+        read, to refuse a file by its header (raise a :class:`BVHParseError` subclass)
 
     Raises
     ------
     BVHParseError
         naming the line (and column) and what was expected.
     """
-    text, source_name = _read_text(source)
+    text, read_name = _read_text(source, source_name)
+    source_name = source_name or read_name
     lines = text.splitlines()
-    header = _parse_header(lines, source_name)
-    values = _parse_values(lines, header, source_name)
-
+    header = _parse_header(lines, source_name, max_joints)
     if unit is None:
         unit = detect_unit(_chain_height(header.parents, header.offsets, header.end_sites))
     if unit not in UNITS:
         raise BVHParseError(f"unknown unit {unit!r}; expected one of {', '.join(UNITS)}", source=source_name)
+    if check_header is not None:
+        check_header(header, unit)
+    values = _parse_values(lines, header, source_name)
     scale = UNITS[unit]
     parents = np.asarray(header.parents, dtype=np.int64)
     offsets_file = np.asarray(header.offsets, dtype=np.float64)
@@ -781,22 +845,27 @@ def format_bvh(motion: Motion, *, rotation_order: str | None = None, fps: float 
         sites.setdefault(s.parent, []).append(s.offset)
     scale = sk.metres_per_unit
 
-    def joint(j: int, depth: int) -> None:
+    offsets = sk.offsets if sk.file_offsets is None else sk.file_offsets
+    # Depth first with an explicit stack (any depth): ("open", j) writes a joint's head and
+    # schedules its children, then its end sites and closing brace as ("close", j).
+    stack: list[tuple[bool, int, int]] = [(True, 0, 0)]
+    while stack:
+        opening, j, depth = stack.pop()
         pad = "\t" * depth
+        if not opening:
+            for site in sites.get(j, []):
+                e = site / scale
+                write(f"{pad}\tEnd Site\n{pad}\t{{\n")
+                write(f"{pad}\t\tOFFSET {_fmt(e[0])} {_fmt(e[1])} {_fmt(e[2])}\n{pad}\t}}\n")
+            write(f"{pad}}}\n")
+            continue
         write(f"{pad}{'ROOT' if j == 0 else 'JOINT'} {sk.names[j]}\n{pad}{{\n")
-        o = (sk.offsets if sk.file_offsets is None else sk.file_offsets)[j] / scale
+        o = offsets[j] / scale
         write(f"{pad}\tOFFSET {_fmt(o[0])} {_fmt(o[1])} {_fmt(o[2])}\n")
         if layout[j]:
             write(f"{pad}\tCHANNELS {len(layout[j])} {' '.join(layout[j])}\n")
-        for c in children[j]:
-            joint(c, depth + 1)
-        for site in sites.get(j, []):
-            e = site / scale
-            write(f"{pad}\tEnd Site\n{pad}\t{{\n")
-            write(f"{pad}\t\tOFFSET {_fmt(e[0])} {_fmt(e[1])} {_fmt(e[2])}\n{pad}\t}}\n")
-        write(f"{pad}}}\n")
-
-    joint(0, 0)
+        stack.append((False, j, depth))
+        stack.extend((True, c, depth + 1) for c in reversed(children[j]))
     write(f"MOTION\nFrames: {motion.n_frames}\nFrame Time: {1.0 / motion.fps:.8g}\n")
     if values.size:
         # One template over the flattened array: the fastest pure-numpy way to format rows.
