@@ -35,6 +35,11 @@ _PUBLIC = {
     "scene_from_glb": "motionmodel.io.glb_read",
     "read_glb_motion": "motionmodel.io.glb_read",
     "write_scene_bvh_zip": "motionmodel.io.bvh_zip",
+    "ClipLimits": "motionmodel.io.checked",
+    "read_checked_clip": "motionmodel.io.checked",
+    "check_clip": "motionmodel.io.checked",
+    "ExportLimits": "motionmodel.io.export",
+    "encode_motion": "motionmodel.io.export",
     "Trajectory": "motionmodel.io.trajectories",
     "read_trajectories": "motionmodel.io.trajectories",
     "read_mot": "motionmodel.io.trajectories",
@@ -67,6 +72,8 @@ _PUBLIC = {
     "TrajectoryParseError": "motionmodel.errors",
     "ModelError": "motionmodel.errors",
     "ContactError": "motionmodel.errors",
+    "ClipLimitError": "motionmodel.errors",
+    "ExportLimitError": "motionmodel.errors",
     "VideoError": "motionmodel.errors",
     "TrackingError": "motionmodel.errors",
     "HomographyError": "motionmodel.errors",
@@ -75,9 +82,13 @@ _PUBLIC = {
 __all__ = [
     "ASFAMCParseError",
     "BVHParseError",
+    "ClipLimitError",
+    "ClipLimits",
     "ContactError",
     "DeformableModel",
     "EndSite",
+    "ExportLimitError",
+    "ExportLimits",
     "GLTFParseError",
     "Homography",
     "HomographyError",
@@ -95,9 +106,11 @@ __all__ = [
     "Trajectory",
     "TrajectoryParseError",
     "VideoError",
+    "check_clip",
     "concatenate",
     "detect_contacts",
     "detect_keyframes",
+    "encode_motion",
     "find_feet",
     "format_bvh",
     "forward_kinematics",
@@ -111,6 +124,7 @@ __all__ = [
     "planar_root_path",
     "read_asf_amc",
     "read_bvh",
+    "read_checked_clip",
     "read_glb",
     "read_glb_motion",
     "read_mot",
@@ -145,7 +159,9 @@ if TYPE_CHECKING:
     from motionmodel.errors import (
         ASFAMCParseError,
         BVHParseError,
+        ClipLimitError,
         ContactError,
+        ExportLimitError,
         GLTFParseError,
         HomographyError,
         ModelError,
@@ -159,6 +175,8 @@ if TYPE_CHECKING:
     from motionmodel.io.asfamc import read_asf_amc
     from motionmodel.io.bvh import format_bvh, read_bvh, write_bvh
     from motionmodel.io.bvh_zip import write_scene_bvh_zip
+    from motionmodel.io.checked import ClipLimits, check_clip, read_checked_clip
+    from motionmodel.io.export import ExportLimits, encode_motion
     from motionmodel.io.formats import read_motion, write_motion
     from motionmodel.io.glb_read import read_glb, read_glb_motion, scene_from_glb
     from motionmodel.io.gltf import glb_bytes, write_glb
