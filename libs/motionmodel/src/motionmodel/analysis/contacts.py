@@ -175,8 +175,10 @@ def point_speeds(points: np.ndarray, fps: float) -> np.ndarray:
     The window is the same in seconds at every frame rate, so 120 fps capture noise does not
     read as motion.
     """
-    k = max(1, round(fps / 30.0))
     n = len(points)
+    # Past the clip's length a wider window changes nothing; clamped, an absurd frame rate
+    # (1e300 fps) cannot overflow the index arithmetic.
+    k = max(1, min(round(fps / 30.0), n))
     hi = np.minimum(np.arange(n) + k, n - 1)
     lo = np.maximum(np.arange(n) - k, 0)
     dt = np.maximum(hi - lo, 1) / fps
@@ -202,7 +204,10 @@ def lower_envelope(lowest: np.ndarray, fps: float, window: float = 1.0) -> np.nd
     that are each their own floor (the foot clean-up does heels and toes in one call)."""
     from scipy.ndimage import maximum_filter1d, minimum_filter1d
 
-    size = max(1, round(window * fps)) | 1
+    # A window of 2T + 1 frames already spans the whole clip from every frame (edges repeat),
+    # so wider ones give the same result: clamped, a 1e-10 s frame time does not ask the
+    # filters for a 1e10-frame buffer.
+    size = max(1, min(round(window * fps), 2 * len(lowest) + 1)) | 1
     # A three-frame median first (edges repeated), so a single-frame capture glitch does not
     # dig a pit; in closed form, which is several times cheaper than a median filter call.
     padded = np.concatenate((lowest[:1], lowest, lowest[-1:]))
