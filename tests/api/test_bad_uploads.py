@@ -59,9 +59,9 @@ def test_truncated_clip_names_the_line(api: Api, bandai2_clips: list[Path]) -> N
 
 def test_empty_file(api: Api) -> None:
     body = post_clip(api, "empty.bvh", b"").json()
-    assert body["status"] == 422 and body["errors"] == [
-        {"file": "empty.bvh", "line": None, "column": None, "reason": "empty file"}
-    ]
+    (error,) = body["errors"]
+    assert body["status"] == 422 and error["file"] == "empty.bvh" and "empty" in error["reason"]
+    assert error["field"] == "file" and error["line"] is None
     assert_nothing_stored(api)
 
 

@@ -61,15 +61,23 @@ class Unavailable(DomainError):
 
 @dataclass(frozen=True)
 class FileProblem:
-    """What is wrong with one uploaded file: its name, and the line/column when known."""
+    """What is wrong with one uploaded file: its name, the line/column when known, and the field
+    (a header keyword, a bound such as ``frame_time``) with what was expected there."""
 
     file: str
     reason: str
     line: int | None = None
     column: int | None = None
+    field: str | None = None
+    expected: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        return {"file": self.file, "line": self.line, "column": self.column, "reason": self.reason}
+        out = {"file": self.file, "line": self.line, "column": self.column, "reason": self.reason}
+        if self.field is not None:
+            out["field"] = self.field
+        if self.expected is not None:
+            out["expected"] = self.expected
+        return out
 
 
 class InvalidInput(DomainError):

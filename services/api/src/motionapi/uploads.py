@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import BinaryIO
 
-from motionmodel.errors import MotionModelError, MotionParseError
+from motionmodel.errors import ExportLimitError, MotionModelError, MotionParseError
 from motionstore.errors import FileProblem, InvalidInput, UnsupportedMediaType
 
 
@@ -50,14 +50,16 @@ def bad_file(filename: str, exc: MotionModelError | ValueError, *, path: Path | 
     """A library error about one uploaded file as the domain error the API answers with (a 422
     naming ``filename``, and the line and column when the parser knows them). ``path``, the
     temporary file the library read, is replaced by ``filename`` in the message."""
-    line = column = None
+    line = column = field = expected = None
     reason = str(exc)
     if isinstance(exc, MotionParseError):
         line, column, reason = exc.line, exc.column, exc.message
+    if isinstance(exc, MotionParseError | ExportLimitError):
+        field, expected = exc.field, exc.expected
     if path is not None:
         reason = reason.replace(str(path), filename)
     reason = reason.removeprefix(f"{filename}: ")
     return InvalidInput(
         f"{filename}: {reason}" + (f" (line {line})" if line else ""),
-        [FileProblem(file=filename, line=line, column=column, reason=reason)],
+        [FileProblem(file=filename, line=line, column=column, reason=reason, field=field, expected=expected)],
     )

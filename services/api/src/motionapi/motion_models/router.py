@@ -8,7 +8,6 @@ from typing import Annotated, Literal
 
 from fastapi import APIRouter, Header, Query, Response, status
 
-from motionapi import formats
 from motionapi.deps import ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
 from motionapi.formats import FORMATS, negotiate
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
@@ -24,6 +23,7 @@ from motionapi.motion_models.schemas import (
     UnitOut,
 )
 from motionapi.openapi import example, problems
+from motionmodel.io.export import encode_motion
 
 # One router for the resource: /v1/models and its read-only view /v1/units (what the models
 # were trained on), so the prefix is on each path.
@@ -147,7 +147,7 @@ def synthesize(
         session=session, cache=models, tenant=tenant, model_id=model_id, request=body
     )
     return Response(
-        content=formats.encode(formats.characters(motions), fmt),
+        content=encode_motion(motions, fmt.name),
         media_type=fmt.media_type,
         headers={"X-MotionModel-Synthesis": json.dumps(facts, separators=(",", ":"))},
     )

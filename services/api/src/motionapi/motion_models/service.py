@@ -16,7 +16,6 @@ from motionapi.motion_models.schemas import SynthesizeRequest, TrainRequest
 from motionapi.uploads import bad_file
 from motionmodel.core.motion import Motion as MotionClip
 from motionmodel.errors import MotionModelError
-from motionmodel.io.bvh import format_bvh
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.generate import generate
 from motionmodel.model.storage import model_from_bytes
@@ -97,17 +96,6 @@ def loaded_model(
     # End the read transaction: the connection goes back to the pool before synthesis runs.
     session.commit()
     return model
-
-
-def synthesize(
-    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID, request: SynthesizeRequest
-) -> tuple[str, dict[str, Any]]:
-    """BVH text of the synthesised motion (character 1; a K-character model's others follow as
-    further BVH documents only through the library) and facts about it."""
-    motions, facts = synthesize_motions(
-        session=session, cache=cache, tenant=tenant, model_id=model_id, request=request
-    )
-    return format_bvh(motions[0]), facts
 
 
 def synthesize_motions(

@@ -1,15 +1,15 @@
-"""Uploaded bytes -> a validated, summarised clip, using motionmodel; errors name file and line."""
+"""Uploaded clip -> a checked, summarised clip for the store (motionmodel.io.checked); errors name
+the file, line, field and what was expected."""
 
 from __future__ import annotations
 
-import tempfile
-from pathlib import Path, PurePosixPath
+from pathlib import PurePosixPath
 from typing import Any
 
 import motionmodel
 from motionapi.uploads import Upload, bad_file
-from motionmodel.errors import MotionModelError, MotionParseError
-from motionstore.errors import FileProblem, InvalidInput
+from motionmodel.errors import MotionModelError
+from motionmodel.io.checked import ClipLimits, read_checked_clip
 from motionstore.motions.ingest import ParsedClip
 
 BVH_TYPES = frozenset(
@@ -36,45 +36,43 @@ def summarize(motion: motionmodel.Motion) -> dict[str, Any]:
     return dict(summarize_motion(motion).to_dict())
 
 
-def stem(filename: str) -> str:
-    return PurePosixPath(filename.replace("\\", "/")).stem or "motion"
-
-
-def parse_bvh(filename: str, data: bytes, *, name: str | None = None) -> ParsedClip:
-    """Validate a BVH file's bytes; :class:`InvalidInput` naming the file and line if it is bad."""
-    if not data.strip():
-        raise InvalidInput(
-            f"{filename}: the file is empty", [FileProblem(file=filename, reason="empty file")]
-        )
+def parse_bvh(upload: Upload, *, name: str | None = None, limits: ClipLimits | None = None) -> ParsedClip:
+    """A checked BVH upload (:func:`motionmodel.io.checked.read_checked_clip`: parsed, inside the
+    sanity bounds), stored as the bytes that came; :class:`InvalidInput` naming the file, line,
+    field and what was expected if it is bad."""
+    upload.file.seek(0)
     try:
-        motion = motionmodel.read_bvh(data, name=name or stem(filename))
-        if motion.n_frames == 0:
-            raise MotionParseError("the MOTION section has no frames", source=filename)
+        data = upload.file.read()
+        motion = read_checked_clip(data, name=upload.filename, motion_name=name, limits=limits)
         summary = summarize(motion)
     except MotionModelError as exc:
-        raise bad_file(filename, exc) from None
+        raise bad_file(upload.filename, exc) from None
     return ParsedClip.of(motion, bvh=data, source_format="bvh", summary=summary)
 
 
-def parse_asf_amc(asf: Upload, amc: Upload, *, name: str | None = None) -> ParsedClip:
-    """Validate an ASF skeleton with its AMC motion; the stored form is the BVH motionmodel writes."""
-    with tempfile.TemporaryDirectory(prefix="motionmodel-upload-") as tmp:
-        paths = {}
-        for upload, suffix in ((asf, ".asf"), (amc, ".amc")):
-            data = upload.file.read()
-            if not data.strip():
-                raise InvalidInput(
-                    f"{upload.filename}: the file is empty",
-                    [FileProblem(file=upload.filename, reason="empty file")],
-                )
-            paths[suffix] = Path(tmp) / f"upload{suffix}"
-            paths[suffix].write_bytes(data)
-        try:
-            motion = motionmodel.read_asf_amc(paths[".asf"], paths[".amc"], name=name or stem(amc.filename))
-            summary = summarize(motion)
-            bvh = motionmodel.format_bvh(motion).encode()
-        except MotionModelError as exc:
-            source = getattr(exc, "source", None) or ""
-            filename = asf.filename if str(source).endswith(".asf") else amc.filename
-            raise bad_file(filename, exc) from None
+def parse_asf_amc(
+    asf: Upload, amc: Upload, *, name: str | None = None, limits: ClipLimits | None = None
+) -> ParsedClip:
+    """A checked ASF skeleton with its AMC motion; the stored form is the BVH motionmodel writes."""
+    # read_checked_clip picks the reader by suffix: the motion part is AMC whatever it is called.
+    amc_name = amc.filename if amc.filename.lower().endswith(".amc") else f"{amc.filename}.amc"
+    try:
+        motion = read_checked_clip(
+            amc.file,
+            name=amc_name,
+            asf=asf.file,
+            asf_name=asf.filename,
+            motion_name=name or stem(amc.filename),
+            limits=limits,
+        )
+        summary = summarize(motion)
+        bvh = motionmodel.format_bvh(motion).encode()
+    except MotionModelError as exc:
+        source = str(getattr(exc, "source", None) or "")
+        filename = asf.filename if source == asf.filename else amc.filename
+        raise bad_file(filename, exc) from None
     return ParsedClip.of(motion, bvh=bvh, source_format="asf+amc", summary=summary)
+
+
+def stem(filename: str) -> str:
+    return PurePosixPath(filename.replace("\\", "/")).stem or "motion"

@@ -9,11 +9,12 @@ from typing import Any
 from sqlalchemy.orm import Session
 
 import motionmodel
-from motionapi.formats import Export, Format, encode, safe_filename
+from motionapi.formats import Export, Format, safe_filename
 from motionapi.jobs.service import checked_callback, enqueue
 from motionapi.motions import archives, clips
 from motionapi.motions.schemas import KeyframesBody
 from motionapi.uploads import Upload, check_content_type
+from motionmodel.io.export import encode_motion
 from motionstore import jobs
 from motionstore.base import Page, TaskQueue
 from motionstore.blobs import BlobStore
@@ -56,7 +57,7 @@ def upload_motion(
     labels = _clean_labels(labels)
     if bvh is not None and asf is None and amc is None:
         check_content_type(bvh, clips.BVH_TYPES, "a BVH file")
-        clip = clips.parse_bvh(bvh.filename, bvh.file.read(), name=name)
+        clip = clips.parse_bvh(bvh, name=name)
     elif bvh is None and asf is not None and amc is not None:
         check_content_type(asf, clips.ASF_TYPES, "an ASF file")
         check_content_type(amc, clips.TEXT_TYPES, "an AMC file")
@@ -181,12 +182,16 @@ def export_motion(
     """A stored motion in ``fmt``. BVH is the uploaded file itself, byte for byte, unless a
     ``rotation_order`` or a frame rate (``bvh_fps``) asks for it rewritten."""
     row, data = motion_bvh(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id)
-    if fmt.name == "bvh" and (rotation_order is not None or bvh_fps is not None):
-        motion = motionmodel.read_bvh(data, name=row.name)
-        data = motionmodel.format_bvh(motion, rotation_order=rotation_order, fps=bvh_fps).encode()
-    elif fmt.name != "bvh":
-        motion = motionmodel.read_bvh(data, name=row.name)
-        data = encode(motion, fmt, poses=poses, fps=fps, size=size)
+    per_format: dict[str, dict[str, Any]] = {
+        "bvh": {"rotation_order": rotation_order, "fps": bvh_fps},
+        "glb": {},
+        "png": {"poses": poses},
+        "gif": {"fps": fps, "size": size},
+        "zip": {"rotation_order": rotation_order, "fps": bvh_fps},
+    }
+    options = per_format[fmt.name]
+    if fmt.name != "bvh" or any(v is not None for v in options.values()):
+        data = encode_motion(motionmodel.read_bvh(data, name=row.name), fmt.name, **options)
     return Export(data, fmt, safe_filename(row.name, fmt.suffix))
 
 
