@@ -11,6 +11,7 @@ from motionapi.deps import SessionDep, TenantDep
 from motionapi.jobs import service
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut, JobPage
 from motionapi.openapi import example, problems
+from motionapi.pagination import Limit, Offset
 
 router = APIRouter(prefix="/v1/jobs", tags=["jobs"])
 
@@ -41,8 +42,8 @@ def get_job(job_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> JobOut
 def list_jobs(
     session: SessionDep,
     tenant: TenantDep,
-    offset: Annotated[int, Query(ge=0)] = 0,
-    limit: Annotated[int, Query(ge=1, le=500)] = 50,
+    offset: Offset = 0,
+    limit: Limit = 50,
     state: Annotated[State | None, Query(description="only jobs in this state")] = None,
     kind: Annotated[str | None, Query(description="only jobs of this kind, e.g. motions.import")] = None,
 ) -> JobPage:

@@ -8,6 +8,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from motionapi.pagination import Page
 from motionstore.jobs.tables import Job
 
 
@@ -72,8 +73,5 @@ class JobOut(BaseModel):
         )
 
 
-class JobPage(BaseModel):
-    items: list[JobOut]
-    total: int
-    offset: int
-    limit: int
+class JobPage(Page[JobOut]):
+    """One page of jobs, newest first."""

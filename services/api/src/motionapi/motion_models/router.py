@@ -23,6 +23,7 @@ from motionapi.motion_models.schemas import (
     UnitOut,
 )
 from motionapi.openapi import example, problems
+from motionapi.pagination import Limit, Offset
 from motionmodel.io.export import encode_motion
 
 # One router for the resource: /v1/models and its read-only view /v1/units (what the models
@@ -78,8 +79,8 @@ def start_training(
 def list_models(
     session: SessionDep,
     tenant: TenantDep,
-    offset: Annotated[int, Query(ge=0)] = 0,
-    limit: Annotated[int, Query(ge=1, le=500)] = 50,
+    offset: Offset = 0,
+    limit: Limit = 50,
     action: Annotated[Literal["walk", "run"] | None, Query(description="only models of this action")] = None,
 ) -> ModelPage:
     """The tenant's trained models, newest first."""

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from motionapi.pagination import Page
 from motionstore.callbacks import MAX_URL_LENGTH
 from motionstore.motion_models.tables import MotionModelRow
 
@@ -92,29 +93,36 @@ class ModelDetail(ModelOut):
         return cls(**ModelOut.of(row).model_dump(), report=row.report)
 
 
-class ModelPage(BaseModel):
-    items: list[ModelOut]
-    total: int
-    offset: int
-    limit: int
+class ModelPage(Page[ModelOut]):
+    """One page of models, newest first."""
+
+
+# Bounds on every number a client may send: generous for any real use, and far from the values
+# that overflow the numerics (alpha 1e300 gave zero-norm quaternions). NaN and infinity are refused.
+KnobValue = Annotated[float, Field(ge=-1e3, le=1e3, allow_inf_nan=False)]
+Coefficient = Annotated[float, Field(ge=-1e4, le=1e4, allow_inf_nan=False)]
+Metres = Annotated[float, Field(ge=-1e4, le=1e4, allow_inf_nan=False)]
+Degrees = Annotated[float, Field(ge=-3600.0, le=3600.0, allow_inf_nan=False)]
 
 
 class SynthesizeRequest(BaseModel):
     """What to synthesise. Knobs, then raw alpha/beta (leading components), else a prior draw
     with ``seed``, else the mean; ``cycles`` or ``steps``; optional constraints."""
 
-    knobs: dict[str, float] = Field(default_factory=dict, description='e.g. {"speed": 1.2}')
-    alpha: list[float] | None = Field(None, max_length=500)
-    beta: list[float] | None = Field(None, max_length=500)
-    seed: int | None = None
+    knobs: dict[Annotated[str, Field(max_length=100)], KnobValue] = Field(
+        default_factory=dict, max_length=100, description='e.g. {"speed": 1.2}'
+    )
+    alpha: list[Coefficient] | None = Field(None, max_length=500)
+    beta: list[Coefficient] | None = Field(None, max_length=500)
+    seed: int | None = Field(None, ge=0, le=2**63 - 1)
     cycles: int | None = Field(None, ge=1, le=200)
     steps: int | None = Field(None, ge=1, le=400)
     lead: Literal["left", "right"] = "right"
-    to: tuple[float, float] | None = Field(None, description="world (x, z) metres where the root ends")
-    heading: float | None = Field(None, description="walking direction at the end, degrees (0 = +Z)")
+    to: tuple[Metres, Metres] | None = Field(None, description="world (x, z) metres where the root ends")
+    heading: Degrees | None = Field(None, description="walking direction at the end, degrees (0 = +Z)")
     duration: float | None = Field(None, gt=0.0, le=600.0, description="seconds")
-    start: tuple[float, float] = (0.0, 0.0)
-    start_heading: float = 0.0
+    start: tuple[Metres, Metres] = (0.0, 0.0)
+    start_heading: Degrees = 0.0
 
     model_config = ConfigDict(
         json_schema_extra={

@@ -22,6 +22,7 @@ from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
 from motionapi.motions import service
 from motionapi.motions.schemas import MOTION_EXAMPLE, KeyframesBody, MotionOut, MotionPage, MotionPatch
 from motionapi.openapi import example, problems
+from motionapi.pagination import Limit, Offset
 from motionstore.callbacks import MAX_URL_LENGTH
 
 router = APIRouter(prefix="/v1/motions", tags=["motions"])
@@ -47,7 +48,9 @@ def upload_motion(
     asf: Annotated[UploadFile | None, File(description="an ASF skeleton (with `amc`)")] = None,
     amc: Annotated[UploadFile | None, File(description="an AMC motion (with `asf`)")] = None,
     labels: Annotated[list[str], Form(description="labels, e.g. the action name; repeat the field")] = [],  # noqa: B006
-    name: Annotated[str | None, Form(description="the motion's name; the file's stem by default")] = None,
+    name: Annotated[
+        str | None, Form(max_length=255, description="the motion's name; the file's stem by default")
+    ] = None,
 ) -> MotionOut:
     """Upload one BVH file (part `file`), or an ASF skeleton with its AMC motion (parts `asf` and
     `amc`). The clip is parsed and validated; a bad file gets a 422 naming the line and the
@@ -130,8 +133,8 @@ def batch_import(
 def list_motions(
     session: SessionDep,
     tenant: TenantDep,
-    offset: Annotated[int, Query(ge=0)] = 0,
-    limit: Annotated[int, Query(ge=1, le=500)] = 50,
+    offset: Offset = 0,
+    limit: Limit = 50,
     label: Annotated[str | None, Query(description="only motions with this label")] = None,
     skeleton: Annotated[str | None, Query(description="only motions with this skeleton fingerprint")] = None,
     job_id: Annotated[uuid.UUID | None, Query(description="only motions imported by this job")] = None,

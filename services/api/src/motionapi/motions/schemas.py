@@ -8,6 +8,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from motionapi.pagination import Page
 from motionstore.motions.tables import Motion
 
 SUMMARY_EXAMPLE: dict[str, Any] = {
@@ -82,13 +83,8 @@ class MotionOut(BaseModel):
         )
 
 
-class MotionPage(BaseModel):
+class MotionPage(Page[MotionOut]):
     """One page of motions."""
-
-    items: list[MotionOut]
-    total: int
-    offset: int
-    limit: int
 
 
 class MotionPatch(BaseModel):
@@ -101,7 +97,7 @@ class MotionPatch(BaseModel):
 
 
 class KeyframeIn(BaseModel):
-    frame: int = Field(ge=0)
+    frame: int = Field(ge=0, le=100_000_000)
     label: str = Field(min_length=1, max_length=100)
 
 

@@ -40,7 +40,7 @@ def upload_trajectories(
     vsp_to_world: Annotated[
         UploadFile | None, File(description="for a .vsp: the 3x3 spline-to-world matrix, for metres")
     ] = None,
-    name: Annotated[str | None, Form(description="a name; the file name by default")] = None,
+    name: Annotated[str | None, Form(max_length=255, description="a name; the file name by default")] = None,
 ) -> TrajectorySetOut:
     """Paths for people who already have them. The file is parsed at once; a bad one gets a 422
     naming its line, and nothing is stored."""

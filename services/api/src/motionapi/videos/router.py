@@ -18,6 +18,7 @@ from motionapi.deps import (
     upload_of,
 )
 from motionapi.openapi import example, problems
+from motionapi.pagination import Limit, Offset
 from motionapi.videos import service
 from motionapi.videos.schemas import VIDEO_EXAMPLE, VideoOut, VideoPage
 from motionstore.callbacks import MAX_URL_LENGTH
@@ -49,13 +50,15 @@ def upload_video(
         File(description="image-to-ground mapping: a 3x3 matrix text file, or a Tsai calibration .xml"),
     ] = None,
     detector: Annotated[str, Form(description="bgsub, knn, hog or combined")] = "combined",
-    fps: Annotated[float | None, Form(description="frame rate to use instead of the file's")] = None,
-    stride: Annotated[int, Form(description="track every N-th frame")] = 1,
+    fps: Annotated[
+        float | None, Form(gt=0, le=1000, description="frame rate to use instead of the file's")
+    ] = None,
+    stride: Annotated[int, Form(ge=1, le=1000, description="track every N-th frame")] = 1,
     homography_order: Annotated[
         Literal["xy", "rowcol"], Form(description="the matrix takes [x, y, 1] or [row, col, 1] (ETH H.txt)")
     ] = "xy",
     image_scale: Annotated[
-        float, Form(description="video size relative to the image the calibration was made for")
+        float, Form(gt=0, le=100, description="video size relative to the image the calibration was made for")
     ] = 1.0,
     callback_url: Annotated[
         str | None,
@@ -106,8 +109,8 @@ def upload_video(
 def list_videos(
     session: SessionDep,
     tenant: TenantDep,
-    offset: Annotated[int, Query(ge=0)] = 0,
-    limit: Annotated[int, Query(ge=1, le=500)] = 50,
+    offset: Offset = 0,
+    limit: Limit = 50,
 ) -> VideoPage:
     """The tenant's videos, oldest first, each with its tracking state."""
     page = service.list_videos(session=session, tenant=tenant, offset=offset, limit=limit)

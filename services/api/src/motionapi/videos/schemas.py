@@ -9,6 +9,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
+from motionapi.pagination import Page
 from motionstore.jobs.tables import Job
 from motionstore.videos.tables import Video
 
@@ -76,8 +77,5 @@ class VideoOut(BaseModel):
         )
 
 
-class VideoPage(BaseModel):
-    items: list[VideoOut]
-    total: int
-    offset: int
-    limit: int
+class VideoPage(Page[VideoOut]):
+    """One page of videos."""
