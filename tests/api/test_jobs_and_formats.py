@@ -121,3 +121,27 @@ def test_every_hostile_callback_url_is_refused_and_nothing_is_stored(
         error = train.json()["errors"][0]
         assert train.status_code == 422 and "callback_url" in error.get("file", error.get("field")), url
     assert api.stored_blobs() == [] and api.queue.sent == []
+
+
+def test_the_tenant_quota_refuses_an_upload_and_stores_nothing(
+    tmp_path: Path, bandai2_clips: list[Path]
+) -> None:
+    from fastapi.testclient import TestClient
+
+    from motionapi.app import create_app
+    from motionapi.tenants import service as tenants
+    from motionstore.tables import metadata
+    from tests.api.conftest import RecordingQueue, make_settings
+
+    clip = bandai2_clips[0].read_bytes()
+    app = create_app(make_settings(tmp_path, tenant_quota_bytes=len(clip) + 10), queue=RecordingQueue())
+    metadata.create_all(app.state.runtime.engine)
+    with app.state.runtime.sessions() as session:
+        key = tenants.create_key(session=session, tenant_name="small")
+    with TestClient(app) as client:
+        auth = {"Authorization": f"Bearer {key}"}
+        files = {"file": ("a.bvh", clip, "application/octet-stream")}
+        assert client.post("/v1/motions", headers=auth, files=files).status_code == 201
+        second = client.post("/v1/motions", headers=auth, files=files)
+        assert second.status_code == 413 and "quota" in second.json()["detail"]
+        assert client.get("/v1/motions", headers=auth).json()["total"] == 1

@@ -48,6 +48,9 @@ class StoreSettings(BaseSettings):
         default=10.0, gt=0, le=600, description="how long a request waits for a free connection (then 503)"
     )
 
+    tenant_quota_bytes: int = Field(
+        default=10 << 30, ge=0, le=1 << 50, description="bytes of blobs one tenant may hold (0: none)"
+    )
     webhook_allow: str = Field(
         default="",
         max_length=10_000,

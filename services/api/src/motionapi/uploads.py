@@ -46,6 +46,14 @@ def spooled_to_disk(upload: Upload, suffix: str) -> Iterator[Path]:
         yield path
 
 
+def size_of(upload: Upload) -> int:
+    """The upload's size in bytes (the spooled file is seekable); the position is left at 0."""
+    upload.file.seek(0, 2)
+    size = upload.file.tell()
+    upload.file.seek(0)
+    return size
+
+
 def bad_file(filename: str, exc: MotionModelError | ValueError, *, path: Path | None = None) -> InvalidInput:
     """A library error about one uploaded file as the domain error the API answers with (a 422
     naming ``filename``, and the line and column when the parser knows them). ``path``, the

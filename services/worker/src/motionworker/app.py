@@ -8,6 +8,7 @@ message); it consumes one message at a time.
 from __future__ import annotations
 
 import datetime as dt
+import functools
 import logging
 import uuid
 from typing import Any
@@ -17,16 +18,19 @@ from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
 from motionmodel.core import kernels
 from motionstore import jobs
-from motionstore.base import JobMessage, celery_config, spec_for_kind
+from motionstore.base import JobMessage, celery_config, spec_for_kind, utcnow
 from motionstore.blobs import blob_store_from_url
 from motionstore.db import make_engine, make_sessionmaker
 from motionstore.jobs.tables import Job
+from motionstore.motions import ingest
+from motionstore.motions.tasks import IMPORT_MOTIONS
 from motionstore.tenants.tables import Tenant
-from motionworker import webhooks
+from motionworker import clips, webhooks
+from motionworker.pipelines import import_motions
 from motionworker.reaper import PeriodicReaper
 from motionworker.runner import Pipeline, run_job
 from motionworker.settings import WorkerSettings, load_settings
-from motionworker.tasks import CALLBACK_TASK, register_callback_task, register_tasks
+from motionworker.tasks import CALLBACK_TASK, PIPELINES, register_callback_task, register_tasks
 
 log = logging.getLogger(__name__)
 
@@ -41,7 +45,14 @@ class Worker:
         self.blobs = blob_store_from_url(settings.blob_store, engine=self.engine)
         self.celery = Celery("motionworker", set_as_current=True)
         self.celery.conf.update(celery_config(settings.broker_url))
-        register_tasks(self.celery, self.run)
+        limits = import_motions.ImportLimits(
+            member_bytes=settings.batch_member_max_bytes,
+            member_memory_bytes=settings.batch_member_memory_bytes,
+            member_timeout_s=settings.batch_member_timeout_s,
+        )
+        bound: Pipeline = functools.partial(import_motions.run, limits=limits)
+        pipelines = {**PIPELINES, IMPORT_MOTIONS.name: bound}
+        register_tasks(self.celery, self.run, pipelines)
         register_callback_task(
             self.celery,
             self.callback,
@@ -57,9 +68,17 @@ class Worker:
             pipeline,
             sessions=self.sessions,
             blobs=self.blobs,
-            on_finished=self.notify,
+            on_finished=self.finished,
             stale_after=dt.timedelta(seconds=self.settings.job_stale_after_s),
+            max_attempts=self.settings.job_max_attempts,
         )
+
+    def finished(self, job: Job) -> None:
+        """A job ended here: delete its upload (unless kept for a while) and queue its callback."""
+        if job.kind == IMPORT_MOTIONS.kind and self.settings.upload_retention_s == 0:
+            with self.sessions() as session:
+                ingest.discard_batch_upload(session, self.blobs, job)
+        self.notify(job)
 
     def notify(self, job: Job) -> None:
         """Queue the job's callback (its own task: delivery never holds this pipeline)."""
@@ -94,6 +113,11 @@ class Worker:
             sent = jobs.requeue_abandoned(
                 session, stale_after=dt.timedelta(seconds=self.settings.job_stale_after_s), resend=self.resend
             )
+            # Uploads past their retention, and those of jobs cancelled before a worker saw them.
+            cutoff = utcnow() - dt.timedelta(seconds=self.settings.upload_retention_s)
+            swept = ingest.sweep_batch_uploads(session, self.blobs, finished_before=cutoff)
+        if swept:
+            log.info("deleted %d batch upload(s) of finished jobs", swept)
         if sent:
             log.warning("re-queued %d abandoned job(s): %s", len(sent), ", ".join(map(str, sent)))
         return sent
@@ -108,6 +132,7 @@ def _fresh_connections_after_fork(**_: Any) -> None:
     # A forked pool process must not share the parent's database connections.
     worker.engine.dispose(close=False)
     kernels.warm_up()  # compile (or load) the numba kernels before the first job, not during it
+    clips.warm_up()  # and import what parsing needs, so forked parser children start warm
 
 
 _reaper = PeriodicReaper(worker.reap, worker.settings.reap_interval_s)

@@ -3,6 +3,7 @@ member's problem (line, field, what was expected)."""
 
 from __future__ import annotations
 
+import functools
 from typing import IO
 
 from motionmodel.analysis.summary import summarize_motion
@@ -32,3 +33,36 @@ def parse_clip(
     except (MotionModelError, ValueError) as exc:
         return FileProblem(file=member, reason=str(exc))
     return ParsedClip.of(motion, bvh=data, source_format="bvh", summary=summary)
+
+
+# Two joints, four frames: enough to take every code path a real clip takes.
+_TINY_BVH = b"""HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT Chest
+  {
+    OFFSET 0 10 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    End Site
+    {
+      OFFSET 0 10 0
+    }
+  }
+}
+MOTION
+Frames: 4
+Frame Time: 0.033333
+0 90 0 0 0 0 0 0 0
+1 90 0 0 0 0 1 0 0
+2 90 0 0 0 0 2 0 0
+3 90 0 0 0 0 3 0 0
+"""
+
+
+@functools.cache
+def warm_up() -> None:
+    """Import and compile what parsing needs, once per process: a forked parser child then
+    starts warm (a cold one spends seconds importing and compiling, for every member)."""
+    parse_clip("warm-up.bvh", _TINY_BVH, name="warm-up")

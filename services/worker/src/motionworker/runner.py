@@ -66,9 +66,14 @@ def run_job(
     on_finished: Callable[[Job], None] | None = None,
     worker: str | None = None,
     stale_after: dt.timedelta = dt.timedelta(minutes=5),
+    max_attempts: int = 3,
 ) -> str:
     """Run ``pipeline`` for ``job_id`` once; returns what happened (for logs and tests):
-    ``skipped`` (not queued), ``lost``, ``succeeded`` or ``failed``."""
+    ``skipped`` (not queued), ``lost``, ``succeeded`` or ``failed``.
+
+    A job claimed more than ``max_attempts`` times (its worker died each time: a poison job,
+    such as one whose input exhausts memory) is failed with ``attempts-exhausted`` instead of
+    being run again."""
     worker = worker or jobs.worker_identity()
     with sessions() as session:
         if not jobs.claim(session, job_id, worker=worker, stale_after=stale_after):
@@ -76,6 +81,16 @@ def run_job(
             log.info("job %s not claimable (%s): skipping delivery", job_id, job.state if job else "missing")
             return "skipped"
         job = session.get_one(Job, job_id)
+        if job.attempts > max_attempts:
+            message = (
+                f"started {job.attempts} times and its worker died every time "
+                f"(last stage: {job.stage or 'none'}); not retried after {max_attempts} attempts"
+            )
+            log.warning("job %s: %s", job_id, message)
+            jobs.fail(session, job_id, code="attempts-exhausted", message=message, worker=worker)
+            if on_finished is not None:
+                on_finished(session.get_one(Job, job_id))
+            return "failed"
         context = JobContext(job=job, session=session, blobs=blobs, worker=worker)
         try:
             result = pipeline(context)

@@ -20,6 +20,21 @@ class WorkerSettings(StoreSettings):
         default=5.0, gt=0, le=3600, description="wait before the first retry; doubles each time"
     )
     webhook_backoff_cap_s: float = Field(default=600.0, gt=0, le=86400, description="longest wait")
+    job_max_attempts: int = Field(
+        default=3, ge=1, le=100, description="a job whose worker died this many times is failed"
+    )
+    batch_member_max_bytes: int = Field(
+        default=64 << 20, ge=1, le=1 << 34, description="largest clip (uncompressed) in a batch zip"
+    )
+    batch_member_memory_bytes: int = Field(
+        default=1 << 30, ge=64 << 20, le=1 << 36, description="memory one batch member's parse may use"
+    )
+    batch_member_timeout_s: float = Field(
+        default=120.0, gt=0, le=3600, description="longest one batch member's parse may take"
+    )
+    upload_retention_s: float = Field(
+        default=0.0, ge=0, le=10 * 365 * 86400, description="keep a batch zip this long after its job ends"
+    )
     reap_on_start: bool = Field(
         default=True, description="re-queue jobs of dead workers when a worker starts"
     )

@@ -32,12 +32,14 @@ CALLBACK_TASK = "motionmodel.jobs.callback"
 CallbackFn = Callable[[uuid.UUID], Delivery | None]
 
 
-def register_tasks(app: Celery, run: RunFn) -> None:
-    """One Celery task per registered name; each only forwards the job id to ``run``."""
-    missing = set(REGISTRY) - set(PIPELINES)
+def register_tasks(app: Celery, run: RunFn, pipelines: dict[str, Pipeline] | None = None) -> None:
+    """One Celery task per registered name; each only forwards the job id to ``run``.
+    ``pipelines`` replaces :data:`PIPELINES` (the worker binds its settings to some)."""
+    pipelines = pipelines or PIPELINES
+    missing = set(REGISTRY) - set(pipelines)
     if missing:
         raise RuntimeError(f"tasks without a pipeline: {sorted(missing)}")
-    for name, pipeline in PIPELINES.items():
+    for name, pipeline in pipelines.items():
 
         def task(job_id: str, _pipeline: Pipeline = pipeline) -> str:
             return run(uuid.UUID(job_id), _pipeline)

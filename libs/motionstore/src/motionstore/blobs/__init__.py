@@ -7,6 +7,7 @@ from motionstore.blobs.store import (
     LocalDiskBlobStore,
     blob_store_from_url,
     check_key,
+    copy_to_path,
 )
 
 __all__ = [
@@ -16,4 +17,5 @@ __all__ = [
     "LocalDiskBlobStore",
     "blob_store_from_url",
     "check_key",
+    "copy_to_path",
 ]

@@ -7,6 +7,7 @@ no extra server; the disk store is the embedded default. Keys are relative POSIX
 
 from __future__ import annotations
 
+import io
 import os
 import re
 import shutil
@@ -44,6 +45,11 @@ class BlobStore(Protocol):
 
     def get(self, key: str) -> bytes:
         """The bytes under ``key``; :class:`BlobNotFound` if absent."""
+        ...
+
+    def open(self, key: str) -> BinaryIO:
+        """A seekable binary file of the bytes under ``key`` (close it, or use ``with``);
+        :class:`BlobNotFound` if absent. The disk store streams from the file."""
         ...
 
     def delete(self, key: str) -> None:
@@ -85,6 +91,12 @@ class LocalDiskBlobStore:
         except FileNotFoundError:
             raise BlobNotFound(key) from None
 
+    def open(self, key: str) -> BinaryIO:
+        try:
+            return self._path(key).open("rb")
+        except FileNotFoundError:
+            raise BlobNotFound(key) from None
+
     def delete(self, key: str) -> None:
         self._path(key).unlink(missing_ok=True)
 
@@ -111,6 +123,10 @@ class DatabaseBlobStore:
             raise BlobNotFound(key)
         return bytes(data)
 
+    def open(self, key: str) -> BinaryIO:
+        # A bytea value arrives whole from the driver; it is at least not copied again.
+        return io.BytesIO(self.get(key))
+
     def delete(self, key: str) -> None:
         with Session(self.engine) as session, session.begin():
             session.execute(delete(BlobContent).where(BlobContent.key == key))
@@ -118,6 +134,14 @@ class DatabaseBlobStore:
     def exists(self, key: str) -> bool:
         with Session(self.engine) as session:
             return session.scalar(select(BlobContent.key).where(BlobContent.key == key)) is not None
+
+
+def copy_to_path(blobs: BlobStore, key: str, path: str | os.PathLike[str]) -> int:
+    """Write the blob under ``key`` to ``path`` in 1 MiB chunks (readers that take paths: OpenCV,
+    zipfile); returns the bytes written."""
+    with blobs.open(key) as source, open(path, "wb") as out:
+        shutil.copyfileobj(source, out, _CHUNK)
+        return out.tell()
 
 
 def blob_store_from_url(url: str, *, engine: Engine) -> BlobStore:

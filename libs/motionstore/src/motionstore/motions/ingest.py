@@ -7,6 +7,7 @@ committed, the blob is deleted again.
 
 from __future__ import annotations
 
+import datetime as dt
 import io
 import json
 import uuid
@@ -14,13 +15,16 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from motionstore.blobs import BlobStore
 from motionstore.blobs.repository import BlobRepository
 from motionstore.blobs.tables import Blob
+from motionstore.jobs.tables import Job
 from motionstore.motions.repository import MotionRepository, skeleton_fingerprint
 from motionstore.motions.tables import Motion
+from motionstore.motions.tasks import IMPORT_MOTIONS, ImportMotionsParams
 
 BVH_CONTENT_TYPE = "application/x-bvh"
 
@@ -81,8 +85,11 @@ def store_clip(
     motion_id: uuid.UUID | None = None,
     source_job_id: uuid.UUID | None = None,
     source_name: str | None = None,
+    quota_bytes: int | None = None,
 ) -> Motion:
-    """Write the clip's blob and rows and commit; on any failure delete the blob and re-raise."""
+    """Write the clip's blob and rows and commit; on any failure delete the blob and re-raise.
+    :class:`LimitExceeded` first if the clip would take the tenant past ``quota_bytes``."""
+    BlobRepository(session).check_quota(tenant_id, len(clip.bvh), quota_bytes)
     motion_id = motion_id or uuid.uuid4()
     key = motion_blob_key(tenant_id, motion_id)
     # A deterministic id (batch imports) may already have its blob from a concurrent delivery;
@@ -129,3 +136,29 @@ def delete_motion(session: Session, blobs: BlobStore, motion: Motion) -> None:
         session.delete(blob)
     session.commit()
     blobs.delete(key)
+
+
+def discard_batch_upload(session: Session, blobs: BlobStore, job: Job) -> bool:
+    """Delete a finished batch-import job's zip (blob and row); False if it was already gone."""
+    key = ImportMotionsParams.model_validate(job.params).archive_blob_key
+    row = session.get(Blob, key)
+    if row is not None:
+        session.delete(row)
+        session.commit()
+    existed = blobs.exists(key)
+    blobs.delete(key)
+    return row is not None or existed
+
+
+def sweep_batch_uploads(session: Session, blobs: BlobStore, *, finished_before: dt.datetime) -> int:
+    """Delete the zips of batch imports that ended before ``finished_before`` (also those
+    cancelled before a worker saw them); returns how many were deleted."""
+    done = session.scalars(
+        select(Job).where(
+            Job.kind == IMPORT_MOTIONS.kind,
+            Job.state.in_(("succeeded", "failed", "cancelled")),
+            Job.finished_at < finished_before,
+            Job.params["archive_blob_key"].as_string().in_(select(Blob.key)),
+        )
+    ).all()
+    return sum(discard_batch_upload(session, blobs, job) for job in done)

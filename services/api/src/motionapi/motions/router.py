@@ -44,6 +44,7 @@ def upload_motion(
     session: SessionDep,
     blobs: BlobsDep,
     tenant: TenantDep,
+    settings: SettingsDep,
     file: Annotated[UploadFile | None, File(description="a BVH file")] = None,
     asf: Annotated[UploadFile | None, File(description="an ASF skeleton (with `amc`)")] = None,
     amc: Annotated[UploadFile | None, File(description="an AMC motion (with `asf`)")] = None,
@@ -59,6 +60,7 @@ def upload_motion(
     require_multipart(request, what="the file", example="file=@clip.bvh")
     motion = service.upload_motion(
         session=session,
+        quota_bytes=settings.tenant_quota_bytes or None,
         blobs=blobs,
         tenant=tenant,
         bvh=optional_upload(file),
@@ -105,6 +107,7 @@ def batch_import(
     require_multipart(request, what="the file", example="file=@clip.bvh")
     job = service.start_batch_import(
         session=session,
+        quota_bytes=settings.tenant_quota_bytes or None,
         blobs=blobs,
         queue=queue,
         tenant=tenant,

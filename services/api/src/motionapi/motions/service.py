@@ -13,7 +13,7 @@ from motionapi.formats import Export, Format, safe_filename
 from motionapi.jobs.service import checked_callback, enqueue
 from motionapi.motions import archives, clips
 from motionapi.motions.schemas import KeyframesBody
-from motionapi.uploads import Upload, check_content_type
+from motionapi.uploads import Upload, check_content_type, size_of
 from motionmodel.io.export import encode_motion
 from motionstore import jobs
 from motionstore.base import Page, TaskQueue
@@ -52,6 +52,7 @@ def upload_motion(
     amc: Upload | None = None,
     labels: Sequence[str] = (),
     name: str | None = None,
+    quota_bytes: int | None = None,
 ) -> Motion:
     """Validate one clip (a BVH, or an ASF with its AMC) and store it. Nothing is stored if invalid."""
     labels = _clean_labels(labels)
@@ -67,7 +68,9 @@ def upload_motion(
             "send either a 'file' part (BVH) or both 'asf' and 'amc' parts",
             [FileProblem(file="(form)", reason="expected 'file', or 'asf' and 'amc'")],
         )
-    return ingest.store_clip(session, blobs, tenant_id=tenant.id, clip=clip, labels=labels)
+    return ingest.store_clip(
+        session, blobs, tenant_id=tenant.id, clip=clip, labels=labels, quota_bytes=quota_bytes
+    )
 
 
 def get_motion(*, session: Session, tenant: Tenant, motion_id: uuid.UUID) -> Motion:
@@ -131,6 +134,7 @@ def start_batch_import(
     callback_allow: AllowList | None = None,
     max_files: int,
     max_uncompressed_bytes: int,
+    quota_bytes: int | None = None,
 ) -> Job:
     """Check the zip, store it, commit a queued job and send its task. 503 if the broker is down
     (the job is then marked failed, and the zip deleted)."""
@@ -139,6 +143,8 @@ def start_batch_import(
     members = archives.check_archive(
         archive.filename, archive.file, max_files=max_files, max_uncompressed_bytes=max_uncompressed_bytes
     )
+    BlobRepository(session).check_quota(tenant.id, size_of(archive), quota_bytes)
+    session.commit()  # end the read: no connection is held while the zip is stored
     job_id = uuid.uuid4()
     key = f"uploads/{tenant.id}/{job_id}.zip"
     blobs.put(key, archive.file)

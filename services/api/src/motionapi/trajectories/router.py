@@ -7,7 +7,15 @@ from typing import Annotated
 
 from fastapi import APIRouter, File, Form, Request, Response, UploadFile, status
 
-from motionapi.deps import BlobsDep, SessionDep, TenantDep, optional_upload, require_multipart, upload_of
+from motionapi.deps import (
+    BlobsDep,
+    SessionDep,
+    SettingsDep,
+    TenantDep,
+    optional_upload,
+    require_multipart,
+    upload_of,
+)
 from motionapi.openapi import example, problems
 from motionapi.trajectories import service
 from motionapi.trajectories.schemas import TRAJECTORY_SET_EXAMPLE, TrajectorySetOut
@@ -31,6 +39,7 @@ def upload_trajectories(
     session: SessionDep,
     blobs: BlobsDep,
     tenant: TenantDep,
+    settings: SettingsDep,
     file: Annotated[
         UploadFile, File(description="an ETH obsmat.txt, a UCY .vsp, frame-id-x-y text or MOT text")
     ],
@@ -47,6 +56,7 @@ def upload_trajectories(
     require_multipart(request, what="the file", example="file=@obsmat.txt")
     row = service.upload_trajectories(
         session=session,
+        quota_bytes=settings.tenant_quota_bytes or None,
         blobs=blobs,
         tenant=tenant,
         upload=upload_of(file),

@@ -69,6 +69,7 @@ def upload_trajectories(
     fmt: str = "auto",
     vsp_to_world: Upload | None = None,
     name: str | None = None,
+    quota_bytes: int | None = None,
 ) -> TrajectorySet:
     """Parse, then store the paths as tracks JSON with a summary row."""
     from motionmodel.io.trajectories import tracks_to_dict
@@ -85,6 +86,7 @@ def upload_trajectories(
     set_id = uuid.uuid4()
     key = f"trajectories/{tenant.id}/{set_id}.json"
     data = json.dumps(tracks_to_dict(tracks, meta={"source": upload.filename, "format": detected})).encode()
+    BlobRepository(session).check_quota(tenant.id, len(data), quota_bytes)
     blobs.put(key, io.BytesIO(data))
     try:
         BlobRepository(session).record(

@@ -75,6 +75,7 @@ def upload_video(
     require_multipart(request, what="the video", example="file=@crowd.mp4")
     video, job = service.start_tracking(
         session=session,
+        quota_bytes=settings.tenant_quota_bytes or None,
         blobs=blobs,
         queue=queue,
         tenant=tenant,

@@ -17,11 +17,11 @@ import numpy as np
 from sqlalchemy.orm import Session
 
 from motionapi.jobs.service import checked_callback, enqueue
-from motionapi.uploads import Upload, bad_file, spooled_to_disk
+from motionapi.uploads import Upload, bad_file, size_of, spooled_to_disk
 from motionmodel.errors import HomographyError, VideoError
 from motionstore import jobs
 from motionstore.base import Page, TaskQueue
-from motionstore.blobs import BlobStore
+from motionstore.blobs import BlobStore, copy_to_path
 from motionstore.blobs.repository import BlobRepository
 from motionstore.callbacks import AllowList
 from motionstore.errors import (
@@ -155,6 +155,7 @@ def start_tracking(
     limits: VideoLimits,
     callback_url: str | None = None,
     callback_allow: AllowList | None = None,
+    quota_bytes: int | None = None,
 ) -> tuple[Video, Job]:
     """Probe and store the video, commit its row and a queued tracking job, send the task.
 
@@ -171,6 +172,8 @@ def start_tracking(
     _check_options(options)
     matrix, needs_calibration_blob = _ground_params(homography, options)
     props = probe_video(video, fps=options.fps, limits=limits)
+    BlobRepository(session).check_quota(tenant.id, size_of(video), quota_bytes)
+    session.commit()  # end the read: no connection is held while the video is stored
     video_id = uuid.uuid4()
     job_id = uuid.uuid4()
     key = f"videos/{tenant.id}/{video_id}/video{_suffix(video.filename)}"
@@ -294,7 +297,7 @@ def preview_png(
         raise _bad("frame", f"must be in [0, {video.n_frames}), got {index}")
     with tempfile.TemporaryDirectory(prefix="motionapi-") as tmp:
         path = Path(tmp) / f"video{PurePosixPath(video.blob_key).suffix}"
-        path.write_bytes(blobs.get(video.blob_key))
+        copy_to_path(blobs, video.blob_key, path)
         try:
             image = read_frame(path, index)
         except VideoError as exc:

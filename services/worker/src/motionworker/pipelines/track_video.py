@@ -21,6 +21,7 @@ from motionmodel.io.trajectories import tracks_to_dict
 from motionmodel.tracking.ground import GroundMapper, Homography, read_tsai_calibration
 from motionmodel.tracking.paths import per_frame_kinematics
 from motionmodel.tracking.pipeline import track_video
+from motionstore.blobs import copy_to_path
 from motionstore.blobs.repository import BlobRepository
 from motionstore.videos.tables import Video
 from motionstore.videos.tasks import TrackVideoParams
@@ -46,7 +47,7 @@ def run(context: JobContext) -> dict[str, Any]:
     with tempfile.TemporaryDirectory(prefix="motionworker-") as tmp_dir:
         tmp = Path(tmp_dir)
         path = tmp / f"video{PurePosixPath(video.blob_key).suffix}"
-        path.write_bytes(context.blobs.get(video.blob_key))
+        copy_to_path(context.blobs, video.blob_key, path)
         expected = min(video.n_frames or params.max_frames, params.max_frames)
         total = max(1, -(-expected // params.stride))
         context.progress(0.0, f"tracking frame 0/{total}")
