@@ -6,9 +6,10 @@ import logging
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 
-from fastapi import FastAPI
+from fastapi import Depends, FastAPI
 
-from motionapi import docs, problems
+from motionapi import docs, openapi, problems
+from motionapi.deps import reject_unknown_query
 from motionapi.limits import BodyLimitMiddleware
 from motionapi.metrics import Metrics, MetricsMiddleware
 from motionapi.routes import ROUTERS, TAGS
@@ -81,6 +82,7 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
         docs_url=None,
         redoc_url=None,
         lifespan=lifespan,
+        dependencies=[Depends(reject_unknown_query)],
     )
     app.state.runtime = runtime
 
@@ -92,6 +94,7 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
     problems.install(app)
     for router in ROUTERS:
         app.include_router(router)
+    openapi.install(app)
     docs.install(app)
     app.add_middleware(BodyLimitMiddleware, limit_for=_limits(settings))
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)

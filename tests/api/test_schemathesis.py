@@ -1,0 +1,61 @@
+"""The OpenAPI document matches the service: schemathesis over every operation (a bounded number
+of generated cases each), authenticated as a tenant: no server error, and every response's
+status, content type, headers and body as documented."""
+
+from __future__ import annotations
+
+import schemathesis
+from hypothesis import HealthCheck, given, settings
+from hypothesis.errors import Unsatisfiable
+from schemathesis.checks import (
+    content_type_conformance,
+    negative_data_rejection,
+    not_a_server_error,
+    response_headers_conformance,
+    response_schema_conformance,
+    status_code_conformance,
+)
+from schemathesis.generation import GenerationMode
+
+from tests.api.conftest import Api
+
+# Generated cases per operation and mode (schema-valid, then schema-invalid: the error paths):
+# enough to reach every parameter's bounds, few enough for the suite.
+MAX_EXAMPLES = 15
+# Server errors and conformance (status codes, content types, headers, bodies as documented), and
+# schema-invalid requests rejected. Not "schema-valid requests accepted": a well-formed but bad
+# BVH is valid to the schema and rightly a 422.
+CHECKS = [
+    not_a_server_error,
+    status_code_conformance,
+    content_type_conformance,
+    response_headers_conformance,
+    response_schema_conformance,
+    negative_data_rejection,
+]
+
+
+def test_every_operation_conforms(api: Api) -> None:
+    schema = schemathesis.openapi.from_asgi("/openapi.json", api.client.app)
+    failures: dict[str, str] = {}
+    operations = [result.ok() for result in schema.get_all_operations()]
+    assert len(operations) >= 25
+
+    for operation, mode in [(op, mode) for op in operations for mode in GenerationMode]:
+
+        @given(case=operation.as_strategy(generation_mode=mode))
+        @settings(
+            max_examples=MAX_EXAMPLES, deadline=None, database=None, suppress_health_check=list(HealthCheck)
+        )
+        def check(case: schemathesis.Case) -> None:
+            case.call_and_validate(headers=api.auth(), checks=CHECKS)
+
+        try:
+            check()
+        except Unsatisfiable:
+            continue  # no schema-invalid request exists for an operation without inputs
+        except BaseException as exc:  # one operation's failure must not hide the others'
+            if isinstance(exc, KeyboardInterrupt):
+                raise
+            failures[f"{operation.label} ({mode.value})"] = f"{type(exc).__name__}: {str(exc)[:1500]}"
+    assert failures == {}, "\n\n".join(f"{k}\n{v}" for k, v in failures.items())
