@@ -142,6 +142,7 @@ def test_the_tenant_quota_refuses_an_upload_and_stores_nothing(
         auth = {"Authorization": f"Bearer {key}"}
         files = {"file": ("a.bvh", clip, "application/octet-stream")}
         assert client.post("/v1/motions", headers=auth, files=files).status_code == 201
-        second = client.post("/v1/motions", headers=auth, files=files)
+        again = {"file": ("b.bvh", clip + b"\n", "application/octet-stream")}  # other bytes, same clip
+        second = client.post("/v1/motions", headers=auth, files=again)
         assert second.status_code == 413 and "quota" in second.json()["detail"]
         assert client.get("/v1/motions", headers=auth).json()["total"] == 1

@@ -120,6 +120,8 @@ def test_make_run_then_curl(make_run: str, mocap_dir: Path, tmp_path: Path) -> N
         if job["state"] in {"succeeded", "failed"}:
             break
         time.sleep(0.02)
-    assert job["state"] == "succeeded" and job["result"]["imported"] == 20, job
+    # The five uploaded one by one are reported as already stored, not imported twice.
+    assert job["state"] == "succeeded" and job["result"]["imported"] == 15, job
+    assert job["result"]["duplicates"] == 5
     assert any(s == "running" and 0 < p < 1 for s, p in states), states
-    assert curl_json(f"{base}/v1/motions?job_id={job['id']}&limit=100")[1]["total"] == 20
+    assert curl_json(f"{base}/v1/motions?job_id={job['id']}&limit=100")[1]["total"] == 15

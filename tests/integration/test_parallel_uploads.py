@@ -23,7 +23,8 @@ def upload_in_parallel(base: str, key: str, clip: Path, n: int = N) -> list[int]
     ) as c:
 
         def one(k: int) -> int:
-            files = {"file": (f"clip{k}.bvh", data, "application/octet-stream")}
+            # k trailing newlines: the same clip, different bytes (identical bytes are one motion)
+            files = {"file": (f"clip{k}.bvh", data + b"\n" * k, "application/octet-stream")}
             return c.post("/v1/motions", files=files, data={"labels": "parallel"}).status_code
 
         with ThreadPoolExecutor(n) as pool:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from motionstore.base import Base
 from motionstore.blobs.tables import Blob, BlobContent
+from motionstore.idempotency.tables import IdempotencyKey
 from motionstore.jobs.tables import JOB_STATES, Job
 from motionstore.motion_models.tables import MotionModelRow
 from motionstore.motions.tables import Motion, MotionKeyframes, MotionLabel
@@ -18,6 +19,7 @@ __all__ = [
     "ApiKey",
     "Blob",
     "BlobContent",
+    "IdempotencyKey",
     "Job",
     "Motion",
     "MotionKeyframes",

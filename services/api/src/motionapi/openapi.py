@@ -108,6 +108,10 @@ def conform(spec: dict[str, Any]) -> dict[str, Any]:
             if body:
                 responses.setdefault("400", _problem_response("malformed body (JSON or multipart framing)"))
                 responses.setdefault("413", _problem_response("body over the size limit"))
+            if any(p.get("name") == "Idempotency-Key" for p in op.get("parameters", [])):
+                responses.setdefault(
+                    "409", _problem_response("the Idempotency-Key is in use by a running or another request")
+                )
             if op.get("parameters") or body:
                 responses.setdefault("422", _problem_response("invalid request: see `errors`"))
             for status, response in responses.items():

@@ -49,6 +49,7 @@ class Worker:
             member_bytes=settings.batch_member_max_bytes,
             member_memory_bytes=settings.batch_member_memory_bytes,
             member_timeout_s=settings.batch_member_timeout_s,
+            quota_bytes=settings.tenant_quota_bytes or None,
         )
         bound: Pipeline = functools.partial(import_motions.run, limits=limits)
         pipelines = {**PIPELINES, IMPORT_MOTIONS.name: bound}

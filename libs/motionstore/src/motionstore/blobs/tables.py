@@ -5,7 +5,7 @@ from __future__ import annotations
 import datetime as dt
 import uuid
 
-from sqlalchemy import ForeignKey, Integer, LargeBinary, String
+from sqlalchemy import ForeignKey, Index, Integer, LargeBinary, String
 from sqlalchemy.orm import Mapped, mapped_column
 
 from motionstore.base import Base, UTCDateTime, utcnow
@@ -16,6 +16,7 @@ class Blob(Base):
     """Metadata of one stored blob; the bytes live in whichever :class:`BlobStore` is configured."""
 
     __tablename__ = "blobs"
+    __table_args__ = (Index(None, "tenant_id", "sha256"),)
 
     key: Mapped[str] = mapped_column(String(255), primary_key=True)
     tenant_id: Mapped[uuid.UUID] = mapped_column(ForeignKey("tenants.id", ondelete="CASCADE"), index=True)

@@ -8,6 +8,7 @@ committed, the blob is deleted again.
 from __future__ import annotations
 
 import datetime as dt
+import hashlib
 import io
 import json
 import uuid
@@ -69,6 +70,16 @@ def json_safe(value: Any) -> Any:
         raise TypeError(f"cannot store {type(obj).__name__} in a JSON column")
 
     return json.loads(json.dumps(value, default=default, allow_nan=False))
+
+
+def content_hash(data: bytes) -> str:
+    """The SHA-256 the ``blobs`` table keeps for a clip's stored bytes (hex)."""
+    return hashlib.sha256(data).hexdigest()
+
+
+def find_duplicate(session: Session, tenant_id: uuid.UUID, clip: ParsedClip) -> Motion | None:
+    """The tenant's motion already holding exactly these BVH bytes, or None."""
+    return MotionRepository(session, tenant_id).with_content(content_hash(clip.bvh))
 
 
 def motion_blob_key(tenant_id: uuid.UUID, motion_id: uuid.UUID) -> str:

@@ -11,6 +11,7 @@ from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
 from motionstore.base import Page
+from motionstore.blobs.tables import Blob
 from motionstore.errors import NotFound
 from motionstore.motions.tables import Motion, MotionKeyframes, MotionLabel
 
@@ -33,6 +34,18 @@ class MotionRepository:
         if motion is None or motion.tenant_id != self.tenant_id:
             raise NotFound(f"no motion {motion_id}")
         return motion
+
+    def with_content(self, sha256: str) -> Motion | None:
+        """The tenant's oldest motion whose stored BVH has this SHA-256 (a re-upload), or None."""
+        return self.session.scalar(
+            select(Motion)
+            .join(Blob, Blob.key == Motion.blob_key)
+            .where(
+                Motion.tenant_id == self.tenant_id, Blob.tenant_id == self.tenant_id, Blob.sha256 == sha256
+            )
+            .order_by(Motion.created_at, Motion.id)
+            .limit(1)
+        )
 
     def exists(self, motion_id: uuid.UUID) -> bool:
         return self.session.scalar(select(Motion.id).where(Motion.id == motion_id)) is not None

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import json
 import uuid
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Header, Query, Response, status
 
+from motionapi import idempotency
 from motionapi.deps import ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
 from motionapi.formats import FORMATS, negotiate
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
@@ -51,20 +52,33 @@ def start_training(
     queue: QueueDep,
     tenant: TenantDep,
     settings: SettingsDep,
+    idempotency_key: idempotency.KeyHeader = None,
 ) -> JobOut:
     """Train on the given motions (or every motion with a label): cut into gait cycles, align
     by segment-wise DTW, geometry and timing PCA, named knobs. Poll `GET /v1/jobs/{id}` (the
     `Location` header); its stages are units, layout, alignment, pca, knobs, report, and its
     result holds the `model_id`."""
-    job = service.start_training(
+
+    def run() -> Any:
+        job = service.start_training(
+            session=session,
+            queue=queue,
+            tenant=tenant,
+            request=body,
+            callback_allow=settings.callback_allow_list(),
+        )
+        response.headers["Location"] = f"/v1/jobs/{job.id}"
+        return JobOut.of(job)
+
+    return idempotency.once(
         session=session,
-        queue=queue,
         tenant=tenant,
-        request=body,
-        callback_allow=settings.callback_allow_list(),
+        key=idempotency_key,
+        operation="POST /v1/models",
+        response=response,
+        status=202,
+        run=run,
     )
-    response.headers["Location"] = f"/v1/jobs/{job.id}"
-    return JobOut.of(job)
 
 
 @router.get(

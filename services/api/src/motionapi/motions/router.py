@@ -7,6 +7,7 @@ from typing import Annotated, Any
 
 from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile, status
 
+from motionapi import idempotency
 from motionapi.deps import (
     BlobsDep,
     QueueDep,
@@ -35,6 +36,7 @@ router = APIRouter(prefix="/v1/motions", tags=["motions"])
     summary="Upload a motion clip",
     responses={
         **example(201, "the stored motion and its summary", MOTION_EXAMPLE),
+        **example(200, "these exact bytes are already stored: the existing motion", MOTION_EXAMPLE),
         **problems(401, 413, 415, 422),
     },
 )
@@ -52,25 +54,42 @@ def upload_motion(
     name: Annotated[
         str | None, Form(max_length=255, description="the motion's name; the file's stem by default")
     ] = None,
+    idempotency_key: idempotency.KeyHeader = None,
 ) -> MotionOut:
     """Upload one BVH file (part `file`), or an ASF skeleton with its AMC motion (parts `asf` and
     `amc`). The clip is parsed and validated; a bad file gets a 422 naming the line and the
-    reason, and nothing is stored. `curl -H "Authorization: Bearer $KEY" -F file=@walk.bvh .../v1/motions`
+    reason, and nothing is stored. The same bytes uploaded again answer 200 with the motion
+    already stored. With `Idempotency-Key`, a retried request gets the first one's response.
+    `curl -H "Authorization: Bearer $KEY" -F file=@walk.bvh .../v1/motions`
     """
     require_multipart(request, what="the file", example="file=@clip.bvh")
-    motion = service.upload_motion(
+
+    def run() -> Any:
+        motion, created = service.upload_motion(
+            session=session,
+            quota_bytes=settings.tenant_quota_bytes or None,
+            blobs=blobs,
+            tenant=tenant,
+            bvh=optional_upload(file),
+            asf=optional_upload(asf),
+            amc=optional_upload(amc),
+            labels=labels,
+            name=name,
+        )
+        response.headers["Location"] = f"/v1/motions/{motion.id}"
+        if not created:
+            response.status_code = status.HTTP_200_OK
+        return MotionOut.of(motion)
+
+    return idempotency.once(
         session=session,
-        quota_bytes=settings.tenant_quota_bytes or None,
-        blobs=blobs,
         tenant=tenant,
-        bvh=optional_upload(file),
-        asf=optional_upload(asf),
-        amc=optional_upload(amc),
-        labels=labels,
-        name=name,
+        key=idempotency_key,
+        operation="POST /v1/motions",
+        response=response,
+        status=201,
+        run=run,
     )
-    response.headers["Location"] = f"/v1/motions/{motion.id}"
-    return MotionOut.of(motion)
 
 
 @router.post(
@@ -100,26 +119,39 @@ def batch_import(
             description="POSTed a signed JSON body when the job ends (public http(s))",
         ),
     ] = None,
+    idempotency_key: idempotency.KeyHeader = None,
 ) -> JobOut:
     """Upload a zip of BVH clips; a job imports them in the worker. Poll `GET /v1/jobs/{id}`
     (the `Location` header) for progress; the result lists each file's motion id or error.
     Member paths that could escape the archive (`../x`, `/etc/x`) reject the whole upload."""
     require_multipart(request, what="the file", example="file=@clip.bvh")
-    job = service.start_batch_import(
+
+    def run() -> Any:
+        job = service.start_batch_import(
+            session=session,
+            quota_bytes=settings.tenant_quota_bytes or None,
+            blobs=blobs,
+            queue=queue,
+            tenant=tenant,
+            archive=upload_of(archive),
+            labels=labels,
+            callback_url=callback_url,
+            callback_allow=settings.callback_allow_list(),
+            max_files=settings.max_batch_files,
+            max_uncompressed_bytes=settings.max_batch_uncompressed_bytes,
+        )
+        response.headers["Location"] = f"/v1/jobs/{job.id}"
+        return JobOut.of(job)
+
+    return idempotency.once(
         session=session,
-        quota_bytes=settings.tenant_quota_bytes or None,
-        blobs=blobs,
-        queue=queue,
         tenant=tenant,
-        archive=upload_of(archive),
-        labels=labels,
-        callback_url=callback_url,
-        callback_allow=settings.callback_allow_list(),
-        max_files=settings.max_batch_files,
-        max_uncompressed_bytes=settings.max_batch_uncompressed_bytes,
+        key=idempotency_key,
+        operation="POST /v1/motions:batch",
+        response=response,
+        status=202,
+        run=run,
     )
-    response.headers["Location"] = f"/v1/jobs/{job.id}"
-    return JobOut.of(job)
 
 
 @router.get(

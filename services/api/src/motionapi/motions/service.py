@@ -53,8 +53,10 @@ def upload_motion(
     labels: Sequence[str] = (),
     name: str | None = None,
     quota_bytes: int | None = None,
-) -> Motion:
-    """Validate one clip (a BVH, or an ASF with its AMC) and store it. Nothing is stored if invalid."""
+) -> tuple[Motion, bool]:
+    """Validate one clip (a BVH, or an ASF with its AMC) and store it; returns the motion and
+    whether it is new. Nothing is stored if it is invalid, nor if the tenant already has a motion
+    of exactly these bytes (that one is returned: a re-upload is reported, not duplicated)."""
     labels = _clean_labels(labels)
     if bvh is not None and asf is None and amc is None:
         check_content_type(bvh, clips.BVH_TYPES, "a BVH file")
@@ -68,9 +70,13 @@ def upload_motion(
             "send either a 'file' part (BVH) or both 'asf' and 'amc' parts",
             [FileProblem(file="(form)", reason="expected 'file', or 'asf' and 'amc'")],
         )
-    return ingest.store_clip(
+    existing = ingest.find_duplicate(session, tenant.id, clip)
+    if existing is not None:
+        return existing, False
+    motion = ingest.store_clip(
         session, blobs, tenant_id=tenant.id, clip=clip, labels=labels, quota_bytes=quota_bytes
     )
+    return motion, True
 
 
 def get_motion(*, session: Session, tenant: Tenant, motion_id: uuid.UUID) -> Motion:

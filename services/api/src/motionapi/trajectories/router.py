@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import uuid
-from typing import Annotated
+from typing import Annotated, Any
 
 from fastapi import APIRouter, File, Form, Request, Response, UploadFile, status
 
+from motionapi import idempotency
 from motionapi.deps import (
     BlobsDep,
     SessionDep,
@@ -50,22 +51,35 @@ def upload_trajectories(
         UploadFile | None, File(description="for a .vsp: the 3x3 spline-to-world matrix, for metres")
     ] = None,
     name: Annotated[str | None, Form(max_length=255, description="a name; the file name by default")] = None,
+    idempotency_key: idempotency.KeyHeader = None,
 ) -> TrajectorySetOut:
     """Paths for people who already have them. The file is parsed at once; a bad one gets a 422
     naming its line, and nothing is stored."""
     require_multipart(request, what="the file", example="file=@obsmat.txt")
-    row = service.upload_trajectories(
+
+    def run() -> Any:
+        row = service.upload_trajectories(
+            session=session,
+            quota_bytes=settings.tenant_quota_bytes or None,
+            blobs=blobs,
+            tenant=tenant,
+            upload=upload_of(file),
+            fmt=format,
+            vsp_to_world=optional_upload(vsp_to_world),
+            name=name,
+        )
+        response.headers["Location"] = f"/v1/trajectories/{row.id}"
+        return TrajectorySetOut.of(row)
+
+    return idempotency.once(
         session=session,
-        quota_bytes=settings.tenant_quota_bytes or None,
-        blobs=blobs,
         tenant=tenant,
-        upload=upload_of(file),
-        fmt=format,
-        vsp_to_world=optional_upload(vsp_to_world),
-        name=name,
+        key=idempotency_key,
+        operation="POST /v1/trajectories",
+        response=response,
+        status=201,
+        run=run,
     )
-    response.headers["Location"] = f"/v1/trajectories/{row.id}"
-    return TrajectorySetOut.of(row)
 
 
 @router.get(

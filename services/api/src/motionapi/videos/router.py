@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import uuid
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile, status
 
+from motionapi import idempotency
 from motionapi.deps import (
     BlobsDep,
     QueueDep,
@@ -67,35 +68,48 @@ def upload_video(
             description="POSTed a signed JSON body when the job ends (public http(s))",
         ),
     ] = None,
+    idempotency_key: idempotency.KeyHeader = None,
 ) -> VideoOut:
     """Upload a video (part `file`); it is probed at once (a file that is not a video, or over
     the size, resolution or duration limits, is refused and nothing is stored) and a tracking
     job follows every pedestrian in the worker, with progress by frame. With a `homography`
     the tracks get ground positions in metres. Poll `GET /v1/videos/{id}` (the `Location`)."""
     require_multipart(request, what="the video", example="file=@crowd.mp4")
-    video, job = service.start_tracking(
+
+    def run() -> Any:
+        video, job = service.start_tracking(
+            session=session,
+            quota_bytes=settings.tenant_quota_bytes or None,
+            blobs=blobs,
+            queue=queue,
+            tenant=tenant,
+            video=upload_of(file),
+            homography=optional_upload(homography),
+            options=service.TrackingOptions(
+                detector=detector,
+                fps=fps,
+                stride=stride,
+                homography_order=homography_order,
+                image_scale=image_scale,
+            ),
+            limits=service.VideoLimits(
+                max_seconds=settings.max_video_seconds, max_pixels=settings.max_video_pixels
+            ),
+            callback_url=callback_url,
+            callback_allow=settings.callback_allow_list(),
+        )
+        response.headers["Location"] = f"/v1/videos/{video.id}"
+        return VideoOut.of(video, job)
+
+    return idempotency.once(
         session=session,
-        quota_bytes=settings.tenant_quota_bytes or None,
-        blobs=blobs,
-        queue=queue,
         tenant=tenant,
-        video=upload_of(file),
-        homography=optional_upload(homography),
-        options=service.TrackingOptions(
-            detector=detector,
-            fps=fps,
-            stride=stride,
-            homography_order=homography_order,
-            image_scale=image_scale,
-        ),
-        limits=service.VideoLimits(
-            max_seconds=settings.max_video_seconds, max_pixels=settings.max_video_pixels
-        ),
-        callback_url=callback_url,
-        callback_allow=settings.callback_allow_list(),
+        key=idempotency_key,
+        operation="POST /v1/videos",
+        response=response,
+        status=202,
+        run=run,
     )
-    response.headers["Location"] = f"/v1/videos/{video.id}"
-    return VideoOut.of(video, job)
 
 
 @router.get(

@@ -45,6 +45,7 @@ class ImportLimits:
     member_memory_bytes: int = 1024 * MIB
     member_timeout_s: float = 120.0
     poll_interval_s: float = 0.25
+    quota_bytes: int | None = None
 
 
 def clip_motion_id(job_id: uuid.UUID, member: str) -> uuid.UUID:
@@ -69,15 +70,17 @@ def run(context: JobContext, limits: ImportLimits | None = None) -> dict[str, An
             else:
                 files.append(_import_one(context, archive, member, motion_id, params, limits))
             context.progress((index + 1) / total, f"importing {index + 1}/{total}")
-    imported = [f for f in files if "motion_id" in f]
+    stored = [f for f in files if "motion_id" in f]
+    duplicates = [f for f in stored if f.get("duplicate")]
     result = {
         "archive": params.archive_name,
-        "imported": len(imported),
-        "failed": total - len(imported),
-        "motion_ids": [f["motion_id"] for f in imported],
+        "imported": len(stored) - len(duplicates),
+        "duplicates": len(duplicates),
+        "failed": total - len(stored),
+        "motion_ids": [f["motion_id"] for f in stored if not f.get("duplicate")],
         "files": files,
     }
-    if not imported:
+    if not stored:
         raise JobFailed(
             "no-valid-clips", f"{params.archive_name}: none of the {total} clips could be read", result
         )
@@ -140,12 +143,17 @@ def _import_one(
         return _problem(member, exc.reason, field=exc.kind)
     if isinstance(clip, FileProblem):
         return {"file": member, "error": clip.to_dict()}
+    parsed = ingest.ParsedClip(**{**clip, "bvh": data})
+    existing = ingest.find_duplicate(context.session, context.job.tenant_id, parsed)
+    if existing is not None:  # these exact bytes are stored already: reported, not duplicated
+        return {"file": member, "motion_id": str(existing.id), "frames": existing.n_frames, "duplicate": True}
     try:
         motion = ingest.store_clip(
             context.session,
             context.blobs,
             tenant_id=context.job.tenant_id,
-            clip=ingest.ParsedClip(**{**clip, "bvh": data}),
+            clip=parsed,
+            quota_bytes=limits.quota_bytes,
             labels=params.labels,
             motion_id=motion_id,
             source_job_id=context.job.id,

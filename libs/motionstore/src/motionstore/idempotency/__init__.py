@@ -1,0 +1,1 @@
+"""Idempotency keys of creating requests: the table and the repository that records and replays them."""
