@@ -1,4 +1,7 @@
 # The whole stack: docker compose up  (workers scale: docker compose up --scale worker=4)
+# The first API key: MOTIONMODEL_BOOTSTRAP_API_KEY=$(openssl rand -hex 24) docker compose up
+# gives tenant "default" that key; or, with the stack up,
+#   docker compose run --rm migrate python -m motionapi.admin create-key acme   (prints it once)
 # Integration suite against it: docker compose --profile integration run --rm integration
 # Settings are MOTIONMODEL_* environment variables (services/api/src/motionapi/settings.py,
 # services/worker/src/motionworker/settings.py); blobs live in Postgres so workers on other
@@ -14,6 +17,7 @@ x-motionmodel-env: &motionmodel-env
 services:
   postgres:
     image: postgres:16
+    restart: unless-stopped
     environment:
       POSTGRES_USER: motionmodel
       POSTGRES_PASSWORD: motionmodel
@@ -28,6 +32,7 @@ services:
 
   redis:
     image: redis:7
+    restart: unless-stopped
     command: ["redis-server", "--appendonly", "yes"]
     volumes:
       - redisdata:/data
@@ -60,6 +65,8 @@ services:
       MOTIONMODEL_PORT: "8000"
       MOTIONMODEL_BOOTSTRAP_API_KEY: ${MOTIONMODEL_BOOTSTRAP_API_KEY:-}
       MOTIONMODEL_MAX_UPLOAD_BYTES: "33554432"
+      MOTIONMODEL_API_WORKERS: "2"
+    restart: unless-stopped
     ports:
       - "8000:8000"
     depends_on:
@@ -91,6 +98,7 @@ services:
       timeout: 15s
       retries: 5
     stop_grace_period: 60s
+    restart: unless-stopped
 
   integration:
     profiles: ["integration"]

@@ -14,6 +14,9 @@ class ApiSettings(StoreSettings):
 
     host: str = Field(default="127.0.0.1", description="interface to listen on")
     port: int = Field(default=8000, ge=1, le=65535, description="TCP port (MOTIONMODEL_PORT)")
+    api_workers: int = Field(
+        default=1, ge=1, le=64, description="uvicorn worker processes (each with its own pool and cache)"
+    )
     max_upload_bytes: int = Field(default=32 * MIB, gt=0, description="largest single-clip upload")
     max_batch_bytes: int = Field(default=512 * MIB, gt=0, description="largest zip upload")
     max_batch_files: int = Field(default=5000, gt=0, description="most entries in one zip")
