@@ -6,18 +6,19 @@ import logging
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 
-from fastapi import FastAPI
+from fastapi import Depends, FastAPI
 
-from motionapi import docs, problems, viewer
+from motionapi import docs, openapi, problems, viewer
+from motionapi.deps import reject_unknown_query
 from motionapi.limits import BodyLimitMiddleware
 from motionapi.metrics import Metrics, MetricsMiddleware
-from motionapi.routers import ROUTERS, TAGS
+from motionapi.routes import ROUTERS, TAGS
 from motionapi.runtime import Runtime
-from motionapi.services import tenants
 from motionapi.settings import ApiSettings
+from motionapi.tenants import service as tenants
 from motionmodel.core import kernels
-from motionstore.repositories import count_jobs_by_state
-from motionstore.tasks import TaskQueue
+from motionstore.base import TaskQueue
+from motionstore.jobs.repository import count_jobs_by_state
 
 log = logging.getLogger(__name__)
 
@@ -81,6 +82,7 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
         docs_url=None,
         redoc_url=None,
         lifespan=lifespan,
+        dependencies=[Depends(reject_unknown_query)],
     )
     app.state.runtime = runtime
 
@@ -92,6 +94,7 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
     problems.install(app)
     for router in ROUTERS:
         app.include_router(router)
+    openapi.install(app)
     docs.install(app)
     viewer.install(app)
     app.add_middleware(BodyLimitMiddleware, limit_for=_limits(settings))

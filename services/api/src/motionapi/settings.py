@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 from pydantic import Field, SecretStr, ValidationError
 
 from motionstore.config import StoreSettings, describe_validation_error
@@ -16,6 +14,9 @@ class ApiSettings(StoreSettings):
 
     host: str = Field(default="127.0.0.1", description="interface to listen on")
     port: int = Field(default=8000, ge=1, le=65535, description="TCP port (MOTIONMODEL_PORT)")
+    api_workers: int = Field(
+        default=1, ge=1, le=64, description="uvicorn worker processes (each with its own pool and cache)"
+    )
     max_upload_bytes: int = Field(default=32 * MIB, gt=0, description="largest single-clip upload")
     max_batch_bytes: int = Field(default=512 * MIB, gt=0, description="largest zip upload")
     max_batch_files: int = Field(default=5000, gt=0, description="most entries in one zip")
@@ -30,6 +31,9 @@ class ApiSettings(StoreSettings):
         default=None, description="when set, tenant 'default' is created with this key at start"
     )
     auto_migrate: bool = Field(default=False, description="run Alembic upgrade head at start (embedded mode)")
+    model_cache_size: int = Field(
+        default=16, ge=1, le=4096, description="trained models each API process keeps loaded for synthesis"
+    )
     log_level: str = Field(default="info", pattern="^(critical|error|warning|info|debug)$")
 
 
@@ -43,8 +47,3 @@ def load_settings() -> ApiSettings:
         return ApiSettings()
     except ValidationError as exc:
         raise SettingsError(describe_validation_error(exc)) from None
-
-
-@lru_cache(maxsize=1)
-def get_settings() -> ApiSettings:
-    return load_settings()

@@ -1,0 +1,153 @@
+"""Deformable motion models: train (a job), list, read the report, synthesise (synchronously,
+from the runtime's model cache), list units."""
+
+from __future__ import annotations
+
+import math
+import uuid
+from typing import Any
+
+import numpy as np
+from sqlalchemy.orm import Session
+
+from motionapi.jobs.service import checked_callback, enqueue
+from motionapi.motion_models.cache import ModelCache
+from motionapi.motion_models.schemas import SynthesizeRequest, TrainRequest
+from motionapi.uploads import bad_file
+from motionmodel.core.motion import Motion as MotionClip
+from motionmodel.errors import MotionModelError
+from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.generate import generate
+from motionmodel.model.storage import model_from_bytes
+from motionstore import jobs
+from motionstore.base import Page, TaskQueue
+from motionstore.callbacks import AllowList
+from motionstore.errors import FileProblem, InvalidInput
+from motionstore.jobs.tables import Job
+from motionstore.motion_models.repository import MotionModelRepository
+from motionstore.motion_models.tables import MotionModelRow
+from motionstore.motion_models.tasks import TRAIN_MODEL, TrainModelParams
+from motionstore.motions.repository import MotionRepository
+from motionstore.tenants.tables import Tenant
+
+
+def start_training(
+    *,
+    session: Session,
+    queue: TaskQueue,
+    tenant: Tenant,
+    request: TrainRequest,
+    callback_allow: AllowList | None = None,
+) -> Job:
+    """Commit a queued training job and send its task (503, and the job failed, if the broker is down)."""
+    callback_url = checked_callback(request.callback_url, allow=callback_allow)
+    motions = MotionRepository(session, tenant.id)
+    missing = [str(m) for m in request.motion_ids if not motions.exists(m)]
+    if missing:
+        raise InvalidInput(
+            f"{len(missing)} of the motions do not exist",
+            [FileProblem(file=m, reason="no such motion") for m in missing],
+        )
+    if request.label is not None and motions.list(offset=0, limit=1, label=request.label).total == 0:
+        raise InvalidInput(
+            f"no motions have the label {request.label!r}",
+            [FileProblem(file="label", reason="matches no motion")],
+        )
+    params = TrainModelParams(
+        motion_ids=request.motion_ids,
+        label=request.label,
+        action=request.action,
+        variance=request.variance,
+        name=request.name,
+        leave_one_take_out=request.leave_one_take_out,
+    )
+    job = jobs.create_job(
+        session,
+        job_id=uuid.uuid4(),
+        tenant_id=tenant.id,
+        kind=TRAIN_MODEL.kind,
+        params=params.model_dump(mode="json"),
+        callback_url=callback_url,
+    )
+    enqueue(session=session, queue=queue, task=TRAIN_MODEL, job=job)
+    return job
+
+
+def list_models(
+    *, session: Session, tenant: Tenant, offset: int, limit: int, action: str | None = None
+) -> Page:
+    return MotionModelRepository(session, tenant.id).list(offset=offset, limit=limit, action=action)
+
+
+def get_model(*, session: Session, tenant: Tenant, model_id: uuid.UUID) -> MotionModelRow:
+    return MotionModelRepository(session, tenant.id).get(model_id)
+
+
+def loaded_model(
+    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID
+) -> DeformableModel:
+    """The model, from the cache or (once per process) from its stored arrays."""
+    repo = MotionModelRepository(session, tenant.id)
+    if not repo.exists(model_id):
+        repo.get(model_id)  # raises NotFound with the usual message
+    model = cache.get(
+        model_id, lambda: model_from_bytes(repo.get(model_id, with_data=True).data, source=str(model_id))
+    )
+    # End the read transaction: the connection goes back to the pool before synthesis runs.
+    session.commit()
+    return model
+
+
+def synthesize_motions(
+    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID, request: SynthesizeRequest
+) -> tuple[list[MotionClip], dict[str, Any]]:
+    """Every synthesised character (one per character of the model) and facts about them."""
+    model = loaded_model(session=session, cache=cache, tenant=tenant, model_id=model_id)
+    try:
+        result = generate(
+            model,
+            knobs=request.knobs or None,
+            alpha=request.alpha,
+            beta=request.beta,
+            rng=np.random.default_rng(request.seed) if request.seed is not None else None,
+            cycles=request.cycles,
+            steps=request.steps,
+            lead=request.lead,
+            to=request.to,
+            end_heading_deg=request.heading,
+            duration=request.duration,
+            start=request.start,
+            start_heading_deg=request.start_heading,
+        )
+    except MotionModelError as exc:
+        raise bad_file("body", exc) from None
+    motion = result.motions[0]
+    facts: dict[str, Any] = {
+        "frames": motion.n_frames,
+        "fps": motion.fps,
+        "pieces": len(result.pieces),
+        "characters": len(result.motions),
+        "mahalanobis": result.meta.get("mahalanobis"),
+    }
+    errors = result.meta.get("constraint_errors")
+    if isinstance(errors, dict):
+        facts["constraint_errors"] = {k: float(v) for k, v in errors.items() if math.isfinite(v)}
+    return list(result.motions), facts
+
+
+def list_units(*, session: Session, tenant: Tenant) -> list[dict[str, Any]]:
+    """The units the tenant's models were trained on, newest model first."""
+    page = MotionModelRepository(session, tenant.id).list(offset=0, limit=500)
+    out = []
+    for row in page.items:
+        report = row.report
+        out.append(
+            {
+                "action": row.action,
+                "label_sequence": list(report.get("label_sequence", [])),
+                "instances": row.n_units,
+                "takes": int(report.get("takes", 0)),
+                "model_id": row.id,
+            }
+        )
+    return out

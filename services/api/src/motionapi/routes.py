@@ -1,0 +1,31 @@
+"""One router per resource; ``ROUTERS`` is what the app mounts (add yours here)."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter
+
+from motionapi.health.router import router as health
+from motionapi.jobs.router import router as jobs
+from motionapi.motion_models.router import router as motion_models
+from motionapi.motions.router import router as motions
+from motionapi.trajectories.router import router as trajectories
+from motionapi.videos.router import router as videos
+
+ROUTERS: tuple[APIRouter, ...] = (health, motions, jobs, motion_models, videos, trajectories)
+
+TAGS = [
+    {
+        "name": "motions",
+        "description": "Motion clips: upload BVH or ASF/AMC, list, download, label, batch-import.",
+    },
+    {"name": "jobs", "description": "Background work: state, progress, result or error; cancel."},
+    {
+        "name": "models",
+        "description": "Deformable motion models: train (a job), list, report, synthesise BVH; units.",
+    },
+    {
+        "name": "videos",
+        "description": "Crowd videos: upload (a tracking job), tracks as JSON or MOT, preview; upload paths.",
+    },
+    {"name": "operations", "description": "Liveness, readiness and Prometheus metrics."},
+]
