@@ -69,12 +69,14 @@ def test_training_job_stores_a_model_with_its_report(trained: tuple[Api, str, li
 
 def test_synthesize_returns_bvh_from_the_cache(trained: tuple[Api, str, list[str]], tmp_path: Path) -> None:
     api, model_id, _ = trained
-    body = {"knobs": {"speed": 1.0}, "cycles": 3}
+    body = {"knobs": {"speed": 1.1}, "cycles": 3}
     r = api.client.post(f"/v1/models/{model_id}/synthesize", headers=api.auth(), json=body)
     assert r.status_code == 200, r.text
     assert r.headers["content-type"].startswith("application/x-bvh")
     facts = json.loads(r.headers["X-MotionModel-Synthesis"])
-    assert facts["pieces"] == 3 and facts["characters"] == 1
+    # Three cycles and the stance after the last landing.
+    assert facts["pieces"] == 4 and facts["characters"] == 1
+    assert facts["quality"]["natural"] is True and facts["quality"]["problems"] == []
     motion = read_bvh(r.content)
     assert motion.n_frames == facts["frames"] and motion.skeleton.unit == "cm"
     cache = api.runtime.models
@@ -101,6 +103,27 @@ def test_bad_synthesis_requests_are_422_naming_what_is_allowed(trained: tuple[Ap
     assert r.status_code == 422
     r = api.client.post(f"/v1/models/{uuid.uuid4()}/synthesize", headers=api.auth(), json={})
     assert r.status_code == 404
+
+
+def test_every_synthesis_carries_its_quality_report(trained: tuple[Api, str, list[str]]) -> None:
+    api, model_id, _ = trained
+    url = f"/v1/models/{model_id}/synthesize"
+    r = api.client.post(url + "?format=json", headers=api.auth(), json={"cycles": 2})
+    assert r.status_code == 200 and r.headers["content-type"].startswith("application/json")
+    quality = r.json()["quality"]
+    assert quality["natural"] and 0 < quality["pelvis_accel_ratio"] <= 1.2
+    r = api.client.post(url, headers={**api.auth(), "Accept": "application/json"}, json={"cycles": 2})
+    assert r.json()["quality"] == quality
+    # Far outside the prior the walk lurches: refused with the report, unless asked anyway.
+    wild = {"alpha": [9.0, -9.0, 9.0], "beta": [6.0, -6.0], "cycles": 2}
+    r = api.client.post(url, headers=api.auth(), json=wild)
+    assert r.status_code == 422, r.text
+    problem = r.json()
+    assert problem["type"] == "/problems/unnatural-motion" and not problem["quality"]["natural"]
+    assert problem["quality"]["problems"] and "allow_unnatural" in problem["detail"]
+    r = api.client.post(url, headers=api.auth(), json={**wild, "allow_unnatural": True})
+    assert r.status_code == 200
+    assert json.loads(r.headers["X-MotionModel-Synthesis"])["quality"]["natural"] is False
 
 
 def test_units_and_keyframes(trained: tuple[Api, str, list[str]]) -> None:

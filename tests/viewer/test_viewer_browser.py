@@ -24,15 +24,14 @@ import uvicorn
 from fastapi import Body, Response
 
 from motionapi.app import create_app
-from motionapi.services import tenants
 from motionapi.settings import ApiSettings
+from motionapi.tenants import service as tenants
 from motionapi.viewer import HEADERS
 from motionmodel.core.motion import Scene
 from motionmodel.core.ops import slice_frames
 from motionmodel.io.bvh import read_bvh
 from motionmodel.io.gltf import glb_bytes
-from motionstore.db import Base
-from motionstore.tasks import JobMessage, TaskSpec
+from motionstore.base import Base, JobMessage, TaskSpec
 from tests.viewer.browser import chromium_page
 
 pytestmark = pytest.mark.integration  # a real server over HTTP and a real browser

@@ -88,3 +88,14 @@ class InvalidInput(DomainError):
     def __init__(self, detail: str, problems: list[FileProblem] | None = None) -> None:
         super().__init__(detail)
         self.problems = list(problems or [])
+
+
+class UnnaturalOutput(InvalidInput):
+    """A synthesis request whose output would fail its quality report: a 422 carrying the
+    report (``quality``), which the client may override with ``allow_unnatural``."""
+
+    code = "unnatural-motion"
+
+    def __init__(self, detail: str, quality: dict[str, Any]) -> None:
+        super().__init__(detail)
+        self.extra = {"quality": quality}

@@ -95,7 +95,10 @@ def require_multipart(request: Request, *, what: str, example: str) -> None:
 
 def reject_unknown_query(request: Request) -> None:
     """422 for a query parameter the operation does not take (a typo such as ``?lable=walk``
-    would otherwise be ignored silently and list everything)."""
+    would otherwise be ignored silently and list everything). Only the API's own operations
+    under ``/v1``: the browser viewer's page reads its query in the browser."""
+    if not request.url.path.startswith("/v1/"):
+        return
     route = request.scope.get("route")
     dependant = getattr(route, "dependant", None)
     if dependant is None:

@@ -7,6 +7,7 @@ import uuid
 from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, Header, Query, Response, status
+from fastapi.responses import JSONResponse
 
 from motionapi import idempotency
 from motionapi.deps import ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
@@ -33,6 +34,39 @@ router = APIRouter(prefix="/v1", tags=["models"])
 
 BVH_SAMPLE = "HIERARCHY\nROOT joint_Root\n{\n..."
 SYNTH_FORMATS = ("bvh", "glb", "gif", "png", "zip")
+SYNTHESIS_FACTS_EXAMPLE: dict[str, Any] = {
+    "frames": 137,
+    "fps": 30.0,
+    "pieces": 5,
+    "characters": 1,
+    "mahalanobis": 0.46,
+    "constraint_errors": {"end_position_m": 1e-05},
+    "quality": {
+        "natural": True,
+        "problems": [],
+        "speed_mps": 0.99,
+        "pelvis_accel_p99": 4.4,
+        "joint_accel_p99": 20.1,
+        "pelvis_accel_ratio": 0.5,
+        "joint_accel_ratio": 0.73,
+        "pelvis_accel_ratio_to_median": 0.56,
+        "joint_accel_ratio_to_median": 0.76,
+        "skating": 0.0,
+        "skating_limit": 0.019,
+        "foot_plant_residual_m": 0.058,
+        "mahalanobis": 0.46,
+        "mahalanobis_limit": 7.0,
+        "constraint_errors": {"end_position_m": 1e-05},
+    },
+}
+
+
+def _wants_json(accept: str | None) -> bool:
+    """``Accept`` names JSON before any motion format (a plain ``*/*`` does not)."""
+    if not accept:
+        return False
+    first = accept.split(",")[0].split(";")[0].strip().lower()
+    return first == "application/json"
 
 
 @router.post(
@@ -123,9 +157,11 @@ def get_model(model_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Mo
     summary="Synthesise a motion as BVH, GLB, GIF, PNG or a zip of BVH",
     responses={
         200: {
-            "description": "the motion in the negotiated format (BVH unless asked otherwise)",
+            "description": "the motion in the negotiated format (BVH unless asked otherwise), or "
+            "with `?format=json` its facts and quality report alone",
             "content": {
                 "application/x-bvh": {"example": BVH_SAMPLE},
+                "application/json": {"example": SYNTHESIS_FACTS_EXAMPLE},
                 **{
                     FORMATS[f].media_type: {"schema": {"type": "string", "format": "binary"}}
                     for f in SYNTH_FORMATS[1:]
@@ -143,7 +179,11 @@ def synthesize(
     tenant: TenantDep,
     requested: Annotated[
         str | None,
-        Query(alias="format", description="bvh (default), glb, gif, png, or zip (one BVH per character)"),
+        Query(
+            alias="format",
+            description="bvh (default), glb, gif, png, zip (one BVH per character), or json (the "
+            "facts and quality report alone)",
+        ),
     ] = None,
     accept: Annotated[
         str | None, Header(description="model/gltf-binary, application/x-bvh, image/gif, ...")
@@ -153,14 +193,22 @@ def synthesize(
     `cycles` or `steps`, and constraints (`to` [x, z] metres, end `heading` degrees,
     `duration` seconds). The root starts above `start` facing `start_heading` (default the
     origin, +Z). Unknown knobs and values outside a knob's range are a 422 naming what is
-    allowed. The header `X-MotionModel-Synthesis` carries frames, pieces, the Mahalanobis
-    distance and constraint errors as JSON. The format is `?format=` or else the best match
-    of `Accept`: BVH (character 1), GLB (every character, skinned and animated), a GIF or PNG
-    preview, or a zip of one BVH per character; anything else is a 406."""
-    fmt = negotiate(requested, accept, SYNTH_FORMATS, "bvh")
+    allowed; so is a target the model's steps cannot reach ("4 steps reach at most 4.1 m").
+    Every output is judged against the model's training takes (acceleration p99 of the pelvis
+    and of all joints, foot skating, plant drift, Mahalanobis, constraint residuals): one that
+    fails is a 422 `/problems/unnatural-motion` carrying the report, unless `allow_unnatural`.
+    The header `X-MotionModel-Synthesis` carries frames, pieces, the Mahalanobis distance,
+    constraint errors and the quality report as JSON; `?format=json` (or `Accept:
+    application/json`) answers that JSON alone. Otherwise the format is `?format=` or the best
+    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), a GIF or
+    PNG preview, or a zip of one BVH per character; anything else is a 406."""
+    as_json = requested == "json" or (requested is None and _wants_json(accept))
+    fmt = None if as_json else negotiate(requested, accept, SYNTH_FORMATS, "bvh")
     motions, facts = service.synthesize_motions(
         session=session, cache=models, tenant=tenant, model_id=model_id, request=body
     )
+    if fmt is None:
+        return JSONResponse(facts)
     return Response(
         content=encode_motion(motions, fmt.name),
         media_type=fmt.media_type,

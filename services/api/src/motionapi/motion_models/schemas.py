@@ -123,6 +123,11 @@ class SynthesizeRequest(BaseModel):
     duration: float | None = Field(None, gt=0.0, le=600.0, description="seconds")
     start: tuple[Metres, Metres] = (0.0, 0.0)
     start_heading: Degrees = 0.0
+    allow_unnatural: bool = Field(
+        False,
+        description="return the motion even when its quality report fails (by default a 422 "
+        "/problems/unnatural-motion carrying the report)",
+    )
 
     model_config = ConfigDict(
         json_schema_extra={

@@ -14,15 +14,16 @@ from motionapi.jobs.service import checked_callback, enqueue
 from motionapi.motion_models.cache import ModelCache
 from motionapi.motion_models.schemas import SynthesizeRequest, TrainRequest
 from motionapi.uploads import bad_file
+from motionmodel.analysis.quality import QualityReport
 from motionmodel.core.motion import Motion as MotionClip
-from motionmodel.errors import MotionModelError
+from motionmodel.errors import MotionModelError, UnnaturalMotionError
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.generate import generate
 from motionmodel.model.storage import model_from_bytes
 from motionstore import jobs
 from motionstore.base import Page, TaskQueue
 from motionstore.callbacks import AllowList
-from motionstore.errors import FileProblem, InvalidInput
+from motionstore.errors import FileProblem, InvalidInput, UnnaturalOutput
 from motionstore.jobs.tables import Job
 from motionstore.motion_models.repository import MotionModelRepository
 from motionstore.motion_models.tables import MotionModelRow
@@ -118,7 +119,11 @@ def synthesize_motions(
             duration=request.duration,
             start=request.start,
             start_heading_deg=request.start_heading,
+            allow_unnatural=request.allow_unnatural,
         )
+    except UnnaturalMotionError as exc:
+        report = exc.report if isinstance(exc.report, QualityReport) else None
+        raise UnnaturalOutput(str(exc), report.to_dict() if report is not None else {}) from None
     except MotionModelError as exc:
         raise bad_file("body", exc) from None
     motion = result.motions[0]
@@ -132,6 +137,8 @@ def synthesize_motions(
     errors = result.meta.get("constraint_errors")
     if isinstance(errors, dict):
         facts["constraint_errors"] = {k: float(v) for k, v in errors.items() if math.isfinite(v)}
+    if result.quality is not None:
+        facts["quality"] = result.quality.to_dict()
     return list(result.motions), facts
 
 

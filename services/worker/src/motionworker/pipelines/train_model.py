@@ -15,7 +15,7 @@ from motionmodel.io.bvh import read_bvh
 from motionmodel.model.deformable import FORMAT_VERSION
 from motionmodel.model.report import training_report
 from motionmodel.model.storage import model_to_bytes
-from motionmodel.model.training import check_clips, collect_units, train_units
+from motionmodel.model.training import check_clips, select_gait_units, train_units
 from motionstore.errors import NotFound
 from motionstore.motion_models.repository import MotionModelRepository
 from motionstore.motion_models.tables import MotionModelRow
@@ -75,8 +75,13 @@ def run(context: JobContext) -> dict[str, Any]:
     try:
         check_clips(clips)
         context.progress(0.12, "units")
-        units = collect_units(clips, params.action)
-        model = train_units(units, action=params.action, variance=params.variance, progress=progress)
+        selection = select_gait_units(clips, params.action)
+        units = selection.units
+        model = train_units(
+            units, action=params.action, variance=params.variance, progress=progress, takes=clips
+        )
+        model.info["groups"] = selection.groups
+        model.info["left_out"] = selection.left_out
         model.info["clips"] = [c.name for c in clips]
         model.info["motion_ids"] = [str(r.id) for r in rows]
         context.progress(0.9, "report")
