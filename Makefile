@@ -9,7 +9,7 @@ VENV := .venv
 RUN := $(VENV)/bin
 export MOTIONMODEL_DATA_DIR ?= $(abspath ../shared/data)
 
-.PHONY: setup test lint format bench run figures clean
+.PHONY: setup test lint format bench bench-peers run figures clean
 
 $(UV):
 	$(PY) -m venv $(TOOLS)
@@ -33,6 +33,14 @@ format: setup
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(RUN)/python $$b || exit 1; done
+
+# The trackers and the HOTA reference scorer that benchmarks/bench_tracking.py runs beside ours,
+# in an environment of their own (boxmot pulls in torch; they pin opencv-python and pandas < 3).
+# Not part of setup or CI; bench_tracking.py runs without it and says which peers it skipped.
+PEERS_VENV := .venv-peers
+bench-peers:
+	$(PY) -m venv $(PEERS_VENV)
+	$(PEERS_VENV)/bin/pip install --quiet -r benchmarks/peers-requirements.txt
 
 figures: setup
 	$(RUN)/python scripts/figures.py --out benchmarks/results/figures

@@ -110,6 +110,11 @@ def _mot17(name: str) -> Sequence:
 
 
 _S3MF1 = CROWD / "video/PETS09-S3MF1"
+# Issue 12, declared before any parameter was touched: besides PETS09-S3MF1 (public detections
+# and ours) and MOT17-mini, two frame-rate stress cases are held out: PETS09-S2L1 with the
+# combined detector on every third frame (2.33 frames/s, people move three times as far per
+# frame) and TUD-Campus public detections on every second frame (12.5 frames/s). Nothing is
+# tuned on them; they show whether the frame-rate and speed adaptation generalises.
 # Held out: never looked at while choosing any parameter of the tracker (those were chosen on the
 # two sequences above). Scored with the defaults as they are; nothing is re-tuned per sequence.
 HELD_OUT = {
