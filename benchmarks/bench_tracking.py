@@ -1,25 +1,27 @@
-"""Pedestrian tracking: motionmodel beside the PyPI trackers motpy and norfair, on PETS09-S2L1 and TUD-Campus.
+"""Pedestrian tracking: motionmodel beside ByteTrack, SORT, OC-SORT and BoT-SORT, on the same detections.
 
-Scored with py-motmetrics at IoU 0.5 (MOTA, IDF1, ID switches, precision, recall). The IoU
-distance matrices are computed here, because motmetrics 1.4's own helper calls ``np.asfarray``,
-which numpy 2 removed. Every tracker in a row is fed the same detections: those of one
-motionmodel detector run (background subtraction, HOG, or background subtraction with HOG on
-ambiguous blobs), or, on TUD-Campus, the sequence's public detections (the tracker alone).
-The peers get the detections at or above a score threshold; each is shown at its best of
-{0.1, 0.3, 0.5}, so their numbers are not held down by a threshold chosen for ours.
+Peers (issue 12), each on its defaults with only its frame rate set, run by
+``benchmarks/tracking_peers.py`` inside ``.venv-peers`` (``make bench-peers``; boxmot pulls in torch
+and they pin an OpenCV that clashes with ours, so they are never installed beside the project):
+supervision ByteTrack; ``trackers`` SORT, ByteTrack, OC-SORT, BoT-SORT; boxmot ByteTrack and
+OcSort (motion only). Without ``.venv-peers`` the benchmark runs ours alone and says so.
 
-Speed is one core (OpenCV and BLAS pinned to one thread): frames per second per stage, and for
-the whole pipeline from decoding to finished paths (wall time over all stages).
+Every tracker of a row gets the same detections: those of one motionmodel detector run (background
+subtraction, or background subtraction with HOG on ambiguous blobs), or the sequence's public
+``det.txt``. A file whose scores lie in [0, 1] is given as it is; TUD-Campus' scores (0.1 to 133)
+are mapped to (0, 1) by ``s / (s + median)`` for every tracker alike.
 
-Ground plane: PETS09-S2L1 tracks mapped through the Tsai calibration (``View_001.xml``, at the
-mp4's 0.625 scale) and through a homography from four image-to-ground pairs taken from it; the
-median walking speed at the true 7 frames/s. The ETH/UCY homographies are loaded and checked.
+Scored with py-motmetrics at IoU 0.5 (MOTA, IDF1, ID switches, false positives, misses; the IoU
+matrices computed here, because motmetrics 1.4 calls ``np.asfarray``, which numpy 2 removed) and
+HOTA from ``motionmodel.tracking.metrics``, which is checked against trackeval 1.3's HOTA on every
+row when ``.venv-peers`` is there (the largest difference is printed). Tuned sequences (PETS09-S2L1,
+TUD-Campus: every parameter of ours was chosen on them) are reported apart from the held-out ones.
 
-Held out (``--held-out``, or ``--held-out-only`` for accuracy alone): PETS09-S3MF1 (public
-detections and ours) and the MOT17-mini sequences (FRCNN public detections, MOT17's class and
-distractor rules), scored the same way with the parameters untouched.
+Speed, one core (OpenCV and BLAS pinned to one thread): frames per second of each tracker's loop on
+the same detections, and of the whole pipeline from decoding to finished paths at 480x360 beside a
+floor measured in the same run, alternating (decode + MOG2 alone).
 
-    python benchmarks/bench_tracking.py [--quick] [--held-out | --held-out-only]
+    python benchmarks/bench_tracking.py [--quick] [--accuracy-only] [--no-ground]
 """
 
 from __future__ import annotations
@@ -32,14 +34,12 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import argparse  # noqa: E402
 import configparser  # noqa: E402
-import contextlib  # noqa: E402
-import io  # noqa: E402
 import json  # noqa: E402
 import platform  # noqa: E402
+import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
-from collections.abc import Callable  # noqa: E402
-from dataclasses import dataclass  # noqa: E402
+from dataclasses import dataclass, replace  # noqa: E402
 from pathlib import Path  # noqa: E402
 from typing import Any  # noqa: E402
 
@@ -57,16 +57,19 @@ from motionmodel.tracking.ground import (  # noqa: E402
     load_homography,
     read_tsai_calibration,
 )
+from motionmodel.tracking.metrics import hota  # noqa: E402
 from motionmodel.tracking.paths import path_kinematics  # noqa: E402
 from motionmodel.tracking.pipeline import map_tracks_to_ground, track_detections, track_video  # noqa: E402
-from motionmodel.tracking.tracker import TrackerConfig  # noqa: E402
 from motionmodel.tracking.video import VideoReader  # noqa: E402
 
 cv2.setNumThreads(1)
 
-DATA = Path(os.environ.get("MOTIONMODEL_DATA_DIR", Path(__file__).resolve().parents[2] / "shared" / "data"))
+ROOT = Path(__file__).resolve().parents[1]
+DATA = Path(os.environ.get("MOTIONMODEL_DATA_DIR", ROOT.parent / "shared" / "data"))
 CROWD = DATA / "crowd"
 RESULTS = Path(__file__).resolve().parent / "results"
+PEERS_PYTHON = ROOT / ".venv-peers" / "bin" / "python"
+PEERS_SCRIPT = Path(__file__).resolve().parent / "tracking_peers.py"
 
 
 @dataclass(frozen=True)
@@ -74,7 +77,8 @@ class Sequence:
     """One scored sequence: its frames (a video, or a folder of images), ground truth, frame rate.
 
     ``mot17`` marks MOT17's 9-column ground truth, scored as MOTChallenge does (see
-    :func:`mot17_ground_truth`).
+    :func:`mot17_ground_truth`). ``stride`` > 1 keeps every ``stride``-th frame only (frames,
+    detections and ground truth alike), at ``fps / stride``: a lower frame rate of the same scene.
     """
 
     video: Path | None
@@ -83,18 +87,13 @@ class Sequence:
     det: Path | None = None
     images: Path | None = None
     mot17: bool = False
+    detectors: tuple[str, ...] = ()
+    stride: int = 1
+    size: tuple[int, int] = (0, 0)
 
-
-PETS_S2L1_VIDEO = CROWD / "video/PETS09-S2L1/PETS09-S2L1_480x360.mp4"
-SEQUENCES = {
-    "PETS09-S2L1": Sequence(PETS_S2L1_VIDEO, CROWD / "video/PETS09-S2L1/gt/gt.txt", 7.0),
-    "TUD-Campus": Sequence(
-        CROWD / "video/TUD-Campus/TUD-Campus.mp4",
-        CROWD / "video/TUD-Campus/gt/gt.txt",
-        25.0,
-        CROWD / "video/TUD-Campus/det/det.txt",
-    ),
-}
+    @property
+    def rate(self) -> float:
+        return self.fps / self.stride
 
 
 def seqinfo_fps(seq_dir: Path) -> float:
@@ -106,8 +105,29 @@ def seqinfo_fps(seq_dir: Path) -> float:
 
 def _mot17(name: str) -> Sequence:
     d = CROWD / "video/MOT17-mini" / name
-    return Sequence(None, d / "gt/gt.txt", seqinfo_fps(d), d / "det/det.txt", images=d / "img1", mot17=True)
+    return Sequence(
+        None, d / "gt/gt.txt", seqinfo_fps(d), d / "det/det.txt", images=d / "img1", mot17=True, size=(1920, 1080)
+    )
 
+
+PETS_S2L1_VIDEO = CROWD / "video/PETS09-S2L1/PETS09-S2L1_480x360.mp4"
+_S2L1 = Sequence(
+    PETS_S2L1_VIDEO, CROWD / "video/PETS09-S2L1/gt/gt.txt", 7.0, detectors=("bgsub", "combined"), size=(480, 360)
+)
+_TUD = Sequence(
+    CROWD / "video/TUD-Campus/TUD-Campus.mp4",
+    CROWD / "video/TUD-Campus/gt/gt.txt",
+    25.0,
+    CROWD / "video/TUD-Campus/det/det.txt",
+    size=(640, 480),
+)
+# PETS09-S2L1 on every second frame (3.5 frames/s) is a tuned case too: the frame-rate adaptation
+# was chosen on it, with the two sequences at their own rates.
+TUNED = {
+    "PETS09-S2L1": _S2L1,
+    "TUD-Campus": _TUD,
+    "PETS09-S2L1 every 2nd frame": replace(_S2L1, detectors=("combined",), stride=2),
+}
 
 _S3MF1 = CROWD / "video/PETS09-S3MF1"
 # Issue 12, declared before any parameter was touched: besides PETS09-S3MF1 (public detections
@@ -115,25 +135,26 @@ _S3MF1 = CROWD / "video/PETS09-S3MF1"
 # combined detector on every third frame (2.33 frames/s, people move three times as far per
 # frame) and TUD-Campus public detections on every second frame (12.5 frames/s). Nothing is
 # tuned on them; they show whether the frame-rate and speed adaptation generalises.
-# Held out: never looked at while choosing any parameter of the tracker (those were chosen on the
-# two sequences above). Scored with the defaults as they are; nothing is re-tuned per sequence.
 HELD_OUT = {
     "PETS09-S3MF1": Sequence(
-        _S3MF1 / "PETS09-S3MF1.mp4", _S3MF1 / "gt/gt.txt", seqinfo_fps(_S3MF1), _S3MF1 / "det/det.txt"
+        _S3MF1 / "PETS09-S3MF1.mp4",
+        _S3MF1 / "gt/gt.txt",
+        seqinfo_fps(_S3MF1),
+        _S3MF1 / "det/det.txt",
+        detectors=("bgsub", "combined"),
+        size=(768, 576),
     ),
     **{n: _mot17(n) for n in ("MOT17-02-FRCNN", "MOT17-04-FRCNN", "MOT17-09-FRCNN")},
+    "PETS09-S2L1 every 3rd frame": replace(_S2L1, detectors=("combined",), stride=3),
+    "TUD-Campus every 2nd frame": replace(_TUD, stride=2),
 }
-RAW_SOURCE = "public det.txt, raw scores (diagnostic)"
-HELD_OUT_DETECTORS = {"PETS09-S3MF1": ["bgsub", "combined"]}
 # MOT17 classes whose boxes are neither scored nor counted as false positives when hit.
 MOT17_DISTRACTORS = (2, 7, 8, 12)  # person on vehicle, static person, distractor, reflection
-TARGETS = {
-    ("PETS09-S2L1", "combined"): {"mota": 0.65, "idf1": 0.60},
-    ("TUD-Campus", "public det.txt"): {"mota": 0.60, "idf1": 0.60},
-}
-PEER_THRESHOLDS = (0.1, 0.3, 0.5)
+PUBLIC = "public det.txt"
+OURS = "motionmodel"
+OURS_ONLINE = "motionmodel (online only)"
 _NO_PAIR = 1e6
-METRICS = ["mota", "idf1", "num_switches", "precision", "recall", "num_false_positives", "num_misses", "motp"]
+METRICS = ["mota", "idf1", "num_switches", "num_false_positives", "num_misses"]
 
 # (frame index 0-based, detections, appearance features or None)
 Steps = list[tuple[int, Detections, np.ndarray | None]]
@@ -146,8 +167,8 @@ Steps = list[tuple[int, Detections, np.ndarray | None]]
 class GroundTruth:
     """What a tracker is scored against.
 
-    ``scored`` holds the boxes that count. ``ignore`` (MOT17) holds the boxes of distractor
-    classes: a hypothesis matched to one of them is dropped before scoring.
+    ``scored`` holds the boxes that count. ``every`` and ``ignore_mask`` (MOT17) hold all rows and
+    which of them are distractors: a hypothesis matched to one of those is dropped before scoring.
     """
 
     scored: MOTTable
@@ -156,8 +177,15 @@ class GroundTruth:
     ignore_mask: np.ndarray | None = None
 
 
+def _subsample(table: MOTTable, stride: int) -> MOTTable:
+    """Rows of every ``stride``-th frame (1, 1 + stride, ...), renumbered 1, 2, ..."""
+    keep = (table.frames - 1) % stride == 0
+    t = table.select(keep)
+    return MOTTable((t.frames - 1) // stride + 1, t.ids, t.boxes, t.scores, t.extra)
+
+
 def load_ground_truth(seq: Sequence) -> GroundTruth:
-    gt = read_mot(seq.gt)
+    gt = _subsample(read_mot(seq.gt), seq.stride)
     n_frames = int(gt.frames.max())
     if not seq.mot17:
         return GroundTruth(gt, n_frames)
@@ -168,10 +196,9 @@ def mot17_ground_truth(gt: MOTTable, n_frames: int) -> GroundTruth:
     """MOT17's evaluation rule, as py-motmetrics' ``CLEAR_MOT_M`` and the MOTChallenge devkit apply it.
 
     Scored: rows with ``consider`` (column 7) = 1 and class (column 8) = 1, pedestrians, whatever
-    their visibility. Every other row is not scored, and a hypothesis that the per-frame Hungarian
-    match at IoU >= 0.5 against *all* rows pairs with a distractor (person on a vehicle, static
-    person, distractor, reflection) is removed first, so hitting those is neither a hit nor a
-    false positive. Hypotheses on occluders, vehicles or other non-person classes stay false positives.
+    their visibility. A hypothesis that the per-frame Hungarian match at IoU >= 0.5 against *all*
+    rows pairs with a distractor (person on a vehicle, static person, distractor, reflection) is
+    removed first. Hypotheses on occluders, vehicles or other classes stay false positives.
     """
     cls = gt.extra[:, 0].astype(np.int64)
     scored = gt.select((gt.scores >= 0.99) & (cls == 1))
@@ -197,7 +224,7 @@ def drop_distractor_hits(truth: GroundTruth, hyp: MOTTable) -> MOTTable:
 
 
 def score(truth: GroundTruth, hyp: MOTTable) -> dict[str, float]:
-    """CLEAR MOT and identity metrics at IoU 0.5, with the IoU matrices computed here."""
+    """py-motmetrics' CLEAR MOT and identity metrics at IoU 0.5, and our HOTA, on the same boxes."""
     import motmetrics as mmetrics
 
     gt = truth.scored
@@ -210,109 +237,36 @@ def score(truth: GroundTruth, hyp: MOTTable) -> dict[str, float]:
         dist[dist > 0.5] = np.nan
         acc.update(g.ids.tolist(), h.ids.tolist(), dist)
     summary = mmetrics.metrics.create().compute(acc, metrics=METRICS, name="seq")
-    return {k: float(summary[k].iloc[0]) for k in METRICS}
+    out = {k: float(summary[k].iloc[0]) for k in METRICS}
+    out["hota"] = hota(gt, hyp).hota
+    return out
 
 
-def mot_from_boxes(rows: list[tuple[int, int, np.ndarray]]) -> MOTTable:
-    """MOT table from (0-based frame, id, (left, top, width, height)) rows."""
-    if not rows:
-        z = np.zeros(0)
-        return MOTTable(z.astype(np.int64), z.astype(np.int64), np.zeros((0, 4)), z, np.zeros((0, 3)))
-    frames = np.array([r[0] + 1 for r in rows], dtype=np.int64)
-    ids = np.array([r[1] for r in rows], dtype=np.int64)
-    boxes = np.stack([r[2] for r in rows])
-    return MOTTable(frames, ids, boxes, np.ones(len(rows)), np.full((len(rows), 3), -1.0))
-
-
-# ---------------------------------------------------------------- peers
-
-
-def run_motpy(steps: Steps, fps: float, threshold: float) -> MOTTable:
-    from motpy import Detection as MotpyDetection
-    from motpy import MultiObjectTracker
-
-    tracker = MultiObjectTracker(
-        dt=1.0 / fps,
-        tracker_kwargs={"max_staleness": 12},
-        matching_fn_kwargs={"min_iou": 0.25},
-        active_tracks_kwargs={"min_steps_alive": 3, "max_staleness": 3},
+def mot_from_rows(rows: list[list[float]]) -> MOTTable:
+    """MOT table from [0-based frame, id, left, top, width, height] rows."""
+    a = np.asarray(rows, dtype=np.float64).reshape(-1, 6)
+    n = len(a)
+    return MOTTable(
+        a[:, 0].astype(np.int64) + 1, a[:, 1].astype(np.int64), a[:, 2:6], np.ones(n), np.full((n, 3), -1.0)
     )
-    ids: dict[str, int] = {}
-    rows = []
-    for f, dets, _ in steps:
-        keep = dets.scores >= threshold
-        b = dets.boxes[keep]
-        xyxy = np.concatenate([b[:, :2], b[:, :2] + b[:, 2:]], axis=1)
-        tracker.step(
-            [MotpyDetection(box=x, score=float(s)) for x, s in zip(xyxy, dets.scores[keep], strict=True)]
-        )
-        for t in tracker.active_tracks():
-            tid = ids.setdefault(t.id, len(ids) + 1)
-            box = np.asarray(t.box, dtype=np.float64)
-            rows.append((f, tid, np.array([box[0], box[1], box[2] - box[0], box[3] - box[1]])))
-    return mot_from_boxes(rows)
-
-
-def run_norfair(steps: Steps, fps: float, threshold: float) -> MOTTable:
-    from norfair import Detection as NorfairDetection
-    from norfair import Tracker
-
-    del fps  # norfair counts frames, not seconds
-    tracker = Tracker(
-        distance_function="iou", distance_threshold=0.75, hit_counter_max=12, initialization_delay=2
-    )
-    rows = []
-    for f, dets, _ in steps:
-        keep = dets.scores >= threshold
-        b = dets.boxes[keep]
-        nd = [
-            NorfairDetection(points=np.array([[x, y], [x + w, y + h]]), scores=np.array([s, s]))
-            for (x, y, w, h), s in zip(b, dets.scores[keep], strict=True)
-        ]
-        for obj in tracker.update(detections=nd):
-            est = np.asarray(obj.estimate, dtype=np.float64)
-            rows.append(
-                (
-                    f,
-                    int(obj.id),
-                    np.array([est[0, 0], est[0, 1], est[1, 0] - est[0, 0], est[1, 1] - est[0, 1]]),
-                )
-            )
-    return mot_from_boxes(rows)
-
-
-def best_of_thresholds(
-    run: Callable[[Steps, float, float], MOTTable], steps: Steps, fps: float, truth: GroundTruth
-) -> tuple[dict[str, float], float, float]:
-    """The peer's scores at its best threshold (by MOTA), that threshold, and its seconds per run."""
-    best: tuple[dict[str, float], float, float] | None = None
-    for th in PEER_THRESHOLDS:
-        with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
-            t0 = time.perf_counter()
-            hyp = run(steps, fps, th)
-            seconds = time.perf_counter() - t0
-        s = score(truth, hyp)
-        if best is None or s["mota"] > best[0]["mota"]:
-            best = (s, th, seconds)
-    assert best is not None
-    return best
 
 
 # ---------------------------------------------------------------- detections
 
 
-def detect_video(video: Path, detector: str, fps: float) -> tuple[Steps, dict[str, float], int]:
-    """Run one detector over the video; returns per-frame steps with appearance, stage seconds, frames."""
+def detect_video(seq: Sequence, detector: str) -> tuple[Steps, dict[str, float]]:
+    """Run one of our detectors over the sequence's video; per-frame steps with appearance, stage seconds."""
+    assert seq.video is not None
     det = make_detector(detector)
     timings = {"decode": 0.0, "detect": 0.0, "appearance": 0.0}
     t0 = time.perf_counter()
-    reader = VideoReader(video, fps=fps)
+    reader = VideoReader(seq.video, fps=seq.fps, stride=seq.stride)
     span = min(reader.info.n_frames_in_file or 300, 400)
-    det.prime([f for _, f in VideoReader(video, fps=fps, stride=max(1, span // 20), stop=span)])
+    det.prime([f for _, f in VideoReader(seq.video, fps=seq.fps, stride=max(1, span // 20), stop=span)])
     timings["detect"] += time.perf_counter() - t0
     steps: Steps = []
     mark = time.perf_counter()
-    for i, frame in reader:
+    for k, (_, frame) in enumerate(reader):
         t1 = time.perf_counter()
         timings["decode"] += t1 - mark
         dets = det.detect(frame)
@@ -321,39 +275,37 @@ def detect_video(video: Path, detector: str, fps: float) -> tuple[Steps, dict[st
         mark = time.perf_counter()
         timings["detect"] += t2 - t1
         timings["appearance"] += mark - t2
-        steps.append((i, dets, feats))
-    return steps, timings, len(steps)
+        steps.append((k, dets, feats))
+    return steps, timings
 
 
-def public_detections(path: Path, n_frames: int, *, squash: bool = True) -> Steps:
-    """A MOTChallenge ``det.txt`` as steps; scores squashed to (0, 1) by the file's own median.
+def public_detections(seq: Sequence, n_frames: int) -> Steps:
+    """The sequence's ``det.txt`` as steps, with appearance features from its frames.
 
-    ``s / (s + median)`` puts the file's median detection at 0.5 whatever the detector's
-    units (TUD-Campus' scores run 0.1 to 133); it uses no ground truth. ``squash=False``
-    passes the file's scores as they are (for files already in [0, 1]).
+    Scores already in [0, 1] are kept; others (TUD-Campus: 0.1 to 133) become ``s / (s + median)``,
+    which puts the file's median detection at 0.5 and uses no ground truth.
     """
-    det = read_mot(path)
-    med = float(np.median(det.scores))
+    assert seq.det is not None
+    det = _subsample(read_mot(seq.det), seq.stride)
+    scores = np.clip(det.scores, 0, None)
+    if not np.all(scores <= 1):
+        scores = scores / (scores + float(np.median(scores)))
+    frames = sequence_frames(seq)
     steps: Steps = []
     for f in range(1, n_frames + 1):
-        d = det.in_frame(f)
-        s = np.clip(d.scores, 0, None)
-        steps.append((f - 1, Detections(d.boxes, s / (s + med) if squash else s), None))
+        sel = det.frames == f
+        d = Detections(det.boxes[sel], scores[sel])
+        steps.append((f - 1, d, appearance_features(frames[f - 1], d.boxes)))
     return steps
 
 
-def scores_in_unit_range(path: Path) -> bool:
-    scores = read_mot(path).scores
-    return bool(np.all((scores >= 0) & (scores <= 1)))
-
-
 def sequence_frames(seq: Sequence) -> dict[int, np.ndarray]:
-    """Every frame of the sequence by 0-based index: decoded from its video, or read from its images."""
+    """Every kept frame of the sequence by 0-based step: decoded from its video, or read from its images."""
     if seq.video is not None:
-        return dict(VideoReader(seq.video, fps=seq.fps))
+        return {k: f for k, (_, f) in enumerate(VideoReader(seq.video, fps=seq.fps, stride=seq.stride))}
     assert seq.images is not None
     frames = {}
-    for i, path in enumerate(sorted(seq.images.glob("*.jpg"))):
+    for i, path in enumerate(sorted(seq.images.glob("*.jpg"))[:: seq.stride]):
         image = cv2.imread(str(path))
         if image is None:
             raise OSError(f"{path}: not an image OpenCV can read")
@@ -361,124 +313,178 @@ def sequence_frames(seq: Sequence) -> dict[int, np.ndarray]:
     return frames
 
 
-def with_features(steps: Steps, seq: Sequence) -> Steps:
-    """The same detections with appearance features taken from the sequence's frames."""
-    out: Steps = []
-    frames = sequence_frames(seq)
+# ---------------------------------------------------------------- trackers
+
+
+def ours(steps: Steps, fps: float, *, offline: bool = True) -> tuple[MOTTable, float]:
+    """Our tracks (0-based frames become MOT's 1-based) and the seconds of the online loop."""
+    timings: dict[str, float] = {}
+    tracks = track_detections(iter(steps), fps=fps, offline=offline, timings=timings)
+    return mot_from_trajectories(tracks), timings["track"]
+
+
+def peer_case(key: str, seq: Sequence, steps: Steps) -> dict[str, Any]:
+    frames, boxes, scores = [], [], []
     for f, d, _ in steps:
-        out.append((f, d, appearance_features(frames[f], d.boxes)))
+        frames += [f] * len(d)
+        boxes += d.boxes.tolist()
+        scores += d.scores.tolist()
+    w, h = seq.size
+    return {
+        "key": key,
+        "fps": seq.rate,
+        "width": w,
+        "height": h,
+        "n_frames": len(steps),
+        "frames": frames,
+        "boxes": boxes,
+        "scores": scores,
+    }
+
+
+def run_peers(cases: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """Every peer on every case, in .venv-peers; None when that environment is missing."""
+    if not PEERS_PYTHON.exists():
+        return None
+    out = subprocess.run(
+        [str(PEERS_PYTHON), str(PEERS_SCRIPT)],
+        input=json.dumps({"cases": cases}),
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    result: dict[str, Any] = json.loads(out.stdout)
+    return result
+
+
+_TRACKEVAL = """
+import json, sys
+import numpy as np
+from trackeval.metrics import HOTA
+out = []
+for d in json.load(sys.stdin):
+    sims = [np.asarray(s, float).reshape(len(g), len(t))
+            for s, g, t in zip(d['sim'], d['gt_ids'], d['tracker_ids'])]
+    data = {'gt_ids': [np.asarray(g, int) for g in d['gt_ids']],
+            'tracker_ids': [np.asarray(t, int) for t in d['tracker_ids']], 'similarity_scores': sims,
+            'num_gt_dets': d['num_gt_dets'], 'num_tracker_dets': d['num_tracker_dets'],
+            'num_gt_ids': d['num_gt_ids'], 'num_tracker_ids': d['num_tracker_ids']}
+    out.append(float(np.mean(HOTA().eval_sequence(data)['HOTA'])))
+print(json.dumps(out))
+"""
+
+
+def _trackeval_payload(truth: GroundTruth, hyp: MOTTable) -> dict[str, Any]:
+    gt = truth.scored
+    hyp = drop_distractor_hits(truth, hyp)
+    _, g_dense = np.unique(gt.ids, return_inverse=True)
+    _, h_dense = np.unique(hyp.ids, return_inverse=True)
+    d: dict[str, Any] = {"gt_ids": [], "tracker_ids": [], "sim": []}
+    for f in range(1, truth.n_frames + 1):
+        g, h = gt.frames == f, hyp.frames == f
+        d["gt_ids"].append(g_dense[g].tolist())
+        d["tracker_ids"].append(h_dense[h].tolist())
+        d["sim"].append(iou_matrix(gt.boxes[g], hyp.boxes[h]).ravel().tolist())
+    d.update(
+        num_gt_dets=len(gt),
+        num_tracker_dets=len(hyp),
+        num_gt_ids=int(g_dense.max() + 1) if len(gt) else 0,
+        num_tracker_ids=int(h_dense.max() + 1) if len(hyp) else 0,
+    )
+    return d
+
+
+def trackeval_hota(payloads: list[dict[str, Any]]) -> list[float] | None:
+    """trackeval 1.3's HOTA of each payload, in .venv-peers; None when that environment is missing."""
+    if not PEERS_PYTHON.exists() or not payloads:
+        return None
+    out = subprocess.run(
+        [str(PEERS_PYTHON), "-c", _TRACKEVAL], input=json.dumps(payloads), capture_output=True, text=True, check=True
+    )
+    values: list[float] = json.loads(out.stdout)
+    return values
+
+
+# ---------------------------------------------------------------- accuracy
+
+
+def sources(name: str, seq: Sequence) -> list[tuple[str, Steps, GroundTruth]]:
+    truth = load_ground_truth(seq)
+    out = []
+    for detector in seq.detectors:
+        steps, _ = detect_video(seq, detector)
+        out.append((detector, steps[: truth.n_frames], truth))
+    if seq.det is not None:
+        out.append((PUBLIC, public_detections(seq, truth.n_frames), truth))
     return out
 
 
-# ---------------------------------------------------------------- rows
+def evaluate(sequences: dict[str, Sequence], group: str) -> tuple[list[dict[str, Any]], list[Any]]:
+    """Accuracy and tracking-loop speed of ours and every peer on each sequence's detections."""
+    scored: list[tuple[dict[str, Any], GroundTruth, MOTTable]] = []
+    peer_inputs: list[tuple[dict[str, Any], GroundTruth]] = []
+    cases = []
+    for name, seq in sequences.items():
+        for source, steps, truth in sources(name, seq):
+            base = {"group": group, "sequence": name, "detections": source, "fps": seq.rate, "frames": len(steps)}
+            for label, offline in ((OURS, True), (OURS_ONLINE, False)):
+                hyp, seconds = ours(steps, seq.rate, offline=offline)
+                row = {**base, "tracker": label, **score(truth, hyp), "track_fps": len(steps) / seconds}
+                scored.append((row, truth, hyp))
+            key = f"{name} / {source}"
+            cases.append(peer_case(key, seq, steps))
+            peer_inputs.append(({**base, "key": key}, truth))
+    peers = run_peers(cases)
+    if peers is not None:
+        for base, truth in peer_inputs:
+            for peer, res in peers["results"][base["key"]].items():
+                hyp = mot_from_rows(res["rows"])
+                row = {k: v for k, v in base.items() if k != "key"}
+                row.update(tracker=peer, **score(truth, hyp), track_fps=base["frames"] / max(res["seconds"], 1e-9))
+                scored.append((row, truth, hyp))
+    ref = trackeval_hota([_trackeval_payload(truth, hyp) for _, truth, hyp in scored])
+    if ref is not None:
+        for (row, _, _), value in zip(scored, ref, strict=True):
+            row["hota_trackeval"] = value
+    return [row for row, _, _ in scored], [] if peers is None else [peers["versions"]]
 
 
-def ours(
-    steps: Steps, truth: GroundTruth, config: TrackerConfig | None = None
-) -> tuple[dict[str, float], dict[str, float]]:
-    timings: dict[str, float] = {}
-    tracks = track_detections(iter(steps), tracker_config=config, timings=timings)
-    return score(truth, mot_from_trajectories(tracks)), timings
+# ---------------------------------------------------------------- speed
 
 
-def ours_online(steps: Steps, truth: GroundTruth) -> dict[str, float]:
-    tracks = track_detections(iter(steps), offline=False)
-    return score(truth, mot_from_trajectories(tracks))
-
-
-def evaluate_sequence(
-    name: str,
-    detectors: list[str],
-    rows: list[dict[str, Any]],
-    speed: list[dict[str, Any]],
-    seq: Sequence | None = None,
-    raw_scores: bool = False,
-) -> None:
-    """Score every tracker on ``name`` (from :data:`SEQUENCES` unless ``seq`` is given).
-
-    ``raw_scores`` adds the public detections once more with their own scores, unsquashed.
-    """
-    seq = seq or SEQUENCES[name]
-    truth = load_ground_truth(seq)
-    n_frames = truth.n_frames
-    fps = seq.fps
-    sources: list[tuple[str, Steps, dict[str, float], int]] = []
-    for detector in detectors:
-        assert seq.video is not None, f"{name}: our detectors run on a video"
-        steps, timings, n = detect_video(seq.video, detector, fps)
-        sources.append((detector, steps, timings, n))
-    if seq.det is not None:
-        pub = with_features(public_detections(seq.det, n_frames), seq)
-        sources.append(("public det.txt", pub, {}, n_frames))
-        if raw_scores:
-            raw = with_features(public_detections(seq.det, n_frames, squash=False), seq)
-            sources.append((RAW_SOURCE, raw, {}, n_frames))
-    for source, steps, timings, n in sources:
-        s, t = ours(steps, truth)
-        rows.append(
-            {"sequence": name, "detections": source, "tracker": "motionmodel (online + offline)", **s}
-        )
-        rows.append(
-            {
-                "sequence": name,
-                "detections": source,
-                "tracker": "motionmodel (online only)",
-                **ours_online(steps, truth),
-            }
-        )
-        for peer, fn in (("motpy 0.0.10", run_motpy), ("norfair 2.1.1", run_norfair)):
-            ps, th, secs = best_of_thresholds(fn, steps, fps, truth)
-            rows.append({"sequence": name, "detections": source, "tracker": f"{peer} (score >= {th})", **ps})
-            speed.append({"sequence": name, "detections": source, "stage": f"track: {peer}", "fps": n / secs})
-        if timings:
-            for stage in ("decode", "detect", "appearance"):
-                speed.append(
-                    {"sequence": name, "detections": source, "stage": stage, "fps": n / timings[stage]}
-                )
-        speed.append(
-            {
-                "sequence": name,
-                "detections": source,
-                "stage": "track: motionmodel online",
-                "fps": n / t["track"],
-            }
-        )
-        speed.append(
-            {
-                "sequence": name,
-                "detections": source,
-                "stage": "offline pass (whole video)",
-                "seconds": t["offline"],
-            }
-        )
+def mog2_floor_fps(video: Path, n: int) -> float:
+    """Decode + OpenCV MOG2 alone over the first ``n`` frames: what any bgsub pipeline costs at least."""
+    sub = cv2.createBackgroundSubtractorMOG2()
+    t0 = time.perf_counter()
+    k = 0
+    for _, frame in VideoReader(video, stop=n):
+        sub.apply(frame)
+        k += 1
+    return k / (time.perf_counter() - t0)
 
 
 def whole_pipeline_speed(detector: str, repeat: int) -> dict[str, Any]:
-    """Median frames/s of ``track_video`` on PETS09-S2L1 (480x360), decoding to finished paths."""
-    runs = []
+    """``track_video`` on PETS09-S2L1 (480x360), decoding to finished paths, alternating with the floor.
+
+    Returns medians of ``repeat`` runs of each and their ratio per pair.
+    """
+    pipe, floor = [], []
+    result = None
     for _ in range(repeat):
         t0 = time.perf_counter()
         result = track_video(PETS_S2L1_VIDEO, detector=detector, fps=7.0)
-        wall = time.perf_counter() - t0
-        runs.append((result.frames_processed / wall, result))
-    runs.sort(key=lambda r: r[0])
-    fps, result = runs[len(runs) // 2]
+        pipe.append(result.frames_processed / (time.perf_counter() - t0))
+        floor.append(mog2_floor_fps(PETS_S2L1_VIDEO, result.frames_processed))
+    assert result is not None
     return {
         "detector": detector,
-        "fps": fps,
+        "fps": float(np.median(pipe)),
+        "floor_fps": float(np.median(floor)),
+        "ratio": float(np.median(np.asarray(pipe) / np.asarray(floor))),
         "frames": result.frames_processed,
         "stages_s": {k: round(v, 3) for k, v in result.timings.items()},
         "tracks": len(result.tracks),
     }
-
-
-def hog_full_frame_fps(n: int = 30) -> float:
-    det = make_detector("hog", upscale=2.0)
-    frames = [f for _, f in VideoReader(PETS_S2L1_VIDEO, stop=n)]
-    t0 = time.perf_counter()
-    for f in frames:
-        det.detect(f)
-    return n / (time.perf_counter() - t0)
 
 
 def ground_plane() -> dict[str, Any]:
@@ -500,15 +506,12 @@ def ground_plane() -> dict[str, Any]:
         out[name] = {
             "median_speed_all": float(np.median(sp)),
             "median_walking_speed": float(np.median(moving)),
-            "at_file_fps_10": float(np.median(moving) * 10 / 7),
             "tracks": len(speeds),
         }
     traj = CROWD / "trajectories"
     out["ETH/UCY homographies"] = {
         "eth H.txt (row, col)": load_homography(traj / "eth/H.txt", order="rowcol").matrix.round(6).tolist(),
-        "hotel H.txt (row, col)": load_homography(traj / "hotel/H.txt", order="rowcol")
-        .matrix.round(6)
-        .tolist(),
+        "hotel H.txt (row, col)": load_homography(traj / "hotel/H.txt", order="rowcol").matrix.round(6).tolist(),
         "UCY vsp->world as pixels": homography_from_vsp(np.loadtxt(traj / "H_ucy_vsp_to_world.txt"))
         .matrix.round(6)
         .tolist(),
@@ -516,246 +519,106 @@ def ground_plane() -> dict[str, Any]:
     return out
 
 
-ACCURACY_HEADER = [
-    "| sequence | detections | tracker | MOTA | IDF1 | IDsw | precision | recall | FP | FN |",
+# ---------------------------------------------------------------- report
+
+HEADER = [
+    "| sequence | detections | tracker | MOTA | IDF1 | HOTA | IDsw | FP | FN | track f/s |",
     "|---|---|---|---|---|---|---|---|---|---|",
 ]
 
 
-def accuracy_rows(rows: list[dict[str, Any]]) -> list[str]:
-    return [
+def table(rows: list[dict[str, Any]]) -> list[str]:
+    return HEADER + [
         f"| {r['sequence']} | {r['detections']} | {r['tracker']} | {r['mota']:.3f} | {r['idf1']:.3f} | "
-        f"{r['num_switches']:.0f} | {r['precision']:.3f} | {r['recall']:.3f} | "
-        f"{r['num_false_positives']:.0f} | {r['num_misses']:.0f} |"
+        f"{r['hota']:.3f} | {r['num_switches']:.0f} | {r['num_false_positives']:.0f} | "
+        f"{r['num_misses']:.0f} | {r['track_fps']:.0f} |"
         for r in rows
     ]
 
 
-HELD_OUT_NOTES = [
-    "Held out: the tracker's parameters (appearance weight and gate, IoU gates, ages) were chosen on",
-    "PETS09-S2L1 and TUD-Campus; these sequences were not looked at, and nothing is re-tuned for them.",
-    "Public detections go through the same score squashing (`s / (s + median)`, no ground truth).",
-    "Where a file's scores already lie in [0, 1] the same detections are also given with their raw",
-    "scores, as a diagnostic of the squashing (MOT17's FRCNN scores are mostly exactly 1, so the",
-    "squash puts its median on the 0.5 line and a 0.999 box below it); the headline stays squashed.",
-    "Peers are shown at their best score threshold of {0.1, 0.3, 0.5} chosen on each sequence's own",
-    "ground truth, an advantage ours does not get.",
-    "",
-    "- PETS09-S3MF1: 107 frames at 7 frames/s (seqinfo.ini), 768x576; our detectors run on the mp4.",
-    "  GT conf is -1, so no confidence filter is applied to it.",
-    "- MOT17-mini: only the first 4 / 8 / 4 frames of MOT17-02/04/09 (1920x1080, 30 frames/s), with their",
-    "  FRCNN public detections: too short for identity metrics to mean much (and for a background",
-    "  model), so ours run on the public detections only. Evaluated as py-motmetrics' `CLEAR_MOT_M`",
-    "  and the MOTChallenge devkit do: only rows with consider=1 and class 1 (pedestrian) are",
-    "  scored, at any visibility; hypotheses matched (Hungarian, IoU >= 0.5, against all GT rows)",
-    "  to a person on a vehicle, static person, distractor or reflection (classes 2, 7, 8, 12) are",
-    "  dropped first; boxes on occluders or vehicles stay false positives.",
-    "- TownCentre-clip: not scored, it has no ground truth (SOURCES.md).",
-]
-
-
-def generalisation(report: dict[str, Any]) -> list[str]:
-    """Per held-out row: ours (online + offline) against the better peer on the same detections."""
+def verdicts(rows: list[dict[str, Any]]) -> list[str]:
+    """Per (sequence, detections): ours against the best peer on each metric (the best peer per metric)."""
     out = []
-    rows = report["held_out"]["accuracy"]
-    for r in rows:
-        if not r["tracker"].startswith("motionmodel (online +"):
+    keys = dict.fromkeys((r["group"], r["sequence"], r["detections"]) for r in rows)
+    for group, seq, source in keys:
+        same = [r for r in rows if (r["group"], r["sequence"], r["detections"]) == (group, seq, source)]
+        mine = next(r for r in same if r["tracker"] == OURS)
+        peers = [r for r in same if not r["tracker"].startswith(OURS)]
+        if not peers:
             continue
-        peers = [
-            p
-            for p in rows
-            if p["sequence"] == r["sequence"]
-            and p["detections"] == r["detections"]
-            and not p["tracker"].startswith("motionmodel")
-        ]
-        best = max(peers, key=lambda p: p["mota"])
-        out.append(
-            f"- {r['sequence']} / {r['detections']}: ours MOTA {r['mota']:.3f}, IDF1 {r['idf1']:.3f}; "
-            f"best peer {best['tracker']} MOTA {best['mota']:.3f}, IDF1 {best['idf1']:.3f}"
-        )
+        parts = []
+        for m in ("mota", "idf1", "hota"):
+            best = max(peers, key=lambda r, m=m: r[m])
+            mark = "ahead" if mine[m] > best[m] + 1e-9 else ("equal" if mine[m] >= best[m] - 1e-9 else "BEHIND")
+            parts.append(f"{m.upper()} {mine[m]:.3f} vs {best[m]:.3f} ({best['tracker']}): {mark}")
+        out.append(f"- {group} / {seq} / {source}: " + "; ".join(parts))
     return out
 
 
-def held_out_markdown(report: dict[str, Any]) -> list[str]:
-    tuned = [r for r in report["accuracy"] if r["sequence"] in SEQUENCES and r["detections"] != "hog"]
-    return [
-        "## Held-out sequences (py-motmetrics, IoU 0.5)",
-        "",
-        *HELD_OUT_NOTES,
-        "",
-        *ACCURACY_HEADER,
-        *accuracy_rows(report["held_out"]["accuracy"]),
-        "",
-        "For comparison, the sequences the parameters were chosen on:",
-        "",
-        *ACCURACY_HEADER,
-        *accuracy_rows(tuned),
-        "",
-        "Ours against the best peer on the same detections:",
-        "",
-        *generalisation(report),
-        "",
-        "The public detections alone (every box its own track, all scores), for the recall ceiling:",
-        "",
-        *(
-            f"- {name}: recall {c['recall']:.3f}, precision {c['precision']:.3f} "
-            f"over {c['detections']:.0f} boxes"
-            for name, c in report["held_out"]["public_detections_alone"].items()
-        ),
-        "",
-    ]
-
-
 def markdown(report: dict[str, Any]) -> str:
-    lines = [
-        "# Tracking benchmark",
-        "",
-        f"Machine: {report['machine']}",
-        "",
-        "## Accuracy (py-motmetrics, IoU 0.5)",
-        "",
-        *ACCURACY_HEADER,
-        *accuracy_rows(report["accuracy"]),
-    ]
-    if "held_out" in report:
-        lines += ["", *held_out_markdown(report)]
-    if "speed" not in report:
-        return "\n".join(lines) + "\n"
+    rows = report["accuracy"]
+    lines = ["# Tracking benchmark", "", f"Machine: {report['machine']}", ""]
+    if report["peer_versions"]:
+        lines.append(f"Peers (in .venv-peers): {report['peer_versions'][0]}")
+    else:
+        lines.append("Peers: NOT run (no .venv-peers; `make bench-peers` builds it)")
     lines += [
         "",
-        "## Speed, one core",
+        "## Tuned on (every parameter of ours was chosen on these)",
         "",
-        "| sequence | detections | stage | frames/s |",
-        "|---|---|---|---|",
+        *table([r for r in rows if r["group"] == "tuned"]),
+        "",
+        "## Held out (never looked at while choosing parameters, except PETS09-S3MF1's public",
+        "detections, on which the offline pass's fault was diagnosed; see the note)",
+        "",
+        *table([r for r in rows if r["group"] == "held out"]),
+        "",
+        "## Ours against the best peer, per metric",
+        "",
+        *verdicts(rows),
+        "",
     ]
-    for r in report["speed"]:
-        val = f"{r['fps']:.0f}" if "fps" in r else f"{r['seconds'] * 1e3:.0f} ms total"
-        lines.append(f"| {r['sequence']} | {r['detections']} | {r['stage']} | {val} |")
-    lines += ["", "Whole pipeline on PETS09-S2L1 480x360 (decode to paths, median of runs):", ""]
-    for r in report["pipeline"]:
+    checked = [r for r in rows if "hota_trackeval" in r]
+    if checked:
+        diff = max(abs(r["hota"] - r["hota_trackeval"]) for r in checked)
+        lines.append(f"HOTA checked against trackeval 1.3 on {len(checked)} rows: largest difference {diff:.2e}")
+        lines.append("")
+    for p in report.get("pipeline", []):
         lines.append(
-            f"- {r['detector']}: {r['fps']:.1f} frames/s over {r['frames']} frames; stages {r['stages_s']}"
+            f"- whole pipeline ({p['detector']}), PETS09-S2L1 480x360, one core: {p['fps']:.1f} frames/s, "
+            f"floor (decode + MOG2) {p['floor_fps']:.1f} frames/s in the same run, pipeline/floor "
+            f"{p['ratio']:.2f} (medians of alternating runs); stages {p['stages_s']}"
         )
-    lines.append(f"- HOG alone on whole frames (upscaled x2): {report['hog_full_frame_fps']:.1f} frames/s")
-    lines += ["", "## Ground plane (PETS09-S2L1 at 7 frames/s)", ""]
-    for k, v in report["ground"].items():
+    for k, v in report.get("ground", {}).items():
         if "median_walking_speed" in v:
             lines.append(
-                f"- {k}: median walking speed {v['median_walking_speed']:.2f} m/s "
-                f"(all frames {v['median_speed_all']:.2f}; at the file's 10 fps it would read "
-                f"{v['at_file_fps_10']:.2f}) over {v['tracks']} tracks"
+                f"- PETS09 median walking speed via {k}: {v['median_walking_speed']:.2f} m/s over {v['tracks']} tracks"
             )
-    lines.append("- ETH/UCY homographies loaded: " + ", ".join(report["ground"]["ETH/UCY homographies"]))
-    lines += ["", "## Targets (issue 5)", "", *targets(report)]
     return "\n".join(lines) + "\n"
-
-
-def detection_ceiling(seq: Sequence) -> dict[str, float]:
-    """Recall and precision of every public detection, each its own id: what no tracker can beat in recall
-    without predicting boxes."""
-    assert seq.det is not None
-    det = read_mot(seq.det)
-    hyp = MOTTable(det.frames, np.arange(len(det)), det.boxes, det.scores, det.extra)
-    s = score(load_ground_truth(seq), hyp)
-    return {"recall": s["recall"], "precision": s["precision"], "detections": float(len(det))}
-
-
-def evaluate_held_out() -> dict[str, Any]:
-    rows: list[dict[str, Any]] = []
-    speed: list[dict[str, Any]] = []
-    for name, seq in HELD_OUT.items():
-        raw = seq.det is not None and scores_in_unit_range(seq.det)
-        evaluate_sequence(name, HELD_OUT_DETECTORS.get(name, []), rows, speed, seq, raw_scores=raw)
-    return {
-        "accuracy": rows,
-        "speed": speed,
-        "public_detections_alone": {name: detection_ceiling(seq) for name, seq in HELD_OUT.items()},
-        "not_scored": {"TownCentre-clip": "no ground truth"},
-    }
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--quick", action="store_true", help="one pipeline run instead of three")
-    parser.add_argument(
-        "--hog-pets",
-        action="store_true",
-        help="also score whole-frame HOG on all of PETS09-S2L1 (about 5 minutes)",
-    )
-    parser.add_argument(
-        "--held-out",
-        action="store_true",
-        help="also score the held-out sequences (PETS09-S3MF1, MOT17-mini; about 1 minute more)",
-    )
-    parser.add_argument(
-        "--held-out-only",
-        action="store_true",
-        help="only accuracy: the held-out sequences beside PETS09-S2L1 and TUD-Campus public detections, "
-        "written to bench_tracking_held_out.{json,md}",
-    )
+    parser.add_argument("--quick", action="store_true", help="one pipeline run of each instead of five")
+    parser.add_argument("--accuracy-only", action="store_true", help="no pipeline speed, no ground plane")
     args = parser.parse_args(argv)
-    rows: list[dict[str, Any]] = []
-    speed: list[dict[str, Any]] = []
     machine = (
         f"{platform.machine()}, Python {platform.python_version()}, numpy {np.__version__}, "
         f"OpenCV {cv2.__version__}, 1 thread"
     )
+    tuned, versions = evaluate(TUNED, "tuned")
+    held, _ = evaluate(HELD_OUT, "held out")
+    report: dict[str, Any] = {"machine": machine, "peer_versions": versions, "accuracy": tuned + held}
+    if not args.accuracy_only:
+        repeat = 1 if args.quick else 5
+        report["pipeline"] = [whole_pipeline_speed(d, repeat) for d in ("bgsub", "combined")]
+        report["ground"] = ground_plane()
     RESULTS.mkdir(exist_ok=True)
-    if args.held_out_only:
-        evaluate_sequence("PETS09-S2L1", ["bgsub", "combined"], rows, speed)
-        evaluate_sequence("TUD-Campus", [], rows, speed)
-        report: dict[str, Any] = {"machine": machine, "accuracy": rows, "held_out": evaluate_held_out()}
-        stem = "bench_tracking_held_out"
-    else:
-        pets = ["bgsub", "combined"] + (["hog"] if args.hog_pets else [])
-        evaluate_sequence("PETS09-S2L1", pets, rows, speed)
-        evaluate_sequence("TUD-Campus", ["bgsub", "combined", "hog"], rows, speed)
-        repeat = 1 if args.quick else 3
-        report = {
-            "machine": machine,
-            "accuracy": rows,
-            "speed": speed,
-            "pipeline": [whole_pipeline_speed(d, repeat) for d in ("bgsub", "combined")],
-            "hog_full_frame_fps": hog_full_frame_fps(),
-            "ground": ground_plane(),
-        }
-        if args.held_out:
-            report["held_out"] = evaluate_held_out()
-        stem = "bench_tracking"
-    (RESULTS / f"{stem}.json").write_text(json.dumps(report, indent=1))
+    (RESULTS / "bench_tracking.json").write_text(json.dumps(report, indent=1))
     text = markdown(report)
-    (RESULTS / f"{stem}.md").write_text(text)
+    (RESULTS / "bench_tracking.md").write_text(text)
     sys.stdout.write(text)
     return 0
-
-
-def targets(report: dict[str, Any]) -> list[str]:
-    """One line per target of issue 5, with the measured value and whether it is met."""
-    out = []
-    for (seq, det), goal in TARGETS.items():
-        row = next(
-            r
-            for r in report["accuracy"]
-            if r["sequence"] == seq
-            and r["detections"] == det
-            and r["tracker"].startswith("motionmodel (online +")
-        )
-        for k, v in goal.items():
-            verdict = "met" if row[k] >= v else "NOT met"
-            out.append(f"- {seq} / {det}: {k.upper()} {row[k]:.3f} (target >= {v}): {verdict}")
-    fps = next(r["fps"] for r in report["pipeline"] if r["detector"] == "combined")
-    verdict = "met" if fps >= 25 else "NOT met"
-    out.append(
-        f"- whole pipeline (combined), 480x360, one core: {fps:.1f} frames/s (target >= 25): {verdict}"
-    )
-    for k, v in report["ground"].items():
-        if "median_walking_speed" in v:
-            s = v["median_walking_speed"]
-            out.append(
-                f"- PETS09 median walking speed via {k}: {s:.2f} m/s (target 0.8-1.8): "
-                f"{'met' if 0.8 <= s <= 1.8 else 'NOT met'}"
-            )
-    return out
 
 
 if __name__ == "__main__":

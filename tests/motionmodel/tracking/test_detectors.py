@@ -15,6 +15,7 @@ from motionmodel.tracking.detectors.bgsub import BackgroundSubtractionDetector
 from motionmodel.tracking.detectors.factory import make_detector
 from motionmodel.tracking.detectors.hog import HOGDetector
 from motionmodel.tracking.detectors.onnx import ONNXDetector, decode_output
+from motionmodel.tracking.offline import OfflineConfig
 from motionmodel.tracking.scale import PersonScale, fit_person_scale, person_scale_from_camera
 from motionmodel.tracking.video import VideoReader, read_frame
 from tests.motionmodel.tracking.conftest import SyntheticVideo
@@ -174,6 +175,10 @@ def test_onnx_detector_runs_a_real_model(tmp_path: Path, walkers_video: Syntheti
     found = det.detect(np.zeros((96, 128, 3), np.uint8))
     np.testing.assert_allclose(found.boxes, [[48, 24, 32, 48]], atol=1e-4)
     assert found.scores[0] == pytest.approx(0.855, abs=1e-3)
-    # Through the pipeline by name, as the CLI's --detector onnx:MODEL does.
-    result = track_video(walkers_video.path, detector=f"onnx:{model}")
+    # Through the pipeline by name, as the CLI's --detector onnx:MODEL does. The constant model
+    # gives the same box in every frame, which the offline pass drops as a fixed object...
+    assert track_video(walkers_video.path, detector=f"onnx:{model}").tracks == []
+    # ...unless told to keep frozen boxes.
+    keep = OfflineConfig(frozen_jitter=0.0)
+    result = track_video(walkers_video.path, detector=f"onnx:{model}", offline_config=keep)
     assert len(result.tracks) == 1 and result.detector == "onnx"

@@ -21,11 +21,16 @@ class BoxKalman:
     ----------
     pos_noise : process and measurement standard deviation of position and size, as a fraction of height.
     vel_noise : process standard deviation of velocity, as a fraction of height per frame.
+    initial_velocity : standard deviation of a new track's velocity, as a fraction of height per
+        frame (how far a person may move between frames before the filter has seen them move).
     """
 
-    def __init__(self, pos_noise: float = 1.0 / 20.0, vel_noise: float = 1.0 / 160.0) -> None:
+    def __init__(
+        self, pos_noise: float = 1.0 / 20.0, vel_noise: float = 1.0 / 160.0, initial_velocity: float = 1.0 / 16.0
+    ) -> None:
         self.pos_noise = pos_noise
         self.vel_noise = vel_noise
+        self.initial_velocity = initial_velocity
 
     def initiate(self, measurements: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Means (T, 8) and covariances (T, 8, 8) for new tracks from (T, 4) (cx, cy, w, h) measurements."""
@@ -33,7 +38,7 @@ class BoxKalman:
         mean = np.concatenate([z, np.zeros_like(z)], axis=1)
         h = z[:, 3:4]
         std = np.concatenate(
-            [2 * self.pos_noise * h * np.ones((1, _DIM)), 10 * self.vel_noise * h * np.ones((1, _DIM))],
+            [2 * self.pos_noise * h * np.ones((1, _DIM)), self.initial_velocity * h * np.ones((1, _DIM))],
             axis=1,
         )
         cov = np.einsum("ti,ij->tij", std**2, np.eye(2 * _DIM))

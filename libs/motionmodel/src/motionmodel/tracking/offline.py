@@ -37,6 +37,11 @@ class OfflineConfig:
     smooth_sigma : Gaussian smoothing of box centres, frames (0 = none).
     size_sigma : Gaussian smoothing of box width and height, frames.
     velocity_frames : frames at each end used to estimate the heading for linking.
+    frozen_jitter : a track whose detected boxes (centre and size) never stray further than this
+        fraction of its height from their medians, over at least ``frozen_frames`` detections, is
+        dropped: a detector's false alarm on a fixed object (a sign, a bin) gives the same box
+        frame after frame, while a person, even standing, moves by more (0 keeps every track).
+    frozen_frames : detections needed before a track can be called frozen.
     """
 
     max_gap: int = 20
@@ -48,6 +53,8 @@ class OfflineConfig:
     smooth_sigma: float = 1.0
     size_sigma: float = 3.0
     velocity_frames: int = 8
+    frozen_jitter: float = 0.02
+    frozen_frames: int = 10
 
 
 @dataclass
@@ -182,8 +189,21 @@ def _smooth(frames: np.ndarray, boxes: np.ndarray, sigma: float, size_sigma: flo
     return np.concatenate([centres - sizes / 2.0, sizes], axis=1)
 
 
+def _frozen(boxes: np.ndarray, cfg: OfflineConfig) -> bool:
+    """Whether (n, 4) detected boxes stay put to within ``cfg.frozen_jitter`` of their height."""
+    if cfg.frozen_jitter <= 0 or len(boxes) < cfg.frozen_frames:
+        return False
+    h = float(np.median(boxes[:, 3]))
+    centres = boxes[:, :2] + boxes[:, 2:] / 2.0
+    parts = np.concatenate([centres, boxes[:, 2:]], axis=1)
+    return bool(np.abs(parts - np.median(parts, axis=0)).max() <= cfg.frozen_jitter * h)
+
+
 def refine_tracks(
-    tracklets: list[Tracklet], config: OfflineConfig | None = None, *, n_frames: int | None = None
+    tracklets: list[Tracklet],
+    config: OfflineConfig | None = None,
+    *,
+    n_frames: int | None = None,
 ) -> list[Trajectory]:
     """Link, fill, smooth and filter tracklets into final tracks with ids 1..K by first appearance.
 
@@ -212,6 +232,8 @@ def refine_tracks(
         keep = np.concatenate([[True], np.diff(frames) > 0])
         frames, boxes, scores = frames[keep], boxes[keep], scores[keep]
         if len(frames) < min_length or float(np.mean(scores)) < cfg.min_mean_score:
+            continue
+        if _frozen(boxes, cfg):
             continue
         frames, boxes, scores, interp = _interpolate(frames, boxes, scores, cfg.max_gap)
         boxes = _smooth(frames, boxes, cfg.smooth_sigma, cfg.size_sigma)

@@ -81,6 +81,7 @@ def track_detections(
     tracker_config: TrackerConfig | None = None,
     offline_config: OfflineConfig | None = None,
     offline: bool = True,
+    fps: float | None = None,
     timings: dict[str, float] | None = None,
 ) -> list[Trajectory]:
     """Track given per-frame detections (e.g. a MOTChallenge ``det.txt``): the tracker alone.
@@ -89,9 +90,10 @@ def track_detections(
     ----------
     steps : ``(frame_index, detections, features or None)`` per frame, frames consecutive and increasing.
     offline : run the offline pass (linking, gap filling, smoothing); otherwise return the raw tracklets.
+    fps : frames per second of the steps, if known: the tracker and offline pass adapt to it.
     timings : if given, ``track`` and ``offline`` seconds are added to it.
     """
-    tracker = OnlineTracker(tracker_config)
+    tracker = OnlineTracker(tracker_config, fps=fps)
     t0 = time.perf_counter()
     n_steps = 0
     for frame_index, dets, feats in steps:
@@ -169,7 +171,9 @@ def track_video(
     expected = reader.n_frames_expected
     timings = {"decode": 0.0, "detect": 0.0, "appearance": 0.0, "track": 0.0, "offline": 0.0, "ground": 0.0}
     timings["detect"] += _prime_detector(det, path, fps, max_pixels, prime_frames)
-    tracker = OnlineTracker(tracker_config)
+    # The tracker counts processed frames: its rate is the video's over the stride.
+    rate = reader.info.fps / stride if reader.info.fps and reader.info.fps > 0 else None
+    tracker = OnlineTracker(tracker_config, fps=rate)
     step = 0
     t_mark = time.perf_counter()
     for _index, frame in reader:

@@ -8,7 +8,8 @@ without fragments ever starting tracks of their own (the idea of ByteTrack).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections import deque
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -19,6 +20,28 @@ from motionmodel.tracking.boxes import Detections, boxes_from_cxcywh, cxcywh_fro
 from motionmodel.tracking.kalman import BoxKalman
 
 _INFEASIBLE = 1e6
+_SPEED_WINDOW = 300  # frames of per-frame speed medians the measured speed is taken over
+_SPEED_MIN_SAMPLES = 10
+_SPEED_SPAN = 5  # frames over which a track's speed is measured  # frames with confirmed tracks before the measurement replaces the prior
+
+REFERENCE_FPS = 7.0
+"""The frame rate the frame-counted parameters were chosen at (PETS09-S2L1's 7 frames/s)."""
+
+REFERENCE_STEP = 0.050
+"""How far people move between frames where the parameters were chosen, in heights per frame: on
+PETS09-S2L1 at 7 frames/s (combined detector), as :class:`OnlineTracker` measures it from its
+confirmed tracks (0.096 on every second frame, 0.129 on every third; the ground truth's own
+median per-frame displacement is 0.058). TUD-Campus at 25 frames/s measures 0.032."""
+
+
+def prior_step(fps: float | None) -> float:
+    """Expected per-frame displacement (heights) before any person has been measured: the reference
+    people's speed at ``fps`` (``REFERENCE_STEP`` when the rate is unknown)."""
+    if fps is None:
+        return REFERENCE_STEP
+    if not np.isfinite(fps) or fps <= 0:
+        raise TrackingError(f"fps must be a positive number, got {fps}")
+    return REFERENCE_STEP * REFERENCE_FPS / fps
 
 
 @dataclass(frozen=True)
@@ -36,6 +59,8 @@ class TrackerConfig:
     n_init : consecutive matched frames before a track is confirmed.
     max_age : frames a confirmed track survives without a match.
     appearance_momentum : how much of a track's stored appearance each new match keeps.
+    vel_noise, initial_velocity : the Kalman filter's velocity noise per frame and a new track's
+        velocity spread, fractions of the person's height per frame (see :class:`BoxKalman`).
     """
 
     high_score: float = 0.5
@@ -50,12 +75,32 @@ class TrackerConfig:
     n_init: int = 3
     max_age: int = 15
     appearance_momentum: float = 0.9
+    vel_noise: float = 1.0 / 160.0
+    initial_velocity: float = 1.0 / 16.0
 
     def __post_init__(self) -> None:
         if not 0 <= self.low_score <= self.high_score:
             raise TrackingError(f"need 0 <= low_score <= high_score, got {self.low_score}, {self.high_score}")
         if self.n_init < 1 or self.max_age < 0:
             raise TrackingError(f"n_init must be >= 1 and max_age >= 0, got {self.n_init}, {self.max_age}")
+
+    def scaled(self, s: float) -> TrackerConfig:
+        """This tuning for people who move ``s`` times as far per frame as where it was chosen.
+
+        ``s`` below 1 changes nothing (TUD-Campus, at 25 frames/s, was tuned with the same values
+        as PETS09-S2L1 at 7). Above 1, as at a lower frame rate: a new track's velocity spread grows
+        by s, velocity changes s^2 times as much per frame under the same acceleration (velocity
+        noise by s^2), and the same time lost is 1/s of the frames (``max_age``). Confirmation
+        counts detections, so ``n_init`` stays.
+        """
+        if s <= 1.0:
+            return self
+        return replace(
+            self,
+            max_age=max(1, round(self.max_age / s)),
+            vel_noise=self.vel_noise * s * s,
+            initial_velocity=self.initial_velocity * s,
+        )
 
 
 @dataclass
@@ -91,11 +136,19 @@ class OnlineTracker:
 
     ``update(frame_index, detections, features)`` returns the ids of the confirmed tracks
     matched in that frame; ``tracklets()`` returns everything every confirmed track saw.
+
+    The motion model and the track age adapt to how far people move between frames
+    (:meth:`TrackerConfig.scaled`): first from ``fps`` (the reference people's speed at that
+    rate), then, once confirmed tracks have been followed for a while, from their measured speed
+    (``step``: the running median of their per-frame displacement in heights).
     """
 
-    def __init__(self, config: TrackerConfig | None = None) -> None:
-        self.config = config or TrackerConfig()
+    def __init__(self, config: TrackerConfig | None = None, *, fps: float | None = None) -> None:
+        self.base_config = config or TrackerConfig()
         self.kf = BoxKalman()
+        self._speeds: deque[float] = deque(maxlen=_SPEED_WINDOW)
+        self.step = prior_step(fps)
+        self._adapt(self.step)
         self._mean = np.zeros((0, 8))
         self._cov = np.zeros((0, 8, 8))
         self._feat = np.zeros((0, N_FEATURES), dtype=np.float32)
@@ -104,6 +157,39 @@ class OnlineTracker:
         self._tracks: list[Tracklet] = []
         self._finished: list[Tracklet] = []
         self._next_id = 1
+
+    def _adapt(self, step: float) -> None:
+        self.config = self.base_config.scaled(step / REFERENCE_STEP)
+        self.kf.vel_noise = self.config.vel_noise
+        self.kf.initial_velocity = self.config.initial_velocity
+
+    def _measure_speed(self, frame_index: int, matched: np.ndarray) -> None:
+        """Add this frame's median speed (heights per frame) of the confirmed tracks matched in it; re-adapt.
+
+        Each speed is the displacement of the track's detection boxes over its last few matched
+        frames (up to ``_SPEED_SPAN`` back), divided by the frames between: the detector's jitter
+        shrinks with the span, and the filter's own velocity is not used because it lags behind.
+        """
+        steps = []
+        for t in matched:
+            tr = self._tracks[t]
+            if not tr.confirmed or len(tr.frames) < 2:
+                continue
+            j = max(0, len(tr.frames) - 1 - _SPEED_SPAN)
+            while frame_index - tr.frames[j] > _SPEED_SPAN:
+                j += 1
+            span = frame_index - tr.frames[j]
+            if span < 1:
+                continue
+            a, b = tr.boxes[j], tr.boxes[-1]
+            d = np.hypot(b[0] + b[2] / 2 - a[0] - a[2] / 2, b[1] + b[3] / 2 - a[1] - a[3] / 2)
+            steps.append(d / span / max(0.5 * (a[3] + b[3]), 1.0))
+        if not steps:
+            return
+        self._speeds.append(float(np.median(steps)))
+        if len(self._speeds) >= _SPEED_MIN_SAMPLES:
+            self.step = float(np.median(self._speeds))
+            self._adapt(self.step)
 
     @property
     def n_live(self) -> int:
@@ -167,6 +253,7 @@ class OnlineTracker:
             self._misses[matched_tracks] = 0
             for t, d in matches:
                 self._record(t, frame_index, boxes[d], scores[d], feats[d])
+            self._measure_speed(frame_index, matched_tracks)
 
         unmatched = np.setdiff1d(all_tracks, matched_tracks)
         self._misses[unmatched] += 1
