@@ -11,7 +11,7 @@ from motionmodel.errors import TrackingError
 from motionmodel.tracking.boxes import Detections, iou_matrix, non_max_suppression
 from motionmodel.tracking.offline import OfflineConfig, refine_tracks
 from motionmodel.tracking.pipeline import track_detections
-from motionmodel.tracking.tracker import OnlineTracker, TrackerConfig
+from motionmodel.tracking.tracker import REFERENCE_STEP, OnlineTracker, TrackerConfig
 
 
 def test_iou_matrix_exact() -> None:
@@ -112,9 +112,68 @@ def test_offline_pass_keeps_people_seen_throughout_a_clip_shorter_than_min_lengt
     a = _walk((0.0, 100.0), (3.0, 0.0), 4)
     (track,) = track_detections(_steps([a]))
     assert track.frames.tolist() == [0, 1, 2, 3]
-    # A 4-frame stub inside a longer video is still dropped.
-    longer = list(_steps([a])) + [(f, Detections(np.zeros((0, 4)), np.zeros(0)), None) for f in range(4, 30)]
-    assert track_detections(iter(longer)) == []
+    empty = Detections(np.zeros((0, 4)), np.zeros(0))
+    # A 4-frame stub inside a longer video is still dropped...
+    middle = [(f, empty, None) for f in range(10)]
+    middle += [(f + 10, d, x) for f, d, x in _steps([a])] + [(f, empty, None) for f in range(14, 30)]
+    assert track_detections(iter(middle)) == []
+    # ...but one cut by the clip's first or last frame may go on outside it, and stays.
+    first = list(_steps([a])) + [(f, empty, None) for f in range(4, 30)]
+    assert [t.frames.tolist() for t in track_detections(iter(first))] == [[0, 1, 2, 3]]
+    last = [(f, empty, None) for f in range(26)] + [(f + 26, d, x) for f, d, x in _steps([a])]
+    assert [t.frames.tolist() for t in track_detections(iter(last))] == [[26, 27, 28, 29]]
+
+
+def test_a_track_born_near_the_end_is_kept_unconfirmed_and_takes_weak_boxes() -> None:
+    # Four frames (a MOT17-mini-like clip): a person seen confidently twice, then fading. The
+    # track is two hits old when the weak boxes come, so pass two extends it although it is not
+    # confirmed yet, and at the end of the clip it is kept although it never reached n_init.
+    a = _walk((0.0, 100.0), (3.0, 0.0), 4)
+    scores = [np.array([1.0, 0.93, 0.48, 0.29])]
+    (track,) = track_detections(_steps([a], scores))
+    assert track.frames.tolist() == [0, 1, 2, 3]
+    # A track seen once then only weakly does not survive (one confident box is not enough).
+    assert track_detections(_steps([a], [np.array([1.0, 0.4, 0.4, 0.4])])) == []
+    # The tracker alone reports only confirmed tracks: none yet after two confident frames.
+    tracker = OnlineTracker()
+    for f, d, _ in _steps([a[:2]]):
+        tracker.update(f, d)
+    assert tracker.tracklets() == [] and len(tracker.tracklets(at_end=True)) == 1
+
+
+def test_a_frozen_box_is_dropped_as_a_fixed_object() -> None:
+    # A walker, and a detector's false alarm on a sign: the same box, flickering in and out.
+    a = _walk((0.0, 100.0), (3.0, 0.0), 60)
+    sign = np.tile([[300.0, 40.0, 20.0, 50.0]], (60, 1))
+    off = {(1, f) for f in range(60) if f % 5 == 3}
+    tracks = track_detections(_steps([a, sign], drop=off))
+    assert len(tracks) == 1 and tracks[0].boxes is not None and tracks[0].boxes[0, 0] < 10
+    kept = track_detections(_steps([a, sign], drop=off), offline_config=OfflineConfig(frozen_jitter=0.0))
+    assert len(kept) == 2
+    # A person standing still still sways by more than 2 % of their height: kept.
+    rng = np.random.default_rng(3)
+    standing = sign + np.column_stack([rng.normal(0, 2.0, (60, 2)), np.zeros((60, 2))])
+    assert len(track_detections(_steps([a, standing], drop=off))) == 2
+
+
+def test_measured_speed_sets_the_motion_model() -> None:
+    # 50 px tall people moving 6 px per frame: 0.12 heights per frame, 2.4x the reference.
+    a = _walk((0.0, 100.0), (6.0, 0.0), 40)
+    b = _walk((0.0, 300.0), (0.0, -6.0), 40)
+    tracker = OnlineTracker(fps=7.0)
+    assert tracker.step == pytest.approx(REFERENCE_STEP)
+    for f, d, _ in _steps([a, b]):
+        tracker.update(f, d)
+    assert tracker.step == pytest.approx(0.12, rel=0.02)
+    base = TrackerConfig()
+    s = 0.12 / REFERENCE_STEP
+    assert tracker.config.max_age == round(base.max_age / s)
+    assert tracker.kf.vel_noise == pytest.approx(base.vel_noise * s * s, rel=0.05)
+    # Before any measurement the frame rate sets the expected speed; slower people change nothing.
+    assert OnlineTracker(fps=3.5).step == pytest.approx(2 * REFERENCE_STEP)
+    assert OnlineTracker(fps=25.0).config == base
+    with pytest.raises(TrackingError, match="fps"):
+        OnlineTracker(fps=0.0)
 
 
 def test_bad_config_and_features() -> None:

@@ -231,7 +231,10 @@ def refine_tracks(
         frames, boxes, scores = frames[order], boxes[order], scores[order]
         keep = np.concatenate([[True], np.diff(frames) > 0])
         frames, boxes, scores = frames[keep], boxes[keep], scores[keep]
-        if len(frames) < min_length or float(np.mean(scores)) < cfg.min_mean_score:
+        # A track cut by the clip's first or last frame may go on outside it: short there is no
+        # stub, but one box is no evidence of a person.
+        cut = n_frames is not None and len(frames) >= 2 and (frames[0] == 0 or frames[-1] == n_frames - 1)
+        if (len(frames) < min_length and not cut) or float(np.mean(scores)) < cfg.min_mean_score:
             continue
         if _frozen(boxes, cfg):
             continue

@@ -100,7 +100,7 @@ def track_detections(
         tracker.update(frame_index, dets, feats)
         n_steps += 1
     t1 = time.perf_counter()
-    tracklets = tracker.tracklets()
+    tracklets = tracker.tracklets(at_end=offline)
     tracks = (
         refine_tracks(tracklets, offline_config, n_frames=n_steps)
         if offline
@@ -195,7 +195,7 @@ def track_video(
     if step == 0:
         raise VideoError(f"{path}: no frame in the requested range")
     t0 = time.perf_counter()
-    tracks = refine_tracks(tracker.tracklets(), offline_config, n_frames=step)
+    tracks = refine_tracks(tracker.tracklets(at_end=True), offline_config, n_frames=step)
     tracks = [_to_video_frames(t, start, stride) for t in tracks]
     t1 = time.perf_counter()
     timings["offline"] += t1 - t0

@@ -236,7 +236,7 @@ class OnlineTracker:
         matches1, t_left, d_left = _assign(cost, all_tracks, high)
 
         # Pass two: confirmed tracks still unmatched, low-confidence detections, overlap only.
-        confirmed_left = np.array([t for t in t_left if self._tracks[t].confirmed], dtype=np.int64)
+        confirmed_left = np.array([t for t in t_left if self._tracks[t].confirmed or self._hits[t] >= 2], dtype=np.int64)
         cost2 = 1.0 - iou[np.ix_(confirmed_left, low)]
         cost2[iou[np.ix_(confirmed_left, low)] < cfg.min_iou_low] = _INFEASIBLE
         matches2, _, _ = _assign(cost2, confirmed_left, low)
@@ -316,9 +316,13 @@ class OnlineTracker:
         self._hits, self._misses = self._hits[alive], self._misses[alive]
         self._tracks = [tr for tr, a in zip(self._tracks, alive, strict=True) if a]
 
-    def tracklets(self) -> list[Tracklet]:
-        """Every confirmed track so far (finished and live), by id."""
-        out = self._finished + [tr for tr in self._tracks if tr.confirmed]
+    def tracklets(self, *, at_end: bool = False) -> list[Tracklet]:
+        """Every confirmed track so far (finished and live), by id.
+
+        ``at_end``: the video is over, so also the tentative tracks still live (matched in every
+        frame since they started): they lack confirmation only because no frame came after.
+        """
+        out = self._finished + [tr for tr in self._tracks if tr.confirmed or at_end]
         return sorted(out, key=lambda tr: tr.id)
 
 
