@@ -35,6 +35,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse  # noqa: E402
 import configparser  # noqa: E402
 import json  # noqa: E402
+import operator  # noqa: E402
 import platform  # noqa: E402
 import subprocess  # noqa: E402
 import sys  # noqa: E402
@@ -106,13 +107,23 @@ def seqinfo_fps(seq_dir: Path) -> float:
 def _mot17(name: str) -> Sequence:
     d = CROWD / "video/MOT17-mini" / name
     return Sequence(
-        None, d / "gt/gt.txt", seqinfo_fps(d), d / "det/det.txt", images=d / "img1", mot17=True, size=(1920, 1080)
+        None,
+        d / "gt/gt.txt",
+        seqinfo_fps(d),
+        d / "det/det.txt",
+        images=d / "img1",
+        mot17=True,
+        size=(1920, 1080),
     )
 
 
 PETS_S2L1_VIDEO = CROWD / "video/PETS09-S2L1/PETS09-S2L1_480x360.mp4"
 _S2L1 = Sequence(
-    PETS_S2L1_VIDEO, CROWD / "video/PETS09-S2L1/gt/gt.txt", 7.0, detectors=("bgsub", "combined"), size=(480, 360)
+    PETS_S2L1_VIDEO,
+    CROWD / "video/PETS09-S2L1/gt/gt.txt",
+    7.0,
+    detectors=("bgsub", "combined"),
+    size=(480, 360),
 )
 _TUD = Sequence(
     CROWD / "video/TUD-Campus/TUD-Campus.mp4",
@@ -399,7 +410,11 @@ def trackeval_hota(payloads: list[dict[str, Any]]) -> list[float] | None:
     if not PEERS_PYTHON.exists() or not payloads:
         return None
     out = subprocess.run(
-        [str(PEERS_PYTHON), "-c", _TRACKEVAL], input=json.dumps(payloads), capture_output=True, text=True, check=True
+        [str(PEERS_PYTHON), "-c", _TRACKEVAL],
+        input=json.dumps(payloads),
+        capture_output=True,
+        text=True,
+        check=True,
     )
     values: list[float] = json.loads(out.stdout)
     return values
@@ -426,7 +441,13 @@ def evaluate(sequences: dict[str, Sequence], group: str) -> tuple[list[dict[str,
     cases = []
     for name, seq in sequences.items():
         for source, steps, truth in sources(name, seq):
-            base = {"group": group, "sequence": name, "detections": source, "fps": seq.rate, "frames": len(steps)}
+            base = {
+                "group": group,
+                "sequence": name,
+                "detections": source,
+                "fps": seq.rate,
+                "frames": len(steps),
+            }
             for label, offline in ((OURS, True), (OURS_ONLINE, False)):
                 hyp, seconds = ours(steps, seq.rate, offline=offline)
                 row = {**base, "tracker": label, **score(truth, hyp), "track_fps": len(steps) / seconds}
@@ -440,7 +461,9 @@ def evaluate(sequences: dict[str, Sequence], group: str) -> tuple[list[dict[str,
             for peer, res in peers["results"][base["key"]].items():
                 hyp = mot_from_rows(res["rows"])
                 row = {k: v for k, v in base.items() if k != "key"}
-                row.update(tracker=peer, **score(truth, hyp), track_fps=base["frames"] / max(res["seconds"], 1e-9))
+                row.update(
+                    tracker=peer, **score(truth, hyp), track_fps=base["frames"] / max(res["seconds"], 1e-9)
+                )
                 scored.append((row, truth, hyp))
     ref = trackeval_hota([_trackeval_payload(truth, hyp) for _, truth, hyp in scored])
     if ref is not None:
@@ -511,7 +534,9 @@ def ground_plane() -> dict[str, Any]:
     traj = CROWD / "trajectories"
     out["ETH/UCY homographies"] = {
         "eth H.txt (row, col)": load_homography(traj / "eth/H.txt", order="rowcol").matrix.round(6).tolist(),
-        "hotel H.txt (row, col)": load_homography(traj / "hotel/H.txt", order="rowcol").matrix.round(6).tolist(),
+        "hotel H.txt (row, col)": load_homography(traj / "hotel/H.txt", order="rowcol")
+        .matrix.round(6)
+        .tolist(),
         "UCY vsp->world as pixels": homography_from_vsp(np.loadtxt(traj / "H_ucy_vsp_to_world.txt"))
         .matrix.round(6)
         .tolist(),
@@ -548,8 +573,10 @@ def verdicts(rows: list[dict[str, Any]]) -> list[str]:
             continue
         parts = []
         for m in ("mota", "idf1", "hota"):
-            best = max(peers, key=lambda r, m=m: r[m])
-            mark = "ahead" if mine[m] > best[m] + 1e-9 else ("equal" if mine[m] >= best[m] - 1e-9 else "BEHIND")
+            best = max(peers, key=operator.itemgetter(m))
+            mark = (
+                "ahead" if mine[m] > best[m] + 1e-9 else ("equal" if mine[m] >= best[m] - 1e-9 else "BEHIND")
+            )
             parts.append(f"{m.upper()} {mine[m]:.3f} vs {best[m]:.3f} ({best['tracker']}): {mark}")
         out.append(f"- {group} / {seq} / {source}: " + "; ".join(parts))
     return out
@@ -581,7 +608,9 @@ def markdown(report: dict[str, Any]) -> str:
     checked = [r for r in rows if "hota_trackeval" in r]
     if checked:
         diff = max(abs(r["hota"] - r["hota_trackeval"]) for r in checked)
-        lines.append(f"HOTA checked against trackeval 1.3 on {len(checked)} rows: largest difference {diff:.2e}")
+        lines.append(
+            f"HOTA checked against trackeval 1.3 on {len(checked)} rows: largest difference {diff:.2e}"
+        )
         lines.append("")
     for p in report.get("pipeline", []):
         lines.append(
@@ -592,7 +621,8 @@ def markdown(report: dict[str, Any]) -> str:
     for k, v in report.get("ground", {}).items():
         if "median_walking_speed" in v:
             lines.append(
-                f"- PETS09 median walking speed via {k}: {v['median_walking_speed']:.2f} m/s over {v['tracks']} tracks"
+                f"- PETS09 median walking speed via {k}: {v['median_walking_speed']:.2f} m/s "
+                f"over {v['tracks']} tracks"
             )
     return "\n".join(lines) + "\n"
 

@@ -1,4 +1,4 @@
-"""The peer trackers of bench_tracking.py, run inside .venv-peers (``make bench-peers``) on detections it passes in.
+"""The peer trackers of bench_tracking.py, run inside .venv-peers (``make bench-peers``) on given detections.
 
 Reads one JSON document on standard input::
 
@@ -107,7 +107,9 @@ def peers(fps: float) -> dict[str, Callable[[dict[str, Any]], tuple[Rows, float]
         f"trackers {tr_v} ByteTrack": tr(trackers.ByteTrackTracker),
         f"trackers {tr_v} OC-SORT": tr(trackers.OCSORTTracker),
         f"trackers {tr_v} BoT-SORT": tr(trackers.BoTSORTTracker),
-        f"boxmot {bx_v} ByteTrack": lambda case: _run_boxmot(lambda: BoxmotByteTrack(frame_rate=round(fps)), case),
+        f"boxmot {bx_v} ByteTrack": lambda case: _run_boxmot(
+            lambda: BoxmotByteTrack(frame_rate=round(fps)), case
+        ),
         # boxmot's OcSort has no frame-rate setting: its defaults count frames.
         f"boxmot {bx_v} OcSort": lambda case: _run_boxmot(BoxmotOcSort, case),
     }

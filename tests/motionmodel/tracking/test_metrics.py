@@ -1,10 +1,11 @@
-"""HOTA, CLEAR MOT and IDF1: hand-made cases with known answers, py-motmetrics, and trackeval where installed."""
+"""HOTA, CLEAR MOT and IDF1: hand-made cases with known answers, py-motmetrics, trackeval where installed."""
 
 from __future__ import annotations
 
 import json
 import subprocess
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -192,7 +193,7 @@ def _trackeval_hota(gt: MOTTable, hyp: MOTTable) -> dict[str, float]:
     _, g_dense = np.unique(gt.ids, return_inverse=True)
     _, h_dense = np.unique(hyp.ids, return_inverse=True)
     frames = np.union1d(gt.frames, hyp.frames)
-    payload: dict[str, list] = {"gt_ids": [], "tracker_ids": [], "similarity_scores": []}
+    payload: dict[str, Any] = {"gt_ids": [], "tracker_ids": [], "similarity_scores": []}
     for f in frames:
         g, h = gt.frames == f, hyp.frames == f
         payload["gt_ids"].append(g_dense[g].tolist())

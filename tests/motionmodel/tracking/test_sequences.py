@@ -16,7 +16,7 @@ from motionmodel.tracking.video import VideoReader
 
 
 def _public_steps(video: Path, det: Path, fps: float) -> list[tuple[int, Detections, np.ndarray]]:
-    """A ``det.txt`` with appearance from the video's frames; scores outside [0, 1] mapped by s / (s + median)."""
+    """A ``det.txt`` with appearance from the video's frames; scores beyond [0, 1] become s / (s + median)."""
     table = read_mot(det)
     scores = np.clip(table.scores, 0, None)
     if not np.all(scores <= 1):
@@ -50,7 +50,9 @@ def test_s3mf1_offline_pass_no_longer_invents_boxes(crowd_dir: Path) -> None:
     # .755 / .861 / .548, measured by benchmarks/bench_tracking.py).
     assert offline.clear.mota >= 0.80 and offline.clear.idf1 >= 0.88 and offline.hota.hota >= 0.59
     fixed = np.array([431.0, 138.0])
-    assert all(np.abs(np.median(t.boxes[:, :2], axis=0) - fixed).max() > 10 for t in tracks)
+    assert all(
+        t.boxes is not None and np.abs(np.median(t.boxes[:, :2], axis=0) - fixed).max() > 10 for t in tracks
+    )
 
 
 def test_tud_campus_public_detections_keep_their_scores(crowd_dir: Path) -> None:

@@ -26,7 +26,10 @@ class BoxKalman:
     """
 
     def __init__(
-        self, pos_noise: float = 1.0 / 20.0, vel_noise: float = 1.0 / 160.0, initial_velocity: float = 1.0 / 16.0
+        self,
+        pos_noise: float = 1.0 / 20.0,
+        vel_noise: float = 1.0 / 160.0,
+        initial_velocity: float = 1.0 / 16.0,
     ) -> None:
         self.pos_noise = pos_noise
         self.vel_noise = vel_noise

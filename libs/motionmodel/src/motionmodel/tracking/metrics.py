@@ -240,7 +240,7 @@ def _hota(fr: _Frames) -> HotaScores:
 
 
 def clear_mot(gt: MOTTable, hyp: MOTTable, *, iou_threshold: float = 0.5) -> ClearScores:
-    """MOTA, MOTP, ID switches and IDF1 of ``hyp`` against ``gt``, a pair counting where IoU >= ``iou_threshold``.
+    """MOTA, MOTP, ID switches and IDF1 of ``hyp`` against ``gt``; a pair counts at IoU >= ``iou_threshold``.
 
     Matches py-motmetrics 1.4's ``MOTAccumulator`` with ``1 - IoU`` distances cut at
     ``1 - iou_threshold`` (its ``distth``).

@@ -21,8 +21,8 @@ from motionmodel.tracking.kalman import BoxKalman
 
 _INFEASIBLE = 1e6
 _SPEED_WINDOW = 300  # frames of per-frame speed medians the measured speed is taken over
-_SPEED_MIN_SAMPLES = 10
-_SPEED_SPAN = 5  # frames over which a track's speed is measured  # frames with confirmed tracks before the measurement replaces the prior
+_SPEED_MIN_SAMPLES = 10  # frames with confirmed tracks before the measurement replaces the prior
+_SPEED_SPAN = 5  # frames over which a track's speed is measured
 
 REFERENCE_FPS = 7.0
 """The frame rate the frame-counted parameters were chosen at (PETS09-S2L1's 7 frames/s)."""
@@ -236,7 +236,9 @@ class OnlineTracker:
         matches1, t_left, d_left = _assign(cost, all_tracks, high)
 
         # Pass two: confirmed tracks still unmatched, low-confidence detections, overlap only.
-        confirmed_left = np.array([t for t in t_left if self._tracks[t].confirmed or self._hits[t] >= 2], dtype=np.int64)
+        confirmed_left = np.array(
+            [t for t in t_left if self._tracks[t].confirmed or self._hits[t] >= 2], dtype=np.int64
+        )
         cost2 = 1.0 - iou[np.ix_(confirmed_left, low)]
         cost2[iou[np.ix_(confirmed_left, low)] < cfg.min_iou_low] = _INFEASIBLE
         matches2, _, _ = _assign(cost2, confirmed_left, low)
