@@ -102,10 +102,10 @@ def test_empty_inputs() -> None:
 
 def test_bad_input_is_named() -> None:
     gt = _table([(1, 1, 0.0, 0.0, 10.0, 10.0), (1, 1, 5.0, 0.0, 10.0, 10.0)])
-    with pytest.raises(TrackingError, match=r"ground truth: id 1 appears twice in frame 1 \(row 2\)"):
+    with pytest.raises(TrackingError, match=r"ground truth: id 1 appears twice in frame 1 \(data row 2\)"):
         hota(gt, gt.select(np.array([True, False])))
     nan = _table([(1, 1, float("nan"), 0.0, 10.0, 10.0)])
-    with pytest.raises(TrackingError, match="tracks: row 1 has a box that is not finite"):
+    with pytest.raises(TrackingError, match="tracks: data row 1 has a box that is not finite"):
         score_tracks(_table(_walker(1, range(1, 2))), nan)
     with pytest.raises(TrackingError, match="iou_threshold"):
         clear_mot(nan, nan, iou_threshold=0.0)

@@ -109,7 +109,9 @@ class _Frames:
     hyp_ids: np.ndarray
 
 
-def _check(table: MOTTable, what: str) -> None:
+def check_table(table: MOTTable, what: str) -> None:
+    """Raise :class:`TrackingError` naming ``what`` and the data row (1-based) if ``table`` cannot be scored:
+    shapes that disagree, a box not finite or of negative size, an id twice in one frame."""
     n = len(table)
     if table.boxes.shape != (n, 4) or table.ids.shape != (n,) or table.frames.shape != (n,):
         raise TrackingError(
@@ -118,10 +120,10 @@ def _check(table: MOTTable, what: str) -> None:
         )
     if not np.all(np.isfinite(table.boxes)):
         row = int(np.flatnonzero(~np.all(np.isfinite(table.boxes), axis=1))[0]) + 1
-        raise TrackingError(f"{what}: row {row} has a box that is not finite")
+        raise TrackingError(f"{what}: data row {row} has a box that is not finite")
     if np.any(table.boxes[:, 2:] < 0):
         row = int(np.flatnonzero(np.any(table.boxes[:, 2:] < 0, axis=1))[0]) + 1
-        raise TrackingError(f"{what}: row {row} has a negative box width or height")
+        raise TrackingError(f"{what}: data row {row} has a negative box width or height")
     if n:
         order = np.lexsort((table.ids, table.frames))
         f, i = table.frames[order], table.ids[order]
@@ -130,13 +132,13 @@ def _check(table: MOTTable, what: str) -> None:
             k = order[dup[0] + 1]
             raise TrackingError(
                 f"{what}: id {int(table.ids[k])} appears twice in frame {int(table.frames[k])} "
-                f"(row {int(k) + 1}); every id may have one box per frame"
+                f"(data row {int(k) + 1}); every id may have one box per frame"
             )
 
 
 def _split(gt: MOTTable, hyp: MOTTable) -> _Frames:
-    _check(gt, "ground truth")
-    _check(hyp, "tracks")
+    check_table(gt, "ground truth")
+    check_table(hyp, "tracks")
     gt_ids, gt_dense = np.unique(gt.ids, return_inverse=True)
     hyp_ids, hyp_dense = np.unique(hyp.ids, return_inverse=True)
     frames = np.union1d(np.unique(gt.frames), np.unique(hyp.frames))
@@ -198,7 +200,9 @@ def _hota(fr: _Frames) -> HotaScores:
     fn = np.zeros(n_a)
     fp = np.zeros(n_a)
     loc = np.zeros(n_a)
-    matches = np.zeros((n_a, fr.n_gt_ids, fr.n_hyp_ids))
+    # Matched (alpha, gt id, track id) triples as codes, counted at the end: a dense (19, ids, ids)
+    # count would not fit for long videos with thousands of track ids.
+    codes: list[np.ndarray] = []
     for g, h, sim in zip(fr.gt_idx, fr.hyp_idx, fr.iou, strict=True):
         if len(g) == 0 or len(h) == 0:
             fp += len(h)
@@ -207,20 +211,23 @@ def _hota(fr: _Frames) -> HotaScores:
         score = alignment[g[:, None], h[None, :]] * sim
         rows, cols = linear_sum_assignment(-score)
         matched_sim = sim[rows, cols]
-        for a, alpha in enumerate(HOTA_ALPHAS):
-            ok = matched_sim >= alpha - _EPS
-            n_ok = int(ok.sum())
-            tp[a] += n_ok
-            fn[a] += len(g) - n_ok
-            fp[a] += len(h) - n_ok
-            if n_ok:
-                loc[a] += matched_sim[ok].sum()
-                matches[a, g[rows[ok]], h[cols[ok]]] += 1
-    union = gt_count[None] + hyp_count[None] - matches
+        ok = matched_sim[None, :] >= HOTA_ALPHAS[:, None] - _EPS  # (19, matched pairs)
+        n_ok = ok.sum(axis=1)
+        tp += n_ok
+        fn += len(g) - n_ok
+        fp += len(h) - n_ok
+        loc += (ok * matched_sim[None, :]).sum(axis=1)
+        a_idx, k = np.nonzero(ok)
+        codes.append((a_idx * fr.n_gt_ids + g[rows[k]]) * fr.n_hyp_ids + h[cols[k]])
+    pairs, count_i = np.unique(np.concatenate(codes) if codes else np.zeros(0, np.int64), return_counts=True)
+    count = count_i.astype(np.float64)
+    a_of, rest = np.divmod(pairs, fr.n_gt_ids * fr.n_hyp_ids)
+    g_of, h_of = np.divmod(rest, fr.n_hyp_ids)
+    n_g, n_h = gt_count[g_of, 0], hyp_count[0, h_of]
     tp_1 = np.maximum(1.0, tp)
-    assa = np.sum(matches * (matches / np.maximum(1.0, union)), axis=(1, 2)) / tp_1
-    assre = np.sum(matches * (matches / np.maximum(1.0, gt_count[None])), axis=(1, 2)) / tp_1
-    asspr = np.sum(matches * (matches / np.maximum(1.0, hyp_count[None])), axis=(1, 2)) / tp_1
+    assa = np.bincount(a_of, count * count / np.maximum(1.0, n_g + n_h - count), n_a) / tp_1
+    assre = np.bincount(a_of, count * count / np.maximum(1.0, n_g), n_a) / tp_1
+    asspr = np.bincount(a_of, count * count / np.maximum(1.0, n_h), n_a) / tp_1
     loca = np.maximum(1e-10, loc) / np.maximum(1e-10, tp)
     detre = tp / np.maximum(1.0, tp + fn)
     detpr = tp / np.maximum(1.0, tp + fp)

@@ -20,7 +20,13 @@ from motionapi.deps import (
 from motionapi.openapi import example, problems
 from motionapi.pagination import Limit, Offset
 from motionapi.videos import service
-from motionapi.videos.schemas import VIDEO_EXAMPLE, VideoOut, VideoPage
+from motionapi.videos.schemas import (
+    GROUND_TRUTH_EXAMPLE,
+    VIDEO_EXAMPLE,
+    GroundTruthScores,
+    VideoOut,
+    VideoPage,
+)
 from motionstore.callbacks import MAX_URL_LENGTH
 
 router = APIRouter(prefix="/v1/videos", tags=["videos"])
@@ -158,6 +164,45 @@ def get_tracks(
     if format == "mot":
         return Response(service.tracks_as_mot(data), media_type="text/plain")
     return Response(data, media_type="application/json")
+
+
+@router.post(
+    "/{video_id}/ground-truth",
+    response_model=GroundTruthScores,
+    summary="Score the tracks against your ground truth (MOTChallenge text)",
+    responses={
+        **example(200, "HOTA, MOTA, IDF1 and their parts", GROUND_TRUTH_EXAMPLE),
+        **problems(401, 404, 409, 413, 415, 422),
+    },
+)
+def post_ground_truth(
+    video_id: uuid.UUID,
+    request: Request,
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    file: Annotated[
+        UploadFile,
+        File(description="MOTChallenge text: frame,id,left,top,width,height,conf[,...], 1-based frames"),
+    ],
+    iou_threshold: Annotated[
+        float, Form(gt=0, le=1, description="overlap at which a box counts for MOTA and IDF1")
+    ] = 0.5,
+) -> GroundTruthScores:
+    """Upload ground truth for a tracked video (409 before its tracks exist) and get its tracks
+    scored: HOTA beside MOTA, IDF1 and ID switches. Rows with conf 0 are not scored; with a
+    stride, only the frames tracked are. The scores also appear in `GET /v1/videos/{id}` as
+    `ground_truth`; a new upload replaces them."""
+    require_multipart(request, what="the ground truth", example="file=@gt.txt")
+    result = service.score_ground_truth(
+        session=session,
+        blobs=blobs,
+        tenant=tenant,
+        video_id=video_id,
+        upload=upload_of(file),
+        iou_threshold=iou_threshold,
+    )
+    return GroundTruthScores(**result)
 
 
 @router.get(

@@ -33,6 +33,59 @@ VIDEO_EXAMPLE: dict[str, Any] = {
 }
 
 
+GROUND_TRUTH_EXAMPLE: dict[str, Any] = {
+    "file": "gt.txt",
+    "rows": 4650,
+    "rows_scored": 4650,
+    "frames_scored": 795,
+    "ids": 19,
+    "iou_threshold": 0.5,
+    "hota": 0.582,
+    "deta": 0.601,
+    "assa": 0.566,
+    "mota": 0.796,
+    "idf1": 0.771,
+    "num_switches": 19,
+    "num_false_positives": 442,
+    "num_misses": 489,
+}
+
+
+class GroundTruthScores(BaseModel):
+    """Tracks against a user's ground truth: HOTA (mean over IoU 0.05-0.95), and CLEAR MOT and IDF1
+    at ``iou_threshold`` (``motionmodel.tracking.metrics``: HOTA as trackeval, the rest as py-motmetrics)."""
+
+    file: str
+    rows: int = Field(description="rows in the file")
+    rows_scored: int = Field(description="rows scored: conf != 0, on frames the tracker saw")
+    frames_scored: int
+    ids: int = Field(description="ground-truth people scored")
+    iou_threshold: float
+    hota: float
+    deta: float
+    assa: float
+    detre: float
+    detpr: float
+    assre: float
+    asspr: float
+    loca: float
+    mota: float
+    motp: float = Field(description="mean 1 - IoU of the matches (lower is better)")
+    idf1: float
+    idp: float
+    idr: float
+    precision: float
+    recall: float
+    num_switches: int
+    num_false_positives: int
+    num_misses: int
+    num_matches: int
+    num_objects: int
+    num_predictions: int
+
+    model_config = ConfigDict(json_schema_extra={"examples": [GROUND_TRUTH_EXAMPLE]})
+
+
 class VideoOut(BaseModel):
     """An uploaded video, its tracking job, and (when done) how many people were tracked."""
 
@@ -51,6 +104,9 @@ class VideoOut(BaseModel):
     job: JobOut | None
     tracks_url: str
     preview_url: str
+    ground_truth: GroundTruthScores | None = Field(
+        default=None, description="the tracks scored against uploaded ground truth (POST .../ground-truth)"
+    )
     created_at: dt.datetime
 
     model_config = ConfigDict(json_schema_extra={"examples": [VIDEO_EXAMPLE]})
@@ -73,6 +129,7 @@ class VideoOut(BaseModel):
             job=JobOut.of(job) if job is not None else None,
             tracks_url=f"/v1/videos/{video.id}/tracks",
             preview_url=f"/v1/videos/{video.id}/preview.png",
+            ground_truth=(video.summary or {}).get("ground_truth"),
             created_at=video.created_at,
         )
 

@@ -12,6 +12,7 @@ import tempfile
 import uuid
 from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
+from typing import Any
 
 import numpy as np
 from sqlalchemy.orm import Session
@@ -271,6 +272,71 @@ def tracks_as_mot(data: bytes) -> str:
     from motionmodel.io.trajectories import format_mot, mot_from_trajectories, tracks_from_dict
 
     return format_mot(mot_from_trajectories(tracks_from_dict(json.loads(data))))
+
+
+def score_ground_truth(
+    *,
+    session: Session,
+    blobs: BlobStore,
+    tenant: Tenant,
+    video_id: uuid.UUID,
+    upload: Upload,
+    iou_threshold: float = 0.5,
+) -> dict[str, Any]:
+    """Score a tracked video's tracks against the user's ground truth (MOTChallenge text); keep the scores.
+
+    Rows with ``conf`` 0 (MOTChallenge's "do not consider") are not scored; on a video tracked
+    with a stride, only the frames the tracker saw are. The scores (HOTA, MOTA, IDF1, ID switches
+    and their parts, ``motionmodel.tracking.metrics``) replace any earlier ones in the video's
+    summary; the file itself is not stored. 409 while the video has no tracks, 422 naming the
+    file's data row for a row that does not parse, a frame outside the video, or an id twice in
+    one frame.
+    """
+    import json
+
+    from motionmodel.errors import MotionModelError
+    from motionmodel.io.trajectories import mot_from_trajectories, read_mot, tracks_from_dict
+    from motionmodel.tracking.metrics import check_table, score_tracks
+
+    if not 0 < iou_threshold <= 1:
+        raise _bad("iou_threshold", f"must be in (0, 1], got {iou_threshold}")
+    doc = json.loads(video_tracks(session=session, blobs=blobs, tenant=tenant, video_id=video_id))
+    video, _ = get_video(session=session, tenant=tenant, video_id=video_id)
+    with spooled_to_disk(upload, ".txt") as path:
+        try:
+            gt = read_mot(path)
+            check_table(gt, "ground truth")
+        except (MotionModelError, UnicodeDecodeError) as exc:
+            raise bad_file(upload.filename, exc, path=path) from exc
+    if len(gt) == 0:
+        raise _bad(upload.filename, "no ground-truth rows")
+    outside = (gt.frames < 1) | (gt.frames > video.n_frames) if video.n_frames else gt.frames < 1
+    if outside.any():
+        row = int(np.flatnonzero(outside)[0]) + 1
+        expected = f"1 to {video.n_frames}" if video.n_frames else "at least 1"
+        reason = f"data row {row}: frame {int(gt.frames[row - 1])} is not in the video (1-based, {expected})"
+        raise InvalidInput(
+            f"{upload.filename}: {reason}",
+            [FileProblem(file=upload.filename, reason=reason, field="frame", expected=expected)],
+        )
+    meta = doc.get("meta") or {}
+    stride = max(1, int(meta.get("stride") or 1))
+    processed = int(meta.get("frames_processed") or video.n_frames)
+    step = (gt.frames - 1) // stride
+    seen = ((gt.frames - 1) % stride == 0) & (step < processed)
+    scored = gt.select(seen & (gt.scores != 0))
+    scores = score_tracks(scored, mot_from_trajectories(tracks_from_dict(doc)), iou_threshold=iou_threshold)
+    result: dict[str, Any] = {
+        "file": upload.filename,
+        "rows": len(gt),
+        "rows_scored": len(scored),
+        "frames_scored": int(np.unique(scored.frames).size),
+        "ids": int(np.unique(scored.ids).size),
+        **scores.as_dict(),
+    }
+    video.summary = {**(video.summary or {}), "ground_truth": result}
+    session.commit()
+    return result
 
 
 def preview_png(
