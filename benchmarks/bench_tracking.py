@@ -47,6 +47,7 @@ from typing import Any  # noqa: E402
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.optimize import linear_sum_assignment  # noqa: E402
+from trackeval_reference import PEERS_PYTHON, payload, trackeval_hota  # noqa: E402
 
 from motionmodel.io.trajectories import MOTTable, Trajectory, mot_from_trajectories, read_mot  # noqa: E402
 from motionmodel.tracking.appearance import appearance_features  # noqa: E402
@@ -69,7 +70,6 @@ ROOT = Path(__file__).resolve().parents[1]
 DATA = Path(os.environ.get("MOTIONMODEL_DATA_DIR", ROOT.parent / "shared" / "data"))
 CROWD = DATA / "crowd"
 RESULTS = Path(__file__).resolve().parent / "results"
-PEERS_PYTHON = ROOT / ".venv-peers" / "bin" / "python"
 PEERS_SCRIPT = Path(__file__).resolve().parent / "tracking_peers.py"
 
 
@@ -368,58 +368,6 @@ def run_peers(cases: list[dict[str, Any]]) -> dict[str, Any] | None:
     return result
 
 
-_TRACKEVAL = """
-import json, sys
-import numpy as np
-from trackeval.metrics import HOTA
-out = []
-for d in json.load(sys.stdin):
-    sims = [np.asarray(s, float).reshape(len(g), len(t))
-            for s, g, t in zip(d['sim'], d['gt_ids'], d['tracker_ids'])]
-    data = {'gt_ids': [np.asarray(g, int) for g in d['gt_ids']],
-            'tracker_ids': [np.asarray(t, int) for t in d['tracker_ids']], 'similarity_scores': sims,
-            'num_gt_dets': d['num_gt_dets'], 'num_tracker_dets': d['num_tracker_dets'],
-            'num_gt_ids': d['num_gt_ids'], 'num_tracker_ids': d['num_tracker_ids']}
-    out.append(float(np.mean(HOTA().eval_sequence(data)['HOTA'])))
-print(json.dumps(out))
-"""
-
-
-def _trackeval_payload(truth: GroundTruth, hyp: MOTTable) -> dict[str, Any]:
-    gt = truth.scored
-    hyp = drop_distractor_hits(truth, hyp)
-    _, g_dense = np.unique(gt.ids, return_inverse=True)
-    _, h_dense = np.unique(hyp.ids, return_inverse=True)
-    d: dict[str, Any] = {"gt_ids": [], "tracker_ids": [], "sim": []}
-    for f in range(1, truth.n_frames + 1):
-        g, h = gt.frames == f, hyp.frames == f
-        d["gt_ids"].append(g_dense[g].tolist())
-        d["tracker_ids"].append(h_dense[h].tolist())
-        d["sim"].append(iou_matrix(gt.boxes[g], hyp.boxes[h]).ravel().tolist())
-    d.update(
-        num_gt_dets=len(gt),
-        num_tracker_dets=len(hyp),
-        num_gt_ids=int(g_dense.max() + 1) if len(gt) else 0,
-        num_tracker_ids=int(h_dense.max() + 1) if len(hyp) else 0,
-    )
-    return d
-
-
-def trackeval_hota(payloads: list[dict[str, Any]]) -> list[float] | None:
-    """trackeval 1.3's HOTA of each payload, in .venv-peers; None when that environment is missing."""
-    if not PEERS_PYTHON.exists() or not payloads:
-        return None
-    out = subprocess.run(
-        [str(PEERS_PYTHON), "-c", _TRACKEVAL],
-        input=json.dumps(payloads),
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    values: list[float] = json.loads(out.stdout)
-    return values
-
-
 # ---------------------------------------------------------------- accuracy
 
 
@@ -465,10 +413,11 @@ def evaluate(sequences: dict[str, Sequence], group: str) -> tuple[list[dict[str,
                     tracker=peer, **score(truth, hyp), track_fps=base["frames"] / max(res["seconds"], 1e-9)
                 )
                 scored.append((row, truth, hyp))
-    ref = trackeval_hota([_trackeval_payload(truth, hyp) for _, truth, hyp in scored])
+    payloads = [payload(truth.scored, drop_distractor_hits(truth, hyp)) for _, truth, hyp in scored]
+    ref = trackeval_hota(payloads)
     if ref is not None:
         for (row, _, _), value in zip(scored, ref, strict=True):
-            row["hota_trackeval"] = value
+            row["hota_trackeval"] = value["HOTA"]
     return [row for row, _, _ in scored], [] if peers is None else [peers["versions"]]
 
 

@@ -2,20 +2,16 @@
 
 from __future__ import annotations
 
-import json
-import subprocess
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
 
+from benchmarks import trackeval_reference
 from motionmodel.errors import TrackingError
 from motionmodel.io.trajectories import MOTTable, read_mot
 from motionmodel.tracking.boxes import iou_matrix
 from motionmodel.tracking.metrics import HOTA_ALPHAS, clear_mot, hota, score_tracks
-
-PEERS_PYTHON = Path(__file__).resolve().parents[3] / ".venv-peers" / "bin" / "python"
 
 
 def _table(rows: list[tuple[int, int, float, float, float, float]]) -> MOTTable:
@@ -173,54 +169,13 @@ def test_motmetrics_fixture_reference_numbers(crowd_dir: Path) -> None:
     assert (c.num_switches, c.num_false_positives, c.num_misses) == (7, 13, 150)
 
 
-_TRACKEVAL_HOTA = """
-import json, sys
-import numpy as np
-from trackeval.metrics import HOTA
-d = json.load(sys.stdin)
-data = {k: [np.asarray(x, dtype=float if k == 'similarity_scores' else int) for x in d[k]]
-        for k in ('gt_ids', 'tracker_ids', 'similarity_scores')}
-data['similarity_scores'] = [s.reshape(len(g), len(t)) for s, g, t in
-                             zip(data['similarity_scores'], data['gt_ids'], data['tracker_ids'])]
-data.update({k: d[k] for k in ('num_gt_dets', 'num_tracker_dets', 'num_gt_ids', 'num_tracker_ids')})
-r = HOTA().eval_sequence(data)
-print(json.dumps({k: float(np.mean(r[k])) for k in ('HOTA', 'DetA', 'AssA', 'LocA')}))
-"""
-
-
-def _trackeval_hota(gt: MOTTable, hyp: MOTTable) -> dict[str, float]:
-    """trackeval 1.3's HOTA on the same frames, run in the benchmark's peer environment."""
-    _, g_dense = np.unique(gt.ids, return_inverse=True)
-    _, h_dense = np.unique(hyp.ids, return_inverse=True)
-    frames = np.union1d(gt.frames, hyp.frames)
-    payload: dict[str, Any] = {"gt_ids": [], "tracker_ids": [], "similarity_scores": []}
-    for f in frames:
-        g, h = gt.frames == f, hyp.frames == f
-        payload["gt_ids"].append(g_dense[g].tolist())
-        payload["tracker_ids"].append(h_dense[h].tolist())
-        payload["similarity_scores"].append(iou_matrix(gt.boxes[g], hyp.boxes[h]).ravel().tolist())
-    payload.update(
-        num_gt_dets=len(gt),
-        num_tracker_dets=len(hyp),
-        num_gt_ids=int(g_dense.max()) + 1,
-        num_tracker_ids=int(h_dense.max()) + 1,
-    )
-    out = subprocess.run(
-        [str(PEERS_PYTHON), "-c", _TRACKEVAL_HOTA],
-        input=json.dumps(payload),
-        capture_output=True,
-        text=True,
-        check=True,
-        timeout=300,
-    )
-    return json.loads(out.stdout)
-
-
-@pytest.mark.skipif(not PEERS_PYTHON.exists(), reason="trackeval lives in .venv-peers (make bench-peers)")
+@pytest.mark.skipif(
+    not trackeval_reference.available(), reason="trackeval is in .venv-peers (make bench-peers)"
+)
 def test_hota_equals_trackeval(crowd_dir: Path) -> None:
     gt = read_mot(crowd_dir / "video/PETS09-S2L1/gt/gt.txt")
     hyp = _perturbed(gt, 3)
-    ref = _trackeval_hota(gt, hyp)
+    (ref,) = trackeval_reference.trackeval_hota([trackeval_reference.payload(gt, hyp)]) or [{}]
     ours = hota(gt, hyp)
     assert 0.3 < ours.hota < 0.95
     assert ours.hota == pytest.approx(ref["HOTA"], abs=1e-9)
