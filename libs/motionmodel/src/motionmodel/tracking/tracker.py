@@ -8,6 +8,8 @@ without fragments ever starting tracks of their own (the idea of ByteTrack).
 
 from __future__ import annotations
 
+import math
+import statistics
 from collections import deque
 from dataclasses import dataclass, field, replace
 
@@ -23,6 +25,7 @@ _INFEASIBLE = 1e6
 _SPEED_WINDOW = 300  # frames of per-frame speed medians the measured speed is taken over
 _SPEED_MIN_SAMPLES = 10  # frames with confirmed tracks before the measurement replaces the prior
 _SPEED_SPAN = 5  # frames over which a track's speed is measured
+_SPEED_EVERY = 5  # samples between two updates of the measured speed
 
 REFERENCE_FPS = 7.0
 """The frame rate the frame-counted parameters were chosen at (PETS09-S2L1's 7 frames/s)."""
@@ -173,22 +176,29 @@ class OnlineTracker:
         steps = []
         for t in matched:
             tr = self._tracks[t]
-            if not tr.confirmed or len(tr.frames) < 2:
+            n = len(tr.frames)
+            if not tr.confirmed or n < 2:
                 continue
-            j = max(0, len(tr.frames) - 1 - _SPEED_SPAN)
+            j = max(0, n - 1 - _SPEED_SPAN)
             while frame_index - tr.frames[j] > _SPEED_SPAN:
                 j += 1
             span = frame_index - tr.frames[j]
             if span < 1:
                 continue
-            a, b = tr.boxes[j], tr.boxes[-1]
-            d = np.hypot(b[0] + b[2] / 2 - a[0] - a[2] / 2, b[1] + b[3] / 2 - a[1] - a[3] / 2)
-            steps.append(d / span / max(0.5 * (a[3] + b[3]), 1.0))
+            # Plain floats: numpy scalar arithmetic costs microseconds a call, per track per frame.
+            a0, a1, a2, a3 = (float(v) for v in tr.boxes[j])
+            b0, b1, b2, b3 = (float(v) for v in tr.boxes[-1])
+            d = math.hypot(b0 + b2 / 2 - a0 - a2 / 2, b1 + b3 / 2 - a1 - a3 / 2)
+            steps.append(d / span / max(0.5 * (a3 + b3), 1.0))
         if not steps:
             return
-        self._speeds.append(float(np.median(steps)))
-        if len(self._speeds) >= _SPEED_MIN_SAMPLES:
-            self.step = float(np.median(self._speeds))
+        self._speeds.append(statistics.median(steps))
+        n_samples = len(self._speeds)
+        # The median over the window moves slowly: re-take it every few samples, not every frame.
+        if (
+            n_samples >= _SPEED_MIN_SAMPLES and n_samples % _SPEED_EVERY == 0
+        ) or n_samples == _SPEED_MIN_SAMPLES:
+            self.step = statistics.median(self._speeds)
             self._adapt(self.step)
 
     @property
