@@ -186,8 +186,8 @@ class OnlineTracker:
             if span < 1:
                 continue
             # Plain floats: numpy scalar arithmetic costs microseconds a call, per track per frame.
-            a0, a1, a2, a3 = (float(v) for v in tr.boxes[j])
-            b0, b1, b2, b3 = (float(v) for v in tr.boxes[-1])
+            a0, a1, a2, a3 = tr.boxes[j].tolist()
+            b0, b1, b2, b3 = tr.boxes[-1].tolist()
             d = math.hypot(b0 + b2 / 2 - a0 - a2 / 2, b1 + b3 / 2 - a1 - a3 / 2)
             steps.append(d / span / max(0.5 * (a3 + b3), 1.0))
         if not steps:
