@@ -9,7 +9,7 @@ VENV := .venv
 RUN := $(VENV)/bin
 export MOTIONMODEL_DATA_DIR ?= $(abspath ../shared/data)
 
-.PHONY: setup test lint format bench run figures clean
+.PHONY: setup test lint format bench fuzz run figures clean
 
 $(UV):
 	$(PY) -m venv $(TOOLS)
@@ -33,6 +33,13 @@ format: setup
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(RUN)/python $$b || exit 1; done
+
+# Bounded fuzzing of the parsers (benchmarks/fuzz_parsers.py): seeded mutations of the shared
+# files for every parser, then coverage-guided atheris on BVH; fails on any undocumented exception.
+FUZZ_RUNS ?= 20000
+fuzz: setup
+	$(RUN)/python benchmarks/fuzz_parsers.py mutate --target all --runs $(FUZZ_RUNS)
+	$(RUN)/python benchmarks/fuzz_parsers.py atheris --target bvh --runs $(FUZZ_RUNS)
 
 figures: setup
 	$(RUN)/python scripts/figures.py --out benchmarks/results/figures

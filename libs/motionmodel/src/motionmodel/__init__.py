@@ -35,6 +35,7 @@ _PUBLIC = {
     "scene_from_glb": "motionmodel.io.glb_read",
     "read_glb_motion": "motionmodel.io.glb_read",
     "write_scene_bvh_zip": "motionmodel.io.bvh_zip",
+    "read_bvh_zip": "motionmodel.io.bvh_zip",
     "ClipLimits": "motionmodel.io.checked",
     "read_checked_clip": "motionmodel.io.checked",
     "check_clip": "motionmodel.io.checked",
@@ -74,6 +75,7 @@ _PUBLIC = {
     "ContactError": "motionmodel.errors",
     "ClipLimitError": "motionmodel.errors",
     "ExportLimitError": "motionmodel.errors",
+    "ZipArchiveError": "motionmodel.errors",
     "VideoError": "motionmodel.errors",
     "TrackingError": "motionmodel.errors",
     "HomographyError": "motionmodel.errors",
@@ -106,6 +108,7 @@ __all__ = [
     "Trajectory",
     "TrajectoryParseError",
     "VideoError",
+    "ZipArchiveError",
     "check_clip",
     "concatenate",
     "detect_contacts",
@@ -124,6 +127,7 @@ __all__ = [
     "planar_root_path",
     "read_asf_amc",
     "read_bvh",
+    "read_bvh_zip",
     "read_checked_clip",
     "read_glb",
     "read_glb_motion",
@@ -171,10 +175,11 @@ if TYPE_CHECKING:
         TrackingError,
         TrajectoryParseError,
         VideoError,
+        ZipArchiveError,
     )
     from motionmodel.io.asfamc import read_asf_amc
     from motionmodel.io.bvh import format_bvh, read_bvh, write_bvh
-    from motionmodel.io.bvh_zip import write_scene_bvh_zip
+    from motionmodel.io.bvh_zip import read_bvh_zip, write_scene_bvh_zip
     from motionmodel.io.checked import ClipLimits, check_clip, read_checked_clip
     from motionmodel.io.export import ExportLimits, encode_motion
     from motionmodel.io.formats import read_motion, write_motion

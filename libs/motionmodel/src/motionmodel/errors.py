@@ -62,6 +62,11 @@ class ExportLimitError(MotionModelError, ValueError):
         super().__init__(message)
 
 
+class ZipArchiveError(MotionParseError):
+    """A zip archive cannot be read, names members unsafely, or is beyond its limits; ``source``
+    is the archive, ``field`` the member when one is to blame."""
+
+
 class ASFAMCParseError(MotionParseError):
     """An ASF skeleton or AMC motion file is malformed."""
 
