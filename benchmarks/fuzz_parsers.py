@@ -250,6 +250,8 @@ def seeds(target: str) -> list[bytes]:
     if target == "video":
         # The container's head (and its index) is what the probe reads; the whole files are 10 MB.
         return [p.read_bytes()[:300_000] for p in found[:2]]
+    if target == "traj_ucy":  # splines count their lines: a cut file is not a valid seed
+        return [p.read_bytes() for p in found[:4]]
     return [b"\n".join(p.read_bytes().split(b"\n")[:300]) for p in found[:4]]
 
 

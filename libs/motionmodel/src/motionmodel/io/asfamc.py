@@ -62,6 +62,29 @@ def _floats(words: list[str], count: int, what: str, line: int, source: str) -> 
     return values
 
 
+def _axis_order(word: str, line: int, source: str) -> str:
+    order = word.upper()
+    if sorted(order) != ["X", "Y", "Z"]:
+        raise ASFAMCParseError(
+            f"axis order {word[:40]!r}; expected a permutation of XYZ", line=line, source=source, field="axis"
+        )
+    return order
+
+
+def _dofs(words: list[str], what: str, line: int, source: str) -> tuple[str, ...]:
+    dofs = tuple(w.lower() for w in words)
+    unknown = [w for w in dofs if w not in _DOF_NAMES]
+    if unknown:
+        raise ASFAMCParseError(
+            f"unknown {what} {unknown[0][:40]!r}; expected some of {' '.join(_DOF_NAMES)}",
+            line=line,
+            source=source,
+        )
+    if len(set(dofs)) != len(dofs):
+        raise ASFAMCParseError(f"repeated {what} in {' '.join(dofs)}", line=line, source=source)
+    return dofs
+
+
 def _parse_asf(text: str, source: str) -> _ASF:
     section = ""
     bones: dict[str, _Bone] = {}
@@ -93,12 +116,9 @@ def _parse_asf(text: str, source: str) -> _ASF:
                 degrees = words[1].lower().startswith("deg") if len(words) > 1 else True
         elif section == "root":
             if key == "order":
-                root_order = tuple(w.lower() for w in words[1:])
-                unknown = [w for w in root_order if w not in _DOF_NAMES]
-                if unknown:
-                    raise ASFAMCParseError(f"unknown root channel {unknown[0]!r}", line=number, source=source)
+                root_order = _dofs(words[1:], "root channel", number, source)
             elif key == "axis":
-                root_axis_order = words[1].upper() if len(words) > 1 else "XYZ"
+                root_axis_order = _axis_order(words[1], number, source) if len(words) > 1 else "XYZ"
             elif key == "position":
                 root_position = _floats(words[1:], 3, "root position", number, source)
             elif key == "orientation":
@@ -117,23 +137,23 @@ def _parse_asf(text: str, source: str) -> _ASF:
             elif current is None:
                 raise ASFAMCParseError(f"expected 'begin', found {words[0]!r}", line=number, source=source)
             elif key == "name":
+                if len(words) < 2:
+                    raise ASFAMCParseError("name needs a bone name", line=number, source=source, field="name")
                 current.name = words[1]
             elif key == "direction":
                 d = _floats(words[1:], 3, "direction", number, source)
+                # Scaled first, so that a direction of 1e200 normalises instead of overflowing.
+                big = np.abs(d).max()
+                d = d / big if big > 0 else d
                 norm = np.linalg.norm(d)
                 current.direction = d / norm if norm > 0 else d
             elif key == "length":
                 current.length = float(_floats(words[1:], 1, "length", number, source)[0])
             elif key == "axis":
                 current.axis = _floats(words[1:], 3, "axis", number, source)
-                current.axis_order = words[4].upper() if len(words) > 4 else "XYZ"
+                current.axis_order = _axis_order(words[4], number, source) if len(words) > 4 else "XYZ"
             elif key == "dof":
-                current.dof = tuple(w.lower() for w in words[1:])
-                unknown = [w for w in current.dof if w not in _DOF_NAMES]
-                if unknown:
-                    raise ASFAMCParseError(
-                        f"unknown degree of freedom {unknown[0]!r}", line=number, source=source
-                    )
+                current.dof = _dofs(words[1:], "degree of freedom", number, source)
                 in_limits = False
             elif key == "limits" or in_limits:
                 in_limits = True  # limits are informative only
@@ -227,7 +247,8 @@ def _parse_amc(text: str, source: str, known: set[str]) -> list[_Frame]:
         if not line or line.startswith(("#", ":")):
             continue
         words = line.split()
-        if len(words) == 1 and words[0].isdigit():
+        # ASCII digits (isdigit also accepts superscripts, which int() refuses), at most 9.
+        if len(words) == 1 and words[0].isascii() and words[0].isdigit() and len(words[0]) <= 9:
             expected = len(frames) + 1
             if int(words[0]) != expected and not (not frames and int(words[0]) >= 0):
                 raise ASFAMCParseError(
@@ -329,9 +350,12 @@ def motion_from_asf_amc_text(
     root_pos += skeleton.offsets[0]
     root_rot_dofs = [d for d in asf.root_order if d.startswith("r")]
     c_root = Rotation.from_euler(asf.root_axis_order.lower(), asf.root_orientation * to_rad)
-    angles = np.stack([root_values[:, asf.root_order.index(d)] for d in root_rot_dofs], axis=1) * to_rad
-    m_root = Rotation.from_euler("".join(d[1] for d in root_rot_dofs), angles)
-    rotations[:, 0] = (c_root * m_root * c_root.inv()).as_quat()
+    if root_rot_dofs:
+        angles = np.stack([root_values[:, asf.root_order.index(d)] for d in root_rot_dofs], axis=1) * to_rad
+        m_root = Rotation.from_euler("".join(d[1] for d in root_rot_dofs), angles)
+        rotations[:, 0] = (c_root * m_root * c_root.inv()).as_quat()
+    else:  # a root that only translates
+        rotations[:, 0] = (0.0, 0.0, 0.0, 1.0)
 
     for j, bone_name in enumerate(bone_order, start=1):
         bone = asf.bones[bone_name]

@@ -189,10 +189,14 @@ def _is_float(text: str) -> bool:
 def _integer_column(table: np.ndarray, column: int, name: str, source: str) -> np.ndarray:
     values = table[:, column]
     rounded = np.round(values)
-    bad = np.flatnonzero(np.abs(values - rounded) > 1e-6)
+    # Beyond 2**53 a float no longer holds every integer (and past 2**63 the cast is undefined).
+    bad = np.flatnonzero((np.abs(values - rounded) > 1e-6) | (np.abs(values) > _MAX_INTEGER))
     if bad.size:
         raise TrajectoryParseError(
-            f"{name} must be an integer, got {values[bad[0]]}", line=None, source=source
+            f"{name} must be an integer of magnitude at most 2**53, "
+            f"got {values[bad[0]]:g} (data row {bad[0] + 1})",
+            line=None,
+            source=source,
         )
     return rounded.astype(np.int64)
 
@@ -229,6 +233,10 @@ def read_frame_id_xy(path: str | Path) -> list[Trajectory]:
     return _trajectories_from_rows(frames, ids, ground=table[:, 2:4], source=source)
 
 
+_MAX_INTEGER = 2.0**53
+# A UCY spline interpolated onto more frames than this (a week at 30 fps) is a broken file.
+MAX_SPLINE_FRAMES = 20_000_000
+
 # The UCY spline files store points centred in a 720x576 frame with y up.
 UCY_FRAME_SIZE = (720, 576)
 
@@ -264,20 +272,26 @@ def read_ucy_vsp(
         if pos >= len(lines):
             raise TrajectoryParseError(f"file ends where {kind} was expected", line=pos, source=source)
         head = lines[pos].split("-", 1)[0].strip()
-        try:
-            value = int(head)
-        except ValueError:
+        # ASCII digits only (int() also takes other scripts' digits, and fails on 4,300+ of them);
+        # a count can be no larger than the lines left to hold what it counts.
+        if not (head.isascii() and head.isdigit()) or len(head) > 9 or int(head) > len(lines) - pos:
             raise TrajectoryParseError(
-                f"expected {kind}, got {lines[pos]!r}", line=pos + 1, source=source
-            ) from None
+                f"expected {kind} (a whole number no larger than the lines that follow), "
+                f"got {lines[pos][:80]!r}",
+                line=pos + 1,
+                source=source,
+            )
         pos += 1
-        return value
+        return int(head)
 
     n_splines = header("the number of splines")
     half_w, half_h = frame_size[0] / 2.0, frame_size[1] / 2.0
     out: list[Trajectory] = []
     for spline in range(n_splines):
         n_points = header(f"the number of control points of spline {spline + 1}")
+        if n_points == 0:
+            raise TrajectoryParseError(f"spline {spline + 1} has no control points", line=pos, source=source)
+        first_line = pos + 1
         pts = np.empty((n_points, 3))
         for k in range(n_points):
             if pos >= len(lines):
@@ -291,6 +305,18 @@ def read_ucy_vsp(
                     f"expected 'x y frame gaze', got {lines[pos]!r}", line=pos + 1, source=source
                 ) from None
             pos += 1
+        if not np.isfinite(pts).all():
+            row = int(np.flatnonzero(~np.isfinite(pts).all(axis=1))[0])
+            raise TrajectoryParseError(
+                f"spline {spline + 1}: a control point is not finite", line=first_line + row, source=source
+            )
+        if pts[:, 2].max() - pts[:, 2].min() > MAX_SPLINE_FRAMES:
+            raise TrajectoryParseError(
+                f"spline {spline + 1} spans {pts[:, 2].max() - pts[:, 2].min():.3g} frames; "
+                f"expected at most {MAX_SPLINE_FRAMES:,}",
+                line=first_line,
+                source=source,
+            )
         order = np.argsort(pts[:, 2], kind="stable")
         pts = pts[order]
         keep = np.concatenate([[True], np.diff(pts[:, 2]) > 0])
@@ -478,7 +504,9 @@ def tracks_from_dict(data: Mapping[str, Any], *, source: str = "<tracks>") -> li
                     interpolated=np.asarray(item.get("interpolated") or [], dtype=bool),
                 )
             )
-        except (KeyError, TypeError, ValueError) as exc:
+        except (KeyError, TypeError, ValueError, OverflowError, AttributeError) as exc:
+            # AttributeError: a track that is not an object; OverflowError: an id or frame
+            # beyond int64 (or infinite).
             raise TrajectoryParseError(f"track {k}: {exc}", source=source) from exc
     return out
 
