@@ -55,7 +55,7 @@ def _floats(words: list[str], count: int, what: str, line: int, source: str) -> 
         values = np.array([float(w) for w in words[:count]])
     except ValueError:
         raise ASFAMCParseError(
-            f"{what} must be numbers, found {' '.join(words[:count])!r}", line=line, source=source
+            f"{what} must be numbers, found {' '.join(words[:count])[:60]!r}", line=line, source=source
         ) from None
     if not np.isfinite(values).all():
         raise ASFAMCParseError(f"{what} must be finite", line=line, source=source)
@@ -131,11 +131,15 @@ def _parse_asf(text: str, source: str) -> _ASF:
                 if current is None or not current.name:
                     raise ASFAMCParseError("bone without a name", line=number, source=source)
                 if current.name in bones:
-                    raise ASFAMCParseError(f"bone {current.name!r} defined twice", line=number, source=source)
+                    raise ASFAMCParseError(
+                        f"bone {current.name[:40]!r} defined twice", line=number, source=source
+                    )
                 bones[current.name] = current
                 current = None
             elif current is None:
-                raise ASFAMCParseError(f"expected 'begin', found {words[0]!r}", line=number, source=source)
+                raise ASFAMCParseError(
+                    f"expected 'begin', found {words[0][:40]!r}", line=number, source=source
+                )
             elif key == "name":
                 if len(words) < 2:
                     raise ASFAMCParseError("name needs a bone name", line=number, source=source, field="name")
@@ -162,11 +166,13 @@ def _parse_asf(text: str, source: str) -> _ASF:
                 continue
             parent = words[0]
             if parent != "root" and parent not in bones:
-                raise ASFAMCParseError(f"hierarchy names unknown bone {parent!r}", line=number, source=source)
+                raise ASFAMCParseError(
+                    f"hierarchy names unknown bone {parent[:40]!r}", line=number, source=source
+                )
             for child in words[1:]:
                 if child not in bones:
                     raise ASFAMCParseError(
-                        f"hierarchy names unknown bone {child!r}", line=number, source=source
+                        f"hierarchy names unknown bone {child[:40]!r}", line=number, source=source
                     )
                 children.setdefault(parent, []).append(child)
     if not bones:
@@ -202,7 +208,7 @@ def _skeleton_from_asf(asf: _ASF, source: str) -> tuple[Skeleton, list[str]]:
         bone_name, parent_index, parent_bone = stack.pop()
         if bone_name in seen:
             raise ASFAMCParseError(
-                f"bone {bone_name!r} appears twice in the :hierarchy (two parents, or a cycle)",
+                f"bone {bone_name[:40]!r} appears twice in the :hierarchy (two parents, or a cycle)",
                 line=asf.bones[bone_name].line,
                 source=source,
             )
@@ -260,10 +266,12 @@ def _parse_amc(text: str, source: str, known: set[str]) -> list[_Frame]:
             frames.append(current)
             continue
         if current is None:
-            raise ASFAMCParseError(f"expected a frame number, found {words[0]!r}", line=number, source=source)
+            raise ASFAMCParseError(
+                f"expected a frame number, found {words[0][:40]!r}", line=number, source=source
+            )
         if words[0] not in known:
             raise ASFAMCParseError(
-                f"unknown bone {words[0]!r} (not in the ASF skeleton)", line=number, source=source
+                f"unknown bone {words[0][:40]!r} (not in the ASF skeleton)", line=number, source=source
             )
         values = _floats(words[1:], len(words) - 1, f"values of {words[0]}", number, source)
         current[words[0]] = ([float(v) for v in values], number)

@@ -67,6 +67,15 @@ _CHANNEL_COUNTS = {str(n): n for n in range(7)}
 _TOKEN = re.compile(r"\S+")
 
 
+def _float(text: str) -> float:
+    """``float(text)`` for the numbers files hold: ASCII, no underscores. Python's float also
+    takes other scripts' digits ("٣") and "1_0", which numpy's row reader refuses; accepting
+    them here would make the header and the rows disagree on what a number is."""
+    if not text.isascii() or "_" in text:
+        raise ValueError(text)
+    return float(text)
+
+
 # --------------------------------------------------------------------------- header parsing
 @dataclass
 class BVHHeader:
@@ -157,18 +166,18 @@ class _Tokens:
     def expect(self, keyword: str) -> int:
         k = self.next(repr(keyword))
         if self.words[k].upper() != keyword.upper():
-            raise self.error(f"expected {keyword!r}, found {self.words[k]!r}", k)
+            raise self.error(f"expected {keyword!r}, found {self.words[k][:40]!r}", k)
         return k
 
     def number(self, what: str) -> float:
         k = self.next(what)
         text = self.words[k]
         try:
-            value = float(text)
+            value = _float(text)
         except ValueError:
-            raise self.error(f"expected {what} (a number), found {text!r}", k) from None
+            raise self.error(f"expected {what} (a number), found {text[:40]!r}", k) from None
         if not math.isfinite(value):
-            raise self.error(f"{what} must be finite, found {text!r}", k)
+            raise self.error(f"{what} must be finite, found {text[:40]!r}", k)
         return value
 
     def name_from(self, first: int) -> str:
@@ -199,7 +208,7 @@ def _parse_channels(tokens: _Tokens) -> tuple[str, ...]:
         name = _CHANNEL_NAMES.get(tokens.words[k].lower())
         if name is None:
             raise tokens.error(
-                f"unknown channel {tokens.words[k]!r}; expected one of "
+                f"unknown channel {tokens.words[k][:40]!r}; expected one of "
                 f"{', '.join(POSITION_CHANNELS + ROTATION_CHANNELS)}",
                 k,
             )
@@ -346,7 +355,7 @@ def _parse_header_lines(lines: list[str], source: str | None, max_joints: int) -
             if len(words) != 4 or (first != "OFFSET" and first.upper() != "OFFSET"):
                 return None
             try:
-                offset = (float(words[1]), float(words[2]), float(words[3]))
+                offset = (_float(words[1]), _float(words[2]), _float(words[3]))
             except ValueError:
                 return None
             if not math.isfinite(offset[0] + offset[1] + offset[2]):
@@ -393,7 +402,7 @@ def _parse_header_tokens(lines: list[str], source: str | None, max_joints: int) 
     if word == "ROOT":
         raise tokens.error("files with several ROOT hierarchies are not supported", k)
     if word != "MOTION":
-        raise tokens.error(f"expected 'MOTION' after the hierarchy, found {tokens.words[k]!r}", k)
+        raise tokens.error(f"expected 'MOTION' after the hierarchy, found {tokens.words[k][:40]!r}", k)
     _parse_motion_header(lines, tokens.line_of[k], source, header)
     return header
 
@@ -407,8 +416,8 @@ def _parse_motion_header(lines: list[str], motion_line: int, source: str | None,
         words.extend((w, i + 1) for w in lines[i].replace(":", ": ").split())
         i += 1
 
-    def fail(message: str, line: int) -> BVHParseError:
-        return BVHParseError(message, line=line, source=source)
+    def fail(message: str, line: int, field: str = "Frames") -> BVHParseError:
+        return BVHParseError(message, line=line, source=source, field=field)
 
     if len(words) < 2 or words[0][0].lower() != "frames:":
         line = words[0][1] if words else motion_line + 1
@@ -421,14 +430,17 @@ def _parse_motion_header(lines: list[str], motion_line: int, source: str | None,
             f"frame count of {len(frames_text)} digits; expected at most {_MAX_FRAME_DIGITS}", frames_line
         )
     if len(words) < 5 or words[2][0].lower() != "frame" or words[3][0].lower() != "time:":
-        raise fail("expected 'Frame Time: seconds' after the frame count", words[-1][1])
+        raise fail("expected 'Frame Time: seconds' after the frame count", words[-1][1], "Frame Time")
     time_text, time_line = words[4]
     try:
-        frame_time = float(time_text)
+        frame_time = _float(time_text)
     except ValueError:
-        raise fail(f"expected the frame time in seconds, found {time_text[:40]!r}", time_line) from None
-    if not (math.isfinite(frame_time) and frame_time > 0):
-        raise fail(f"frame time must be a positive number of seconds, found {time_text[:40]!r}", time_line)
+        message = f"expected the frame time in seconds, found {time_text[:40]!r}"
+        raise fail(message, time_line, "Frame Time") from None
+    # 1 / frame_time is the motion's fps: a subnormal frame time (5e-324) would make it infinite.
+    if not (math.isfinite(frame_time) and frame_time > 0 and math.isfinite(1.0 / frame_time)):
+        message = f"frame time must be a positive number of seconds, found {time_text[:40]!r}"
+        raise fail(message, time_line, "Frame Time")
     header.n_frames, header.frame_time = int(frames_text), frame_time
     header.frames_line, header.frame_time_line = frames_line, time_line
     header.data_line = time_line  # data start on the line after Frame Time
@@ -487,7 +499,7 @@ def _raise_row_error(data_lines: list[str], header: _Header, n_channels: int, so
             )
         for k, text in enumerate(fields):
             try:
-                value = float(text)
+                value = _float(text)
             except ValueError:
                 raise BVHParseError(
                     f"expected a number, found {text[:40]!r}",
@@ -497,7 +509,7 @@ def _raise_row_error(data_lines: list[str], header: _Header, n_channels: int, so
                 ) from None
             if not np.isfinite(value):
                 raise BVHParseError(
-                    f"channel value {text!r} is not finite",
+                    f"channel value {text[:40]!r} is not finite",
                     line=first + i,
                     column=_column_of_value(line, k),
                     source=source,

@@ -149,7 +149,7 @@ def _load_table(path: str | Path, *, min_columns: int, delimiter: str | None = N
                 except ValueError:
                     bad = next(p for p in parts if not _is_float(p))
                     raise TrajectoryParseError(
-                        f"not a number: {bad.strip()!r}", line=lineno, source=source
+                        f"not a number: {bad.strip()[:40]!r}", line=lineno, source=source
                     ) from None
                 if len(values) < min_columns:
                     raise TrajectoryParseError(
@@ -302,7 +302,7 @@ def read_ucy_vsp(
                 pts[k] = [float(fields[0]), float(fields[1]), float(fields[2])]
             except (ValueError, IndexError):
                 raise TrajectoryParseError(
-                    f"expected 'x y frame gaze', got {lines[pos]!r}", line=pos + 1, source=source
+                    f"expected 'x y frame gaze', got {lines[pos][:40]!r}", line=pos + 1, source=source
                 ) from None
             pos += 1
         if not np.isfinite(pts).all():
