@@ -116,6 +116,18 @@ def test_the_encoded_size_is_checked_too(motion: mm.Motion) -> None:
     assert info.value.field == "bytes"
 
 
+@pytest.mark.parametrize("change", ["fps", "root"])
+def test_glb_refuses_what_float32_cannot_hold(motion: mm.Motion, change: str) -> None:
+    # These made glb_bytes fail with "Out of range float values are not JSON compliant".
+    bad = (
+        motion.with_arrays(fps=1e-300)
+        if change == "fps"
+        else motion.with_arrays(root_pos=motion.root_pos * 1e300)
+    )
+    with pytest.raises(mm.MotionShapeError, match="float32"):
+        encode_motion(bad, "glb")
+
+
 def test_deep_skeletons_export_without_recursion() -> None:
     depth = 3000
     lines = ["HIERARCHY", "ROOT r", "{", "OFFSET 0 0 0", "CHANNELS 3 Xposition Yposition Zposition"]

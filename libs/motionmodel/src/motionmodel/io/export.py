@@ -189,6 +189,8 @@ def encode_motion(
     ExportLimitError
         an unknown format or option, an option out of range, or an output beyond ``limits``
         (naming the option or bound in ``field``, and what is allowed in ``expected``).
+    MotionShapeError
+        a motion the format cannot hold (GLB: times or positions beyond float32).
     """
     limits = limits or DEFAULT_EXPORT_LIMITS
     if fmt not in FORMATS:

@@ -260,6 +260,26 @@ def _add_character(
         animation["samplers"].append({"input": time_accessor, "output": output, "interpolation": "LINEAR"})
 
 
+def _check_float32_range(scene: Scene) -> None:
+    """GLB stores float32: a key time, offset or translation beyond its range would be stored
+    as infinity, which the JSON bounds cannot hold and no viewer can show."""
+    limit = float(np.finfo(np.float32).max)
+    duration = (scene.n_frames - 1) / scene.fps
+    if not duration < limit:
+        raise MotionShapeError(
+            f"a GLB animation of {duration:.3g} s is beyond float32 key times ({scene.fps:g} fps)"
+        )
+    for motion in scene.motions:
+        arrays = [motion.root_pos, motion.skeleton.offsets, *motion.joint_translations.values()]
+        arrays += [s.offset for s in motion.skeleton.end_sites]
+        biggest = max(float(np.abs(a).max()) if np.size(a) else 0.0 for a in arrays)
+        if not biggest < limit:
+            raise MotionShapeError(
+                f"{motion.name or 'a motion'}: a position of {biggest:.3g} m is beyond float32 "
+                "(GLB stores float32)"
+            )
+
+
 def glb_bytes(source: Motion | Scene, *, animation_name: str | None = None) -> bytes:
     """A GLB file of one motion or a multi-character scene.
 
@@ -275,6 +295,7 @@ def glb_bytes(source: Motion | Scene, *, animation_name: str | None = None) -> b
     scene = source if isinstance(source, Scene) else Scene.of([source], [source.name or "character"])
     if scene.n_frames < 1:
         raise MotionShapeError("a GLB animation needs at least one frame, the motion has none")
+    _check_float32_range(scene)
     b = _Builder()
     times = (np.arange(scene.n_frames) / scene.fps).astype(np.float32)
     time_accessor = b.accessor(times, bounds=True)
