@@ -227,3 +227,20 @@ def test_errors_name_the_upload_not_a_temporary_path() -> None:
     bad = re.sub(r"OFFSET 0 50 0", "OFFSET 0 x 0", SMALL)
     exc = refused(bad.encode(), BVHParseError)
     assert exc.line == 8 and exc.column is not None
+
+
+@pytest.mark.parametrize(
+    ("make", "bad"),
+    [
+        ("ExportLimits", {"max_values": 0}),
+        ("ExportLimits", {"max_fps": float("inf")}),
+        ("ZipLimits", {"max_entries": 1.5}),
+        ("ZipLimits", {"max_member_bytes": True}),
+    ],
+)
+def test_every_limits_class_rejects_nonsense(make: str, bad: dict[str, float]) -> None:
+    from motionmodel.io.bvh_zip import ZipLimits
+    from motionmodel.io.export import ExportLimits
+
+    with pytest.raises(ValueError, match=f"{make}.{next(iter(bad))}"):
+        {"ExportLimits": ExportLimits, "ZipLimits": ZipLimits}[make](**bad)  # type: ignore[arg-type]

@@ -8,7 +8,7 @@ import struct
 import zipfile
 import zlib
 from collections.abc import Iterator
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from os import PathLike
 from pathlib import PurePosixPath
 from typing import IO
@@ -16,7 +16,7 @@ from typing import IO
 from motionmodel.core.motion import Motion, Scene
 from motionmodel.errors import MotionParseError, ZipArchiveError
 from motionmodel.io.bvh import format_bvh
-from motionmodel.io.checked import ClipLimits, read_checked_clip
+from motionmodel.io.checked import ClipLimits, check_limit_fields, read_checked_clip
 
 CLIP_SUFFIXES = (".bvh",)
 # What zipfile raises for damaged archives and members besides BadZipFile: truncated streams
@@ -96,10 +96,7 @@ class ZipLimits:
     max_name_length: int = 1024
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if not isinstance(value, int) or value < 1:
-                raise ValueError(f"ZipLimits.{f.name} must be a whole number >= 1, got {value!r}")
+        check_limit_fields(self, positive=True, integers=True)
 
 
 @dataclass(frozen=True)

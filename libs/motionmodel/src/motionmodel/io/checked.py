@@ -24,6 +24,20 @@ from motionmodel.io.bvh import UNITS, BVHHeader
 ClipSource = bytes | bytearray | memoryview | IO[bytes] | str | os.PathLike[str]
 
 
+def check_limit_fields(limits: object, *, positive: bool = False, integers: bool = False) -> None:
+    """Every field of a limits dataclass is a finite number (a whole one when ``integers``),
+    >= 0, or > 0 when ``positive``; else a ValueError naming the class and the field."""
+    kind = "a whole number" if integers else "a finite number"
+    for f in fields(limits):  # type: ignore[arg-type]
+        value = getattr(limits, f.name)
+        number = isinstance(value, int) if integers else isinstance(value, int | float)
+        if isinstance(value, bool) or not (
+            number and math.isfinite(value) and (value > 0 or (not positive and value == 0))
+        ):
+            bound = "> 0" if positive else ">= 0"
+            raise ValueError(f"{type(limits).__name__}.{f.name} must be {kind} {bound}, got {value!r}")
+
+
 @dataclass(frozen=True)
 class ClipLimits:
     """Sanity bounds for one uploaded clip. The defaults hold every clip of the shared data
@@ -57,10 +71,7 @@ class ClipLimits:
     max_translation_m: float = 100_000.0
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
-                raise ValueError(f"ClipLimits.{f.name} must be a finite number >= 0, got {value!r}")
+        check_limit_fields(self)
         for lo, hi in (
             ("min_frame_time_s", "max_frame_time_s"),
             ("min_frames", "max_frames"),

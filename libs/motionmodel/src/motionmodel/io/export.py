@@ -10,12 +10,13 @@ from __future__ import annotations
 import io
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any
 
 from motionmodel.core.motion import Motion, Scene
 from motionmodel.core.skeleton import POSITION_CHANNELS, ROTATION_CHANNELS
 from motionmodel.errors import ExportLimitError
+from motionmodel.io.checked import check_limit_fields
 
 
 @dataclass(frozen=True)
@@ -74,10 +75,7 @@ class ExportLimits:
     max_poses: int = 32
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-                raise ValueError(f"ExportLimits.{f.name} must be a finite number > 0, got {value!r}")
+        check_limit_fields(self, positive=True)
         if self.min_size > self.max_size:
             raise ValueError("ExportLimits.min_size must not exceed max_size")
 
