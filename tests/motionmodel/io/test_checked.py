@@ -155,7 +155,7 @@ def test_size_is_checked_before_reading(tmp_path: Path) -> None:
     limits = ClipLimits(max_bytes=100)
     path = tmp_path / "big.bvh"
     path.write_text(SMALL)
-    with pytest.raises(ClipLimitError, match="larger than 100 bytes") as info:
+    with pytest.raises(ClipLimitError, match=r"is \d+ bytes; expected at most 100 bytes") as info:
         read_checked_clip(path, name="big.bvh", limits=limits)
     assert info.value.field == "size"
 
@@ -244,3 +244,9 @@ def test_every_limits_class_rejects_nonsense(make: str, bad: dict[str, float]) -
 
     with pytest.raises(ValueError, match=f"{make}.{next(iter(bad))}"):
         {"ExportLimits": ExportLimits, "ZipLimits": ZipLimits}[make](**bad)  # type: ignore[arg-type]
+
+
+def test_a_missing_path_is_a_parse_error_naming_the_upload(tmp_path: Path) -> None:
+    with pytest.raises(MotionParseError, match="cannot read the file") as info:
+        read_checked_clip(tmp_path / "gone.bvh", name="gone.bvh")
+    assert info.value.source == "gone.bvh" and info.value.field == "file"

@@ -573,6 +573,8 @@ def detect_unit(height_in_file_units: float) -> str:
     for name, lo, hi in _HEIGHT_RANGES:
         if lo <= height_in_file_units <= hi:
             return name
+    if not 0.0 < height_in_file_units < math.inf:
+        return _HEIGHT_RANGES[0][0]  # no bones at all (or overflowing ones): metres, as before
     # Out of every range (a child, a giant, a prop): take the nearest range.
     logs = [
         min(abs(np.log(height_in_file_units / lo)), abs(np.log(height_in_file_units / hi)))

@@ -108,17 +108,23 @@ def _read_bounded(source: ClipSource, name: str, max_bytes: int) -> bytes:
     if isinstance(source, bytes | bytearray | memoryview):
         data = bytes(source)
     elif isinstance(source, str | os.PathLike):
-        path = Path(source)
         try:
-            size = path.stat().st_size
-            if size <= max_bytes:
-                data = path.read_bytes()
+            with Path(source).open("rb") as handle:
+                size = os.fstat(handle.fileno()).st_size
+                # A file over the limit is refused by its size, unread; one read of at most
+                # max_bytes + 1 also catches a file that grows meanwhile.
+                data = b"" if size > max_bytes else handle.read(max_bytes + 1)
         except OSError as exc:
             raise MotionParseError(
                 f"cannot read the file: {exc.strerror}", source=name, field="file"
             ) from None
         if size > max_bytes:
-            data = b"\0" * (max_bytes + 1)  # refused below, without reading the file
+            raise _limit(
+                f"the file is {size:,} bytes",
+                source=name,
+                field="size",
+                expected=f"at most {max_bytes:,} bytes",
+            )
     else:
         data = source.read(max_bytes + 1)
         if not isinstance(data, bytes):
