@@ -226,18 +226,26 @@ def _zip_seed(members: list[tuple[str, bytes]]) -> bytes:
     return buffer.getvalue()
 
 
+def _bvh_seed(path: Path, frames: int = 20) -> bytes:
+    """A valid BVH: the file's hierarchy and its first ``frames`` frames, so that mutations
+    reach the parser and everything after it, not only the row-count check."""
+    lines = path.read_bytes().split(b"\n")
+    at = next(i for i, line in enumerate(lines) if line.strip().startswith(b"Frame Time"))
+    rows = [r for r in lines[at + 1 :] if r.strip()][:frames]
+    return b"\n".join([*lines[: at - 1], b"Frames: %d" % len(rows), lines[at], *rows]) + b"\n"
+
+
 def seeds(target: str) -> list[bytes]:
     """The inputs mutations start from: the shared files of that format."""
     bvh = sorted((DATA / "mocap").rglob("*.bvh"))
     if target in ("bvh", "checked"):
-        # Whole headers and the first frames: mutations land in the parser, not in loadtxt.
-        return [b"\n".join(p.read_bytes().split(b"\n")[:400]) for p in bvh]
+        return [_bvh_seed(p) for p in bvh]
     if target == "asf":
         return [_asf_amc_seeds()[0]]
     if target == "amc":
         return [_asf_amc_seeds()[1]]
     if target == "zip":
-        small = [b"\n".join(p.read_bytes().split(b"\n")[:200]) for p in bvh[:6]]
+        small = [_bvh_seed(p, 5) for p in bvh[:6]]
         return [_zip_seed([(f"clips/{k}.bvh", d) for k, d in enumerate(small[i : i + 3])]) for i in range(4)]
     crowd = DATA / "crowd"
     found = {
@@ -317,7 +325,9 @@ def run_atheris(target: str, runs: int) -> int:
 
     fn = TARGETS[target]
     corpus = Path(tempfile.mkdtemp(prefix=f"fuzz-{target}-"))
-    for k, data in enumerate(seeds(target)):
+    # Every fourth seed: libFuzzer's own mutations spread from there, and a smaller corpus
+    # leaves more of a bounded run to them.
+    for k, data in enumerate(seeds(target)[::4]):
         (corpus / f"seed{k}").write_bytes(data)
 
     def one(data: bytes) -> None:
@@ -327,8 +337,22 @@ def run_atheris(target: str, runs: int) -> int:
             if not isinstance(exc, ValueError):
                 raise
 
-    # -max_len: headers of the seeds are up to ~60 kB; -timeout: a slow input is a finding too.
-    argv = [sys.argv[0], str(corpus), f"-runs={runs}", "-max_len=200000", "-timeout=20", "-rss_limit_mb=3000"]
+    # Warm up first: numba compiles the kernels on the first call (seconds, and much slower
+    # once instrumented), which libFuzzer would report as a timeout.
+    for data in seeds(target)[:3]:
+        one(data)
+    # -max_len: headers of the seeds are up to ~60 kB; -timeout: a slow input is a finding too;
+    # findings go beside the corpus, not into the working directory.
+    argv = [
+        sys.argv[0],
+        str(corpus),
+        f"-runs={runs}",
+        "-max_len=200000",
+        "-timeout=20",
+        "-rss_limit_mb=3000",
+        f"-artifact_prefix={corpus}/",
+    ]
+    print(f"atheris: {target}, {runs} runs, corpus and findings in {corpus}", flush=True)
     atheris.instrument_all()
     atheris.Setup(argv, one)
     atheris.Fuzz()
