@@ -304,7 +304,9 @@ def read_checked_clip(
     The format is the suffix of ``name``: ``.glb`` is read as glTF, ``.amc`` as an AMC motion
     with its ``asf`` skeleton, anything else as BVH (uploads come as ``.bvh``, ``.txt`` or no
     suffix at all). A BVH file is refused by its header, before its frame data are read, when
-    the header is out of bounds.
+    the header is out of bounds. Memory: a BVH of N bytes needs about 4 N at the peak besides
+    its bytes (tracemalloc, 100-joint clips of 3.3 and 26.6 MiB: 3.9-4.0 N), so
+    ``limits.max_bytes`` bounds one parse at about 5 x ``max_bytes``.
 
     Parameters
     ----------
