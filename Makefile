@@ -39,7 +39,7 @@ bench: setup
 FUZZ_RUNS ?= 20000
 fuzz: setup
 	$(RUN)/python benchmarks/fuzz_parsers.py mutate --target all --runs $(FUZZ_RUNS)
-	$(RUN)/python benchmarks/fuzz_parsers.py atheris --target bvh --runs $(FUZZ_RUNS)
+	$(RUN)/python benchmarks/fuzz_parsers.py atheris --target bvh --runs $(FUZZ_RUNS) --seconds 600
 
 figures: setup
 	$(RUN)/python scripts/figures.py --out benchmarks/results/figures

@@ -3,7 +3,7 @@
 Two modes, both bounded:
 
     python benchmarks/fuzz_parsers.py mutate [--target bvh] [--runs 20000] [--seed 0]
-    python benchmarks/fuzz_parsers.py atheris --target bvh [--runs 20000]   (make fuzz)
+    python benchmarks/fuzz_parsers.py atheris --target bvh [--runs 20000] [--seconds 600]
 
 ``mutate`` applies seeded structure-aware mutations (the issue's corpus: superscript and long
 digit runs, tiny and huge numbers, deep nesting, repeated and dropped lines, byte flips) to the
@@ -20,6 +20,7 @@ import argparse
 import collections
 import contextlib
 import hashlib
+import inspect
 import io
 import os
 import sys
@@ -30,6 +31,7 @@ import warnings
 import zipfile
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -320,7 +322,25 @@ def run_mutations(target: str, runs: int, seed: int, show: int) -> int:
     return 1 if bad else 0
 
 
-def run_atheris(target: str, runs: int) -> int:
+def _instrument_motionmodel(atheris: Any) -> int:
+    """Coverage on motionmodel's own functions only: ``atheris.instrument_all`` would also take
+    numpy, scipy and numba (19,625 functions, minutes under load) for branches we do not own."""
+    count = 0
+    for module_name, module in list(sys.modules.items()):
+        if not module_name.startswith("motionmodel"):
+            continue
+        for obj in list(vars(module).values()):
+            members = (
+                [obj] if inspect.isfunction(obj) else list(vars(obj).values()) if inspect.isclass(obj) else []
+            )
+            for fn in members:
+                if inspect.isfunction(fn) and fn.__module__ == module_name:
+                    atheris.instrument_func(fn)
+                    count += 1
+    return count
+
+
+def run_atheris(target: str, runs: int, seconds: int) -> int:
     import atheris
 
     fn = TARGETS[target]
@@ -347,13 +367,14 @@ def run_atheris(target: str, runs: int) -> int:
         sys.argv[0],
         str(corpus),
         f"-runs={runs}",
+        f"-max_total_time={seconds}",
         "-max_len=200000",
         "-timeout=20",
         "-rss_limit_mb=3000",
         f"-artifact_prefix={corpus}/",
     ]
-    print(f"atheris: {target}, {runs} runs, corpus and findings in {corpus}", flush=True)
-    atheris.instrument_all()
+    print(f"atheris: {target}, {runs} runs or {seconds} s, corpus and findings in {corpus}", flush=True)
+    _instrument_motionmodel(atheris)
     atheris.Setup(argv, one)
     atheris.Fuzz()
     return 0
@@ -368,11 +389,12 @@ def main() -> int:
     parser.add_argument("--runs", type=int, default=20_000)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--show", type=int, default=5, help="tracebacks to print")
+    parser.add_argument("--seconds", type=int, default=600, help="atheris: stop after this long")
     args = parser.parse_args()
     if args.mode == "atheris":
         if args.target == "all":
             parser.error("atheris runs one target at a time: --target NAME")
-        return run_atheris(args.target, args.runs)
+        return run_atheris(args.target, args.runs, args.seconds)
     targets = list(TARGETS) if args.target == "all" else [args.target]
     return max(run_mutations(t, args.runs, args.seed, args.show) for t in targets)
 
