@@ -111,29 +111,42 @@ class _Tokens:
 
     A plain list and ``str.split`` keep the tokenizer at a few hundred nanoseconds a word (the
     iClone headers hold 1,600 of them); columns, needed only for error messages, are found
-    again from the line when an error is raised.
+    again from the line when an error is raised. Lines are split as the parser reaches them, a
+    whole line at a time, so a header refused at its 1,001st joint is not split to its end.
     """
 
     def __init__(self, lines: list[str], source: str | None) -> None:
         self.lines = lines
         self.source = source
-        words: list[str] = []
-        line_of: list[int] = []
-        for number, line in enumerate(lines, start=1):
+        self.words: list[str] = []
+        self.line_of: list[int] = []
+        self.pos = 0
+        self._next_line = 0  # index of the next line to split
+        self._done = False  # MOTION or the end of the file reached
+
+    def _fill(self, k: int) -> bool:
+        """Split lines until word ``k`` exists; False if the header ends first."""
+        words, line_of, lines = self.words, self.line_of, self.lines
+        while len(words) <= k and not self._done:
+            i = self._next_line
+            if i >= len(lines):
+                self._done = True
+                break
+            self._next_line = i + 1
+            line = lines[i]
             found = line.split()
             if not found:
                 continue
             if "MOTION" in line.upper():
-                stop = next((i for i, w in enumerate(found) if w.upper() == "MOTION"), None)
+                stop = next((n for n, w in enumerate(found) if w.upper() == "MOTION"), None)
                 if stop is not None:
                     words.extend(found[: stop + 1])
-                    line_of.extend([number] * (stop + 1))
+                    line_of.extend([i + 1] * (stop + 1))
+                    self._done = True
                     break
             words.extend(found)
-            line_of.extend([number] * len(found))
-        self.words = words
-        self.line_of = line_of
-        self.pos = 0
+            line_of.extend([i + 1] * len(found))
+        return len(words) > k
 
     @property
     def last_line(self) -> int:
@@ -155,13 +168,15 @@ class _Tokens:
     def next(self, expected: str) -> int:
         """Index of the next word (consumed)."""
         k = self.pos
-        if k >= len(self.words):
+        if k >= len(self.words) and not self._fill(k):
             raise self.error(f"file ends early: expected {expected}")
         self.pos = k + 1
         return k
 
     def peek_upper(self) -> str | None:
-        return self.words[self.pos].upper() if self.pos < len(self.words) else None
+        if self.pos >= len(self.words) and not self._fill(self.pos):
+            return None
+        return self.words[self.pos].upper()
 
     def expect(self, keyword: str) -> int:
         k = self.next(repr(keyword))
