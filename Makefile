@@ -9,7 +9,7 @@ VENV := .venv
 RUN := $(VENV)/bin
 export MOTIONMODEL_DATA_DIR ?= $(abspath ../shared/data)
 
-.PHONY: setup test lint format bench bench-peers run figures clean
+.PHONY: setup test lint format bench bench-peers fuzz run figures clean
 
 $(UV):
 	$(PY) -m venv $(TOOLS)
@@ -41,6 +41,13 @@ PEERS_VENV := .venv-peers
 bench-peers:
 	$(PY) -m venv $(PEERS_VENV)
 	$(PEERS_VENV)/bin/pip install --quiet -r benchmarks/peers-requirements.txt
+
+# Bounded fuzzing of the parsers (benchmarks/fuzz_parsers.py): seeded mutations of the shared
+# files for every parser, then coverage-guided atheris on BVH; fails on any undocumented exception.
+FUZZ_RUNS ?= 20000
+fuzz: setup
+	$(RUN)/python benchmarks/fuzz_parsers.py mutate --target all --runs $(FUZZ_RUNS)
+	$(RUN)/python benchmarks/fuzz_parsers.py atheris --target bvh --runs $(FUZZ_RUNS) --seconds 600
 
 figures: setup
 	$(RUN)/python scripts/figures.py --out benchmarks/results/figures

@@ -55,11 +55,34 @@ def _floats(words: list[str], count: int, what: str, line: int, source: str) -> 
         values = np.array([float(w) for w in words[:count]])
     except ValueError:
         raise ASFAMCParseError(
-            f"{what} must be numbers, found {' '.join(words[:count])!r}", line=line, source=source
+            f"{what} must be numbers, found {' '.join(words[:count])[:60]!r}", line=line, source=source
         ) from None
     if not np.isfinite(values).all():
         raise ASFAMCParseError(f"{what} must be finite", line=line, source=source)
     return values
+
+
+def _axis_order(word: str, line: int, source: str) -> str:
+    order = word.upper()
+    if sorted(order) != ["X", "Y", "Z"]:
+        raise ASFAMCParseError(
+            f"axis order {word[:40]!r}; expected a permutation of XYZ", line=line, source=source, field="axis"
+        )
+    return order
+
+
+def _dofs(words: list[str], what: str, line: int, source: str) -> tuple[str, ...]:
+    dofs = tuple(w.lower() for w in words)
+    unknown = [w for w in dofs if w not in _DOF_NAMES]
+    if unknown:
+        raise ASFAMCParseError(
+            f"unknown {what} {unknown[0][:40]!r}; expected some of {' '.join(_DOF_NAMES)}",
+            line=line,
+            source=source,
+        )
+    if len(set(dofs)) != len(dofs):
+        raise ASFAMCParseError(f"repeated {what} in {' '.join(dofs)}", line=line, source=source)
+    return dofs
 
 
 def _parse_asf(text: str, source: str) -> _ASF:
@@ -93,12 +116,9 @@ def _parse_asf(text: str, source: str) -> _ASF:
                 degrees = words[1].lower().startswith("deg") if len(words) > 1 else True
         elif section == "root":
             if key == "order":
-                root_order = tuple(w.lower() for w in words[1:])
-                unknown = [w for w in root_order if w not in _DOF_NAMES]
-                if unknown:
-                    raise ASFAMCParseError(f"unknown root channel {unknown[0]!r}", line=number, source=source)
+                root_order = _dofs(words[1:], "root channel", number, source)
             elif key == "axis":
-                root_axis_order = words[1].upper() if len(words) > 1 else "XYZ"
+                root_axis_order = _axis_order(words[1], number, source) if len(words) > 1 else "XYZ"
             elif key == "position":
                 root_position = _floats(words[1:], 3, "root position", number, source)
             elif key == "orientation":
@@ -111,29 +131,33 @@ def _parse_asf(text: str, source: str) -> _ASF:
                 if current is None or not current.name:
                     raise ASFAMCParseError("bone without a name", line=number, source=source)
                 if current.name in bones:
-                    raise ASFAMCParseError(f"bone {current.name!r} defined twice", line=number, source=source)
+                    raise ASFAMCParseError(
+                        f"bone {current.name[:40]!r} defined twice", line=number, source=source
+                    )
                 bones[current.name] = current
                 current = None
             elif current is None:
-                raise ASFAMCParseError(f"expected 'begin', found {words[0]!r}", line=number, source=source)
+                raise ASFAMCParseError(
+                    f"expected 'begin', found {words[0][:40]!r}", line=number, source=source
+                )
             elif key == "name":
+                if len(words) < 2:
+                    raise ASFAMCParseError("name needs a bone name", line=number, source=source, field="name")
                 current.name = words[1]
             elif key == "direction":
                 d = _floats(words[1:], 3, "direction", number, source)
+                # Scaled first, so that a direction of 1e200 normalises instead of overflowing.
+                big = np.abs(d).max()
+                d = d / big if big > 0 else d
                 norm = np.linalg.norm(d)
                 current.direction = d / norm if norm > 0 else d
             elif key == "length":
                 current.length = float(_floats(words[1:], 1, "length", number, source)[0])
             elif key == "axis":
                 current.axis = _floats(words[1:], 3, "axis", number, source)
-                current.axis_order = words[4].upper() if len(words) > 4 else "XYZ"
+                current.axis_order = _axis_order(words[4], number, source) if len(words) > 4 else "XYZ"
             elif key == "dof":
-                current.dof = tuple(w.lower() for w in words[1:])
-                unknown = [w for w in current.dof if w not in _DOF_NAMES]
-                if unknown:
-                    raise ASFAMCParseError(
-                        f"unknown degree of freedom {unknown[0]!r}", line=number, source=source
-                    )
+                current.dof = _dofs(words[1:], "degree of freedom", number, source)
                 in_limits = False
             elif key == "limits" or in_limits:
                 in_limits = True  # limits are informative only
@@ -142,11 +166,13 @@ def _parse_asf(text: str, source: str) -> _ASF:
                 continue
             parent = words[0]
             if parent != "root" and parent not in bones:
-                raise ASFAMCParseError(f"hierarchy names unknown bone {parent!r}", line=number, source=source)
+                raise ASFAMCParseError(
+                    f"hierarchy names unknown bone {parent[:40]!r}", line=number, source=source
+                )
             for child in words[1:]:
                 if child not in bones:
                     raise ASFAMCParseError(
-                        f"hierarchy names unknown bone {child!r}", line=number, source=source
+                        f"hierarchy names unknown bone {child[:40]!r}", line=number, source=source
                     )
                 children.setdefault(parent, []).append(child)
     if not bones:
@@ -182,7 +208,7 @@ def _skeleton_from_asf(asf: _ASF, source: str) -> tuple[Skeleton, list[str]]:
         bone_name, parent_index, parent_bone = stack.pop()
         if bone_name in seen:
             raise ASFAMCParseError(
-                f"bone {bone_name!r} appears twice in the :hierarchy (two parents, or a cycle)",
+                f"bone {bone_name[:40]!r} appears twice in the :hierarchy (two parents, or a cycle)",
                 line=asf.bones[bone_name].line,
                 source=source,
             )
@@ -227,7 +253,8 @@ def _parse_amc(text: str, source: str, known: set[str]) -> list[_Frame]:
         if not line or line.startswith(("#", ":")):
             continue
         words = line.split()
-        if len(words) == 1 and words[0].isdigit():
+        # ASCII digits (isdigit also accepts superscripts, which int() refuses), at most 9.
+        if len(words) == 1 and words[0].isascii() and words[0].isdigit() and len(words[0]) <= 9:
             expected = len(frames) + 1
             if int(words[0]) != expected and not (not frames and int(words[0]) >= 0):
                 raise ASFAMCParseError(
@@ -239,10 +266,12 @@ def _parse_amc(text: str, source: str, known: set[str]) -> list[_Frame]:
             frames.append(current)
             continue
         if current is None:
-            raise ASFAMCParseError(f"expected a frame number, found {words[0]!r}", line=number, source=source)
+            raise ASFAMCParseError(
+                f"expected a frame number, found {words[0][:40]!r}", line=number, source=source
+            )
         if words[0] not in known:
             raise ASFAMCParseError(
-                f"unknown bone {words[0]!r} (not in the ASF skeleton)", line=number, source=source
+                f"unknown bone {words[0][:40]!r} (not in the ASF skeleton)", line=number, source=source
             )
         values = _floats(words[1:], len(words) - 1, f"values of {words[0]}", number, source)
         current[words[0]] = ([float(v) for v in values], number)
@@ -329,9 +358,12 @@ def motion_from_asf_amc_text(
     root_pos += skeleton.offsets[0]
     root_rot_dofs = [d for d in asf.root_order if d.startswith("r")]
     c_root = Rotation.from_euler(asf.root_axis_order.lower(), asf.root_orientation * to_rad)
-    angles = np.stack([root_values[:, asf.root_order.index(d)] for d in root_rot_dofs], axis=1) * to_rad
-    m_root = Rotation.from_euler("".join(d[1] for d in root_rot_dofs), angles)
-    rotations[:, 0] = (c_root * m_root * c_root.inv()).as_quat()
+    if root_rot_dofs:
+        angles = np.stack([root_values[:, asf.root_order.index(d)] for d in root_rot_dofs], axis=1) * to_rad
+        m_root = Rotation.from_euler("".join(d[1] for d in root_rot_dofs), angles)
+        rotations[:, 0] = (c_root * m_root * c_root.inv()).as_quat()
+    else:  # a root that only translates
+        rotations[:, 0] = (0.0, 0.0, 0.0, 1.0)
 
     for j, bone_name in enumerate(bone_order, start=1):
         bone = asf.bones[bone_name]

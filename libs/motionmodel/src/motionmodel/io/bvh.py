@@ -67,6 +67,15 @@ _CHANNEL_COUNTS = {str(n): n for n in range(7)}
 _TOKEN = re.compile(r"\S+")
 
 
+def _float(text: str) -> float:
+    """``float(text)`` for the numbers files hold: ASCII, no underscores. Python's float also
+    takes other scripts' digits ("٣") and "1_0", which numpy's row reader refuses; accepting
+    them here would make the header and the rows disagree on what a number is."""
+    if not text.isascii() or "_" in text:
+        raise ValueError(text)
+    return float(text)
+
+
 # --------------------------------------------------------------------------- header parsing
 @dataclass
 class BVHHeader:
@@ -102,29 +111,42 @@ class _Tokens:
 
     A plain list and ``str.split`` keep the tokenizer at a few hundred nanoseconds a word (the
     iClone headers hold 1,600 of them); columns, needed only for error messages, are found
-    again from the line when an error is raised.
+    again from the line when an error is raised. Lines are split as the parser reaches them, a
+    whole line at a time, so a header refused at its 1,001st joint is not split to its end.
     """
 
     def __init__(self, lines: list[str], source: str | None) -> None:
         self.lines = lines
         self.source = source
-        words: list[str] = []
-        line_of: list[int] = []
-        for number, line in enumerate(lines, start=1):
+        self.words: list[str] = []
+        self.line_of: list[int] = []
+        self.pos = 0
+        self._next_line = 0  # index of the next line to split
+        self._done = False  # MOTION or the end of the file reached
+
+    def _fill(self, k: int) -> bool:
+        """Split lines until word ``k`` exists; False if the header ends first."""
+        words, line_of, lines = self.words, self.line_of, self.lines
+        while len(words) <= k and not self._done:
+            i = self._next_line
+            if i >= len(lines):
+                self._done = True
+                break
+            self._next_line = i + 1
+            line = lines[i]
             found = line.split()
             if not found:
                 continue
             if "MOTION" in line.upper():
-                stop = next((i for i, w in enumerate(found) if w.upper() == "MOTION"), None)
+                stop = next((n for n, w in enumerate(found) if w.upper() == "MOTION"), None)
                 if stop is not None:
                     words.extend(found[: stop + 1])
-                    line_of.extend([number] * (stop + 1))
+                    line_of.extend([i + 1] * (stop + 1))
+                    self._done = True
                     break
             words.extend(found)
-            line_of.extend([number] * len(found))
-        self.words = words
-        self.line_of = line_of
-        self.pos = 0
+            line_of.extend([i + 1] * len(found))
+        return len(words) > k
 
     @property
     def last_line(self) -> int:
@@ -146,29 +168,31 @@ class _Tokens:
     def next(self, expected: str) -> int:
         """Index of the next word (consumed)."""
         k = self.pos
-        if k >= len(self.words):
+        if k >= len(self.words) and not self._fill(k):
             raise self.error(f"file ends early: expected {expected}")
         self.pos = k + 1
         return k
 
     def peek_upper(self) -> str | None:
-        return self.words[self.pos].upper() if self.pos < len(self.words) else None
+        if self.pos >= len(self.words) and not self._fill(self.pos):
+            return None
+        return self.words[self.pos].upper()
 
     def expect(self, keyword: str) -> int:
         k = self.next(repr(keyword))
         if self.words[k].upper() != keyword.upper():
-            raise self.error(f"expected {keyword!r}, found {self.words[k]!r}", k)
+            raise self.error(f"expected {keyword!r}, found {self.words[k][:40]!r}", k)
         return k
 
     def number(self, what: str) -> float:
         k = self.next(what)
         text = self.words[k]
         try:
-            value = float(text)
+            value = _float(text)
         except ValueError:
-            raise self.error(f"expected {what} (a number), found {text!r}", k) from None
+            raise self.error(f"expected {what} (a number), found {text[:40]!r}", k) from None
         if not math.isfinite(value):
-            raise self.error(f"{what} must be finite, found {text!r}", k)
+            raise self.error(f"{what} must be finite, found {text[:40]!r}", k)
         return value
 
     def name_from(self, first: int) -> str:
@@ -199,7 +223,7 @@ def _parse_channels(tokens: _Tokens) -> tuple[str, ...]:
         name = _CHANNEL_NAMES.get(tokens.words[k].lower())
         if name is None:
             raise tokens.error(
-                f"unknown channel {tokens.words[k]!r}; expected one of "
+                f"unknown channel {tokens.words[k][:40]!r}; expected one of "
                 f"{', '.join(POSITION_CHANNELS + ROTATION_CHANNELS)}",
                 k,
             )
@@ -346,7 +370,7 @@ def _parse_header_lines(lines: list[str], source: str | None, max_joints: int) -
             if len(words) != 4 or (first != "OFFSET" and first.upper() != "OFFSET"):
                 return None
             try:
-                offset = (float(words[1]), float(words[2]), float(words[3]))
+                offset = (_float(words[1]), _float(words[2]), _float(words[3]))
             except ValueError:
                 return None
             if not math.isfinite(offset[0] + offset[1] + offset[2]):
@@ -393,7 +417,7 @@ def _parse_header_tokens(lines: list[str], source: str | None, max_joints: int) 
     if word == "ROOT":
         raise tokens.error("files with several ROOT hierarchies are not supported", k)
     if word != "MOTION":
-        raise tokens.error(f"expected 'MOTION' after the hierarchy, found {tokens.words[k]!r}", k)
+        raise tokens.error(f"expected 'MOTION' after the hierarchy, found {tokens.words[k][:40]!r}", k)
     _parse_motion_header(lines, tokens.line_of[k], source, header)
     return header
 
@@ -407,8 +431,8 @@ def _parse_motion_header(lines: list[str], motion_line: int, source: str | None,
         words.extend((w, i + 1) for w in lines[i].replace(":", ": ").split())
         i += 1
 
-    def fail(message: str, line: int) -> BVHParseError:
-        return BVHParseError(message, line=line, source=source)
+    def fail(message: str, line: int, field: str = "Frames") -> BVHParseError:
+        return BVHParseError(message, line=line, source=source, field=field)
 
     if len(words) < 2 or words[0][0].lower() != "frames:":
         line = words[0][1] if words else motion_line + 1
@@ -421,14 +445,17 @@ def _parse_motion_header(lines: list[str], motion_line: int, source: str | None,
             f"frame count of {len(frames_text)} digits; expected at most {_MAX_FRAME_DIGITS}", frames_line
         )
     if len(words) < 5 or words[2][0].lower() != "frame" or words[3][0].lower() != "time:":
-        raise fail("expected 'Frame Time: seconds' after the frame count", words[-1][1])
+        raise fail("expected 'Frame Time: seconds' after the frame count", words[-1][1], "Frame Time")
     time_text, time_line = words[4]
     try:
-        frame_time = float(time_text)
+        frame_time = _float(time_text)
     except ValueError:
-        raise fail(f"expected the frame time in seconds, found {time_text[:40]!r}", time_line) from None
-    if not (math.isfinite(frame_time) and frame_time > 0):
-        raise fail(f"frame time must be a positive number of seconds, found {time_text[:40]!r}", time_line)
+        message = f"expected the frame time in seconds, found {time_text[:40]!r}"
+        raise fail(message, time_line, "Frame Time") from None
+    # 1 / frame_time is the motion's fps: a subnormal frame time (5e-324) would make it infinite.
+    if not (math.isfinite(frame_time) and frame_time > 0 and math.isfinite(1.0 / frame_time)):
+        message = f"frame time must be a positive number of seconds, found {time_text[:40]!r}"
+        raise fail(message, time_line, "Frame Time")
     header.n_frames, header.frame_time = int(frames_text), frame_time
     header.frames_line, header.frame_time_line = frames_line, time_line
     header.data_line = time_line  # data start on the line after Frame Time
@@ -487,7 +514,7 @@ def _raise_row_error(data_lines: list[str], header: _Header, n_channels: int, so
             )
         for k, text in enumerate(fields):
             try:
-                value = float(text)
+                value = _float(text)
             except ValueError:
                 raise BVHParseError(
                     f"expected a number, found {text[:40]!r}",
@@ -497,7 +524,7 @@ def _raise_row_error(data_lines: list[str], header: _Header, n_channels: int, so
                 ) from None
             if not np.isfinite(value):
                 raise BVHParseError(
-                    f"channel value {text!r} is not finite",
+                    f"channel value {text[:40]!r} is not finite",
                     line=first + i,
                     column=_column_of_value(line, k),
                     source=source,
@@ -561,6 +588,8 @@ def detect_unit(height_in_file_units: float) -> str:
     for name, lo, hi in _HEIGHT_RANGES:
         if lo <= height_in_file_units <= hi:
             return name
+    if not 0.0 < height_in_file_units < math.inf:
+        return _HEIGHT_RANGES[0][0]  # no bones at all (or overflowing ones): metres, as before
     # Out of every range (a child, a giant, a prop): take the nearest range.
     logs = [
         min(abs(np.log(height_in_file_units / lo)), abs(np.log(height_in_file_units / hi)))

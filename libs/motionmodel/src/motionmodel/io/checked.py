@@ -24,6 +24,20 @@ from motionmodel.io.bvh import UNITS, BVHHeader
 ClipSource = bytes | bytearray | memoryview | IO[bytes] | str | os.PathLike[str]
 
 
+def check_limit_fields(limits: object, *, positive: bool = False, integers: bool = False) -> None:
+    """Every field of a limits dataclass is a finite number (a whole one when ``integers``),
+    >= 0, or > 0 when ``positive``; else a ValueError naming the class and the field."""
+    kind = "a whole number" if integers else "a finite number"
+    for f in fields(limits):  # type: ignore[arg-type]
+        value = getattr(limits, f.name)
+        number = isinstance(value, int) if integers else isinstance(value, int | float)
+        if isinstance(value, bool) or not (
+            number and math.isfinite(value) and (value > 0 or (not positive and value == 0))
+        ):
+            bound = "> 0" if positive else ">= 0"
+            raise ValueError(f"{type(limits).__name__}.{f.name} must be {kind} {bound}, got {value!r}")
+
+
 @dataclass(frozen=True)
 class ClipLimits:
     """Sanity bounds for one uploaded clip. The defaults hold every clip of the shared data
@@ -57,10 +71,7 @@ class ClipLimits:
     max_translation_m: float = 100_000.0
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
-                raise ValueError(f"ClipLimits.{f.name} must be a finite number >= 0, got {value!r}")
+        check_limit_fields(self)
         for lo, hi in (
             ("min_frame_time_s", "max_frame_time_s"),
             ("min_frames", "max_frames"),
@@ -97,17 +108,23 @@ def _read_bounded(source: ClipSource, name: str, max_bytes: int) -> bytes:
     if isinstance(source, bytes | bytearray | memoryview):
         data = bytes(source)
     elif isinstance(source, str | os.PathLike):
-        path = Path(source)
         try:
-            size = path.stat().st_size
-            if size <= max_bytes:
-                data = path.read_bytes()
+            with Path(source).open("rb") as handle:
+                size = os.fstat(handle.fileno()).st_size
+                # A file over the limit is refused by its size, unread; one read of at most
+                # max_bytes + 1 also catches a file that grows meanwhile.
+                data = b"" if size > max_bytes else handle.read(max_bytes + 1)
         except OSError as exc:
             raise MotionParseError(
                 f"cannot read the file: {exc.strerror}", source=name, field="file"
             ) from None
         if size > max_bytes:
-            data = b"\0" * (max_bytes + 1)  # refused below, without reading the file
+            raise _limit(
+                f"the file is {size:,} bytes",
+                source=name,
+                field="size",
+                expected=f"at most {max_bytes:,} bytes",
+            )
     else:
         data = source.read(max_bytes + 1)
         if not isinstance(data, bytes):
@@ -287,7 +304,9 @@ def read_checked_clip(
     The format is the suffix of ``name``: ``.glb`` is read as glTF, ``.amc`` as an AMC motion
     with its ``asf`` skeleton, anything else as BVH (uploads come as ``.bvh``, ``.txt`` or no
     suffix at all). A BVH file is refused by its header, before its frame data are read, when
-    the header is out of bounds.
+    the header is out of bounds. Memory: a BVH of N bytes needs about 4 N at the peak besides
+    its bytes (tracemalloc, 100-joint clips of 3.3 and 26.6 MiB: 3.9-4.0 N), so
+    ``limits.max_bytes`` bounds one parse at about 5 x ``max_bytes``.
 
     Parameters
     ----------
