@@ -72,3 +72,15 @@ def test_the_same_clip_uploaded_again_is_reported_not_stored(api: Api, bandai2_c
     (duplicate,) = [f for f in result["files"] if f.get("duplicate")]
     assert duplicate["file"] == "same.bvh" and duplicate["motion_id"] == first.json()["id"]
     assert api.client.get("/v1/motions", headers=api.auth()).json()["total"] == 2
+
+
+def test_a_reupload_with_new_labels_labels_the_stored_motion(api: Api, bandai2_clips: list[Path]) -> None:
+    data = bandai2_clips[0].read_bytes()
+    first = api.client.post(
+        "/v1/motions", headers=api.auth(), files={"file": ("a.bvh", data)}, data={"labels": "a"}
+    )
+    again = api.client.post(
+        "/v1/motions", headers=api.auth(), files={"file": ("a.bvh", data)}, data={"labels": "b"}
+    )
+    assert again.status_code == 200 and again.json()["id"] == first.json()["id"]
+    assert again.json()["labels"] == ["a", "b"]

@@ -152,8 +152,13 @@ def test_killed_pool_process_is_redelivered_and_taken_over(stack: Stack, mocap_d
         os.kill(pid, signal.SIGKILL)
         final = poll(client, url, until={"succeeded", "failed", "cancelled"})[-1]
         assert final["state"] == "succeeded" and final["attempts"] == 2, final
-        motions = client.get("/v1/motions", params={"job_id": job_id, "limit": 500}).json()["items"]
-        assert sorted(m["name"] for m in motions) == sorted(p.stem for p in clips)
+        # The clips are an earlier test's too: each is in the result once, imported or reported
+        # as the motion already stored, and no name is stored twice in the tenant.
+        result = final["result"]
+        assert result["imported"] + result["duplicates"] == len(clips) and result["failed"] == 0
+        assert len({f["motion_id"] for f in result["files"]}) == len(clips)
+        names = [m["name"] for m in client.get("/v1/motions", params={"limit": 500}).json()["items"]]
+        assert {p.stem for p in clips} <= set(names) and len(names) == len(set(names))
 
 
 def _running_pid(stack: Stack, job_id: str) -> int:

@@ -26,7 +26,8 @@ def test_model_training_and_synthesis_flow(stack: Stack, mocap_dir: Path) -> Non
                 files={"file": (path.name, path.read_bytes(), "application/octet-stream")},
                 data={"labels": ["flow-walk"]},
             )
-            assert r.status_code == 201, r.text
+            # 200: an earlier test stored these bytes; the upload then adds the label to that motion.
+            assert r.status_code in (200, 201) and "flow-walk" in r.json()["labels"], r.text
         r = client.post("/v1/models", json={"label": "flow-walk", "action": "walk"})
         assert r.status_code == 202, r.text
         seen = poll(client, r.headers["Location"], until={"succeeded", "failed"})

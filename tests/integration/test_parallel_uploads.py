@@ -23,8 +23,9 @@ def upload_in_parallel(base: str, key: str, clip: Path, n: int = N) -> list[int]
     ) as c:
 
         def one(k: int) -> int:
-            # k trailing newlines: the same clip, different bytes (identical bytes are one motion)
-            files = {"file": (f"clip{k}.bvh", data + b"\n" * k, "application/octet-stream")}
+            # k + 1 trailing newlines: the same clip, bytes no other upload has (identical bytes
+            # are one motion)
+            files = {"file": (f"clip{k}.bvh", data + b"\n" * (k + 1), "application/octet-stream")}
             return c.post("/v1/motions", files=files, data={"labels": "parallel"}).status_code
 
         with ThreadPoolExecutor(n) as pool:

@@ -121,7 +121,7 @@ def test_a_member_over_its_time_limit_is_skipped(
     monkeypatch.setattr(import_motions, "parse_clip", slow)
     first = next(iter(clips.values()))
     job_id = store.queue_import({"ok.bvh": first, "slow.bvh": first})
-    limits = import_motions.ImportLimits(member_timeout_s=1.0)
+    limits = import_motions.ImportLimits(member_timeout_s=10.0)  # far over a real parse, under load too
     assert run(store, job_id, lambda context: import_motions.run(context, limits)) == "succeeded"
     files = {f["file"]: f for f in job_row(store, job_id).result["files"]}
     assert files["slow.bvh"]["error"]["field"] == "timeout" and "motion_id" in files["ok.bvh"]

@@ -94,11 +94,12 @@ def run_isolated(
                 chunks.append(chunk)
                 continue
             if should_stop():
-                _kill(pid)
                 raise Cancelled()
             if time.monotonic() > deadline:
-                _kill(pid)
                 raise StepFailed(f"took longer than {timeout_s:g} s", kind="timeout")
+    except BaseException:
+        _kill(pid)  # cancelled, out of time, or should_stop itself failed: no child outlives us
+        raise
     finally:
         os.close(read_fd)
     _, status = os.waitpid(pid, 0)

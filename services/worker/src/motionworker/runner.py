@@ -8,11 +8,14 @@ from __future__ import annotations
 
 import datetime as dt
 import logging
+import time
 import uuid
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from sqlalchemy import text
+from sqlalchemy.exc import DBAPIError, OperationalError
 from sqlalchemy.orm import Session, sessionmaker
 
 from motionstore import jobs
@@ -55,6 +58,24 @@ class JobContext:
 
 
 Pipeline = Callable[[JobContext], dict[str, Any]]
+
+
+def _lost_database(exc: BaseException) -> bool:
+    """Whether ``exc`` is the database connection going away (a restart), not a bug."""
+    return isinstance(exc, OperationalError) or (isinstance(exc, DBAPIError) and exc.connection_invalidated)
+
+
+def _database_back(sessions: sessionmaker[Session], *, within: dt.timedelta) -> bool:
+    """Wait (checking every second) until the database answers again; False after ``within``."""
+    deadline = time.monotonic() + within.total_seconds()
+    while time.monotonic() < deadline:
+        try:
+            with sessions() as session:
+                session.execute(text("SELECT 1"))
+            return True
+        except DBAPIError:
+            time.sleep(1.0)
+    return False
 
 
 def run_job(
@@ -110,6 +131,22 @@ def run_job(
             outcome = "failed"
             jobs.fail(session, job_id, code=exc.code, message=exc.detail, worker=worker)
         except Exception as exc:
+            if _lost_database(exc) and _database_back(sessions, within=stale_after):
+                # The database restarted under us: the work so far is committed clip by clip and
+                # the pipeline skips it, so take the job up again rather than fail it.
+                log.warning("job %s: database connection lost (%s); running it again", job_id, exc)
+                with sessions() as fresh:
+                    jobs.requeue(fresh, job_id, worker=worker)
+                return run_job(
+                    job_id,
+                    pipeline,
+                    sessions=sessions,
+                    blobs=blobs,
+                    on_finished=on_finished,
+                    worker=worker,
+                    stale_after=stale_after,
+                    max_attempts=max_attempts,
+                )
             log.exception("job %s crashed", job_id)
             session.rollback()
             outcome = "failed"

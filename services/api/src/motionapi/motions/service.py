@@ -72,6 +72,9 @@ def upload_motion(
         )
     existing = ingest.find_duplicate(session, tenant.id, clip)
     if existing is not None:
+        if set(labels) - set(existing.labels):  # the new labels still apply to the stored clip
+            MotionRepository(session, tenant.id).set_labels(existing, [*existing.labels, *labels])
+            session.commit()
         return existing, False
     motion = ingest.store_clip(
         session, blobs, tenant_id=tenant.id, clip=clip, labels=labels, quota_bytes=quota_bytes

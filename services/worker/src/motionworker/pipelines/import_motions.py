@@ -146,6 +146,11 @@ def _import_one(
     parsed = ingest.ParsedClip(**{**clip, "bvh": data})
     existing = ingest.find_duplicate(context.session, context.job.tenant_id, parsed)
     if existing is not None:  # these exact bytes are stored already: reported, not duplicated
+        if set(params.labels) - set(existing.labels):  # the batch's labels still apply to it
+            MotionRepository(context.session, context.job.tenant_id).set_labels(
+                existing, [*existing.labels, *params.labels]
+            )
+            context.session.commit()
         return {"file": member, "motion_id": str(existing.id), "frames": existing.n_frames, "duplicate": True}
     try:
         motion = ingest.store_clip(
