@@ -1,0 +1,502 @@
+"""Plans into motion: each locomotion segment a constrained ``generate`` call, chained and joined.
+
+A character's segments play in order, each starting where the previous one ended (pelvis
+ground position and heading of its last frame) and leading with the foot that did not just
+land. Joins are inertialised exactly as ``synthesis.play`` joins pieces (the same
+``synthesis.inertialisation``): the pose and velocity difference at the join decays over
+``BLEND_SECONDS``, so root and joints continue in position and velocity.
+
+Turns ("turn left", "face B") have no model of their own (no standing or turning-in-place
+model yet): a turn before any locomotion sets the character's start heading; any other turn
+becomes the end heading of the locomotion segment before it ("walk to A, then face B" arrives
+at A facing B). Only actions with a model in the `ModelSet` play; gestures, standing and the
+rest are refused with the vocabulary of what the set can play.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Collection, Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from motionmodel.analysis.quality import QualityReference, QualityReport, TakeFigures, quality_report
+from motionmodel.core import ops
+from motionmodel.core.motion import Motion
+from motionmodel.core.rotations import heading_angles
+from motionmodel.errors import CommandError, ModelError, UnnaturalMotionError
+from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.generate import Generated, generate
+from motionmodel.model.synthesis import BLEND_SECONDS, inertialisation, span_range
+from motionmodel.semantics.plan import Plan, Segment, SegmentProblem, Target, check_segment
+from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
+
+Point = tuple[float, float]
+CHARACTER_SPACING_M = 1.5
+"""Where characters without a given start stand: along +X, this far apart."""
+
+
+@dataclass(frozen=True)
+class ModelSet:
+    """Action name -> model, all on one skeleton at one frame rate (so their motions chain)."""
+
+    models: Mapping[str, DeformableModel]
+
+    def __post_init__(self) -> None:
+        if not self.models:
+            raise ModelError("a model set needs at least one model")
+        first_name, first = next(iter(self.models.items()))
+        for name, model in self.models.items():
+            if model.n_characters != 1:
+                raise ModelError(
+                    f"the {name!r} model plays {model.n_characters} characters; "
+                    "commands need one-character models"
+                )
+            if model.fps != first.fps:
+                raise ModelError(
+                    f"the {name!r} model runs at {model.fps:g} fps and {first_name!r} at {first.fps:g}: "
+                    "a model set shares one frame rate"
+                )
+            a, b = model.layout.characters[0].skeleton, first.layout.characters[0].skeleton
+            # The pelvis's rest offset is whatever its file's first frame held (it moves).
+            bones = np.arange(a.n_joints) != a.pelvis
+            same = (
+                a.names == b.names
+                and np.array_equal(a.parents, b.parents)
+                and np.allclose(a.offsets[bones], b.offsets[bones], atol=1e-3)
+            )
+            if not same:
+                raise ModelError(
+                    f"the {name!r} model's skeleton differs from the {first_name!r} model's "
+                    f"({len(a.names)} and {len(b.names)} joints): a model set shares one skeleton"
+                )
+
+    @classmethod
+    def of(cls, models: Iterable[DeformableModel]) -> ModelSet:
+        """One model per action, keyed by ``model.action``; two of one action is an error."""
+        out: dict[str, DeformableModel] = {}
+        for model in models:
+            if model.action in out:
+                raise ModelError(f"two models for the action {model.action!r}; give one per action")
+            out[model.action] = model
+        return cls(out)
+
+    @classmethod
+    def load(cls, paths: Iterable[str | Path]) -> ModelSet:
+        """From model files (`motionmodel train`); errors name the file."""
+        from motionmodel.model.storage import load_model
+
+        models = []
+        for path in paths:
+            try:
+                models.append(load_model(path))
+            except ModelError as exc:
+                raise ModelError(f"{path}: {exc}") from exc
+        return cls.of(models)
+
+    @property
+    def actions(self) -> tuple[str, ...]:
+        return tuple(sorted(self.models))
+
+    @property
+    def fps(self) -> float:
+        return next(iter(self.models.values())).fps
+
+    def __getitem__(self, action: str) -> DeformableModel:
+        return self.models[action]
+
+
+@dataclass(frozen=True)
+class TimelineEntry:
+    """One segment of a character's output.
+
+    Attributes
+    ----------
+    label : the segment in words, e.g. "walk 4 steps to A"
+    action : the vocabulary's action name
+    start_frame, end_frame : frames of the character's motion the segment plays (end inclusive);
+        a turn shows the frames of the segment it shaped
+    steps : steps the segment plays (None for a turn)
+    quality : the segment's own quality report (None for a turn, or a model without a reference)
+    span : (start, end) offsets in the script, when it came from one
+    """
+
+    label: str
+    action: str
+    start_frame: int
+    end_frame: int
+    steps: int | None
+    quality: QualityReport | None
+    span: tuple[int, int] | None = None
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "label": self.label,
+            "action": self.action,
+            "start_frame": self.start_frame,
+            "end_frame": self.end_frame,
+            "steps": self.steps,
+            "span": list(self.span) if self.span is not None else None,
+            "quality": self.quality.to_dict() if self.quality is not None else None,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class CharacterMotion:
+    """One character's motion, its timeline and the quality report over the whole of it."""
+
+    name: str | None
+    motion: Motion
+    timeline: tuple[TimelineEntry, ...]
+    quality: QualityReport | None
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "name": self.name,
+            "frames": self.motion.n_frames,
+            "fps": self.motion.fps,
+            "timeline": [e.to_dict() for e in self.timeline],
+            "quality": self.quality.to_dict() if self.quality is not None else None,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class PlannedMotion:
+    """The motion of every character of a plan, in the plan's order."""
+
+    plan: Plan
+    characters: tuple[CharacterMotion, ...]
+
+    def to_dict(self) -> dict[str, object]:
+        return {"plan": self.plan.to_dict(), "characters": [c.to_dict() for c in self.characters]}
+
+
+@dataclass
+class _Job:
+    """A locomotion segment to generate, with the turns after it folded in as its end heading:
+    ``face`` (toward a place from where it ends) then ``turn`` radians more (positive left)."""
+
+    index: int
+    segment: Segment
+    face: Target | None = None
+    turn: float = 0.0
+    turns: list[int] = field(default_factory=list)
+
+    @property
+    def has_end_heading(self) -> bool:
+        return self.face is not None or self.turn != 0.0
+
+
+def _segment_error(plan: Plan, c: int, s: int, message: str, expected: tuple[str, ...] = ()) -> CommandError:
+    """A CommandError at segment ``s`` of character ``c``: its script span, else its JSON path."""
+    segment = plan.characters[c].segments[s]
+    if segment.span is not None:
+        lo, hi = segment.span
+        word = plan.script[lo:hi] if plan.script is not None else None
+        return CommandError(message, offset=lo, end=hi, word=word, expected=expected)
+    return CommandError(message, path=f"/characters/{c}/segments/{s}", expected=expected)
+
+
+def _place(target: Target, points: Mapping[str, Point]) -> Point:
+    if target.position is not None:
+        return (float(target.position[0]), float(target.position[1]))
+    return points[str(target.point)]
+
+
+def _heading_toward(frm: Point, to: Point) -> float:
+    """Radians, 0 facing +Z and pi/2 facing +X (the models' heading convention)."""
+    return math.atan2(to[0] - frm[0], to[1] - frm[1])
+
+
+def _end_state(motion: Motion, model: DeformableModel) -> tuple[Point, float]:
+    """Pelvis ground position (x, z) and heading (radians) at the last frame."""
+    pos, quat = ops.pelvis_transforms(motion[motion.n_frames - 1 :])
+    yaw = heading_angles(quat, model.layout.characters[0].forward_axis)
+    return (float(pos[0, 0]), float(pos[0, 2])), float(yaw[0])
+
+
+def _knobs(segment: Segment, model: DeformableModel) -> dict[str, float] | None:
+    """The segment's knobs in the model's units: a scale multiplies the takes' mean."""
+    if not segment.knobs:
+        return None
+    knob_set = model.knob_set
+    out = {}
+    for knob in segment.knobs:
+        if knob.value is not None:
+            out[knob.name] = float(knob.value)
+        else:
+            mean = float(np.nanmean(knob_set.values[:, knob_set.index(knob.name)]))
+            out[knob.name] = float(knob.scale if knob.scale is not None else 1.0) * mean
+    return out
+
+
+def _lead_after(generated: Generated | None) -> str:
+    """The foot that swings first after a chain: the one that did not land last ("first"
+    ends on the right foot's landing, "cycle" and "second" on the left's)."""
+    if generated is None:
+        return "right"
+    last = [p.span for p in generated.pieces if not p.span.startswith("settle")][-1]
+    return "left" if last == "first" else "right"
+
+
+def _steps_for(
+    segment: Segment, model: DeformableModel, start: Point, heading: float, target: Point | None
+) -> int:
+    """The segment's steps, or for "walk to A" the cycles of the mean stride that get there."""
+    if segment.steps is not None:
+        return int(segment.steps)
+    if target is not None:
+        from motionmodel.model.constraints import suggested_cycles
+
+        return 2 * suggested_cycles(model, target, start=start, heading=heading)
+    if segment.duration is not None:
+        return max(1, round(2.0 * segment.duration / model.duration()))
+    return 2
+
+
+def _first_frame_sway(model: DeformableModel, lead: str) -> float:
+    """The mean shape's heading at the first frame of a chain led by ``lead``, relative to the
+    piece's mean heading: ``generate`` takes the mean heading, a join needs the first frame's."""
+    lo, _ = span_range(model, "cycle" if lead == "right" else "second")
+    return float(model.shape(np.zeros(model.m))[lo, 3])
+
+
+def join(previous: Motion, following: Motion, model: DeformableModel) -> Motion:
+    """``previous`` then ``following`` (which starts where ``previous`` ends), inertialised.
+
+    The following motion's first frame is dropped: after the offset it repeats the previous
+    motion's last pose. The offsets are ``synthesis.inertialisation``'s on the world-frame pose
+    vectors of ``model`` (the following segment's), so position and velocity continue.
+    """
+    if previous.n_frames < 2 or following.n_frames < 3:
+        raise ModelError("a join needs at least two frames before it and three after")
+    layout = model.layout.characters[0]
+    tail = layout.encode(previous[previous.n_frames - 2 :], np.zeros(2), 0.0)
+    head = layout.encode(following, np.zeros(2), 0.0)
+    # Headings are unwrapped per motion: bring the following one within half a turn of the tail.
+    head[:, 3] += 2.0 * math.pi * round((tail[-1, 3] - head[0, 3]) / (2.0 * math.pi))
+    frames = np.arange(len(head), dtype=np.float64)
+    offset = inertialisation((tail, np.array([-1.0, 0.0])), (head, frames), BLEND_SECONDS * model.fps)
+    blended = layout.decode((head + offset)[1:], np.zeros(2), 0.0, model.fps)
+    return previous.with_arrays(
+        root_pos=np.concatenate([previous.root_pos, blended.root_pos]),
+        rotations=np.concatenate([previous.rotations, blended.rotations]),
+        joint_translations={
+            j: np.concatenate([v, blended.joint_translations[j]])
+            for j, v in previous.joint_translations.items()
+        },
+    )
+
+
+def combined_reference(models: Iterable[DeformableModel]) -> QualityReference | None:
+    """The training takes of every model given (a chained output is compared with all of them,
+    each stretch with the takes nearest its speed), or None when one has no reference."""
+    takes: list[TakeFigures] = []
+    for model in models:
+        ref = model.quality_reference
+        if ref is None:
+            return None
+        takes.extend(ref.takes)
+    return QualityReference(tuple(takes)) if takes else None
+
+
+def _check(
+    plan: Plan, c: int, s: int, vocabulary: Vocabulary, models: ModelSet, points: Collection[str]
+) -> None:
+    segment = plan.characters[c].segments[s]
+    playable = set(models.actions) | {a for a, w in vocabulary.actions.items() if w.kind == "turn"}
+    try:
+        check_segment(segment, vocabulary, actions=playable, points=points)
+    except SegmentProblem as exc:
+        raise _segment_error(plan, c, s, exc.message, exc.expected) from None
+
+
+def _jobs(
+    plan: Plan, c: int, models: ModelSet, points: Mapping[str, Point], start: Point, heading: float
+) -> tuple[list[_Job], float]:
+    """The character's locomotion segments with its turns folded in, and its start heading
+    (turns before the first locomotion segment set it)."""
+    vocabulary = default_vocabulary()
+    jobs: list[_Job] = []
+    leading: list[int] = []
+    for s, segment in enumerate(plan.characters[c].segments):
+        _check(plan, c, s, vocabulary, models, points)
+        if vocabulary.actions[segment.action].kind != "turn":
+            jobs.append(_Job(s, segment, turns=leading))
+            leading = []
+            continue
+        facing = segment.facing
+        if facing is None:  # check_segment: a turn has a facing
+            raise _segment_error(plan, c, s, "turn which way?")
+        if not jobs:
+            leading.append(s)
+            if facing.toward is not None:
+                heading = _heading_toward(start, _place(facing.toward, points))
+            else:
+                heading += math.radians(float(facing.turn or 0.0))
+            continue
+        job = jobs[-1]
+        job.turns.append(s)
+        if facing.toward is not None:
+            job.face, job.turn = facing.toward, 0.0
+        else:
+            job.turn += math.radians(float(facing.turn or 0.0))
+    if not jobs:
+        raise _segment_error(
+            plan, c, 0, "nothing to play: turning in place needs a walk or run to turn in", models.actions
+        )
+    return jobs, heading
+
+
+@dataclass(frozen=True)
+class _Request:
+    """One ``generate`` call's constraints (radians; see ``generate`` for the rest)."""
+
+    steps: int
+    lead: str
+    target: Point | None
+    start: Point
+    heading: float
+    end_heading: float | None
+    allow_unnatural: bool
+
+
+def _generate(plan: Plan, c: int, job: _Job, model: DeformableModel, r: _Request) -> Generated:
+    """The segment's motion; the model's refusals become CommandErrors at the segment."""
+    try:
+        return generate(
+            model,
+            knobs=_knobs(job.segment, model),
+            steps=r.steps,
+            lead=r.lead,
+            to=r.target,
+            end_heading_deg=math.degrees(r.end_heading) if r.end_heading is not None else None,
+            start=r.start,
+            start_heading_deg=math.degrees(r.heading),
+            allow_unnatural=r.allow_unnatural,
+        )
+    except UnnaturalMotionError as exc:
+        raise _segment_error(plan, c, job.index, f"{exc}") from exc
+    except ModelError as exc:
+        raise _segment_error(plan, c, job.index, f"{exc}") from exc
+
+
+def _play_character(
+    plan: Plan,
+    c: int,
+    models: ModelSet,
+    points: Mapping[str, Point],
+    start: Point,
+    heading: float,
+    allow_unnatural: bool,
+) -> CharacterMotion:
+    from motionmodel.semantics.describe import describe_segment
+
+    vocabulary = default_vocabulary()
+    segments = plan.characters[c].segments
+    jobs, heading = _jobs(plan, c, models, points, start, heading)
+    motion: Motion | None = None
+    previous: Generated | None = None
+    timeline: list[TimelineEntry] = []
+    for job in jobs:
+        model = models[job.segment.action]
+        lead = _lead_after(previous)
+        if motion is not None:
+            start, last_yaw = _end_state(motion, model)
+            heading = last_yaw - _first_frame_sway(model, lead)
+        target = _place(job.segment.target, points) if job.segment.target is not None else None
+        steps = _steps_for(job.segment, model, start, heading, target)
+        end_heading: float | None = None
+        if job.face is not None and target is not None:
+            end_heading = _heading_toward(target, _place(job.face, points)) + job.turn
+        request = _Request(steps, lead, target, start, heading, None, allow_unnatural)
+        if job.has_end_heading and end_heading is None:
+            # The end heading depends on where or how this segment ends: play it once to see.
+            trial = _generate(plan, c, job, model, replace(request, allow_unnatural=True))
+            end_at, end_yaw = _end_state(trial.motions[0], model)
+            base = _heading_toward(end_at, _place(job.face, points)) if job.face is not None else end_yaw
+            end_heading = base + job.turn
+        request = replace(request, end_heading=end_heading)
+        result = _generate(plan, c, job, model, request)
+        piece = result.motions[0]
+        begin = 0 if motion is None else motion.n_frames - 1
+        motion = piece if motion is None else join(motion, piece, model)
+        entry_frames = (begin, motion.n_frames - 1)
+        for s in sorted([job.index, *job.turns]):
+            segment = segments[s]
+            is_turn = s != job.index
+            timeline.append(
+                TimelineEntry(
+                    label=describe_segment(segment, vocabulary, "en"),
+                    action=segment.action,
+                    start_frame=entry_frames[0],
+                    end_frame=entry_frames[1],
+                    steps=None if is_turn else steps,
+                    quality=None if is_turn else result.quality,
+                    span=segment.span,
+                )
+            )
+        previous = result
+    assert motion is not None
+    used = {j.segment.action for j in jobs}
+    reference = combined_reference(models[a] for a in sorted(used))
+    quality = quality_report([motion], reference) if reference is not None else None
+    if quality is not None and not quality.natural and not allow_unnatural and len(jobs) > 1:
+        # Every segment passed on its own, so the joins are at fault: point at the whole chain.
+        opening, last = segments[jobs[0].index], segments[-1]
+        message = "the joined motion would not move like the training takes: " + "; ".join(quality.problems)
+        if opening.span is not None and last.span is not None:
+            lo, hi = opening.span[0], last.span[1]
+            word = plan.script[lo:hi] if plan.script is not None else None
+            raise CommandError(message, offset=lo, end=hi, word=word)
+        raise CommandError(message, path=f"/characters/{c}")
+    name = plan.characters[c].name
+    return CharacterMotion(name, motion.with_arrays(name=name or "character"), tuple(timeline), quality)
+
+
+def plan_motion(
+    plan: Plan,
+    models: ModelSet,
+    *,
+    points: Mapping[str, Sequence[float]] | None = None,
+    start: Sequence[float] | Mapping[str | None, Sequence[float]] = (0.0, 0.0),
+    heading: float | Mapping[str | None, float] = 0.0,
+    allow_unnatural: bool = False,
+) -> PlannedMotion:
+    """One motion per character of ``plan``.
+
+    Parameters
+    ----------
+    plan : from `parse` or `Plan.from_json`
+    models : the actions that can play
+    points : the scene's named points, name -> (x, z) metres
+    start : (x, z) metres where the pelvis starts: one point (the first character's; others
+        stand ``CHARACTER_SPACING_M`` apart along +X), or character name -> point
+    heading : degrees the character first faces (0 faces +Z, 90 faces +X), one or per name
+    allow_unnatural : keep segments and joins whose quality report fails
+
+    Raises
+    ------
+    CommandError
+        an action without a model, an unknown point, an unreachable target (the model's words
+        on what is reachable) or an unnatural result, at the segment's offsets in the script
+        (or its JSON path for a plan without spans)
+    """
+    scene: dict[str, Point] = {}
+    for name, p in (points or {}).items():
+        values = [float(v) for v in p]
+        if len(values) != 2 or not all(math.isfinite(v) for v in values):
+            raise CommandError(f"point {name!r} must be two finite numbers (x, z) in metres, got {p!r}")
+        scene[name] = (values[0], values[1])
+    out = []
+    for c, character in enumerate(plan.characters):
+        if isinstance(start, Mapping):
+            s0 = start.get(character.name, (CHARACTER_SPACING_M * c, 0.0))
+        else:
+            s0 = (float(start[0]) + CHARACTER_SPACING_M * c, float(start[1]))
+        h0 = heading.get(character.name, 0.0) if isinstance(heading, Mapping) else heading
+        point = (float(s0[0]), float(s0[1]))
+        out.append(_play_character(plan, c, models, scene, point, math.radians(float(h0)), allow_unnatural))
+    return PlannedMotion(plan, tuple(out))
