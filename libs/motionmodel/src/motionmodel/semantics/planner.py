@@ -22,12 +22,14 @@ from pathlib import Path
 
 import numpy as np
 
+from motionmodel.analysis.contacts import detect_contacts
 from motionmodel.analysis.quality import QualityReference, QualityReport, TakeFigures, quality_report
 from motionmodel.core import ops
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import heading_angles
 from motionmodel.errors import CommandError, ModelError, UnnaturalMotionError
 from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.footplant import pin_feet
 from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import BLEND_SECONDS, inertialisation, span_range
 from motionmodel.semantics.plan import Plan, Segment, SegmentProblem, Target, check_segment
@@ -280,12 +282,25 @@ def join(previous: Motion, following: Motion, model: DeformableModel) -> Motion:
     frames = np.arange(len(head), dtype=np.float64)
     offset = inertialisation((tail, np.array([-1.0, 0.0])), (head, frames), BLEND_SECONDS * model.fps)
     blended = layout.decode((head + offset)[1:], np.zeros(2), 0.0, model.fps)
-    return previous.with_arrays(
-        root_pos=np.concatenate([previous.root_pos, blended.root_pos]),
-        rotations=np.concatenate([previous.rotations, blended.rotations]),
+    joined = _concatenated(previous, blended)
+    if model.feet is None or model.leg_rigs is None:
+        return joined
+    # The blend moves the feet the segments had pinned: pin them again where the unblended
+    # segments have them planted (the project's contact detector), from a second before the join.
+    lo = max(0, previous.n_frames - 1 - round(model.fps))
+    contacts = detect_contacts(_concatenated(previous, following[1:])[lo:])
+    stance = np.stack([contacts["left"].planted, contacts["right"].planted], axis=1)
+    repinned = pin_feet(joined[lo:], model.feet.legs, model.feet.toes, stance, rig=model.leg_rigs[0])
+    return _concatenated(joined[:lo], repinned) if lo > 0 else repinned
+
+
+def _concatenated(first: Motion, second: Motion) -> Motion:
+    """``first``'s frames then ``second``'s (same skeleton)."""
+    return first.with_arrays(
+        root_pos=np.concatenate([first.root_pos, second.root_pos]),
+        rotations=np.concatenate([first.rotations, second.rotations]),
         joint_translations={
-            j: np.concatenate([v, blended.joint_translations[j]])
-            for j, v in previous.joint_translations.items()
+            j: np.concatenate([v, second.joint_translations[j]]) for j, v in first.joint_translations.items()
         },
     )
 
