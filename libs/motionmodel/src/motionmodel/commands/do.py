@@ -123,11 +123,11 @@ def run(args: argparse.Namespace) -> int:
         except UnicodeDecodeError as exc:
             raise CommandError(f"{source}: the plan is not UTF-8 text ({exc.reason})") from None
         try:
-            plan = Plan.from_json(text, actions=models.actions, points=points)
+            plan = Plan.from_json(text, actions=models.playable, points=points)
         except CommandError as exc:
             raise CommandError(f"{source}: {exc}") from None
     else:
-        plan = parse(script, actions=models.actions, points=points)
+        plan = parse(script, actions=models.playable, points=points)
     if args.plan_json:
         Path(args.plan_json).write_text(plan.to_json() + "\n", encoding="utf-8")
     result = plan_motion(

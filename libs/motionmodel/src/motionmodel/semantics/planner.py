@@ -38,6 +38,8 @@ from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 Point = tuple[float, float]
 CHARACTER_SPACING_M = 1.5
 """Where characters without a given start stand: along +X, this far apart."""
+JOIN_LOOKBACK_SECONDS = 2.0
+"""How much of the previous motion a join looks at for its own largest acceleration."""
 
 
 @dataclass(frozen=True)
@@ -101,6 +103,12 @@ class ModelSet:
     @property
     def actions(self) -> tuple[str, ...]:
         return tuple(sorted(self.models))
+
+    @property
+    def playable(self) -> tuple[str, ...]:
+        """What a script may ask of this set: its actions, and turning (folded into a gait's
+        start or end heading, see the module docstring)."""
+        return tuple(sorted({*self.models, "turn"}))
 
     @property
     def fps(self) -> float:
@@ -265,6 +273,23 @@ def _first_frame_sway(model: DeformableModel, lead: str) -> float:
     return float(model.shape(np.zeros(model.m))[lo, 3])
 
 
+def _blend_frames(tail: np.ndarray, head: np.ndarray, base: float) -> float:
+    """How long a join's blend lasts, in frames: ``BLEND_SECONDS``, or longer when the pelvis
+    changes ground speed across it (a walk ending at 1 m/s, a run starting at 2.4).
+
+    The offset's velocity term ``v0 s (1 - s/T)^3`` accelerates the pelvis by ``6 v0 / T`` at the
+    join; T is chosen so that stays within the largest ground-plane acceleration of the two
+    motions' own frames (``tail``: the end of the previous, ``head``: the following), so the
+    join is never where the pelvis jerks most. ``inertialisation`` caps T at half the following.
+    """
+    dv = float(np.linalg.norm((tail[-1, :2] - tail[-2, :2]) - (head[1, :2] - head[0, :2])))
+    own = max(
+        float(np.linalg.norm(np.diff(tail[:, :2], 2, axis=0), axis=1).max(initial=0.0)),
+        float(np.linalg.norm(np.diff(head[:, :2], 2, axis=0), axis=1).max(initial=0.0)),
+    )
+    return max(base, 6.0 * dv / own) if own > 0 else base
+
+
 def join(previous: Motion, following: Motion, model: DeformableModel) -> Motion:
     """``previous`` then ``following`` (which starts where ``previous`` ends), inertialised.
 
@@ -275,12 +300,17 @@ def join(previous: Motion, following: Motion, model: DeformableModel) -> Motion:
     if previous.n_frames < 2 or following.n_frames < 3:
         raise ModelError("a join needs at least two frames before it and three after")
     layout = model.layout.characters[0]
-    tail = layout.encode(previous[previous.n_frames - 2 :], np.zeros(2), 0.0)
+    window = min(previous.n_frames, round(JOIN_LOOKBACK_SECONDS * model.fps))
+    tail = layout.encode(previous[previous.n_frames - window :], np.zeros(2), 0.0)
     head = layout.encode(following, np.zeros(2), 0.0)
     # Headings are unwrapped per motion: bring the following one within half a turn of the tail.
     head[:, 3] += 2.0 * math.pi * round((tail[-1, 3] - head[0, 3]) / (2.0 * math.pi))
     frames = np.arange(len(head), dtype=np.float64)
-    offset = inertialisation((tail, np.array([-1.0, 0.0])), (head, frames), BLEND_SECONDS * model.fps)
+    offset = inertialisation(
+        (tail[-2:], np.array([-1.0, 0.0])),
+        (head, frames),
+        _blend_frames(tail, head, BLEND_SECONDS * model.fps),
+    )
     blended = layout.decode((head + offset)[1:], np.zeros(2), 0.0, model.fps)
     joined = _concatenated(previous, blended)
     if model.feet is None or model.leg_rigs is None:
@@ -321,9 +351,8 @@ def _check(
     plan: Plan, c: int, s: int, vocabulary: Vocabulary, models: ModelSet, points: Collection[str]
 ) -> None:
     segment = plan.characters[c].segments[s]
-    playable = set(models.actions) | {a for a, w in vocabulary.actions.items() if w.kind == "turn"}
     try:
-        check_segment(segment, vocabulary, actions=playable, points=points)
+        check_segment(segment, vocabulary, actions=models.playable, points=points)
     except SegmentProblem as exc:
         raise _segment_error(plan, c, s, exc.message, exc.expected) from None
 
