@@ -7,6 +7,7 @@ import json
 import math
 from pathlib import Path
 
+import cv2
 import numpy as np
 import pytest
 
@@ -200,7 +201,9 @@ def test_the_cli_writes_a_glb_the_khronos_validator_accepts(
     out, plan_file, report = tmp_path / "out.glb", tmp_path / "plan.json", tmp_path / "report.json"
     script = "walk to A, then run to B"
     args = [*model_files, script, "--point", "A=1,4.5", "--point", "B=6,8", "-o", str(out)]
-    assert main(["do", *args, "--plan-json", str(plan_file), "--report", str(report)]) == 0
+    preview = tmp_path / "top.png"
+    extra = ["--plan-json", str(plan_file), "--report", str(report), "--preview", str(preview)]
+    assert main(["do", *args, *extra]) == 0
     printed = capsys.readouterr().out
     assert "walk to A, 8 steps" in printed and "run to B" in printed and "quality       natural" in printed
     ((_, verdict),) = validate([out]).items()
@@ -208,6 +211,8 @@ def test_the_cli_writes_a_glb_the_khronos_validator_accepts(
     motion = read_glb_motion(out)
     assert np.hypot(*(pelvis_ground(motion)[-1] - (6.0, 8.0))) < 0.02
     assert Plan.from_json(plan_file.read_text(encoding="utf-8")) == parse(script)
+    image = cv2.imread(str(preview))
+    assert image is not None and image.shape[0] > 240
     written = json.loads(report.read_text(encoding="utf-8"))
     assert [e["label"] for e in written["characters"][0]["timeline"]] == ["walk to A", "run to B"]
     # The plan file plays the same motion.

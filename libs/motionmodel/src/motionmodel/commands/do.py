@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 from motionmodel.commands.synth import _point, quality_lines
 
 if TYPE_CHECKING:
-    from motionmodel.core.motion import Motion
+    from motionmodel.core.motion import Motion, Scene
     from motionmodel.semantics.planner import PlannedMotion
 
 
@@ -53,6 +53,9 @@ def register(subparsers: Any) -> None:
         "--allow-unnatural", action="store_true", help="write the motion even when a quality report fails"
     )
     parser.add_argument("--plan-json", metavar="PLAN.json", help="write the plan the script became")
+    parser.add_argument(
+        "--preview", metavar="OUT.png", help="also draw the key poses and a top view of the paths and points"
+    )
     parser.add_argument("--report", metavar="REPORT.json", help="write the timeline and quality reports")
     parser.add_argument(
         "-o",
@@ -78,9 +81,23 @@ def _held(motion: Motion, n_frames: int) -> Motion:
     return motion.map_frames(hold)
 
 
+def _names(result: PlannedMotion) -> list[str]:
+    return [c.name or f"character_{k + 1}" for k, c in enumerate(result.characters)]
+
+
+def _shown(result: PlannedMotion) -> Motion | Scene:
+    """One character's motion, or every character on one time axis (the shorter hold their end)."""
+    from motionmodel.core.motion import Scene
+
+    motions = [c.motion for c in result.characters]
+    if len(motions) == 1:
+        return motions[0]
+    n = max(m.n_frames for m in motions)
+    return Scene.of([_held(m, n) for m in motions], _names(result))
+
+
 def write_planned(result: PlannedMotion, output: str) -> list[Path]:
     """The characters' motions as ``output`` says (see the ``-o`` help); the files written."""
-    from motionmodel.core.motion import Scene
     from motionmodel.errors import MotionParseError
     from motionmodel.io.formats import write_motion
     from motionmodel.io.gltf import write_glb
@@ -90,13 +107,12 @@ def write_planned(result: PlannedMotion, output: str) -> list[Path]:
     if suffix not in (".glb", ".bvh"):
         raise MotionParseError(f"{out}: write .glb or .bvh, not {suffix or '(no suffix)'}", source=str(out))
     characters = result.characters
-    names = [c.name or f"character_{k + 1}" for k, c in enumerate(characters)]
+    names = _names(result)
     if len(characters) == 1:
         write_motion(characters[0].motion, out)
         return [out]
     if suffix == ".glb":
-        n = max(c.motion.n_frames for c in characters)
-        write_glb(Scene.of([_held(c.motion, n) for c in characters], names), out)
+        write_glb(_shown(result), out)
         return [out]
     paths = [out] + [out.with_name(f"{out.stem}_{name}{out.suffix}") for name in names[1:]]
     for c, path in zip(characters, paths, strict=True):
@@ -139,6 +155,10 @@ def run(args: argparse.Namespace) -> int:
         allow_unnatural=args.allow_unnatural,
     )
     written = write_planned(result, args.output)
+    if args.preview:
+        from motionmodel.render.preview import write_preview_png
+
+        write_preview_png(_shown(result), args.preview, points=points)
     if args.report:
         Path(args.report).write_text(
             json.dumps(result.to_dict(), indent=2, ensure_ascii=False) + "\n", "utf-8"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from os import PathLike, fspath
 
 import cv2
@@ -84,11 +85,17 @@ def render_key_poses(
 
 
 def render_root_paths(
-    source: Motion | Scene, *, width: int = 600, height: int = 260, n_marks: int = 8
+    source: Motion | Scene,
+    *,
+    width: int = 600,
+    height: int = 260,
+    n_marks: int = 8,
+    points: Mapping[str, tuple[float, float]] | None = None,
 ) -> np.ndarray:
     """Top view of every character's root path: +X right, +Z down, 0.5 m grid.
 
-    A filled dot marks the start, an open circle the end, ticks the key-pose instants.
+    A filled dot marks the start, an open circle the end, ticks the key-pose instants;
+    ``points`` (name -> ground (x, z), metres: a command's scene) are grey crosses.
 
     Returns
     -------
@@ -96,7 +103,8 @@ def render_root_paths(
     """
     figures, names, _ = figures_of(source)
     paths = [TOP.project(f.root) for f in figures]
-    allp = np.concatenate(paths)
+    named = {k: TOP.project(np.array([v[0], 0.0, v[1]])) for k, v in (points or {}).items()}
+    allp = np.concatenate([*paths, *(p[None] for p in named.values())])
     camera = Camera.fit(allp.min(axis=0) - 0.3, allp.max(axis=0) + 0.3, width, height)
     image = blank(width, height)
     draw_grid(image, camera)
@@ -111,11 +119,17 @@ def render_root_paths(
         cv2.circle(image, (int(px[-1, 0]), int(px[-1, 1])), 6 * 16, colour, 2, cv2.LINE_AA, shift=4)
         if len(paths) <= 8:
             label(image, names[i], (int(px[0, 0] / 16) + 8, int(px[0, 1] / 16) - 6), 0.4)
+    for name, p in named.items():
+        x, y = (int(v) for v in np.round(camera.pixels(p[None])[0]))
+        cv2.drawMarker(image, (x, y), (90, 90, 90), cv2.MARKER_TILTED_CROSS, 12, 2, cv2.LINE_AA)
+        label(image, name, (x + 8, y + 14), 0.45)
     label(image, "top view: x right, z down, grid 0.5 m", (8, height - 8), 0.4)
     return image
 
 
-def render_preview(source: Motion | Scene, *, n_poses: int = 8) -> np.ndarray:
+def render_preview(
+    source: Motion | Scene, *, n_poses: int = 8, points: Mapping[str, tuple[float, float]] | None = None
+) -> np.ndarray:
     """The PNG preview: a title line, the key-pose strip, and the top view of the root paths.
 
     Returns
@@ -125,7 +139,7 @@ def render_preview(source: Motion | Scene, *, n_poses: int = 8) -> np.ndarray:
     figures, names, fps = figures_of(source)
     strip = render_key_poses(source, n_poses=n_poses)
     width = strip.shape[1]
-    paths = render_root_paths(source, width=width, height=240, n_marks=n_poses)
+    paths = render_root_paths(source, width=width, height=240, n_marks=n_poses, points=points)
     title = blank(width, TITLE_HEIGHT)
     n_frames = figures[0].points.shape[0]
     who = names[0] if len(names) == 1 else f"{len(names)} characters"
@@ -133,15 +147,23 @@ def render_preview(source: Motion | Scene, *, n_poses: int = 8) -> np.ndarray:
     return np.vstack([title, strip, paths])
 
 
-def preview_png_bytes(source: Motion | Scene, *, n_poses: int = 8) -> bytes:
+def preview_png_bytes(
+    source: Motion | Scene, *, n_poses: int = 8, points: Mapping[str, tuple[float, float]] | None = None
+) -> bytes:
     """The preview (see :func:`render_preview`) encoded as PNG."""
-    ok, buf = cv2.imencode(".png", render_preview(source, n_poses=n_poses))
+    ok, buf = cv2.imencode(".png", render_preview(source, n_poses=n_poses, points=points))
     if not ok:
         raise MotionShapeError("OpenCV could not encode the preview as PNG")
     return buf.tobytes()
 
 
-def write_preview_png(source: Motion | Scene, path: str | PathLike[str], *, n_poses: int = 8) -> None:
+def write_preview_png(
+    source: Motion | Scene,
+    path: str | PathLike[str],
+    *,
+    n_poses: int = 8,
+    points: Mapping[str, tuple[float, float]] | None = None,
+) -> None:
     """Write the preview (see :func:`render_preview`) as a PNG file."""
     with open(fspath(path), "wb") as f:
-        f.write(preview_png_bytes(source, n_poses=n_poses))
+        f.write(preview_png_bytes(source, n_poses=n_poses, points=points))
