@@ -23,7 +23,7 @@ from motionmodel.semantics import Plan, parse
 from motionmodel.semantics.planner import ModelSet, PlannedMotion, plan_motion
 from tests.motionmodel.io.gltf_validator import validate
 
-WORDS = ("two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
+WORDS = ("one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
 PER_STEP_M = 0.6
 
 
@@ -49,14 +49,15 @@ def assert_natural(result: PlannedMotion) -> None:
             assert entry.quality is None or entry.quality.natural, (entry.label, entry.quality.problems)
 
 
-CASES = [(n, angle) for n in range(2, 11) for angle in (-60, -30, 0, 30, 60) if n > 2 or abs(angle) < 60]
+# One step only straight on; two steps turn at most 45 degrees each (feasibility.MAX_TURN_PER_STEP_DEG).
+CASES = [(1, 0)] + [(n, a) for n in range(2, 11) for a in (-60, -30, 0, 30, 60) if n > 2 or abs(a) < 60]
 
 
 @pytest.mark.parametrize(("steps", "angle"), CASES)
 def test_walk_n_steps_to_a_counts_n_strikes_and_ends_at_a(steps: int, angle: int, gaits: ModelSet) -> None:
     d = steps * PER_STEP_M
     a = (d * math.sin(math.radians(angle)), d * math.cos(math.radians(angle)))
-    result = play(f"walk {WORDS[steps - 2]} steps to A", gaits, {"A": a})
+    result = play(f"walk {WORDS[steps - 1]} step{'s' if steps > 1 else ''} to A", gaits, {"A": a})
     (character,) = result.characters
     motion = character.motion
     assert measure(motion).step_count == steps
@@ -69,6 +70,16 @@ def test_walk_n_steps_to_a_counts_n_strikes_and_ends_at_a(steps: int, angle: int
         0,
         motion.n_frames - 1,
     )
+
+
+@pytest.mark.parametrize("a", [(0.0, -3.0), (3.0, -1.0), (-3.0, -3.0)])
+def test_walk_to_a_behind_chooses_the_steps_and_ends_at_a(a: tuple[float, float], gaits: ModelSet) -> None:
+    result = play("walk to A", gaits, {"A": a})
+    (character,) = result.characters
+    assert np.hypot(*(pelvis_ground(character.motion)[-1] - a)) < 0.02
+    (entry,) = character.timeline
+    assert entry.steps is not None and measure(character.motion).step_count == entry.steps
+    assert_natural(result)
 
 
 def test_two_steps_far_to_the_side_are_refused_with_the_turn_limit(gaits: ModelSet) -> None:
@@ -170,6 +181,18 @@ def test_an_unreachable_target_gives_what_is_reachable_at_its_segment(gaits: Mod
     with pytest.raises(CommandError, match=r"2 steps of this walk reach at most .* needs at least") as info:
         play(script, gaits, {"A": (0.0, 2.0), "B": (0.0, 8.0)})
     assert (info.value.offset, info.value.end) == (script.index("walk two"), len(script))
+
+
+def test_an_unnatural_segment_is_refused_at_its_offset(gaits: ModelSet) -> None:
+    # Measured on these models: running from A straight on to B, having turned to face it,
+    # slides the feet on 3.8% of frame steps where the run takes slide on at most 3.0%.
+    script = "walk to A, then face B, then run to B"
+    points = {"A": (1.0, 4.5), "B": (6.0, 8.0)}
+    with pytest.raises(CommandError, match="would not move like the takes") as info:
+        play(script, gaits, points)
+    assert (info.value.offset, info.value.word) == (script.index("run to B"), "run to B")
+    allowed = play(script, gaits, points, allow_unnatural=True)
+    assert [e.label for e in allowed.characters[0].timeline] == ["walk to A", "turn toward B", "run to B"]
 
 
 def test_only_turning_is_refused(gaits: ModelSet) -> None:
