@@ -484,9 +484,12 @@ def _play_character(
             )
         previous = result
     assert motion is not None
-    used = {j.segment.action for j in jobs}
-    reference = combined_reference(models[a] for a in sorted(used))
-    quality = quality_report([motion], reference) if reference is not None else None
+    if len(jobs) == 1:
+        # One segment: the whole output is the segment's, and so is its report.
+        quality = previous.quality if previous is not None else None
+    else:
+        reference = combined_reference(models[a] for a in sorted({j.segment.action for j in jobs}))
+        quality = quality_report([motion], reference) if reference is not None else None
     if quality is not None and not quality.natural and not allow_unnatural and len(jobs) > 1:
         # Every segment passed on its own, so the joins are at fault: point at the whole chain.
         opening, last = segments[jobs[0].index], segments[-1]
