@@ -254,3 +254,15 @@ def test_the_cli_reports_an_unknown_action_without_writing(
     assert main(["do", *model_files, "walk to A, then wave", "--point", "A=1,3", "-o", str(out)]) == 2
     assert "offset 16 ('wave')" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_durations_and_manners_reach_the_model(gaits: ModelSet) -> None:
+    timed = play("walk for 3 seconds", gaits, {})
+    motion = timed.characters[0].motion
+    assert abs((motion.n_frames - 1) / motion.fps - 3.0) <= 1.0 / motion.fps
+    assert_natural(timed)
+    plain, slow = (play(f"walk {w}four steps", gaits, {}) for w in ("", "slowly "))
+    q_plain, q_slow = plain.characters[0].quality, slow.characters[0].quality
+    assert q_plain is not None and q_slow is not None
+    # "slowly" is 0.75x the takes' mean speed (vocabulary.json); the report measures distance over time.
+    assert q_slow.speed_mps < 0.9 * q_plain.speed_mps

@@ -405,6 +405,7 @@ class _Request:
     heading: float
     end_heading: float | None
     allow_unnatural: bool
+    duration: float | None = None
 
 
 def _generate(plan: Plan, c: int, job: _Job, model: DeformableModel, r: _Request) -> Generated:
@@ -419,6 +420,7 @@ def _generate(plan: Plan, c: int, job: _Job, model: DeformableModel, r: _Request
             end_heading_deg=math.degrees(r.end_heading) if r.end_heading is not None else None,
             start=r.start,
             start_heading_deg=math.degrees(r.heading),
+            duration=r.duration,
             allow_unnatural=r.allow_unnatural,
         )
     except UnnaturalMotionError as exc:
@@ -455,7 +457,7 @@ def _play_character(
         end_heading: float | None = None
         if job.face is not None and target is not None:
             end_heading = _heading_toward(target, _place(job.face, points)) + job.turn
-        request = _Request(steps, lead, target, start, heading, None, allow_unnatural)
+        request = _Request(steps, lead, target, start, heading, None, allow_unnatural, job.segment.duration)
         if job.has_end_heading and end_heading is None:
             # The end heading depends on where or how this segment ends: play it once to see.
             trial = _generate(plan, c, job, model, replace(request, allow_unnatural=True))
