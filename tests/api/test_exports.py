@@ -120,7 +120,7 @@ trained = test_models_api.trained  # the same trained-model fixture as the model
 def test_synthesize_answers_in_the_negotiated_format(trained: tuple[Api, str, list[str]]) -> None:
     api, model_id, _ = trained
     url = f"/v1/models/{model_id}/synthesize"
-    body = {"knobs": {"speed": 1.0}, "cycles": 2}
+    body = {"knobs": {"speed": 1.1}, "cycles": 2}
 
     default = api.client.post(url, headers=api.auth(), json=body)
     assert default.status_code == 200 and default.headers["content-type"].startswith("application/x-bvh")

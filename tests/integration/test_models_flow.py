@@ -39,7 +39,7 @@ def test_model_training_and_synthesis_flow(stack: Stack, mocap_dir: Path) -> Non
         detail = client.get(f"/v1/models/{model_id}").json()
         assert detail["units"] >= 15 and detail["report"]["takes"] == 3
 
-        r = client.post(f"/v1/models/{model_id}/synthesize", json={"to": [1.0, 4.0], "knobs": {"speed": 1.0}})
+        r = client.post(f"/v1/models/{model_id}/synthesize", json={"to": [1.0, 4.0], "knobs": {"speed": 1.1}})
         assert r.status_code == 200, r.text
         facts = json.loads(r.headers["X-MotionModel-Synthesis"])
         motion = read_bvh(r.content)
