@@ -42,7 +42,13 @@ from motionmodel.analysis.contacts import (
     foot_points,
 )
 from motionmodel.analysis.keyframes import foot_plants
-from motionmodel.analysis.measurements import cycle_speed, skating_from_points
+from motionmodel.analysis.measurements import (
+    SKATE_FPS,
+    SKATE_HEIGHT,
+    SKATE_STEP,
+    cycle_speed,
+    skating_from_points,
+)
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.motion import Motion
 from motionmodel.core.skeleton import Skeleton
@@ -76,9 +82,15 @@ def acceleration_p99(motion: Motion, positions: np.ndarray | None = None) -> tup
     Second differences of the joint positions at the motion's frame rate; NaN for fewer than
     three frames.
     """
+    from motionmodel.analysis import contact_kernels  # numba's import costs a second
+
     pos = forward_kinematics(motion) if positions is None else positions
     if len(pos) < 3:
         return math.nan, math.nan
+    pos = np.ascontiguousarray(pos, dtype=np.float64)
+    pelvis, joints, finite = contact_kernels.acceleration_p99(pos, motion.skeleton.pelvis, motion.fps**2)
+    if finite:
+        return float(pelvis), float(joints)
     d = pos[2:] - 2.0 * pos[1:-1] + pos[:-2]
     acc = np.sqrt(np.einsum("tjk,tjk->tj", d, d)) * motion.fps**2
     return percentile_99(acc[:, motion.skeleton.pelvis]), percentile_99(acc)
@@ -115,11 +127,89 @@ class _Feet:
 
 def _feet_figures(motion: Motion, positions: np.ndarray) -> _Feet:
     """Speed (distance over time across cycles), skating ratio and the largest ground drift in
-    metres of a heel or toe over one of its contacts; no feet: the path's speed, no sliding."""
-    path = positions[:, motion.skeleton.pelvis]
+    metres of a heel or toe over one of its contacts; no feet: the path's speed, no sliding.
+
+    Compiled (`compiled_feet`); the numpy path (`_feet_figures_numpy`, the same figures) where a
+    position is not finite."""
     feet = _feet_of(motion.skeleton)
     if feet is None:
-        return _Feet(cycle_speed(path, motion.fps, []), 0.0, 0.0)
+        return _Feet(cycle_speed(positions[:, motion.skeleton.pelvis], motion.fps, []), 0.0, 0.0)
+    fast = compiled_feet(motion, feet, positions)
+    return _feet_figures_numpy(motion, feet, positions) if fast is None else fast.figures
+
+
+_THRESHOLDS = ContactThresholds()
+_THRESHOLD_ROW = np.array(
+    [_THRESHOLDS.height_on, _THRESHOLDS.height_off, _THRESHOLDS.speed_on, _THRESHOLDS.speed_off, _THRESHOLDS.max_offset]
+)
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledFeet:
+    """What `compiled_feet` computes: the report's figures, and for checking them against
+    ``contacts.foot_points`` / ``contacts_from_points``, per [kind (heel, toe), side (left,
+    right), frame] the contact ``masks`` (bool), ``heights`` (m) and ``speeds`` (m/s), the
+    latter two undefined where ``joints`` (2, 2) is -1."""
+
+    figures: _Feet
+    joints: np.ndarray
+    masks: np.ndarray
+    heights: np.ndarray
+    speeds: np.ndarray
+
+
+@functools.lru_cache(maxsize=64)
+def _joint_table(feet: tuple[FootJoints, ...]) -> np.ndarray:
+    table = np.array([[-1 if getattr(f, kind) is None else getattr(f, kind) for f in feet] for kind in ("heel", "toe")])
+    return table.astype(np.int64)
+
+
+def compiled_feet(motion: Motion, feet: Mapping[str, FootJoints], positions: np.ndarray) -> CompiledFeet | None:
+    """`_feet_figures_numpy` with default thresholds as one compiled pass
+    (analysis/contact_kernels.py), with its contacts; None where a foot or pelvis position is
+    not finite."""
+    from motionmodel.analysis import contact_kernels  # numba's import costs a second
+
+    th, fps = _THRESHOLDS, motion.fps
+    pos = np.ascontiguousarray(positions, dtype=np.float64)
+    n = len(pos)
+    joints = _joint_table(tuple(feet[side] for side in SIDES))
+    heights, speeds = np.empty((2, 2, n)), np.empty((2, 2, n))
+    masks = np.empty((2, 2, n), dtype=bool)
+    cycles, figures = np.empty(n), np.empty(3)
+    written = contact_kernels.foot_figures(
+        pos,
+        joints,
+        motion.skeleton.pelvis,
+        float(fps),
+        max(1, round(fps / 30.0)),
+        max(1, round(fps)) | 1,
+        max(1, round(fps)),
+        max(1, round(th.min_duration * fps)),
+        max(1, round(th.min_gap * fps)),
+        _THRESHOLD_ROW,
+        np.array([SKATE_HEIGHT, SKATE_STEP, fps / SKATE_FPS]),
+        heights,
+        speeds,
+        masks,
+        cycles,
+        figures,
+    )
+    if written < 0:
+        return None
+    feet_figures = _Feet(
+        float(figures[contact_kernels.SPEED]),
+        float(figures[contact_kernels.SKATING]),
+        float(figures[contact_kernels.DRIFT]),
+        tuple(float(c) for c in cycles[:written]),
+    )
+    return CompiledFeet(feet_figures, joints, masks, heights, speeds)
+
+
+def _feet_figures_numpy(motion: Motion, feet: Mapping[str, FootJoints], positions: np.ndarray) -> _Feet:
+    """`_feet_figures` by ``contacts.foot_points``, ``contacts_from_points`` and
+    ``measurements.skating_from_points``."""
+    path = positions[:, motion.skeleton.pelvis]
     thresholds = ContactThresholds()
     points = foot_points(motion, feet, positions, thresholds)
     contacts = contacts_from_points(points, motion.n_frames, motion.fps, thresholds)
@@ -223,18 +313,25 @@ class QualityReference:
     def matched_accel(self, speed: float) -> tuple[float, float]:
         """(pelvis, joints) largest acceleration p99 among the takes nearest ``speed`` (m/s):
         those whose cycles' speeds reach it first, then by the distance of their range."""
-        lo = np.array([t.speed_range[0] for t in self.takes])
-        hi = np.array([t.speed_range[1] for t in self.takes])
-        mean = np.array([t.speed_mps for t in self.takes])
-        gap = np.maximum(lo - speed, 0.0) + np.maximum(speed - hi, 0.0)
-        k = min(len(mean), max(3, math.ceil(NEAREST_TAKES * len(mean))))
-        near = np.lexsort((np.abs(mean - speed), gap))[:k]
-        return (
-            float(max(self.takes[i].pelvis_accel_p99 for i in near)),
-            float(max(self.takes[i].joint_accel_p99 for i in near)),
-        )
+        from motionmodel.analysis import contact_kernels  # numba's import costs a second
 
-    @property
+        lo, hi, mean, pelvis, joints = self._columns
+        k = min(len(mean), max(3, math.ceil(NEAREST_TAKES * len(mean))))
+        if math.isfinite(speed) and np.isfinite(self._columns).all():
+            worst_pelvis, worst_joints = contact_kernels.nearest_takes(lo, hi, mean, pelvis, joints, speed, k)
+            return float(worst_pelvis), float(worst_joints)
+        # NaN sorts last in np.lexsort, which the compiled comparisons do not reproduce.
+        gap = np.maximum(lo - speed, 0.0) + np.maximum(speed - hi, 0.0)
+        near = np.lexsort((np.abs(mean - speed), gap))[:k]
+        return float(pelvis[near].max()), float(joints[near].max())
+
+    @functools.cached_property
+    def _columns(self) -> np.ndarray:
+        """(5, takes): lowest and highest cycle speed, speed, pelvis and joint acceleration p99."""
+        rows = [(t.speed_range[0], t.speed_range[1], t.speed_mps, t.pelvis_accel_p99, t.joint_accel_p99) for t in self.takes]
+        return np.ascontiguousarray(np.array(rows, dtype=np.float64).T)
+
+    @functools.cached_property
     def skating_limit(self) -> float:
         """The largest skating ratio among the takes."""
         return float(max(t.skating for t in self.takes))
