@@ -1,4 +1,4 @@
-"""The quality report's compiled path (analysis/contact_kernels.py) against the numpy functions it replaces."""
+"""The quality report's compiled path (analysis/contact_kernels.py) against the numpy code it replaced."""
 
 from __future__ import annotations
 
@@ -56,7 +56,9 @@ def assert_same_as_numpy(motion: Motion, feet: dict[str, FootJoints] | None = No
     contacts = contacts_from_points(points, motion.n_frames, motion.fps, th)
     for k, kind in enumerate(("heel", "toe")):
         for s, side in enumerate(SIDES):
-            np.testing.assert_array_equal(fast.masks[k, s], getattr(contacts[side], kind), err_msg=f"{side} {kind}")
+            np.testing.assert_array_equal(
+                fast.masks[k, s], getattr(contacts[side], kind), err_msg=f"{side} {kind}"
+            )
             p = points.get((side, kind))
             assert (p is None) == (fast.joints[k, s] < 0)
             if p is not None:
@@ -105,9 +107,11 @@ def test_non_finite_positions_take_the_numpy_path(mocap_dir: Path) -> None:
     np.testing.assert_array_equal(acceleration_p99(motion, pos), _numpy_acceleration_p99(motion, pos))
 
 
-@pytest.mark.parametrize("n", [*range(0, 300), 1000, 4321])
+@pytest.mark.parametrize("n", [*range(300), 1000, 4321])
 def test_pairwise_sum_is_numpys(n: int) -> None:
-    values = np.random.default_rng(n).normal(size=n) * 10.0 ** np.random.default_rng(n + 1).integers(-3, 4, size=n)
+    values = np.random.default_rng(n).normal(size=n) * 10.0 ** np.random.default_rng(n + 1).integers(
+        -3, 4, size=n
+    )
     assert contact_kernels.pairwise_sum(values, n) == np.sum(values)
 
 
@@ -132,7 +136,9 @@ def test_matched_takes_are_lexsorts() -> None:
         # Ties in the ranges and the means, which the order must break as lexsort does.
         lo[: n // 2] = lo[0]
         takes = tuple(
-            TakeFigures(f"t{i}", float(lo[i] + 0.1), (float(lo[i]), float(lo[i] + 0.2)), *rng.uniform(3, 30, 2), 0.0)
+            TakeFigures(
+                f"t{i}", float(lo[i] + 0.1), (float(lo[i]), float(lo[i] + 0.2)), *rng.uniform(3, 30, 2), 0.0
+            )
             for i in range(n)
         )
         reference = QualityReference(takes)

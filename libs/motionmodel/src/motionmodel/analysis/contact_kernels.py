@@ -359,12 +359,16 @@ def foot_figures(
         figures[2] = best_distance / best_span
     else:
         duration = (n - 1) / fps
-        figures[2] = _smoothed_path_length(positions, pelvis, smooth_window, steps) / duration if duration > 0 else 0.0
+        figures[2] = (
+            _smoothed_path_length(positions, pelvis, smooth_window, steps) / duration if duration > 0 else 0.0
+        )
     return written
 
 
 @njit(cache=True)
-def _smoothed_path_length(positions: np.ndarray, pelvis: int, window: int, scratch: np.ndarray) -> float:  # pragma: no cover
+def _smoothed_path_length(
+    positions: np.ndarray, pelvis: int, window: int, scratch: np.ndarray
+) -> float:  # pragma: no cover
     """``measurements.smoothed_path_length`` of the pelvis's ground track: a moving mean over
     ``window`` frames (by a running sum, as numpy's cumsum), its length, joined to the track's
     true end points. ``scratch`` holds (T,) floats."""
@@ -417,7 +421,9 @@ def _p99(values: np.ndarray) -> float:  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def acceleration_p99(positions: np.ndarray, pelvis: int, scale: float) -> tuple[float, float, bool]:  # pragma: no cover
+def acceleration_p99(
+    positions: np.ndarray, pelvis: int, scale: float
+) -> tuple[float, float, bool]:  # pragma: no cover
     """(pelvis, all joints) 99th percentile of the magnitudes of the second differences of
     (T, J, 3) positions, T >= 3, times ``scale`` (fps squared: m/s2), as
     ``quality.acceleration_p99``'s numpy did (einsum's sum order, (x0 + x2) + x1), and
@@ -442,7 +448,13 @@ def acceleration_p99(positions: np.ndarray, pelvis: int, scale: float) -> tuple[
 
 @njit(cache=True)
 def nearest_takes(
-    lo: np.ndarray, hi: np.ndarray, mean: np.ndarray, pelvis: np.ndarray, joints: np.ndarray, speed: float, k: int
+    lo: np.ndarray,
+    hi: np.ndarray,
+    mean: np.ndarray,
+    pelvis: np.ndarray,
+    joints: np.ndarray,
+    speed: float,
+    k: int,
 ) -> tuple[float, float]:  # pragma: no cover - compiled
     """The largest ``pelvis`` and ``joints`` among the ``k`` takes nearest ``speed``: by the
     gap to each take's range [``lo``, ``hi``] of cycle speeds, then by the distance to its

@@ -140,7 +140,13 @@ def _feet_figures(motion: Motion, positions: np.ndarray) -> _Feet:
 
 _THRESHOLDS = ContactThresholds()
 _THRESHOLD_ROW = np.array(
-    [_THRESHOLDS.height_on, _THRESHOLDS.height_off, _THRESHOLDS.speed_on, _THRESHOLDS.speed_off, _THRESHOLDS.max_offset]
+    [
+        _THRESHOLDS.height_on,
+        _THRESHOLDS.height_off,
+        _THRESHOLDS.speed_on,
+        _THRESHOLDS.speed_off,
+        _THRESHOLDS.max_offset,
+    ]
 )
 
 
@@ -160,11 +166,15 @@ class CompiledFeet:
 
 @functools.lru_cache(maxsize=64)
 def _joint_table(feet: tuple[FootJoints, ...]) -> np.ndarray:
-    table = np.array([[-1 if getattr(f, kind) is None else getattr(f, kind) for f in feet] for kind in ("heel", "toe")])
+    table = np.array(
+        [[-1 if getattr(f, kind) is None else getattr(f, kind) for f in feet] for kind in ("heel", "toe")]
+    )
     return table.astype(np.int64)
 
 
-def compiled_feet(motion: Motion, feet: Mapping[str, FootJoints], positions: np.ndarray) -> CompiledFeet | None:
+def compiled_feet(
+    motion: Motion, feet: Mapping[str, FootJoints], positions: np.ndarray
+) -> CompiledFeet | None:
     """`_feet_figures_numpy` with default thresholds as one compiled pass
     (analysis/contact_kernels.py), with its contacts; None where a foot or pelvis position is
     not finite."""
@@ -328,7 +338,10 @@ class QualityReference:
     @functools.cached_property
     def _columns(self) -> np.ndarray:
         """(5, takes): lowest and highest cycle speed, speed, pelvis and joint acceleration p99."""
-        rows = [(t.speed_range[0], t.speed_range[1], t.speed_mps, t.pelvis_accel_p99, t.joint_accel_p99) for t in self.takes]
+        rows = [
+            (t.speed_range[0], t.speed_range[1], t.speed_mps, t.pelvis_accel_p99, t.joint_accel_p99)
+            for t in self.takes
+        ]
         return np.ascontiguousarray(np.array(rows, dtype=np.float64).T)
 
     @functools.cached_property
