@@ -150,6 +150,7 @@ def foot_figures(
     min_off: int,
     thresholds: np.ndarray,
     skate: np.ndarray,
+    skate_scale: float,
     heights: np.ndarray,
     speeds: np.ndarray,
     masks: np.ndarray,
@@ -169,7 +170,8 @@ def foot_figures(
     smooth_window : frames of the moving mean of ``smoothed_path_length``
     min_on, min_off : frames of the shortest contact and of the shortest gap kept
     thresholds : (5,) height_on, height_off, speed_on, speed_off, max_offset (m, m/s)
-    skate : (3,) skating height (m), step (m per 1/30 s) and the frame-rate scale fps / 30
+    skate : (2,) skating height (m) and step (m per 1/30 s)
+    skate_scale : fps / 30, a frame step in 1/30 s steps
     heights, speeds : (2, 2, T) float64 to fill: each point's height above its planted
         height (m) and speed (m/s), as ``contacts.foot_points``; untouched where absent
     masks : (2, 2, T) bool to fill: contact of each point, all False where absent
@@ -302,7 +304,7 @@ def foot_figures(
                     continue
                 dx = positions[t + 1, j, 0] - positions[t, j, 0]
                 dz = positions[t + 1, j, 2] - positions[t, j, 2]
-                if np.sqrt(dx * dx + dz * dz) * skate[2] > skate[1]:
+                if np.sqrt(dx * dx + dz * dz) * skate_scale > skate[1]:
                     slides = True
         if slides:
             skating += 1
@@ -496,7 +498,8 @@ def warm_up() -> None:
         2,
         2,
         np.zeros(5),
-        np.zeros(3),
+        np.zeros(2),
+        1.0,
         scratch,
         scratch.copy(),
         np.empty((2, 2, 4), dtype=np.bool_),

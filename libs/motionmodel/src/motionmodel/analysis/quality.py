@@ -148,6 +148,7 @@ _THRESHOLD_ROW = np.array(
         _THRESHOLDS.max_offset,
     ]
 )
+_SKATE = np.array([SKATE_HEIGHT, SKATE_STEP])
 
 
 @dataclass(frozen=True, eq=False)
@@ -198,7 +199,8 @@ def compiled_feet(
         max(1, round(th.min_duration * fps)),
         max(1, round(th.min_gap * fps)),
         _THRESHOLD_ROW,
-        np.array([SKATE_HEIGHT, SKATE_STEP, fps / SKATE_FPS]),
+        _SKATE,
+        fps / SKATE_FPS,
         heights,
         speeds,
         masks,
@@ -327,13 +329,17 @@ class QualityReference:
 
         lo, hi, mean, pelvis, joints = self._columns
         k = min(len(mean), max(3, math.ceil(NEAREST_TAKES * len(mean))))
-        if math.isfinite(speed) and np.isfinite(self._columns).all():
+        if math.isfinite(speed) and self._finite:
             worst_pelvis, worst_joints = contact_kernels.nearest_takes(lo, hi, mean, pelvis, joints, speed, k)
             return float(worst_pelvis), float(worst_joints)
         # NaN sorts last in np.lexsort, which the compiled comparisons do not reproduce.
         gap = np.maximum(lo - speed, 0.0) + np.maximum(speed - hi, 0.0)
         near = np.lexsort((np.abs(mean - speed), gap))[:k]
         return float(pelvis[near].max()), float(joints[near].max())
+
+    @functools.cached_property
+    def _finite(self) -> bool:
+        return bool(np.isfinite(self._columns).all())
 
     @functools.cached_property
     def _columns(self) -> np.ndarray:
