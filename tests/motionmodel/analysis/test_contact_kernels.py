@@ -178,3 +178,22 @@ def test_landing_free_motion_speed_is_the_smoothed_path(mocap_dir: Path) -> None
     fast = compiled_feet(short, find_feet(short.skeleton), pos)
     assert fast is not None and fast.figures.cycle_speeds == ()
     assert fast.figures.speed == cycle_speed(pos[:, short.skeleton.pelvis], short.fps, [])
+
+
+@pytest.mark.parametrize("fps", [0.5, 7.0, 240.0, 1e4])
+def test_any_frame_rate_matches_numpy(mocap_dir: Path, fps: float) -> None:
+    """Windows of one frame, and windows wider than the clip (clamped for the kernel)."""
+    motion = read_bvh(mocap_dir / "walk" / "bandai2" / "dataset-2_walk_normal_001.bvh")[:200]
+    assert_same_as_numpy(motion.with_arrays(fps=fps))
+
+
+def test_an_absurd_frame_rate_is_measured(mocap_dir: Path) -> None:
+    """1e300 fps: every window clamped to the clip, so the kernel's int64s do not overflow."""
+    motion = read_bvh(mocap_dir / "walk" / "bandai2" / "dataset-2_walk_normal_001.bvh")[:200].with_arrays(
+        fps=1e300
+    )
+    pos = forward_kinematics(motion)
+    fast = compiled_feet(motion, find_feet(motion.skeleton), pos)
+    assert fast is not None
+    # At that rate every point moves at astronomic speed: never in contact, nothing skates.
+    assert not fast.masks.any() and fast.figures.skating == 0.0 and fast.figures.drift == 0.0

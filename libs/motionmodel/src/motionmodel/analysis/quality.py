@@ -193,11 +193,13 @@ def compiled_feet(
         joints,
         motion.skeleton.pelvis,
         float(fps),
-        max(1, round(fps / 30.0)),
-        max(1, round(fps)) | 1,
-        max(1, round(fps)),
-        max(1, round(th.min_duration * fps)),
-        max(1, round(th.min_gap * fps)),
+        # Every window clamped where a wider one changes nothing, so an absurd frame rate
+        # (1e300 fps) fits the kernel's int64 arithmetic.
+        max(1, min(round(fps / 30.0), n)),
+        max(1, min(round(fps), 2 * n + 1)) | 1,
+        max(1, min(round(fps), n)),
+        max(1, min(round(th.min_duration * fps), n + 1)),
+        max(1, min(round(th.min_gap * fps), n + 1)),
         _THRESHOLD_ROW,
         _SKATE,
         fps / SKATE_FPS,
