@@ -30,6 +30,7 @@ from motionmodel.analysis.quality import (
 )
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.motion import Motion
+from motionmodel.errors import MotionModelError
 from motionmodel.io.bvh import read_bvh
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.synthesis import Piece, synthesize_chain
@@ -197,3 +198,8 @@ def test_an_absurd_frame_rate_is_measured(mocap_dir: Path) -> None:
     assert fast is not None
     # At that rate every point moves at astronomic speed: never in contact, nothing skates.
     assert not fast.masks.any() and fast.figures.skating == 0.0 and fast.figures.drift == 0.0
+
+
+def test_a_reference_without_takes_is_refused() -> None:
+    with pytest.raises(MotionModelError, match="no takes"):
+        QualityReference(()).matched_accel(1.0)

@@ -329,6 +329,8 @@ class QualityReference:
         those whose cycles' speeds reach it first, then by the distance of their range."""
         from motionmodel.analysis import contact_kernels  # numba's import costs a second
 
+        if not self.takes:
+            raise MotionModelError("a quality reference with no takes matches no speed")
         lo, hi, mean, pelvis, joints = self._columns
         k = min(len(mean), max(3, math.ceil(NEAREST_TAKES * len(mean))))
         if math.isfinite(speed) and self._finite:
@@ -337,7 +339,7 @@ class QualityReference:
         # NaN sorts last in np.lexsort, which the compiled comparisons do not reproduce.
         gap = np.maximum(lo - speed, 0.0) + np.maximum(speed - hi, 0.0)
         near = np.lexsort((np.abs(mean - speed), gap))[:k]
-        return float(pelvis[near].max()), float(joints[near].max())
+        return float(max(pelvis[i] for i in near)), float(max(joints[i] for i in near))
 
     @functools.cached_property
     def _finite(self) -> bool:
