@@ -203,3 +203,14 @@ def test_an_absurd_frame_rate_is_measured(mocap_dir: Path) -> None:
 def test_a_reference_without_takes_is_refused() -> None:
     with pytest.raises(MotionModelError, match="no takes"):
         QualityReference(()).matched_accel(1.0)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 10, 101, 5000])
+def test_selection_gives_numpys_order_statistics(n: int) -> None:
+    rng = np.random.default_rng(n)
+    for values in (rng.normal(size=n), np.zeros(n), rng.integers(0, 3, size=n).astype(float)):
+        for k in {0, n // 10, n // 2, n - 1}:
+            scratch = values.copy()
+            assert contact_kernels._select(scratch, n, k) == np.sort(values)[k]
+        if n >= 2:
+            assert contact_kernels._p99(values.copy()) == percentile_99(values)

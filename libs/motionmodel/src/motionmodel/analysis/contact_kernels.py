@@ -88,6 +88,48 @@ def pairwise_sum(a: np.ndarray, n: int) -> float:  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _select(a: np.ndarray, n: int, k: int) -> float:  # pragma: no cover - compiled
+    """The ``k``-th smallest (from 0) of ``a[:n]``, reordering ``a[:n]`` so that nothing after
+    position ``k`` is smaller. Quickselect with a three-way partition (so a run of equal
+    values, the zeros of a still joint, stays linear), written out rather than
+    ``np.partition``, whose numba version made the first compile of `acceleration_p99` take
+    38 s instead of 5 on this loaded machine."""
+    lo, hi = 0, n - 1
+    while hi > lo:
+        x, y, z = a[lo], a[(lo + hi) // 2], a[hi]
+        pivot = max(min(x, y), min(max(x, y), z))
+        lt, i, gt = lo, lo, hi
+        while i <= gt:
+            if a[i] < pivot:
+                a[lt], a[i] = a[i], a[lt]
+                lt += 1
+                i += 1
+            elif a[i] > pivot:
+                a[i], a[gt] = a[gt], a[i]
+                gt -= 1
+            else:
+                i += 1
+        if k < lt:
+            hi = lt - 1
+        elif k > gt:
+            lo = gt + 1
+        else:
+            return pivot
+    return a[k]
+
+
+@njit(cache=True)
+def _two_smallest_from(a: np.ndarray, n: int, k: int) -> tuple[float, float]:  # pragma: no cover
+    """The ``k``-th and ``k + 1``-th smallest of ``a[:n]`` (``k + 1 < n``), reordering it."""
+    low = _select(a, n, k)
+    high = a[k + 1]
+    for i in range(k + 2, n):
+        if a[i] < high:
+            high = a[i]
+    return low, high
+
+
+@njit(cache=True)
 def _running_extreme(src: np.ndarray, dst: np.ndarray, size: int, lowest: bool) -> None:  # pragma: no cover
     """scipy's ``minimum_filter1d`` / ``maximum_filter1d`` (``mode="nearest"``, odd ``size``)
     of a (T,) array: the extreme over the centred window, clipped to the ends."""
@@ -264,13 +306,14 @@ def foot_figures(
                     count += 1
             offset = 0.0
             if count > 0:
-                ordered = np.sort(kept[:count])
                 last = count - 1
                 at = 10.0 / 100.0 * last
                 lo = int(np.floor(at))
-                hi = min(lo + 1, last)
-                low = ordered[lo]
-                high = ordered[hi] if hi > lo else low
+                if lo + 1 <= last:
+                    low, high = _two_smallest_from(kept, count, lo)
+                else:
+                    low = _select(kept, count, lo)
+                    high = low
                 offset = low + (at - lo) * (high - low)
             offset = min(max(offset, 0.0), max_offset)
             for t in range(n):
@@ -410,15 +453,14 @@ def _smoothed_path_length(
 
 @njit(cache=True)
 def _p99(values: np.ndarray) -> float:  # pragma: no cover - compiled
-    """``quality.percentile_99``: numpy's linear 99th percentile from two order statistics."""
+    """``quality.percentile_99``: numpy's linear 99th percentile from two order statistics
+    (reorders ``values``)."""
     n = values.shape[0]
     pos = 0.99 * (n - 1)
     k = int(pos)
     if k + 1 >= n:
         return values.max()
-    part = np.partition(values, k)
-    low = part[k]
-    high = part[k + 1 :].min()
+    low, high = _two_smallest_from(values, n, k)
     return low + (pos - k) * (high - low)
 
 
