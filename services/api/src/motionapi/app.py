@@ -16,7 +16,6 @@ from motionapi.routes import ROUTERS, TAGS
 from motionapi.runtime import Runtime
 from motionapi.settings import ApiSettings
 from motionapi.tenants import service as tenants
-from motionmodel.analysis import contact_kernels
 from motionmodel.core import kernels
 from motionstore.base import TaskQueue
 from motionstore.jobs.repository import count_jobs_by_state
@@ -62,6 +61,8 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         kernels.warm_up()  # compile before the first request, not during it
+        from motionmodel.analysis import contact_kernels  # numba: imported here, not with the app
+
         contact_kernels.warm_up()  # the quality report's, which every synthesis runs
         yield
         runtime.close()

@@ -16,7 +16,6 @@ from typing import Any
 from celery import Celery
 from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
-from motionmodel.analysis import contact_kernels
 from motionmodel.core import kernels
 from motionstore import jobs
 from motionstore.base import JobMessage, celery_config, spec_for_kind, utcnow
@@ -134,6 +133,8 @@ def _fresh_connections_after_fork(**_: Any) -> None:
     # A forked pool process must not share the parent's database connections.
     worker.engine.dispose(close=False)
     kernels.warm_up()  # compile (or load) the numba kernels before the first job, not during it
+    from motionmodel.analysis import contact_kernels  # numba: imported here, not with the app
+
     contact_kernels.warm_up()
     clips.warm_up()  # and import what parsing needs, so forked parser children start warm
 
