@@ -124,6 +124,12 @@ def test_every_synthesis_carries_its_quality_report(trained: tuple[Api, str, lis
     r = api.client.post(url, headers=api.auth(), json={**wild, "allow_unnatural": True})
     assert r.status_code == 200
     assert json.loads(r.headers["X-MotionModel-Synthesis"])["quality"]["natural"] is False
+    # A target the steps cannot reach says what they can.
+    r = api.client.post(url, headers=api.auth(), json={"steps": 2, "to": [0.0, 6.0]})
+    assert r.status_code == 422
+    assert (
+        "2 steps of this walk reach at most" in r.json()["detail"] and "needs at least" in r.json()["detail"]
+    )
 
 
 def test_units_and_keyframes(trained: tuple[Api, str, list[str]]) -> None:
