@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import datetime as dt
 import io
-import resource
 import threading
 import time
 import uuid
@@ -64,16 +63,28 @@ def zip_bomb(tmp_path_factory: pytest.TempPathFactory) -> bytes:
     return path.read_bytes()
 
 
+def _memory_kib(field: str) -> int:
+    """A line of /proc/self/status (VmRSS, VmHWM) in KiB."""
+    for line in Path("/proc/self/status").read_text().splitlines():
+        if line.startswith(field + ":"):
+            return int(line.split()[1])
+    raise AssertionError(f"no {field} in /proc/self/status")
+
+
 def test_the_zip_bomb_ends_failed_without_expanding(store: Store, zip_bomb: bytes) -> None:
     assert len(zip_bomb) < 2 << 20
     job_id = queue_zip(store, zip_bomb, ["bomb.bvh"])
+    # The process's peak so far belongs to earlier tests (trained models): reset it (Linux's
+    # clear_refs "5"), so the peak read afterwards is this job's.
+    Path("/proc/self/clear_refs").write_text("5")
+    before = _memory_kib("VmRSS")
     assert run(store, job_id) == "failed"
     job = job_row(store, job_id)
     assert job.error_code == "no-valid-clips"
     (entry,) = job.result["files"]
     assert entry["error"]["field"] == "size" and "1,073,741,824 bytes" in entry["error"]["reason"]
     # Refused by its declared size: this process never held the gigabyte.
-    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 < GIB
+    assert (_memory_kib("VmHWM") - before) * 1024 < GIB
 
 
 def test_a_mixed_batch_imports_its_good_clips_and_names_the_bad_one(
