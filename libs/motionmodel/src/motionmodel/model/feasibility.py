@@ -18,7 +18,7 @@ import numpy as np
 
 from motionmodel.errors import ModelError
 from motionmodel.model.deformable import DeformableModel
-from motionmodel.model.synthesis import Piece, Span, span_range
+from motionmodel.model.synthesis import Piece, Span, cycle_share
 
 MARGIN = 0.1
 """How far beyond the training takes' range (a share of the range's end) a solution may go."""
@@ -63,17 +63,6 @@ def gait_range(model: DeformableModel) -> GaitRange | None:
     return GaitRange(widened("stride"), widened("speed"), widened("cadence"))
 
 
-def _steps_of(model: DeformableModel, spans: Sequence[Span]) -> float:
-    """How many steps the spans play, settle spans not counted (a cycle is two)."""
-    total = 0.0
-    for s in spans:
-        if s.startswith("settle"):
-            continue
-        lo, hi = span_range(model, s)
-        total += 2.0 * (hi - lo) / (model.n_ref - 1)
-    return total
-
-
 def check_reach(
     model: DeformableModel,
     spans: Sequence[Span],
@@ -91,7 +80,7 @@ def check_reach(
     ranges = gait_range(model)
     if ranges is None:
         return
-    steps = _steps_of(model, spans)
+    steps = 2.0 * sum(cycle_share(model, s) for s in spans)
     lo, hi = ranges.step_m
     # The settle after the last landing moves the pelvis on by at most a fifth of a step.
     slack = 0.2 * hi
@@ -136,9 +125,8 @@ def check_solution(model: DeformableModel, pieces: Sequence[Piece]) -> None:
                     f"{model.action} model's takes reach {lo:.2f} to {hi:.2f} {unit}: ask for more or "
                     "fewer steps, or a nearer target"
                 )
-        lo_f, hi_f = span_range(model, piece.span)
-        steps = 2.0 * (hi_f - lo_f) / (model.n_ref - 1)
-        if piece.span.startswith("settle") or steps <= 0:
+        steps = 2.0 * cycle_share(model, piece.span)
+        if steps <= 0:
             continue
         per_step = abs(math.degrees(piece.turn)) / steps
         if per_step > MAX_TURN_PER_STEP_DEG:

@@ -17,7 +17,7 @@ from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.feasibility import check_reach, check_solution
 from motionmodel.model.knobs import parameters_for
 from motionmodel.model.sampling import draw
-from motionmodel.model.synthesis import Piece, Span, settle_after, span_range, synthesize_chain
+from motionmodel.model.synthesis import Piece, Span, cycle_share, settle_after, synthesize_chain
 
 MAX_PIECES = 200
 IMPLAUSIBLE_P = 1e-6
@@ -174,9 +174,11 @@ def generate(
     if c.end_position is not None and not allow_implausible:
         check_reach(model, spans, start, c.end_position, unit=unit)
     solution = None
+    limit: float | None = None  # the plausibility limit, for a constrained solve only
     if c.is_empty():
         a, b = model.split(p)
-        pieces = [Piece(a, b, s, turn * _cycle_share(model, s)) for s in spans]
+        # A knob's turn is per cycle; the settle turns no more (its join eases the turning out).
+        pieces = [Piece(a, b, s, turn * cycle_share(model, s)) for s in spans]
     else:
         solution = solve(model, spans, c, start=start, heading=heading, prior_center=p)
         limit = plausibility_limit(model)
@@ -208,7 +210,7 @@ def generate(
             reference,
             mahalanobis=float(meta["mahalanobis"]),  # type: ignore[arg-type]
             # Only a solve is held to the limit: raw parameters and draws are the client's.
-            mahalanobis_limit=plausibility_limit(model) if solution is not None else None,
+            mahalanobis_limit=limit,
             constraint_errors=solution.errors if solution is not None else None,
         )
         meta["quality"] = report.to_dict()
@@ -220,12 +222,3 @@ def generate(
                 report,
             )
     return Generated(motions, pieces, solution, meta, report)
-
-
-def _cycle_share(model: DeformableModel, span: Span) -> float:
-    """The share of a cycle a span plays (a knob's turn is per cycle; the settle after the last
-    landing turns no more, its join eases the turning out)."""
-    if span.startswith("settle"):
-        return 0.0
-    lo, hi = span_range(model, span)
-    return (hi - lo) / max(model.n_ref - 1, 1)

@@ -100,6 +100,15 @@ def settle_range(model: DeformableModel, span: Span) -> tuple[int, int]:
     return lo, min(lo + max(2, round(SETTLE_SECONDS * model.fps)), hi)
 
 
+def cycle_share(model: DeformableModel, span: Span) -> float:
+    """The share of a cycle a span plays (a cycle is two steps); 0 for a settle span, which
+    only shows the last landing planted and counts as no step."""
+    if span.startswith("settle"):
+        return 0.0
+    lo, hi = span_range(model, span)
+    return (hi - lo) / max(model.n_ref - 1, 1)
+
+
 def settle_after(span: Span) -> Span:
     """The settle span that follows a chain ending with ``span``."""
     return "settle_second" if span == "first" else "settle_first"
