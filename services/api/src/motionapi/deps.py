@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import AsyncIterator
 from typing import Annotated, Any
 
 from fastapi import Depends, Request, UploadFile
+from fastapi.concurrency import run_in_threadpool
 from fastapi.exceptions import RequestValidationError
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from sqlalchemy.orm import Session
@@ -23,7 +24,11 @@ from motionstore.tenants.tables import Tenant
 _bearer = HTTPBearer(auto_error=False, description="an API key: `Authorization: Bearer mmk_...`")
 
 
-def get_runtime(request: Request) -> Runtime:
+# The dependencies below that do no I/O are ``async``: FastAPI runs a plain ``def`` dependency
+# in its thread pool, and a warm GET paid five thread hand-offs for them before this.
+
+
+async def get_runtime(request: Request) -> Runtime:
     runtime: Runtime = request.app.state.runtime
     return runtime
 
@@ -31,27 +36,35 @@ def get_runtime(request: Request) -> Runtime:
 RuntimeDep = Annotated[Runtime, Depends(get_runtime)]
 
 
-def get_session(runtime: RuntimeDep) -> Iterator[Session]:
-    with runtime.sessions() as session:
+async def get_session(runtime: RuntimeDep) -> AsyncIterator[Session]:
+    """A session for the request. Making one does no I/O (it connects at its first query); closing
+    one that still holds a connection rolls back, which is I/O, so that runs in the thread pool."""
+    session = runtime.sessions()
+    try:
         yield session
+    finally:
+        if session.in_transaction():
+            await run_in_threadpool(session.close)
+        else:
+            session.close()
 
 
 SessionDep = Annotated[Session, Depends(get_session)]
 
 
-def get_settings(runtime: RuntimeDep) -> ApiSettings:
+async def get_settings(runtime: RuntimeDep) -> ApiSettings:
     return runtime.settings
 
 
-def get_blobs(runtime: RuntimeDep) -> BlobStore:
+async def get_blobs(runtime: RuntimeDep) -> BlobStore:
     return runtime.blobs
 
 
-def get_queue(runtime: RuntimeDep) -> TaskQueue:
+async def get_queue(runtime: RuntimeDep) -> TaskQueue:
     return runtime.queue
 
 
-def get_models(runtime: RuntimeDep) -> ModelCache:
+async def get_models(runtime: RuntimeDep) -> ModelCache:
     return runtime.models
 
 
@@ -61,17 +74,25 @@ QueueDep = Annotated[TaskQueue, Depends(get_queue)]
 ModelsDep = Annotated[ModelCache, Depends(get_models)]
 
 
-def get_tenant(
-    session: SessionDep, credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)]
+def _authenticate(runtime: Runtime, plaintext: str) -> Tenant | None:
+    """The key's tenant from the database, in a session of its own (returned detached)."""
+    with runtime.sessions() as session:
+        return TenantRepository(session).authenticate(plaintext)
+
+
+async def get_tenant(
+    runtime: RuntimeDep, credentials: Annotated[HTTPAuthorizationCredentials | None, Depends(_bearer)]
 ) -> Tenant:
+    """The key's tenant: from the key cache (no query), else from the database."""
     if credentials is None:
         raise Unauthorized("missing API key: send 'Authorization: Bearer <key>'")
-    tenant = TenantRepository(session).authenticate(credentials.credentials)
+    plaintext = credentials.credentials
+    tenant = runtime.keys.get(plaintext)
     if tenant is None:
-        raise Unauthorized("the API key is not valid")
-    # End the read transaction: the connection goes back to the pool while the request parses
-    # or computes, and each later database step takes one only for as long as it needs.
-    session.commit()
+        tenant = await run_in_threadpool(_authenticate, runtime, plaintext)
+        if tenant is None:
+            raise Unauthorized("the API key is not valid")
+        runtime.keys.put(plaintext, tenant)
     return tenant
 
 
@@ -93,7 +114,7 @@ def require_multipart(request: Request, *, what: str, example: str) -> None:
         raise UnsupportedMediaType(f"send {what} as multipart/form-data (curl -F {example})")
 
 
-def reject_unknown_query(request: Request) -> None:
+async def reject_unknown_query(request: Request) -> None:
     """422 for a query parameter the operation does not take (a typo such as ``?lable=walk``
     would otherwise be ignored silently and list everything). Only the API's own operations
     under ``/v1``: the browser viewer's page reads its query in the browser."""

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from sqlalchemy.engine import Engine
 from sqlalchemy.orm import Session, sessionmaker
 
+from motionapi.key_cache import KeyCache
 from motionapi.motion_models.cache import ModelCache
 from motionapi.queue import CeleryQueue
 from motionapi.settings import ApiSettings
@@ -17,7 +18,8 @@ from motionstore.db import make_engine, make_sessionmaker
 
 @dataclass
 class Runtime:
-    """What one API process holds: settings, engine and sessions, blobs, queue, loaded models."""
+    """What one API process holds: settings, engine and sessions, blobs, queue, loaded models and
+    recently authenticated keys."""
 
     settings: ApiSettings
     engine: Engine
@@ -25,6 +27,7 @@ class Runtime:
     blobs: BlobStore
     queue: TaskQueue
     models: ModelCache
+    keys: KeyCache
 
     @classmethod
     def from_settings(cls, settings: ApiSettings, *, queue: TaskQueue | None = None) -> Runtime:
@@ -36,6 +39,7 @@ class Runtime:
             blobs=blob_store_from_url(settings.blob_store, engine=engine),
             queue=queue or CeleryQueue(settings.broker_url),
             models=ModelCache(settings.model_cache_size),
+            keys=KeyCache(settings.auth_cache_ttl_s),
         )
 
     def close(self) -> None:

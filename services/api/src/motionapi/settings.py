@@ -34,6 +34,13 @@ class ApiSettings(StoreSettings):
     model_cache_size: int = Field(
         default=16, ge=1, le=4096, description="trained models each API process keeps loaded for synthesis"
     )
+    auth_cache_ttl_s: float = Field(
+        default=5.0,
+        ge=0,
+        le=3600,
+        description="seconds an authenticated key is remembered per process (a revoked key works that "
+        "long at most; 0: look every key up)",
+    )
     log_level: str = Field(default="info", pattern="^(critical|error|warning|info|debug)$")
 
 
