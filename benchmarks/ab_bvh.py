@@ -1,11 +1,15 @@
-"""BVH load time of the working tree against an earlier commit, in one process.
+"""BVH load (or, with ``--write``, write) time of the working tree against an earlier commit, in one process.
 
 The machines here change speed by 2x within minutes, so two benchmark runs of two versions
 do not compare; this times both versions' ``read_bvh`` alternately (order swapped every
 round) beside the floor, and reports each one's median ratio to the floor and the median of
 the per-round ratios new / old.
 
-    python benchmarks/ab_bvh.py REV [--rounds N]
+    python benchmarks/ab_bvh.py REV [--rounds N] [--write]
+
+With ``--write`` it times ``format_bvh`` of each file as read and rewritten in XYZ order, and
+checks that both versions write the same text (the floor is then Python's ``"%.6f"`` template
+over the motion block alone).
 
 REV's ``libs/motionmodel`` is extracted into a temporary directory as the package
 ``motionmodel_rev`` (its absolute imports renamed), so both versions import side by side.
@@ -69,10 +73,30 @@ def alternate(calls: Mapping[str, Callable[[], Any]], rounds: int) -> tuple[dict
     return times, ratio
 
 
+def write_calls(old: Any, path: Path) -> dict[str, Callable[[], Any]]:
+    """format_bvh of the clip as read, old and new (checked equal), beside the "%.6f" floor."""
+    motion = current.read_bvh(path)
+    for order in (None, "XYZ"):
+        if old.format_bvh(motion, rotation_order=order) != current.format_bvh(motion, rotation_order=order):
+            raise SystemExit(f"{path.name}: the two versions write different text (rotation_order={order})")
+    values = current._channel_values(motion, None)[1]
+    row = " ".join(["%.6f"] * values.shape[1]) + "\n"
+
+    def floor() -> str:
+        return (row * values.shape[0]) % tuple(values.ravel().tolist())
+
+    return {
+        "floor": floor,
+        "old": lambda: (old.format_bvh(motion), old.format_bvh(motion, rotation_order="XYZ")),
+        "new": lambda: (current.format_bvh(motion), current.format_bvh(motion, rotation_order="XYZ")),
+    }
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("rev")
     parser.add_argument("--rounds", type=int, default=101)
+    parser.add_argument("--write", action="store_true", help="time format_bvh instead of read_bvh")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         extract(args.rev, Path(tmp))
@@ -82,11 +106,14 @@ def main() -> int:
         for label, rel in FILES.items():
             path = DATA / rel
             rounds = max(11, args.rounds // 3) if label.startswith("CMU") else args.rounds
-            calls = {
-                "floor": partial(floor_load, path),
-                "old": partial(old.read_bvh, path),
-                "new": partial(current.read_bvh, path),
-            }
+            if args.write:
+                calls = write_calls(old, path)
+            else:
+                calls = {
+                    "floor": partial(floor_load, path),
+                    "old": partial(old.read_bvh, path),
+                    "new": partial(current.read_bvh, path),
+                }
             times, per_round = alternate(calls, rounds)
             f = statistics.median(times["floor"])
             print(

@@ -11,7 +11,7 @@ COPY migrations migrations
 RUN uv sync --frozen --no-dev --package motionapi
 # The numba kernels compile into a cache the unprivileged user can read and extend.
 ENV NUMBA_CACHE_DIR=/var/cache/numba
-RUN python -c "from motionmodel.core import kernels; from motionmodel.analysis import contact_kernels; kernels.warm_up(); contact_kernels.warm_up()" && chmod -R a+rwX /var/cache/numba
+RUN python -c "from motionmodel.core import kernels; from motionmodel.analysis import contact_kernels; from motionmodel.io import decimal_text; kernels.warm_up(); contact_kernels.warm_up(); decimal_text.warm_up()" && chmod -R a+rwX /var/cache/numba
 ENV MOTIONMODEL_HOST=0.0.0.0 MOTIONMODEL_PORT=8000 MOTIONMODEL_ALEMBIC_INI=/app/alembic.ini
 EXPOSE 8000
 USER nobody

@@ -11,6 +11,6 @@ COPY services services
 RUN uv sync --frozen --no-dev --package motionworker
 # The numba kernels compile into a cache the unprivileged user can read and extend.
 ENV NUMBA_CACHE_DIR=/var/cache/numba
-RUN python -c "from motionmodel.core import kernels; from motionmodel.analysis import contact_kernels; kernels.warm_up(); contact_kernels.warm_up()" && chmod -R a+rwX /var/cache/numba
+RUN python -c "from motionmodel.core import kernels; from motionmodel.analysis import contact_kernels; from motionmodel.io import decimal_text; kernels.warm_up(); contact_kernels.warm_up(); decimal_text.warm_up()" && chmod -R a+rwX /var/cache/numba
 USER nobody
 CMD ["celery", "-A", "motionworker.app", "worker", "--concurrency", "1", "--loglevel", "info"]

@@ -62,8 +62,10 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         kernels.warm_up()  # compile before the first request, not during it
         from motionmodel.analysis import contact_kernels  # numba: imported here, not with the app
+        from motionmodel.io import decimal_text
 
         contact_kernels.warm_up()  # the quality report's, which every synthesis runs
+        decimal_text.warm_up()  # the BVH writer's
         yield
         runtime.close()
 

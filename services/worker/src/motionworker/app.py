@@ -134,8 +134,10 @@ def _fresh_connections_after_fork(**_: Any) -> None:
     worker.engine.dispose(close=False)
     kernels.warm_up()  # compile (or load) the numba kernels before the first job, not during it
     from motionmodel.analysis import contact_kernels  # numba: imported here, not with the app
+    from motionmodel.io import decimal_text
 
     contact_kernels.warm_up()
+    decimal_text.warm_up()
     clips.warm_up()  # and import what parsing needs, so forked parser children start warm
 
 

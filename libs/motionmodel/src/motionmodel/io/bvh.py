@@ -768,28 +768,30 @@ def _wrap(angles: np.ndarray) -> np.ndarray:
 
 
 def _continuous_euler(quats: np.ndarray, order: str) -> np.ndarray:
-    """Euler angles (T, 3), degrees in [-180, 180), on a branch that changes smoothly.
+    """Euler angles (T, ..., 3), degrees in [-180, 180), on a branch that changes smoothly in T.
 
     Every rotation has two Tait-Bryan solutions, e = (a, b, c) and alt = (a + 180, 180 - b,
     c + 180). Taking, frame by frame, the one nearer the previous frame's angles is what
     capture software does; the map e -> alt preserves the wrapped distance, so that greedy
     choice is exactly "switch branch wherever alt[t] is nearer e[t-1] than e[t] is", and the
-    branch at each frame is the parity of those switches: one vectorised pass.
+    branch at each frame is the parity of those switches: one vectorised pass, for any number
+    of joints at once (the axes after the first).
     """
     e = euler_from_quats(quats, order)
     if len(e) < 2:
         return e
-    alt = _wrap(np.stack([e[:, 0] + 180.0, 180.0 - e[:, 1], e[:, 2] + 180.0], axis=1))
-    stay = np.abs(_wrap(e[1:] - e[:-1])).sum(axis=1)
-    cross = np.abs(_wrap(alt[1:] - e[:-1])).sum(axis=1)
-    branch = np.concatenate([[False], np.logical_xor.accumulate(cross + 1e-9 < stay)])
-    return np.where(branch[:, None], alt, e)
+    alt = _wrap(np.stack([e[..., 0] + 180.0, 180.0 - e[..., 1], e[..., 2] + 180.0], axis=-1))
+    stay = np.abs(_wrap(e[1:] - e[:-1])).sum(axis=-1)
+    cross = np.abs(_wrap(alt[1:] - e[:-1])).sum(axis=-1)
+    switches = np.logical_xor.accumulate(cross + 1e-9 < stay, axis=0)
+    branch = np.concatenate([np.zeros_like(switches[:1]), switches], axis=0)
+    return np.where(branch[..., None], alt, e)
 
 
 def _prefer_source_angles(source: np.ndarray, quats: np.ndarray, order: str) -> np.ndarray:
-    """The source file's angles on every frame where they still give the motion's rotation,
-    a continuous branch elsewhere. An unchanged clip keeps its source angles on every frame,
-    and then no branch is computed at all."""
+    """The source file's angles (T, ..., 3) on every frame where they still give the motion's
+    rotation, a continuous branch elsewhere. An unchanged clip keeps its source angles on every
+    frame, and then no branch is computed at all."""
     same = np.abs(np.sum(quats_from_euler(source, order) * quats, axis=-1)) > 1.0 - 1e-12
     if same.all():
         return np.array(source)
@@ -806,7 +808,8 @@ def _channel_values(
     local = motion.local_translations() / scale
     offsets = (sk.offsets if sk.file_offsets is None else sk.file_offsets) / scale
     layout: list[tuple[str, ...]] = []
-    columns: list[np.ndarray] = []
+    # Joints by (Euler order, keeps its source angles): each group converted in one call.
+    groups: dict[tuple[str, bool], list[int]] = {}
     for j in range(sk.n_joints):
         chans = sk.channels[j]
         if rotation_order is not None and (any(c in ROTATION_CHANNELS for c in chans) or not chans):
@@ -816,15 +819,21 @@ def _channel_values(
             chans = (*positions, *(f"{a}rotation" for a in rotation_order.upper()))
         layout.append(chans)
         rot = [c for c in chans if c in ROTATION_CHANNELS]
-        euler = None
         if rot:
-            order = "".join(c[0] for c in rot)
-            if len(order) < 3:
-                order = order + "".join(a for a in "XYZ" if a not in order)
-            if motion.source_euler is not None and chans == sk.channels[j] and len(rot) == 3:
-                euler = _prefer_source_angles(motion.source_euler[:, j], motion.rotations[:, j], order)
-            else:
-                euler = _continuous_euler(motion.rotations[:, j], order)
+            order = _full_order(rot)
+            from_source = motion.source_euler is not None and chans == sk.channels[j] and len(rot) == 3
+            groups.setdefault((order, from_source), []).append(j)
+    euler: dict[int, np.ndarray] = {}
+    for (order, from_source), joints in groups.items():
+        if from_source:
+            assert motion.source_euler is not None
+            angles = _prefer_source_angles(motion.source_euler[:, joints], motion.rotations[:, joints], order)
+        else:
+            angles = _continuous_euler(motion.rotations[:, joints], order)
+        euler.update((j, angles[:, g]) for g, j in enumerate(joints))
+    columns: list[np.ndarray] = []
+    for j, chans in enumerate(layout):
+        rot = [c for c in chans if c in ROTATION_CHANNELS]
         for c in chans:
             axis = "XYZ".index(c[0])
             if c in POSITION_CHANNELS:
@@ -833,10 +842,15 @@ def _channel_values(
                     value = value - offsets[j, axis]
                 columns.append(value)
             else:
-                assert euler is not None
-                columns.append(euler[:, rot.index(c)])
+                columns.append(euler[j][:, rot.index(c)])
     values = np.stack(columns, axis=1) if columns else np.zeros((motion.n_frames, 0))
     return tuple(layout), values
+
+
+def _full_order(rotation_channels: list[str]) -> str:
+    """The Euler order of a joint's rotation channels, completed with the missing axes."""
+    order = "".join(c[0] for c in rotation_channels)
+    return order + "".join(a for a in "XYZ" if a not in order)
 
 
 def _fmt(x: float) -> str:
@@ -897,10 +911,10 @@ def format_bvh(motion: Motion, *, rotation_order: str | None = None, fps: float 
         stack.extend((True, c, depth + 1) for c in reversed(children[j]))
     write(f"MOTION\nFrames: {motion.n_frames}\nFrame Time: {1.0 / motion.fps:.8g}\n")
     if values.size:
-        # One template over the flattened array: the fastest pure-numpy way to format rows.
-        row = " ".join(["%.6f"] * values.shape[1]) + "\n"
-        template = row * values.shape[0]
-        write(template % tuple(values.ravel().tolist()))
+        # "%.6f" of each value, compiled; imported here so that reading BVH never loads numba.
+        from motionmodel.io.decimal_text import format_rows
+
+        write(format_rows(values))
     return out.getvalue()
 
 
