@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import datetime as dt
 import hashlib
 import uuid
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import func, select
+from sqlalchemy import bindparam, func, select
 from sqlalchemy.orm import Session
 
 from motionstore.base import Page
@@ -22,6 +24,46 @@ def skeleton_fingerprint(names: Sequence[str], parents: Sequence[int]) -> str:
     return "sk_" + hashlib.sha1(text.encode()).hexdigest()[:16]
 
 
+@dataclass(frozen=True)
+class MotionRecord:
+    """A motion's columns and labels as read, for answering a request (no session attached)."""
+
+    id: uuid.UUID
+    name: str
+    labels: list[str]
+    skeleton: str
+    source_format: str
+    blob_key: str
+    n_joints: int
+    n_frames: int
+    fps: float
+    summary: dict[str, Any]
+    created_at: dt.datetime
+    updated_at: dt.datetime
+
+
+_RECORD_COLUMNS = (
+    Motion.id,
+    Motion.name,
+    Motion.skeleton,
+    Motion.source_format,
+    Motion.blob_key,
+    Motion.n_joints,
+    Motion.n_frames,
+    Motion.fps,
+    Motion.summary,
+    Motion.created_at,
+    Motion.updated_at,
+)
+# Built once: composing the statement cost as much as running it (the cache key still is).
+_RECORD_QUERY = (
+    select(*_RECORD_COLUMNS, MotionLabel.label)
+    .outerjoin(MotionLabel, MotionLabel.motion_id == Motion.id)
+    .where(Motion.id == bindparam("motion_id"), Motion.tenant_id == bindparam("tenant_id"))
+    .order_by(MotionLabel.label)
+)
+
+
 class MotionRepository:
     """Motions of one tenant."""
 
@@ -34,6 +76,19 @@ class MotionRepository:
         if motion is None or motion.tenant_id != self.tenant_id:
             raise NotFound(f"no motion {motion_id}")
         return motion
+
+    def record(self, motion_id: uuid.UUID) -> MotionRecord:
+        """The motion with its labels in one query and no ORM objects: a warm GET's read (the
+        ORM load plus its selectin of labels cost 3x this one join)."""
+        rows = self.session.execute(
+            _RECORD_QUERY, {"motion_id": motion_id, "tenant_id": self.tenant_id}
+        ).all()
+        if not rows:
+            raise NotFound(f"no motion {motion_id}")
+        first = rows[0]._mapping
+        columns = {c.key: first[c.key] for c in _RECORD_COLUMNS}
+        labels = [row.label for row in rows if row.label is not None]
+        return MotionRecord(**columns, labels=labels)
 
     def with_content(self, sha256: str) -> Motion | None:
         """The tenant's oldest motion whose stored BVH has this SHA-256 (a re-upload), or None."""

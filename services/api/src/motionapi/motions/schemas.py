@@ -9,6 +9,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from motionapi.pagination import Page
+from motionstore.motions.repository import MotionRecord
 from motionstore.motions.tables import Motion
 
 SUMMARY_EXAMPLE: dict[str, Any] = {
@@ -66,7 +67,7 @@ class MotionOut(BaseModel):
     model_config = ConfigDict(json_schema_extra={"examples": [MOTION_EXAMPLE]})
 
     @classmethod
-    def of(cls, motion: Motion) -> MotionOut:
+    def of(cls, motion: Motion | MotionRecord) -> MotionOut:
         return cls(
             id=motion.id,
             name=motion.name,

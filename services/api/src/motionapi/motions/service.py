@@ -23,7 +23,7 @@ from motionstore.callbacks import AllowList
 from motionstore.errors import FileProblem, InvalidInput
 from motionstore.jobs.tables import Job
 from motionstore.motions import ingest
-from motionstore.motions.repository import KeyframeRepository, MotionRepository
+from motionstore.motions.repository import KeyframeRepository, MotionRecord, MotionRepository
 from motionstore.motions.tables import Motion
 from motionstore.motions.tasks import IMPORT_MOTIONS, ImportMotionsParams
 from motionstore.tenants.tables import Tenant
@@ -82,14 +82,17 @@ def upload_motion(
     return motion, True
 
 
-def get_motion(*, session: Session, tenant: Tenant, motion_id: uuid.UUID) -> Motion:
-    return MotionRepository(session, tenant.id).get(motion_id)
+def get_motion(*, session: Session, tenant: Tenant, motion_id: uuid.UUID) -> MotionRecord:
+    motion = MotionRepository(session, tenant.id).record(motion_id)
+    session.commit()  # end the read here, in the route's thread, not in a second hand-off
+    return motion
 
 
 def motion_bvh(
     *, session: Session, blobs: BlobStore, tenant: Tenant, motion_id: uuid.UUID
-) -> tuple[Motion, bytes]:
-    motion = MotionRepository(session, tenant.id).get(motion_id)
+) -> tuple[MotionRecord, bytes]:
+    motion = MotionRepository(session, tenant.id).record(motion_id)
+    session.commit()  # the connection goes back to the pool before the blob is read
     return motion, blobs.get(motion.blob_key)
 
 
