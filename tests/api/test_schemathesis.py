@@ -36,6 +36,17 @@ CHECKS = [
 
 
 def test_every_operation_conforms(api: Api) -> None:
+    def credentials(case: schemathesis.Case) -> dict[str, str]:
+        """The tenant's key, except where a schema-invalid case left the header out on purpose:
+        sending it anyway made such a case valid, and schemathesis then reported a 200 as a
+        "schema-violating request accepted" (seen once in five runs, with an extra query key)."""
+        omitted = (
+            case.meta is not None
+            and case.meta.generation.mode.is_negative
+            and not any(name.lower() == "authorization" for name in case.headers or {})
+        )
+        return {} if omitted else api.auth()
+
     schema = schemathesis.openapi.from_asgi("/openapi.json", api.client.app)
     failures: dict[str, str] = {}
     operations = [result.ok() for result in schema.get_all_operations()]
@@ -48,7 +59,7 @@ def test_every_operation_conforms(api: Api) -> None:
             max_examples=MAX_EXAMPLES, deadline=None, database=None, suppress_health_check=list(HealthCheck)
         )
         def check(case: schemathesis.Case) -> None:
-            case.call_and_validate(headers=api.auth(), checks=CHECKS)
+            case.call_and_validate(headers=credentials(case), checks=CHECKS)
 
         try:
             check()
