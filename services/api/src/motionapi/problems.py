@@ -47,12 +47,12 @@ STATUS: dict[type[DomainError], tuple[int, str]] = {
     Unavailable: (503, "Service unavailable"),
 }
 
-HTTP_CODES = {
-    401: "unauthorized",
-    404: "not-found",
-    405: "method-not-allowed",
-    406: "not-acceptable",
-    413: "limit-exceeded",
+# Errors raised as HTTP status codes by Starlette and FastAPI (routing, body parsing, the streamed
+# body limit): the same type and title as the domain error of that status, where there is one.
+HTTP_PROBLEMS: dict[int, tuple[str, str]] = {
+    400: ("bad-request", "Bad request"),
+    405: ("method-not-allowed", "Method not allowed"),
+    **{status: (cls.code, title) for cls, (status, title) in STATUS.items()},
 }
 
 
@@ -104,25 +104,29 @@ async def _library(request: Request, exc: Exception) -> JSONResponse:
 
 async def _http(request: Request, exc: Exception) -> JSONResponse:
     assert isinstance(exc, StarletteHTTPException)
-    code = HTTP_CODES.get(exc.status_code, "http-error")
-    title = code.replace("-", " ").capitalize()
+    code, title = HTTP_PROBLEMS.get(exc.status_code, ("http-error", "HTTP error"))
     return problem(
         exc.status_code, code, title, str(exc.detail), instance=request.url.path, headers=exc.headers
     )
 
 
-async def _validation(request: Request, exc: Exception) -> JSONResponse:
-    assert isinstance(exc, RequestValidationError)
-    errors = [{"field": ".".join(str(p) for p in err["loc"]), "reason": err["msg"]} for err in exc.errors()]
+def invalid_request_response(errors: list[dict[str, str]], instance: str | None = None) -> JSONResponse:
+    """422 for a request FastAPI could not bind: ``errors`` names each ``field`` and its ``reason``."""
     fields = ", ".join(e["field"] for e in errors)
     return problem(
         422,
         "invalid-request",
         "Invalid request",
         f"invalid or missing: {fields}",
-        instance=request.url.path,
+        instance=instance,
         errors=errors,
     )
+
+
+async def _validation(request: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, RequestValidationError)
+    errors = [{"field": ".".join(str(p) for p in err["loc"]), "reason": err["msg"]} for err in exc.errors()]
+    return invalid_request_response(errors, request.url.path)
 
 
 # Seconds a client should wait before retrying a 503 (a restarting database or broker is
@@ -167,9 +171,3 @@ def install(app: FastAPI) -> None:
     app.add_exception_handler(PoolTimeout, _database)
     app.add_exception_handler(DBAPIError, _database)
     app.add_exception_handler(Exception, _unexpected)
-
-
-PROBLEM_RESPONSES: dict[int | str, dict[str, Any]] = {
-    401: {"description": "missing or wrong API key", "content": {PROBLEM_JSON: {}}},
-    404: {"description": "no such resource for this tenant", "content": {PROBLEM_JSON: {}}},
-}

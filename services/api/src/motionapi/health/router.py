@@ -12,7 +12,12 @@ from motionapi.openapi import example, problems
 router = APIRouter(tags=["operations"])
 
 
-@router.get("/healthz", summary="Liveness", responses=example(200, "the process is up", {"status": "ok"}))
+@router.get(
+    "/healthz",
+    operation_id="getLiveness",
+    summary="Liveness",
+    responses=example(200, "the process is up", {"status": "ok"}),
+)
 def healthz() -> dict[str, str]:
     """Always 200 while the process serves requests (no dependency is checked)."""
     return {"status": "ok"}
@@ -20,6 +25,7 @@ def healthz() -> dict[str, str]:
 
 @router.get(
     "/readyz",
+    operation_id="getReadiness",
     summary="Readiness",
     responses={
         **example(
@@ -35,6 +41,7 @@ def readyz(runtime: RuntimeDep) -> dict[str, str]:
 
 @router.get(
     "/metrics",
+    operation_id="getMetrics",
     response_class=Response,
     summary="Prometheus metrics",
     responses=example(

@@ -20,6 +20,7 @@ State = Literal["queued", "running", "succeeded", "failed", "cancelled"]
 
 @router.get(
     "/{job_id}",
+    operation_id="getJob",
     response_model=JobOut,
     summary="Get a job",
     responses={**example(200, "the job", JOB_EXAMPLE), **problems(401, 404)},
@@ -32,6 +33,7 @@ def get_job(job_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> JobOut
 
 @router.get(
     "",
+    operation_id="listJobs",
     response_model=JobPage,
     summary="List jobs",
     responses={
@@ -56,6 +58,7 @@ def list_jobs(
 
 @router.delete(
     "/{job_id}",
+    operation_id="cancelJob",
     response_model=JobOut,
     summary="Cancel a job",
     responses={

@@ -24,7 +24,7 @@ from motionapi.motion_models.schemas import (
     UnitList,
     UnitOut,
 )
-from motionapi.openapi import example, problems
+from motionapi.openapi import UNNATURAL_EXAMPLE, binary_content, example, problems
 from motionapi.pagination import Limit, Offset
 from motionmodel.io.export import encode_motion
 
@@ -32,7 +32,6 @@ from motionmodel.io.export import encode_motion
 # were trained on), so the prefix is on each path.
 router = APIRouter(prefix="/v1", tags=["models"])
 
-BVH_SAMPLE = "HIERARCHY\nROOT joint_Root\n{\n..."
 SYNTH_FORMATS = ("bvh", "glb", "gif", "png", "zip")
 SYNTHESIS_FACTS_EXAMPLE: dict[str, Any] = {
     "frames": 137,
@@ -71,6 +70,7 @@ def _wants_json(accept: str | None) -> bool:
 
 @router.post(
     "/models",
+    operation_id="trainModel",
     status_code=status.HTTP_202_ACCEPTED,
     response_model=JobOut,
     summary="Train a deformable motion model in the background",
@@ -117,6 +117,7 @@ def start_training(
 
 @router.get(
     "/models",
+    operation_id="listModels",
     response_model=ModelPage,
     summary="List models",
     responses={
@@ -138,6 +139,7 @@ def list_models(
 
 @router.get(
     "/models/{model_id}",
+    operation_id="getModel",
     response_model=ModelDetail,
     summary="Get a model and its training report",
     responses={
@@ -153,22 +155,20 @@ def get_model(model_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Mo
 
 @router.post(
     "/models/{model_id}/synthesize",
+    operation_id="synthesize",
     response_class=Response,
     summary="Synthesise a motion as BVH, GLB, GIF, PNG or a zip of BVH",
     responses={
         200: {
             "description": "the motion in the negotiated format (BVH unless asked otherwise), or "
             "with `?format=json` its facts and quality report alone",
+            # The motion formats first: a generated client reads the body as bytes in any format.
             "content": {
-                "application/x-bvh": {"example": BVH_SAMPLE},
-                "application/json": {"example": SYNTHESIS_FACTS_EXAMPLE},
-                **{
-                    FORMATS[f].media_type: {"schema": {"type": "string", "format": "binary"}}
-                    for f in SYNTH_FORMATS[1:]
-                },
+                **binary_content(*(FORMATS[f].media_type for f in SYNTH_FORMATS)),
+                "application/json": {"schema": {"type": "object"}, "example": SYNTHESIS_FACTS_EXAMPLE},
             },
         },
-        **problems(401, 404, 406, 422),
+        **problems(401, 404, 406, 422, more={422: {"unnatural-motion": UNNATURAL_EXAMPLE}}),
     },
 )
 def synthesize(
@@ -218,6 +218,7 @@ def synthesize(
 
 @router.get(
     "/units",
+    operation_id="listUnits",
     response_model=UnitList,
     summary="List motion units",
     responses={

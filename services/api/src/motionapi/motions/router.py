@@ -22,7 +22,7 @@ from motionapi.formats import FORMATS, Export
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
 from motionapi.motions import service
 from motionapi.motions.schemas import MOTION_EXAMPLE, KeyframesBody, MotionOut, MotionPage, MotionPatch
-from motionapi.openapi import example, problems
+from motionapi.openapi import binary, example, problems
 from motionapi.pagination import Limit, Offset
 from motionstore.callbacks import MAX_URL_LENGTH
 
@@ -31,6 +31,7 @@ router = APIRouter(prefix="/v1/motions", tags=["motions"])
 
 @router.post(
     "",
+    operation_id="uploadMotion",
     status_code=status.HTTP_201_CREATED,
     response_model=MotionOut,
     summary="Upload a motion clip",
@@ -94,6 +95,7 @@ def upload_motion(
 
 @router.post(
     ":batch",
+    operation_id="importMotions",
     status_code=status.HTTP_202_ACCEPTED,
     response_model=JobOut,
     summary="Import a zip of clips in the background",
@@ -156,6 +158,7 @@ def batch_import(
 
 @router.get(
     "",
+    operation_id="listMotions",
     response_model=MotionPage,
     summary="List motions",
     responses={
@@ -191,6 +194,7 @@ def list_motions(
 
 @router.get(
     "/{motion_id}",
+    operation_id="getMotion",
     response_model=MotionOut,
     summary="Get a motion",
     responses={**example(200, "the motion", MOTION_EXAMPLE), **problems(401, 404)},
@@ -202,10 +206,11 @@ def get_motion(motion_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> 
 
 @router.get(
     "/{motion_id}/bvh",
+    operation_id="downloadMotionBvh",
     response_class=Response,
     summary="Download a motion as BVH",
     responses={
-        **example(200, "the BVH text", "HIERARCHY\nROOT joint_Root\n{\n...", "application/x-bvh"),
+        **binary(200, "the BVH text", FORMATS["bvh"].media_type),
         **problems(401, 404),
     },
 )
@@ -251,6 +256,7 @@ def download_bvh(
 
 @router.patch(
     "/{motion_id}",
+    operation_id="updateMotion",
     response_model=MotionOut,
     summary="Rename or relabel a motion",
     responses={**example(200, "the updated motion", MOTION_EXAMPLE), **problems(401, 404, 422)},
@@ -268,6 +274,7 @@ def patch_motion(
 
 @router.delete(
     "/{motion_id}",
+    operation_id="deleteMotion",
     status_code=status.HTTP_204_NO_CONTENT,
     response_class=Response,
     summary="Delete a motion",
@@ -288,20 +295,12 @@ def _send(export: Export, *, inline: bool = False) -> Response:
     )
 
 
-def _binary(media: str, description: str) -> dict[int | str, Any]:
-    return {
-        200: {
-            "description": description,
-            "content": {media: {"schema": {"type": "string", "format": "binary"}}},
-        }
-    }
-
-
 @router.get(
     "/{motion_id}/glb",
+    operation_id="downloadMotionGlb",
     response_class=Response,
     summary="Download a motion as GLB (binary glTF 2.0)",
-    responses={**_binary("model/gltf-binary", "a skinned, animated figure"), **problems(401, 404)},
+    responses={**binary(200, "a skinned, animated figure", FORMATS["glb"].media_type), **problems(401, 404)},
 )
 def download_glb(motion_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, tenant: TenantDep) -> Response:
     """The clip as a GLB file: one node per joint, a skin and a box mesh per bone so viewers show a
@@ -315,9 +314,10 @@ def download_glb(motion_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, ten
 
 @router.get(
     "/{motion_id}/preview.png",
+    operation_id="getMotionPreviewPng",
     response_class=Response,
     summary="A still preview: key poses and the root path",
-    responses={**_binary("image/png", "the preview image"), **problems(401, 404, 422)},
+    responses={**binary(200, "the preview image", FORMATS["png"].media_type), **problems(401, 404, 422)},
 )
 def preview_png(
     motion_id: uuid.UUID,
@@ -336,9 +336,10 @@ def preview_png(
 
 @router.get(
     "/{motion_id}/preview.gif",
+    operation_id="getMotionPreviewGif",
     response_class=Response,
     summary="An animated preview: stick figures from the side and the front",
-    responses={**_binary("image/gif", "the looping animation"), **problems(401, 404, 422)},
+    responses={**binary(200, "the looping animation", FORMATS["gif"].media_type), **problems(401, 404, 422)},
 )
 def preview_gif(
     motion_id: uuid.UUID,
@@ -364,6 +365,7 @@ def preview_gif(
 
 @router.put(
     "/{motion_id}/keyframes",
+    operation_id="setMotionKeyframes",
     response_model=KeyframesBody,
     summary="Label a motion's keyframes",
     responses={

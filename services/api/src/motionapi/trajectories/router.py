@@ -26,12 +26,13 @@ router = APIRouter(prefix="/v1/trajectories", tags=["videos"])
 
 @router.post(
     "",
+    operation_id="uploadTrajectories",
     status_code=status.HTTP_201_CREATED,
     response_model=TrajectorySetOut,
     summary="Upload pedestrian paths",
     responses={
         **example(201, "the stored paths", TRAJECTORY_SET_EXAMPLE),
-        **problems(401, 413, 415, 422),
+        **problems(401, 413, 422),
     },
 )
 def upload_trajectories(
@@ -84,6 +85,7 @@ def upload_trajectories(
 
 @router.get(
     "/{set_id}",
+    operation_id="getTrajectories",
     response_model=TrajectorySetOut,
     summary="Get uploaded paths' summary",
     responses={**example(200, "the paths' summary", TRAJECTORY_SET_EXAMPLE), **problems(401, 404)},
@@ -95,6 +97,7 @@ def get_trajectories(set_id: uuid.UUID, session: SessionDep, tenant: TenantDep) 
 
 @router.get(
     "/{set_id}/tracks",
+    operation_id="getTrajectoryTracks",
     response_class=Response,
     summary="Download uploaded paths as tracks JSON",
     responses={**example(200, "tracks JSON", {"format": "motionmodel.tracks/1"}), **problems(401, 404)},

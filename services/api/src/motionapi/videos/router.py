@@ -18,7 +18,7 @@ from motionapi.deps import (
     require_multipart,
     upload_of,
 )
-from motionapi.openapi import example, problems
+from motionapi.openapi import binary, example, problems
 from motionapi.pagination import Limit, Offset
 from motionapi.videos import service
 from motionapi.videos.schemas import (
@@ -35,6 +35,7 @@ router = APIRouter(prefix="/v1/videos", tags=["videos"])
 
 @router.post(
     "",
+    operation_id="uploadVideo",
     status_code=status.HTTP_202_ACCEPTED,
     response_model=VideoOut,
     summary="Upload a crowd video and track its pedestrians",
@@ -120,6 +121,7 @@ def upload_video(
 
 @router.get(
     "",
+    operation_id="listVideos",
     response_model=VideoPage,
     summary="List videos",
     responses={
@@ -141,6 +143,7 @@ def list_videos(
 
 @router.get(
     "/{video_id}",
+    operation_id="getVideo",
     response_model=VideoOut,
     summary="Get a video and its tracking state",
     responses={**example(200, "the video", VIDEO_EXAMPLE), **problems(401, 404)},
@@ -153,6 +156,7 @@ def get_video(video_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Vi
 
 @router.get(
     "/{video_id}/tracks",
+    operation_id="getVideoTracks",
     response_class=Response,
     summary="Download the tracks (JSON or MOTChallenge text)",
     responses={
@@ -183,11 +187,12 @@ def get_tracks(
 
 @router.post(
     "/{video_id}/ground-truth",
+    operation_id="scoreGroundTruth",
     response_model=GroundTruthScores,
     summary="Score the tracks against your ground truth (MOTChallenge text)",
     responses={
         **example(200, "HOTA, MOTA, IDF1 and their parts", GROUND_TRUTH_EXAMPLE),
-        **problems(401, 404, 409, 413, 415, 422),
+        **problems(401, 404, 409, 413, 422),
     },
 )
 def post_ground_truth(
@@ -222,9 +227,10 @@ def post_ground_truth(
 
 @router.get(
     "/{video_id}/preview.png",
+    operation_id="getVideoPreviewPng",
     response_class=Response,
     summary="A frame with the tracked paths drawn on it",
-    responses={**example(200, "a PNG image", "(binary)", "image/png"), **problems(401, 404, 409, 422)},
+    responses={**binary(200, "a PNG image", "image/png"), **problems(401, 404, 409, 422)},
 )
 def get_preview(
     video_id: uuid.UUID,
