@@ -9,7 +9,7 @@ VENV := .venv
 RUN := $(VENV)/bin
 export MOTIONMODEL_DATA_DIR ?= $(abspath ../shared/data)
 
-.PHONY: setup test lint format bench bench-peers fuzz run figures clean
+.PHONY: setup test lint format client bench bench-peers fuzz run figures clean
 
 $(UV):
 	$(PY) -m venv $(TOOLS)
@@ -25,11 +25,17 @@ test: setup
 lint: setup
 	$(RUN)/ruff check .
 	$(RUN)/ruff format --check .
-	$(RUN)/mypy libs services benchmarks
+	$(RUN)/mypy libs services benchmarks clients
 
 format: setup
 	$(RUN)/ruff format .
 	$(RUN)/ruff check --fix .
+
+# The Python client: clients/openapi.json dumped from the app (app.openapi(), no server) and
+# clients/python regenerated from it by openapi-python-client (clients/openapi-python-client.yaml).
+# Run after any change to the API; tests/client/test_generated.py fails until then.
+client: setup
+	$(RUN)/python clients/generate.py
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(RUN)/python $$b || exit 1; done

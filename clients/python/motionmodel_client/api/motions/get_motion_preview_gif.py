@@ -1,0 +1,221 @@
+from http import HTTPStatus
+from io import BytesIO
+from typing import Any
+from urllib.parse import quote
+from uuid import UUID
+
+import httpx
+
+from ... import errors
+from ...client import AuthenticatedClient, Client
+from ...models.problem import Problem
+from ...types import UNSET, File, Response, Unset
+
+
+def _get_kwargs(
+    motion_id: UUID,
+    *,
+    fps: float | Unset = 15.0,
+    size: int | Unset = 320,
+) -> dict[str, Any]:
+
+    params: dict[str, Any] = {}
+
+    params["fps"] = fps
+
+    params["size"] = size
+
+    params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
+
+    _kwargs: dict[str, Any] = {
+        "method": "get",
+        "url": "/v1/motions/{motion_id}/preview.gif".format(
+            motion_id=quote(str(motion_id), safe=""),
+        ),
+        "params": params,
+    }
+
+    return _kwargs
+
+
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> File | Problem | None:
+    if response.status_code == 200:
+        response_200 = File(payload=BytesIO(response.content))
+
+        return response_200
+
+    if response.status_code == 401:
+        response_401 = Problem.from_dict(response.json())
+
+        return response_401
+
+    if response.status_code == 404:
+        response_404 = Problem.from_dict(response.json())
+
+        return response_404
+
+    if response.status_code == 422:
+        response_422 = Problem.from_dict(response.json())
+
+        return response_422
+
+    if response.status_code == 503:
+        response_503 = Problem.from_dict(response.json())
+
+        return response_503
+
+    if client.raise_on_unexpected_status:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    else:
+        return None
+
+
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[File | Problem]:
+    return Response(
+        status_code=HTTPStatus(response.status_code),
+        content=response.content,
+        headers=response.headers,
+        parsed=_parse_response(client=client, response=response),
+    )
+
+
+def sync_detailed(
+    motion_id: UUID,
+    *,
+    client: AuthenticatedClient,
+    fps: float | Unset = 15.0,
+    size: int | Unset = 320,
+) -> Response[File | Problem]:
+    """An animated preview: stick figures from the side and the front
+
+     The clip as a looping GIF: the figure from the side and from the front, the camera
+    following it.
+
+    Args:
+        motion_id (UUID):
+        fps (float | Unset): frames per second of the GIF Default: 15.0.
+        size (int | Unset): pixels per view (the GIF is 2 views wide) Default: 320.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[File | Problem]
+    """
+
+    kwargs = _get_kwargs(
+        motion_id=motion_id,
+        fps=fps,
+        size=size,
+    )
+
+    response = client.get_httpx_client().request(
+        **kwargs,
+    )
+
+    return _build_response(client=client, response=response)
+
+
+def sync(
+    motion_id: UUID,
+    *,
+    client: AuthenticatedClient,
+    fps: float | Unset = 15.0,
+    size: int | Unset = 320,
+) -> File | Problem | None:
+    """An animated preview: stick figures from the side and the front
+
+     The clip as a looping GIF: the figure from the side and from the front, the camera
+    following it.
+
+    Args:
+        motion_id (UUID):
+        fps (float | Unset): frames per second of the GIF Default: 15.0.
+        size (int | Unset): pixels per view (the GIF is 2 views wide) Default: 320.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        File | Problem
+    """
+
+    return sync_detailed(
+        motion_id=motion_id,
+        client=client,
+        fps=fps,
+        size=size,
+    ).parsed
+
+
+async def asyncio_detailed(
+    motion_id: UUID,
+    *,
+    client: AuthenticatedClient,
+    fps: float | Unset = 15.0,
+    size: int | Unset = 320,
+) -> Response[File | Problem]:
+    """An animated preview: stick figures from the side and the front
+
+     The clip as a looping GIF: the figure from the side and from the front, the camera
+    following it.
+
+    Args:
+        motion_id (UUID):
+        fps (float | Unset): frames per second of the GIF Default: 15.0.
+        size (int | Unset): pixels per view (the GIF is 2 views wide) Default: 320.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[File | Problem]
+    """
+
+    kwargs = _get_kwargs(
+        motion_id=motion_id,
+        fps=fps,
+        size=size,
+    )
+
+    response = await client.get_async_httpx_client().request(**kwargs)
+
+    return _build_response(client=client, response=response)
+
+
+async def asyncio(
+    motion_id: UUID,
+    *,
+    client: AuthenticatedClient,
+    fps: float | Unset = 15.0,
+    size: int | Unset = 320,
+) -> File | Problem | None:
+    """An animated preview: stick figures from the side and the front
+
+     The clip as a looping GIF: the figure from the side and from the front, the camera
+    following it.
+
+    Args:
+        motion_id (UUID):
+        fps (float | Unset): frames per second of the GIF Default: 15.0.
+        size (int | Unset): pixels per view (the GIF is 2 views wide) Default: 320.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        File | Problem
+    """
+
+    return (
+        await asyncio_detailed(
+            motion_id=motion_id,
+            client=client,
+            fps=fps,
+            size=size,
+        )
+    ).parsed

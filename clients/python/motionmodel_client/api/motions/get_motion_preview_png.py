@@ -1,0 +1,206 @@
+from http import HTTPStatus
+from io import BytesIO
+from typing import Any
+from urllib.parse import quote
+from uuid import UUID
+
+import httpx
+
+from ... import errors
+from ...client import AuthenticatedClient, Client
+from ...models.problem import Problem
+from ...types import UNSET, File, Response, Unset
+
+
+def _get_kwargs(
+    motion_id: UUID,
+    *,
+    poses: int | Unset = 8,
+) -> dict[str, Any]:
+
+    params: dict[str, Any] = {}
+
+    params["poses"] = poses
+
+    params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
+
+    _kwargs: dict[str, Any] = {
+        "method": "get",
+        "url": "/v1/motions/{motion_id}/preview.png".format(
+            motion_id=quote(str(motion_id), safe=""),
+        ),
+        "params": params,
+    }
+
+    return _kwargs
+
+
+def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> File | Problem | None:
+    if response.status_code == 200:
+        response_200 = File(payload=BytesIO(response.content))
+
+        return response_200
+
+    if response.status_code == 401:
+        response_401 = Problem.from_dict(response.json())
+
+        return response_401
+
+    if response.status_code == 404:
+        response_404 = Problem.from_dict(response.json())
+
+        return response_404
+
+    if response.status_code == 422:
+        response_422 = Problem.from_dict(response.json())
+
+        return response_422
+
+    if response.status_code == 503:
+        response_503 = Problem.from_dict(response.json())
+
+        return response_503
+
+    if client.raise_on_unexpected_status:
+        raise errors.UnexpectedStatus(response.status_code, response.content)
+    else:
+        return None
+
+
+def _build_response(*, client: AuthenticatedClient | Client, response: httpx.Response) -> Response[File | Problem]:
+    return Response(
+        status_code=HTTPStatus(response.status_code),
+        content=response.content,
+        headers=response.headers,
+        parsed=_parse_response(client=client, response=response),
+    )
+
+
+def sync_detailed(
+    motion_id: UUID,
+    *,
+    client: AuthenticatedClient,
+    poses: int | Unset = 8,
+) -> Response[File | Problem]:
+    """A still preview: key poses and the root path
+
+     A strip of key poses seen from the side (walking left to right) above a top view of the
+    root path, as PNG.
+
+    Args:
+        motion_id (UUID):
+        poses (int | Unset): how many key poses Default: 8.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[File | Problem]
+    """
+
+    kwargs = _get_kwargs(
+        motion_id=motion_id,
+        poses=poses,
+    )
+
+    response = client.get_httpx_client().request(
+        **kwargs,
+    )
+
+    return _build_response(client=client, response=response)
+
+
+def sync(
+    motion_id: UUID,
+    *,
+    client: AuthenticatedClient,
+    poses: int | Unset = 8,
+) -> File | Problem | None:
+    """A still preview: key poses and the root path
+
+     A strip of key poses seen from the side (walking left to right) above a top view of the
+    root path, as PNG.
+
+    Args:
+        motion_id (UUID):
+        poses (int | Unset): how many key poses Default: 8.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        File | Problem
+    """
+
+    return sync_detailed(
+        motion_id=motion_id,
+        client=client,
+        poses=poses,
+    ).parsed
+
+
+async def asyncio_detailed(
+    motion_id: UUID,
+    *,
+    client: AuthenticatedClient,
+    poses: int | Unset = 8,
+) -> Response[File | Problem]:
+    """A still preview: key poses and the root path
+
+     A strip of key poses seen from the side (walking left to right) above a top view of the
+    root path, as PNG.
+
+    Args:
+        motion_id (UUID):
+        poses (int | Unset): how many key poses Default: 8.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        Response[File | Problem]
+    """
+
+    kwargs = _get_kwargs(
+        motion_id=motion_id,
+        poses=poses,
+    )
+
+    response = await client.get_async_httpx_client().request(**kwargs)
+
+    return _build_response(client=client, response=response)
+
+
+async def asyncio(
+    motion_id: UUID,
+    *,
+    client: AuthenticatedClient,
+    poses: int | Unset = 8,
+) -> File | Problem | None:
+    """A still preview: key poses and the root path
+
+     A strip of key poses seen from the side (walking left to right) above a top view of the
+    root path, as PNG.
+
+    Args:
+        motion_id (UUID):
+        poses (int | Unset): how many key poses Default: 8.
+
+    Raises:
+        errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
+        httpx.TimeoutException: If the request takes longer than Client.timeout.
+
+    Returns:
+        File | Problem
+    """
+
+    return (
+        await asyncio_detailed(
+            motion_id=motion_id,
+            client=client,
+            poses=poses,
+        )
+    ).parsed

@@ -1,0 +1,81 @@
+"""Contains all the data models used in inputs/outputs"""
+
+from .get_liveness_response_getliveness import GetLivenessResponseGetliveness
+from .get_readiness_response_getreadiness import GetReadinessResponseGetreadiness
+from .get_video_tracks_format import GetVideoTracksFormat
+from .ground_truth_scores import GroundTruthScores
+from .import_motions_body import ImportMotionsBody
+from .job_error import JobError
+from .job_out import JobOut
+from .job_out_result_type_0 import JobOutResultType0
+from .job_page import JobPage
+from .keyframe_in import KeyframeIn
+from .keyframes_body import KeyframesBody
+from .list_jobs_state_type_0 import ListJobsStateType0
+from .list_models_action_type_0 import ListModelsActionType0
+from .model_detail import ModelDetail
+from .model_detail_report import ModelDetailReport
+from .model_out import ModelOut
+from .model_page import ModelPage
+from .motion_out import MotionOut
+from .motion_out_summary import MotionOutSummary
+from .motion_page import MotionPage
+from .motion_patch import MotionPatch
+from .problem import Problem
+from .problem_error import ProblemError
+from .score_ground_truth_body import ScoreGroundTruthBody
+from .synthesize_request import SynthesizeRequest
+from .synthesize_request_knobs import SynthesizeRequestKnobs
+from .synthesize_request_lead import SynthesizeRequestLead
+from .train_request import TrainRequest
+from .train_request_action import TrainRequestAction
+from .trajectory_set_out import TrajectorySetOut
+from .unit_list import UnitList
+from .unit_out import UnitOut
+from .upload_motion_body import UploadMotionBody
+from .upload_trajectories_body import UploadTrajectoriesBody
+from .upload_video_body import UploadVideoBody
+from .upload_video_body_homography_order import UploadVideoBodyHomographyOrder
+from .video_out import VideoOut
+from .video_page import VideoPage
+
+__all__ = (
+    "GetLivenessResponseGetliveness",
+    "GetReadinessResponseGetreadiness",
+    "GetVideoTracksFormat",
+    "GroundTruthScores",
+    "ImportMotionsBody",
+    "JobError",
+    "JobOut",
+    "JobOutResultType0",
+    "JobPage",
+    "KeyframeIn",
+    "KeyframesBody",
+    "ListJobsStateType0",
+    "ListModelsActionType0",
+    "ModelDetail",
+    "ModelDetailReport",
+    "ModelOut",
+    "ModelPage",
+    "MotionOut",
+    "MotionOutSummary",
+    "MotionPage",
+    "MotionPatch",
+    "Problem",
+    "ProblemError",
+    "ScoreGroundTruthBody",
+    "SynthesizeRequest",
+    "SynthesizeRequestKnobs",
+    "SynthesizeRequestLead",
+    "TrainRequest",
+    "TrainRequestAction",
+    "TrajectorySetOut",
+    "UnitList",
+    "UnitOut",
+    "UploadMotionBody",
+    "UploadTrajectoriesBody",
+    "UploadVideoBody",
+    "UploadVideoBodyHomographyOrder",
+    "VideoOut",
+    "VideoPage",
+)

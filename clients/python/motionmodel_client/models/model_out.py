@@ -1,0 +1,128 @@
+from __future__ import annotations
+
+import datetime
+from collections.abc import Mapping
+from typing import Any, TypeVar
+from uuid import UUID
+
+from attrs import define as _attrs_define
+from attrs import field as _attrs_field
+
+T = TypeVar("T", bound="ModelOut")
+
+
+@_attrs_define
+class ModelOut:
+    """A trained model's summary.
+
+    Attributes:
+        id (UUID):
+        name (str):
+        action (str):
+        variance (float):
+        units (int):
+        m (int): geometry components
+        n (int): timing components
+        format_version (int):
+        created_at (datetime.datetime):
+    """
+
+    id: UUID
+    name: str
+    action: str
+    variance: float
+    units: int
+    m: int
+    n: int
+    format_version: int
+    created_at: datetime.datetime
+    additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        id = str(self.id)
+
+        name = self.name
+
+        action = self.action
+
+        variance = self.variance
+
+        units = self.units
+
+        m = self.m
+
+        n = self.n
+
+        format_version = self.format_version
+
+        created_at = self.created_at.isoformat()
+
+        field_dict: dict[str, Any] = {}
+        field_dict.update(self.additional_properties)
+        field_dict.update(
+            {
+                "id": id,
+                "name": name,
+                "action": action,
+                "variance": variance,
+                "units": units,
+                "m": m,
+                "n": n,
+                "format_version": format_version,
+                "created_at": created_at,
+            }
+        )
+
+        return field_dict
+
+    @classmethod
+    def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        d = dict(src_dict)
+        id = UUID(d.pop("id"))
+
+        name = d.pop("name")
+
+        action = d.pop("action")
+
+        variance = d.pop("variance")
+
+        units = d.pop("units")
+
+        m = d.pop("m")
+
+        n = d.pop("n")
+
+        format_version = d.pop("format_version")
+
+        created_at = datetime.datetime.fromisoformat(d.pop("created_at"))
+
+        model_out = cls(
+            id=id,
+            name=name,
+            action=action,
+            variance=variance,
+            units=units,
+            m=m,
+            n=n,
+            format_version=format_version,
+            created_at=created_at,
+        )
+
+        model_out.additional_properties = d
+        return model_out
+
+    @property
+    def additional_keys(self) -> list[str]:
+        return list(self.additional_properties.keys())
+
+    def __getitem__(self, key: str) -> Any:
+        return self.additional_properties[key]
+
+    def __setitem__(self, key: str, value: Any) -> None:
+        self.additional_properties[key] = value
+
+    def __delitem__(self, key: str) -> None:
+        del self.additional_properties[key]
+
+    def __contains__(self, key: str) -> bool:
+        return key in self.additional_properties
