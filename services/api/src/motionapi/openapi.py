@@ -10,135 +10,12 @@ from typing import Any
 
 from fastapi import FastAPI
 from fastapi.openapi.utils import get_openapi
-from fastapi.responses import JSONResponse
 
-from motionapi.problems import (
-    HTTP_PROBLEMS,
-    PROBLEM_JSON,
-    RETRY_AFTER_S,
-    domain_error_response,
-    invalid_request_response,
-    problem,
-    unavailable_response,
-)
-from motionstore.errors import (
-    Conflict,
-    FileProblem,
-    InvalidInput,
-    NotAcceptable,
-    NotFound,
-    Unauthorized,
-    UnnaturalOutput,
-    UnsupportedMediaType,
-)
+from motionapi.problem_examples import INVALID_REQUEST, PROBLEM_EXAMPLES
+from motionapi.problems import PROBLEM_JSON, RETRY_AFTER_S
 
 BINARY = {"type": "string", "format": "binary"}
 METHODS = {"get", "post", "put", "patch", "delete"}
-SAMPLE_ID = "3fa85f64-5717-4562-b3fc-2c963f66afa6"
-
-
-def _sent(response: JSONResponse) -> dict[str, Any]:
-    """The JSON body of a response built by problems.py: the examples are those exact bytes."""
-    body: dict[str, Any] = json.loads(bytes(response.body))
-    return body
-
-
-# Per status, the problems an operation can answer with, each rendered by the code that renders it
-# at run time (so `type`, `title`, `status` and the fields are the real ones; the details are
-# typical). Keyed by status, then by the problem's code (the last part of its `type`).
-PROBLEM_EXAMPLES: dict[int, dict[str, dict[str, Any]]] = {
-    400: {
-        "bad-request": _sent(
-            problem(
-                400,
-                *HTTP_PROBLEMS[400],
-                'The Content-Disposition header field "name" must be provided.',
-                instance="/v1/motions",
-            )
-        )
-    },
-    401: {
-        "unauthorized": _sent(
-            domain_error_response(
-                Unauthorized("missing API key: send 'Authorization: Bearer <key>'"), "/v1/motions"
-            )
-        )
-    },
-    404: {
-        "not-found": _sent(
-            domain_error_response(NotFound(f"no motion {SAMPLE_ID}"), f"/v1/motions/{SAMPLE_ID}")
-        )
-    },
-    406: {
-        "not-acceptable": _sent(
-            domain_error_response(
-                NotAcceptable(
-                    "cannot answer with any type in Accept: 'text/csv'; offered: application/x-bvh, "
-                    "model/gltf-binary"
-                ),
-                f"/v1/models/{SAMPLE_ID}/synthesize",
-            )
-        )
-    },
-    409: {
-        "conflict": _sent(
-            domain_error_response(
-                Conflict("a request with Idempotency-Key 'import-42' is still running; retry later"),
-                "/v1/motions",
-            )
-        )
-    },
-    413: {
-        "limit-exceeded": _sent(
-            problem(
-                413,
-                *HTTP_PROBLEMS[413],
-                "request body exceeds the limit of 52494336 bytes for /v1/motions",
-                limit_bytes=52494336,
-            )
-        )
-    },
-    415: {
-        "unsupported-media-type": _sent(
-            domain_error_response(
-                UnsupportedMediaType("send the file as multipart/form-data (curl -F file=@clip.bvh)"),
-                "/v1/motions",
-            )
-        )
-    },
-    422: {
-        "invalid-input": _sent(
-            domain_error_response(
-                InvalidInput(
-                    "walk.bvh: expected a number for channel Yrotation, got 'x' (line 212)",
-                    [FileProblem(file="walk.bvh", line=212, column=17, reason="expected a number, got 'x'")],
-                ),
-                "/v1/motions",
-            )
-        ),
-        "invalid-request": _sent(
-            invalid_request_response(
-                [{"field": "query.limit", "reason": "Input should be less than or equal to 500"}],
-                "/v1/motions",
-            )
-        ),
-    },
-    503: {
-        "unavailable": _sent(
-            unavailable_response("the database is unreachable or busy; retry shortly", "/v1/motions")
-        )
-    },
-}
-UNNATURAL_EXAMPLE = _sent(
-    domain_error_response(
-        UnnaturalOutput(
-            "the synthesised motion fails its quality report: foot skating 0.031 over the limit 0.019",
-            {"natural": False, "problems": ["skating"], "skating": 0.031, "skating_limit": 0.019},
-        ),
-        f"/v1/models/{SAMPLE_ID}/synthesize",
-    )
-)
-INVALID_REQUEST = {"invalid-request": PROBLEM_EXAMPLES[422]["invalid-request"]}
 DESCRIPTIONS = {
     400: "a body that cannot be parsed (JSON that is not UTF-8, broken multipart framing)",
     401: "missing or wrong API key",
@@ -169,8 +46,12 @@ HEADERS: dict[int, dict[str, Any]] = {
 def example(
     status: int, description: str, value: Any, media: str = "application/json"
 ) -> dict[int | str, Any]:
-    """An OpenAPI ``responses`` entry whose content carries ``value`` as its example."""
-    return {status: {"description": description, "content": {media: {"example": value}}}}
+    """An OpenAPI ``responses`` entry whose content carries ``value`` as its example (text is a
+    string schema, so a generated client reads it as text)."""
+    content: dict[str, Any] = {"example": value}
+    if media.startswith("text/"):
+        content["schema"] = {"type": "string"}
+    return {status: {"description": description, "content": {media: content}}}
 
 
 def binary_content(*media_types: str) -> dict[str, Any]:

@@ -12,9 +12,15 @@ from motionapi.jobs import service
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut, JobPage
 from motionapi.openapi import example, problems
 from motionapi.pagination import Limit, Offset
+from motionapi.problem_examples import SAMPLE_ID, problem_example
+from motionstore.errors import Conflict
 
 router = APIRouter(prefix="/v1/jobs", tags=["jobs"])
 
+FINISHED_JOB = problem_example(
+    Conflict(f"job {SAMPLE_ID} already succeeded; only queued or running jobs can be cancelled"),
+    f"/v1/jobs/{SAMPLE_ID}",
+)
 State = Literal["queued", "running", "succeeded", "failed", "cancelled"]
 
 
@@ -63,7 +69,7 @@ def list_jobs(
     summary="Cancel a job",
     responses={
         **example(200, "the cancelled job", {**JOB_EXAMPLE, "state": "cancelled"}),
-        **problems(401, 404, 409),
+        **problems(401, 404, 409, more={409: {"conflict": FINISHED_JOB}}),
     },
 )
 def cancel_job(job_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> JobOut:

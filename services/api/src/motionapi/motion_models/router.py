@@ -24,8 +24,9 @@ from motionapi.motion_models.schemas import (
     UnitList,
     UnitOut,
 )
-from motionapi.openapi import UNNATURAL_EXAMPLE, binary_content, example, problems
+from motionapi.openapi import binary_content, example, problems
 from motionapi.pagination import Limit, Offset
+from motionapi.problem_examples import UNNATURAL_EXAMPLE
 from motionmodel.io.export import encode_motion
 
 # One router for the resource: /v1/models and its read-only view /v1/units (what the models

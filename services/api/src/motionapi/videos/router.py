@@ -20,6 +20,7 @@ from motionapi.deps import (
 )
 from motionapi.openapi import binary, example, problems
 from motionapi.pagination import Limit, Offset
+from motionapi.problem_examples import SAMPLE_ID, problem_example
 from motionapi.videos import service
 from motionapi.videos.schemas import (
     GROUND_TRUTH_EXAMPLE,
@@ -29,8 +30,14 @@ from motionapi.videos.schemas import (
     VideoPage,
 )
 from motionstore.callbacks import MAX_URL_LENGTH
+from motionstore.errors import Conflict
 
 router = APIRouter(prefix="/v1/videos", tags=["videos"])
+
+TRACKS_NOT_READY = problem_example(
+    Conflict(f"video {SAMPLE_ID} has no tracks yet: its tracking job is running", state="running"),
+    f"/v1/videos/{SAMPLE_ID}/tracks",
+)
 
 
 @router.post(
@@ -160,12 +167,24 @@ def get_video(video_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Vi
     response_class=Response,
     summary="Download the tracks (JSON or MOTChallenge text)",
     responses={
-        **example(
-            200,
-            "one entry per pedestrian: frames, boxes, feet, ground (metres, with a homography), speed",
-            {"format": "motionmodel.tracks/1", "meta": {}, "tracks": [{"id": 1, "frames": [0, 1]}]},
-        ),
-        **problems(401, 404, 409),
+        200: {
+            "description": "one entry per pedestrian: frames, boxes, feet, ground (metres, with a "
+            "homography), speed; or with `?format=mot` MOTChallenge rows",
+            "content": {
+                "application/json": {
+                    "example": {
+                        "format": "motionmodel.tracks/1",
+                        "meta": {},
+                        "tracks": [{"id": 1, "frames": [0, 1]}],
+                    }
+                },
+                "text/plain": {
+                    "schema": {"type": "string"},
+                    "example": "1,1,912.0,484.0,97.0,109.0,1,-1,-1,-1\n",
+                },
+            },
+        },
+        **problems(401, 404, 409, more={409: {"conflict": TRACKS_NOT_READY}}),
     },
 )
 def get_tracks(
