@@ -110,7 +110,9 @@ def test_binary_bodies_are_binary_strings_for_every_media_type(api: Api) -> None
 JSON = {"content-type": "application/json"}
 BAD_MULTIPART = {"content-type": "multipart/form-data; boundary=x"}
 NAMELESS_PART = b"--x\r\nContent-Type: text/plain\r\n\r\n1\r\n--x--\r\n"
-# A body each operation accepts as far as the step being provoked (auth, lookup, negotiation).
+# A body each operation accepts as far as the step being provoked (auth, lookup, negotiation);
+# `{}` for the others. A new operation whose body has required fields adds one here, or its 404
+# and 406 probes get the 422 of the missing fields.
 JSON_BODIES: dict[str, Any] = {
     "updateMotion": {"name": "x"},
     "setMotionKeyframes": {"keyframes": []},
@@ -128,7 +130,7 @@ def _body(op: dict[str, Any]) -> dict[str, Any]:
     if "multipart/form-data" in content:
         return {"files": {"file": ("x.txt", b"1,1,10,10,5,5,1\n", "text/plain")}}
     if "application/json" in content:
-        return {"json": JSON_BODIES[op["operationId"]]}
+        return {"json": JSON_BODIES.get(op["operationId"], {})}
     return {}
 
 
