@@ -18,8 +18,9 @@ from motionapi.deps import (
     require_multipart,
     upload_of,
 )
-from motionapi.openapi import example, problems
+from motionapi.openapi import binary, example, problems
 from motionapi.pagination import Limit, Offset
+from motionapi.problem_examples import SAMPLE_ID, problem_example
 from motionapi.videos import service
 from motionapi.videos.schemas import (
     GROUND_TRUTH_EXAMPLE,
@@ -29,12 +30,19 @@ from motionapi.videos.schemas import (
     VideoPage,
 )
 from motionstore.callbacks import MAX_URL_LENGTH
+from motionstore.errors import Conflict
 
 router = APIRouter(prefix="/v1/videos", tags=["videos"])
+
+TRACKS_NOT_READY = problem_example(
+    Conflict(f"video {SAMPLE_ID} has no tracks yet: its tracking job is running", state="running"),
+    f"/v1/videos/{SAMPLE_ID}/tracks",
+)
 
 
 @router.post(
     "",
+    operation_id="uploadVideo",
     status_code=status.HTTP_202_ACCEPTED,
     response_model=VideoOut,
     summary="Upload a crowd video and track its pedestrians",
@@ -120,6 +128,7 @@ def upload_video(
 
 @router.get(
     "",
+    operation_id="listVideos",
     response_model=VideoPage,
     summary="List videos",
     responses={
@@ -141,6 +150,7 @@ def list_videos(
 
 @router.get(
     "/{video_id}",
+    operation_id="getVideo",
     response_model=VideoOut,
     summary="Get a video and its tracking state",
     responses={**example(200, "the video", VIDEO_EXAMPLE), **problems(401, 404)},
@@ -153,15 +163,28 @@ def get_video(video_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Vi
 
 @router.get(
     "/{video_id}/tracks",
+    operation_id="getVideoTracks",
     response_class=Response,
     summary="Download the tracks (JSON or MOTChallenge text)",
     responses={
-        **example(
-            200,
-            "one entry per pedestrian: frames, boxes, feet, ground (metres, with a homography), speed",
-            {"format": "motionmodel.tracks/1", "meta": {}, "tracks": [{"id": 1, "frames": [0, 1]}]},
-        ),
-        **problems(401, 404, 409),
+        200: {
+            "description": "one entry per pedestrian: frames, boxes, feet, ground (metres, with a "
+            "homography), speed; or with `?format=mot` MOTChallenge rows",
+            "content": {
+                "application/json": {
+                    "example": {
+                        "format": "motionmodel.tracks/1",
+                        "meta": {},
+                        "tracks": [{"id": 1, "frames": [0, 1]}],
+                    }
+                },
+                "text/plain": {
+                    "schema": {"type": "string"},
+                    "example": "1,1,912.0,484.0,97.0,109.0,1,-1,-1,-1\n",
+                },
+            },
+        },
+        **problems(401, 404, 409, more={409: {"conflict": TRACKS_NOT_READY}}),
     },
 )
 def get_tracks(
@@ -183,11 +206,12 @@ def get_tracks(
 
 @router.post(
     "/{video_id}/ground-truth",
+    operation_id="scoreGroundTruth",
     response_model=GroundTruthScores,
     summary="Score the tracks against your ground truth (MOTChallenge text)",
     responses={
         **example(200, "HOTA, MOTA, IDF1 and their parts", GROUND_TRUTH_EXAMPLE),
-        **problems(401, 404, 409, 413, 415, 422),
+        **problems(401, 404, 409, 413, 422),
     },
 )
 def post_ground_truth(
@@ -222,9 +246,10 @@ def post_ground_truth(
 
 @router.get(
     "/{video_id}/preview.png",
+    operation_id="getVideoPreviewPng",
     response_class=Response,
     summary="A frame with the tracked paths drawn on it",
-    responses={**example(200, "a PNG image", "(binary)", "image/png"), **problems(401, 404, 409, 422)},
+    responses={**binary(200, "a PNG image", "image/png"), **problems(401, 404, 409, 422)},
 )
 def get_preview(
     video_id: uuid.UUID,
