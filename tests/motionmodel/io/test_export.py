@@ -10,10 +10,11 @@ import numpy as np
 import pytest
 
 import motionmodel as mm
-from motionmodel.errors import ExportLimitError
+from motionmodel.errors import ExportLimitError, FBXTimeout
 from motionmodel.io import export
 from motionmodel.io.export import FORMATS, ExportLimits, encode_motion
 from tests.motionmodel.io.synthetic_motion import synthetic_motion
+from tests.system_tools import system_tool
 
 
 @pytest.fixture(scope="module")
@@ -44,13 +45,23 @@ def test_glb_png_and_gif_are_what_they_say(motion: mm.Motion) -> None:
     assert glb[:4] == b"glTF" and mm.read_glb_motion(glb).n_frames == 10
     assert encode_motion(motion, "png", poses=3).startswith(b"\x89PNG\r\n\x1a\n")
     assert encode_motion(motion, "gif", fps=10.0, size=64)[:6] in (b"GIF89a", b"GIF87a")
-    assert set(FORMATS) == {"bvh", "glb", "zip", "png", "gif"}
+    assert set(FORMATS) == {"bvh", "glb", "fbx", "zip", "png", "gif"}
+
+
+def test_fbx_is_the_glb_through_blender(motion: mm.Motion) -> None:
+    system_tool("blender", install="apt-get install blender python3-numpy")
+    fbx = encode_motion(motion, "fbx", fps=10.0)
+    assert fbx.startswith(b"Kaydara FBX Binary")
+    with pytest.raises(FBXTimeout, match=r"within 0\.001 s"):
+        encode_motion(motion, "fbx", timeout_s=0.001)
 
 
 @pytest.mark.parametrize(
     ("fmt", "options", "field"),
     [
-        ("fbx", {}, "format"),
+        ("avi", {}, "format"),
+        ("fbx", {"timeout_s": 0.0}, "timeout_s"),
+        ("fbx", {"rotation_order": "XYZ"}, "rotation_order"),
         ("bvh", {"size": 64}, "size"),
         ("bvh", {"fps": 0.0}, "fps"),
         ("bvh", {"fps": float("nan")}, "fps"),

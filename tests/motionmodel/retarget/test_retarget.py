@@ -23,8 +23,8 @@ from motionmodel.io.gltf import glb_bytes, write_glb
 from motionmodel.retarget import Rig, correspond, find_roles, read_rig, retarget
 from motionmodel.retarget.chain import chain_after
 from motionmodel.retarget.check import effector_errors
-from motionmodel.retarget.joint_map import REQUIRED
-from motionmodel.retarget.rig import rig_from_glb
+from motionmodel.retarget.joint_map import REQUIRED, roles_named, roles_with_map
+from motionmodel.retarget.rig import rig_from_bvh, rig_from_glb
 from motionmodel.retarget.transfer import RestFrames
 from tests.motionmodel.io.gltf_validator import validate
 
@@ -413,3 +413,41 @@ def test_cli_takes_a_joint_map_and_reports_bad_ones(
     (tmp_path / "unknown.json").write_text('{"Foot_L": "Paw"}')
     assert main([*args, "--map", str(tmp_path / "unknown.json")]) == 2
     assert "'Paw' is not a joint of the target skeleton" in capsys.readouterr().err
+
+
+# -- rigs from a hierarchy alone, names to roles ------------------------------------------------
+
+
+def test_a_bvh_rig_needs_only_its_hierarchy(mocap_dir: Path, walk: Motion) -> None:
+    text = (mocap_dir / RIGS["cmu"]).read_bytes()
+    hierarchy = text[: text.index(b"MOTION")]
+    for data in (hierarchy, hierarchy + b"MOTION\nFrames: 0\nFrame Time: 0.033333\n"):
+        rig = rig_from_bvh(data, name="cmu.bvh")
+        assert rig.skeleton.names == read_rig(mocap_dir / RIGS["cmu"]).skeleton.names
+        assert rig.hold_rotations is None
+        out = retarget(walk, rig)
+        errors = effector_errors(walk, out, correspond(walk.skeleton, rig.skeleton), rig)
+        assert max(float(e.max()) for e in errors.values()) < TOLERANCE * target_leg(walk, rig)
+    with pytest.raises(mm.BVHParseError, match=r"hierarchy\.bvh, line 4, column 3: expected 'OFFSET'"):
+        rig_from_bvh(b"HIERARCHY\nROOT Hips\n{\n  OFSET 0 0 0\n", name="hierarchy.bvh")
+
+
+def test_joint_names_play_their_family_roles() -> None:
+    assert roles_named("mixamorig:LeftUpLeg") == {"motionbuilder": "left_thigh"}
+    assert roles_named("UpperLeg_L") == {"bandai": "left_thigh"}
+    assert roles_named("LeftShoulder") == {"motionbuilder": "left_shoulder", "3dsmax": "left_upper_arm"}
+    assert set(roles_named("right_foot").values()) == {"right_foot"}
+    assert roles_named("Spine1") == {}  # the torso is found by structure, not by name
+
+
+def test_a_role_map_overrides_what_the_names_found(rigs: dict[str, Rig]) -> None:
+    sk = rigs["cmu"].skeleton
+    renamed = sk.with_changes(names=tuple("thigh.L.001" if n == "LeftUpLeg" else n for n in sk.names))
+    family, roles = roles_with_map(renamed, {"thigh.L.001": "left_thigh"})
+    assert family == "motionbuilder" and roles["left_thigh"] == renamed.index("thigh.L.001")
+    assert not [r for r in REQUIRED if r not in roles]
+    # A joint given a new role gives up the one its name had.
+    _, moved = roles_with_map(sk, {"LeftLeg": "left_foot"})
+    assert moved["left_foot"] == sk.index("LeftLeg") and "left_shin" not in moved
+    with pytest.raises(RetargetError, match=r"'nope' is not a joint.*'elbow' is not a role"):
+        roles_with_map(sk, {"nope": "left_thigh", "Hips": "elbow"})

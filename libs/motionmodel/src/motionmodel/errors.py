@@ -108,6 +108,10 @@ class FBXExportError(MotionModelError):
     """The FBX export tool (Blender) failed or ran out of time."""
 
 
+class FBXTimeout(FBXExportError):
+    """The FBX export tool ran past its time limit (and was stopped)."""
+
+
 class FBXToolMissing(FBXExportError):
     """The FBX export tool is not installed; the message says what to install."""
 

@@ -1,4 +1,4 @@
-"""Motions -> the bytes of a file people open (BVH, GLB, a zip of BVHs, PNG, GIF), size-bounded.
+"""Motions -> the bytes of a file people open (BVH, GLB, FBX, a zip of BVHs, PNG, GIF), size-bounded.
 
 The output's size is estimated from frame and channel counts before anything is produced, so
 a request that would make a huge file (a 31 MiB clip resampled to 240 fps is 260 MB of BVH)
@@ -33,6 +33,7 @@ FORMATS: dict[str, ExportFormat] = {
     for f in (
         ExportFormat("bvh", "application/x-bvh", ".bvh"),
         ExportFormat("glb", "model/gltf-binary", ".glb"),
+        ExportFormat("fbx", "model/vnd.autodesk.fbx", ".fbx"),
         ExportFormat("zip", "application/zip", ".zip"),
         ExportFormat("png", "image/png", ".png"),
         ExportFormat("gif", "image/gif", ".gif"),
@@ -44,6 +45,7 @@ _OPTIONS = {
     "bvh": {"rotation_order", "fps"},
     "zip": {"rotation_order", "fps"},
     "glb": {"fps"},
+    "fbx": {"fps", "timeout_s"},
     "png": {"poses"},
     "gif": {"fps", "size"},
 }
@@ -175,8 +177,9 @@ def encode_motion(
     limits : the bounds; :class:`ExportLimits` () by default
     options : per format, each optional:
         bvh, zip: ``rotation_order`` (a permutation of "XYZ") and ``fps`` (resample first);
-        glb: ``fps``; png: ``poses`` (key poses, 8); gif: ``fps`` (15) and ``size`` (pixels
-        per view, 320)
+        glb: ``fps``; fbx: ``fps`` and ``timeout_s`` (Blender's time limit, seconds; see
+        :func:`motionmodel.io.fbx.fbx_from_glb`); png: ``poses`` (key poses, 8); gif: ``fps``
+        (15) and ``size`` (pixels per view, 320)
 
     Returns
     -------
@@ -189,6 +192,8 @@ def encode_motion(
         (naming the option or bound in ``field``, and what is allowed in ``expected``).
     MotionShapeError
         a motion the format cannot hold (GLB: times or positions beyond float32).
+    FBXExportError
+        FBX only: Blender is missing (`FBXToolMissing`), failed, or ran past ``timeout_s``.
     """
     limits = limits or DEFAULT_EXPORT_LIMITS
     if fmt not in FORMATS:
@@ -200,19 +205,24 @@ def encode_motion(
     options = {k: v for k, v in options.items() if v is not None}
     subject = _characters(source)
     motions = [subject] if isinstance(subject, Motion) else list(subject.motions)
-    if fmt in ("bvh", "zip", "glb"):
+    if fmt in ("bvh", "zip", "glb", "fbx"):
         fps = _number(options, "fps", None, 0.0, limits.max_fps)
         order = options.get("rotation_order")
         if order is not None and (not isinstance(order, str) or sorted(order.upper()) != ["X", "Y", "Z"]):
             raise _bad(f"rotation_order={order!r}", "rotation_order", "a permutation of XYZ, such as ZXY")
         if fmt == "bvh":
             motions = motions[:1]
-        if fmt == "glb":
+        if fmt in ("glb", "fbx"):
             per_frame = [4 * m.n_joints + 3 + 3 * len(m.joint_translations) for m in motions]
         else:
             per_frame = [_bvh_channels(m, order) for m in motions]
         _check_values(motions, per_frame, fps, fmt, limits)
-        data = _encode_motions(subject, motions, fmt, order, fps)
+        data = _encode_motions(subject, motions, "glb" if fmt == "fbx" else fmt, order, fps)
+        if fmt == "fbx":
+            from motionmodel.io.fbx import DEFAULT_TIMEOUT_S, fbx_from_glb
+
+            timeout = _number(options, "timeout_s", DEFAULT_TIMEOUT_S, 0.0, 24 * 3600.0)
+            data = fbx_from_glb(data, timeout_s=timeout)
     elif fmt == "png":
         poses = _number(options, "poses", 8, 1, limits.max_poses)
         from motionmodel.render.preview import preview_png_bytes

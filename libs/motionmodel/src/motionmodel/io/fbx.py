@@ -27,7 +27,7 @@ import numpy as np
 
 from motionmodel.core.framerate import nominal_fps
 from motionmodel.core.motion import Motion, Scene
-from motionmodel.errors import FBXExportError, FBXToolMissing, GLTFParseError
+from motionmodel.errors import FBXExportError, FBXTimeout, FBXToolMissing, GLTFParseError
 from motionmodel.io.glb_read import animation_times, read_glb
 from motionmodel.io.gltf import EXTRAS_KEY, glb_bytes
 
@@ -102,7 +102,7 @@ def fbx_from_glb(
     ------
     GLTFParseError when ``glb`` is not a GLB with a skin
     FBXToolMissing when Blender is not installed
-    FBXExportError when Blender fails or runs past ``timeout_s``
+    FBXExportError when Blender fails (`FBXTimeout` when it runs past ``timeout_s``)
     """
     n_frames, fps = _frames_and_rate(glb)
     executable = find_blender(blender)
@@ -129,7 +129,7 @@ def fbx_from_glb(
                 command, capture_output=True, text=True, timeout=timeout_s, check=False, cwd=tmp
             )
         except subprocess.TimeoutExpired:
-            raise FBXExportError(f"Blender did not finish the FBX export within {timeout_s:g} s") from None
+            raise FBXTimeout(f"Blender did not finish the FBX export within {timeout_s:g} s") from None
         except OSError as exc:
             raise FBXToolMissing(f"cannot run Blender at {executable!r} ({exc}): {INSTALL_HINT}") from None
         if result.returncode != 0 or not target.is_file():

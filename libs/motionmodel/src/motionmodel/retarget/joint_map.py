@@ -15,7 +15,7 @@ skipped).
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -142,11 +142,11 @@ def normalise_name(name: str) -> str:
     return _SEPARATORS.sub("_", name.rsplit(":", 1)[-1].strip()).lower()
 
 
-def _family_roles(skeleton: Skeleton, family: _Family) -> dict[str, int]:
+def _family_roles(names: Sequence[str], family: _Family) -> dict[str, int]:
     hips_names, head_names, parts, tokens = family
     # Separators are optional in the tables' eyes: "toe_base" and "ToeBase" are one name.
     lookup: dict[str, int] = {}
-    for j, name in enumerate(skeleton.names):
+    for j, name in enumerate(names):
         lookup.setdefault(normalise_name(name), j)
         lookup.setdefault(normalise_name(name).replace("_", ""), j)
     roles: dict[str, int] = {}
@@ -213,7 +213,7 @@ def find_roles(skeleton: Skeleton) -> tuple[str | None, dict[str, int]]:
     """
     best: tuple[int, str | None, dict[str, int]] = (0, None, {})
     for name, family in FAMILIES.items():
-        roles = _family_roles(skeleton, family)
+        roles = _family_roles(skeleton.names, family)
         if len(roles) > best[0]:
             best = (len(roles), name, roles)
     _, family_name, roles = best
@@ -222,6 +222,45 @@ def find_roles(skeleton: Skeleton) -> tuple[str | None, dict[str, int]]:
         roles["hips"] = skeleton.pelvis
     _torso(skeleton, roles)
     return family_name, roles
+
+
+def roles_named(name: str) -> dict[str, str]:
+    """The role a joint called ``name`` plays in each naming family that has it, family -> role
+    (``LeftShoulder`` is the collar bone in one family and the upper arm in another). A role's
+    own name (``left_thigh``) plays itself in every family. The spine, chest and neck are
+    found by structure, so no name gives them."""
+    if name in ROLES:
+        return dict.fromkeys(FAMILIES, name)
+    found = {}
+    for family_name, family in FAMILIES.items():
+        roles = _family_roles((name,), family)
+        if roles:
+            found[family_name] = next(iter(roles))
+    return found
+
+
+def roles_with_map(skeleton: Skeleton, role_map: Mapping[str, str]) -> tuple[str | None, dict[str, int]]:
+    """`find_roles`, then ``role_map`` (joint name -> role) on top, as `correspond` applies an
+    explicit map: each mapped joint plays its role, and whatever the names had given that role
+    or that joint is dropped.
+
+    Raises
+    ------
+    RetargetError naming every joint that is not in ``skeleton`` and every value not in `ROLES`
+    """
+    family, roles = find_roles(skeleton)
+    joints = {name: skeleton.find(name) for name in role_map}
+    problems = [f"{name!r} is not a joint of the skeleton" for name, j in joints.items() if j is None]
+    problems += [
+        f"{r!r} is not a role (one of {', '.join(ROLES)})" for r in role_map.values() if r not in ROLES
+    ]
+    if problems:
+        raise RetargetError("joint map: " + "; ".join(problems))
+    for name, role in role_map.items():
+        joint = int(joints[name] or 0)  # every name was found above
+        roles = {r: j for r, j in roles.items() if j != joint and r != role}
+        roles[role] = joint
+    return family, roles
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from os import PathLike, fspath
 from pathlib import Path
@@ -130,17 +131,42 @@ def _bind_rotations(
     return local
 
 
+_MOTION_LINE = re.compile(rb"^[ \t]*MOTION\b", re.MULTILINE)
+
+
+def rig_from_bvh(
+    source: str | PathLike[str] | bytes, *, name: str | None = None, max_joints: int = 10_000
+) -> Rig:
+    """The skeleton of a BVH file, and its first frame for the joints no source joint drives.
+
+    A rig needs only the hierarchy: the MOTION section may have no frames, or be left out
+    (then the rest pose is also the pose undriven joints hold).
+
+    Parameters
+    ----------
+    source : a path, or the file's bytes
+    name : what to call it in messages (the path by default)
+    max_joints : the most joints accepted
+    """
+    from motionmodel.io.bvh import read_bvh
+
+    label = name or (fspath(source) if isinstance(source, str | PathLike) else "BVH")
+    data = Path(source).read_bytes() if isinstance(source, str | PathLike) else source
+    if not _MOTION_LINE.search(data):
+        data = data.rstrip() + b"\nMOTION\nFrames: 0\nFrame Time: 0.0333333\n"
+    motion = read_bvh(data, name=label, source_name=label, max_joints=max_joints)
+    rig = Rig.of(motion.skeleton, name=label)
+    hold = motion.rotations[0] if motion.n_frames else None
+    return Rig(rig.skeleton, rig.rest_rotations, rig.name, hold_rotations=hold)
+
+
 def read_rig(path: str | PathLike[str]) -> Rig:
     """A target rig from a ``.bvh`` file (its skeleton, and its first frame for the joints no
     source joint drives) or a ``.glb`` file (its first skin's skeleton and bind pose)."""
     p = Path(path)
     suffix = p.suffix.lower()
     if suffix == ".bvh":
-        from motionmodel.io.bvh import read_bvh
-
-        motion = read_bvh(p)
-        rig = Rig.of(motion.skeleton, name=str(p))
-        return Rig(rig.skeleton, rig.rest_rotations, rig.name, hold_rotations=motion.rotations[0])
+        return rig_from_bvh(p, name=str(p))
     if suffix == ".glb":
         return rig_from_glb(p)
     raise MotionParseError(
