@@ -59,6 +59,12 @@ class Unavailable(DomainError):
     code = "unavailable"
 
 
+class TimedOut(DomainError):
+    """Work the request asked for did not finish within its time limit (an FBX conversion)."""
+
+    code = "timeout"
+
+
 @dataclass(frozen=True)
 class FileProblem:
     """What is wrong with one uploaded file: its name, the line/column when known, and the field

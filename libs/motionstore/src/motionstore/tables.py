@@ -8,6 +8,7 @@ from motionstore.idempotency.tables import IdempotencyKey
 from motionstore.jobs.tables import JOB_STATES, Job
 from motionstore.motion_models.tables import MotionModelRow
 from motionstore.motions.tables import Motion, MotionKeyframes, MotionLabel
+from motionstore.rigs.tables import Rig
 from motionstore.tenants.tables import ApiKey, Tenant
 from motionstore.trajectories.tables import TrajectorySet
 from motionstore.videos.tables import Video
@@ -25,6 +26,7 @@ __all__ = [
     "MotionKeyframes",
     "MotionLabel",
     "MotionModelRow",
+    "Rig",
     "Tenant",
     "TrajectorySet",
     "Video",

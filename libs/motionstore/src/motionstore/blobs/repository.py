@@ -2,15 +2,21 @@
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
+import io
 import uuid
-from typing import BinaryIO
+from collections.abc import Iterator
+from typing import TYPE_CHECKING, BinaryIO
 
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
 from motionstore.blobs.tables import Blob
 from motionstore.errors import LimitExceeded
+
+if TYPE_CHECKING:
+    from motionstore.blobs.store import BlobStore
 
 
 class BlobRepository:
@@ -58,3 +64,35 @@ class BlobRepository:
         )
         self.session.merge(blob)
         return blob
+
+
+@contextlib.contextmanager
+def blob_with_rows(
+    session: Session, blobs: BlobStore, *, key: str, data: bytes, tenant_id: uuid.UUID, content_type: str
+) -> Iterator[None]:
+    """Store ``data`` under ``key`` and record it; the block adds the rows that point at it, and
+    all is committed at the end. On any failure the session is rolled back and the blob deleted,
+    so nothing half-written stays behind."""
+    blobs.put(key, io.BytesIO(data))
+    try:
+        BlobRepository(session).record(
+            key=key, tenant_id=tenant_id, stream=io.BytesIO(data), content_type=content_type
+        )
+        yield
+        session.commit()
+    except BaseException:
+        session.rollback()
+        blobs.delete(key)
+        raise
+
+
+def delete_with_blob(session: Session, blobs: BlobStore, row: object, key: str) -> None:
+    """Delete ``row``, then the blob ``key`` it points at (its metadata row, then the bytes): a
+    crash in between leaves an orphan blob, never a row pointing at nothing."""
+    session.delete(row)
+    session.flush()
+    blob = session.get(Blob, key)
+    if blob is not None:
+        session.delete(blob)
+    session.commit()
+    blobs.delete(key)

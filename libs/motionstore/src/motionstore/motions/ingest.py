@@ -20,7 +20,7 @@ from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from motionstore.blobs import BlobStore
-from motionstore.blobs.repository import BlobRepository
+from motionstore.blobs.repository import BlobRepository, delete_with_blob
 from motionstore.blobs.tables import Blob
 from motionstore.jobs.tables import Job
 from motionstore.motions.repository import MotionRepository, skeleton_fingerprint
@@ -139,14 +139,7 @@ def store_clip(
 def delete_motion(session: Session, blobs: BlobStore, motion: Motion) -> None:
     """Delete a motion's rows, then its blob (a crash in between leaves an orphan blob, never a
     row pointing at nothing)."""
-    key = motion.blob_key
-    session.delete(motion)
-    session.flush()
-    blob = session.get(Blob, key)
-    if blob is not None:
-        session.delete(blob)
-    session.commit()
-    blobs.delete(key)
+    delete_with_blob(session, blobs, motion, motion.blob_key)
 
 
 def discard_batch_upload(session: Session, blobs: BlobStore, job: Job) -> bool:
