@@ -18,6 +18,7 @@ from motionstore.base import JobMessage, TaskSpec
 from motionstore.tables import metadata
 from motionworker.pipelines import import_motions
 from motionworker.runner import run_job
+from tests.conftest import data_dir
 
 BANDAI2 = ("walk", "bandai2")
 
@@ -70,7 +71,7 @@ def make_settings(tmp_path: Path, **overrides: object) -> ApiSettings:
         database_url=f"sqlite:///{tmp_path / 'api.sqlite3'}",
         blob_store=f"file://{tmp_path / 'blobs'}",
         broker_url="memory://",
-        **overrides,  # type: ignore[arg-type]
+        **{"data_dir": data_dir(), **overrides},  # type: ignore[arg-type]  (built-in rigs read it)
     )
 
 

@@ -70,6 +70,7 @@ def server(mocap_dir: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterato
         database_url=f"sqlite:///{tmp / 'api.sqlite3'}",
         blob_store=f"file://{tmp / 'blobs'}",
         broker_url="memory://",
+        data_dir=mocap_dir.parent,  # the built-in rigs' skeletons
     )
     app = create_app(settings, queue=NoQueue())
     Base.metadata.create_all(app.state.runtime.engine)
@@ -210,6 +211,18 @@ def test_several_motions_and_a_multi_character_glb(server: Server, tmp_path: Pat
     image = read_png(tmp_path / "scene.png")
     assert_not_empty(image)
     assert coloured(image, channel=2) > 200 and coloured(image, channel=0) > 200  # orange anna, blue ben
+
+
+def test_the_link_in_a_motions_json_plays_it_also_on_a_rig(server: Server) -> None:
+    motion_id = server.motion_ids[0]
+    with httpx.Client(base_url=server.base_url, headers={"Authorization": f"Bearer {server.key}"}) as client:
+        link = client.get(f"/v1/motions/{motion_id}").json()["links"]["viewer"]
+    state = viewer_state(f"{server.base_url}{link}#key={server.key}")
+    assert_plays_and_moves(state, characters=1)
+    on_cmu = viewer_url(server, quote(f"/v1/motions/{motion_id}/glb?rig=builtin:cmu", safe="/:"))
+    state = viewer_state(on_cmu, frames=24)
+    assert_plays_and_moves(state, characters=1)
+    assert state["sources"] == [f"/v1/motions/{motion_id}/glb?rig=builtin:cmu"]
 
 
 def test_a_synthesis_is_posted_its_body(server: Server) -> None:

@@ -40,6 +40,7 @@ SMALL_BODY = 1 << 20
 BODY_LIMITS: dict[str, Callable[[ApiSettings], int]] = {
     "/v1/motions": lambda settings: settings.max_upload_bytes,
     "/v1/motions:batch": lambda settings: settings.max_batch_bytes,
+    "/v1/rigs": lambda settings: settings.max_upload_bytes,
     "/v1/videos": lambda settings: settings.max_video_bytes,
     "/v1/trajectories": lambda settings: settings.max_trajectory_bytes,
 }

@@ -10,6 +10,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from sqlalchemy.orm import Session
 
+from motionapi.exports import FBXPool
 from motionapi.motion_models.cache import ModelCache
 from motionapi.runtime import Runtime
 from motionapi.settings import ApiSettings
@@ -55,7 +56,12 @@ def get_models(runtime: RuntimeDep) -> ModelCache:
     return runtime.models
 
 
+def get_fbx(runtime: RuntimeDep) -> FBXPool:
+    return runtime.fbx
+
+
 SettingsDep = Annotated[ApiSettings, Depends(get_settings)]
+FBXDep = Annotated[FBXPool, Depends(get_fbx)]
 BlobsDep = Annotated[BlobStore, Depends(get_blobs)]
 QueueDep = Annotated[TaskQueue, Depends(get_queue)]
 ModelsDep = Annotated[ModelCache, Depends(get_models)]

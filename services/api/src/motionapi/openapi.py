@@ -37,7 +37,8 @@ def problems(*statuses: int) -> dict[int | str, Any]:
         413: "body over the size limit",
         415: "content type not accepted",
         422: "invalid input: the file, line and reason are in `errors`",
-        503: "a dependency is unreachable",
+        503: "a dependency is unreachable, or the FBX converters are all busy (see Retry-After)",
+        504: "the work did not finish within its time limit",
     }
     return {
         s: {

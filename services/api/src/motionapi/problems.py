@@ -27,6 +27,7 @@ from motionstore.errors import (
     LimitExceeded,
     NotAcceptable,
     NotFound,
+    TimedOut,
     Unauthorized,
     Unavailable,
     UnsupportedMediaType,
@@ -45,6 +46,7 @@ STATUS: dict[type[DomainError], tuple[int, str]] = {
     NotAcceptable: (406, "Not acceptable"),
     InvalidInput: (422, "Invalid input"),
     Unavailable: (503, "Service unavailable"),
+    TimedOut: (504, "Timed out"),
 }
 
 HTTP_CODES = {

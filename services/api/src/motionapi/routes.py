@@ -8,10 +8,11 @@ from motionapi.health.router import router as health
 from motionapi.jobs.router import router as jobs
 from motionapi.motion_models.router import router as motion_models
 from motionapi.motions.router import router as motions
+from motionapi.rigs.router import router as rigs
 from motionapi.trajectories.router import router as trajectories
 from motionapi.videos.router import router as videos
 
-ROUTERS: tuple[APIRouter, ...] = (health, motions, jobs, motion_models, videos, trajectories)
+ROUTERS: tuple[APIRouter, ...] = (health, motions, jobs, motion_models, rigs, videos, trajectories)
 
 TAGS = [
     {
@@ -22,6 +23,10 @@ TAGS = [
     {
         "name": "models",
         "description": "Deformable motion models: train (a job), list, report, synthesise BVH; units.",
+    },
+    {
+        "name": "rigs",
+        "description": "Skeletons to receive motion on (`rig=` on every output): built-in and uploaded.",
     },
     {
         "name": "videos",

@@ -1,4 +1,5 @@
-"""The process-wide objects a request needs: engine, sessions, blob store, task queue, model cache."""
+"""The process-wide objects a request needs: engine, sessions, blob store, task queue, model and
+rig caches, the FBX pool."""
 
 from __future__ import annotations
 
@@ -7,8 +8,10 @@ from dataclasses import dataclass
 from sqlalchemy.engine import Engine
 from sqlalchemy.orm import Session, sessionmaker
 
+from motionapi.exports import FBXPool
 from motionapi.motion_models.cache import ModelCache
 from motionapi.queue import CeleryQueue
+from motionapi.rigs.cache import RigCache
 from motionapi.settings import ApiSettings
 from motionstore.base import TaskQueue
 from motionstore.blobs import BlobStore, blob_store_from_url
@@ -17,7 +20,8 @@ from motionstore.db import make_engine, make_sessionmaker
 
 @dataclass
 class Runtime:
-    """What one API process holds: settings, engine and sessions, blobs, queue, loaded models."""
+    """What one API process holds: settings, engine and sessions, blobs, queue, loaded models and
+    rigs, and the pool FBX conversions run on."""
 
     settings: ApiSettings
     engine: Engine
@@ -25,6 +29,8 @@ class Runtime:
     blobs: BlobStore
     queue: TaskQueue
     models: ModelCache
+    rigs: RigCache
+    fbx: FBXPool
 
     @classmethod
     def from_settings(cls, settings: ApiSettings, *, queue: TaskQueue | None = None) -> Runtime:
@@ -36,7 +42,12 @@ class Runtime:
             blobs=blob_store_from_url(settings.blob_store, engine=engine),
             queue=queue or CeleryQueue(settings.broker_url),
             models=ModelCache(settings.model_cache_size),
+            rigs=RigCache(settings.rig_cache_size),
+            fbx=FBXPool(
+                workers=settings.fbx_workers, waiting=settings.fbx_waiting, timeout_s=settings.fbx_timeout_s
+            ),
         )
 
     def close(self) -> None:
+        self.fbx.close()
         self.engine.dispose()

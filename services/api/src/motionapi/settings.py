@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from pydantic import Field, SecretStr, ValidationError
 
 from motionstore.config import StoreSettings, describe_validation_error
@@ -33,6 +35,24 @@ class ApiSettings(StoreSettings):
     auto_migrate: bool = Field(default=False, description="run Alembic upgrade head at start (embedded mode)")
     model_cache_size: int = Field(
         default=16, ge=1, le=4096, description="trained models each API process keeps loaded for synthesis"
+    )
+    rig_cache_size: int = Field(
+        default=64, ge=1, le=4096, description="rigs each API process keeps read for retargeting"
+    )
+    data_dir: Path | None = Field(
+        default=None,
+        description="the shared data folder (MOTIONMODEL_DATA_DIR): the built-in rigs' skeletons "
+        "are read from its mocap/ clips; without it no built-in rig is offered",
+    )
+    fbx_workers: int = Field(default=2, ge=1, le=64, description="FBX conversions (Blender) run at once")
+    fbx_waiting: int = Field(
+        default=4, ge=0, le=1024, description="FBX requests that may wait for a converter; more are a 503"
+    )
+    fbx_timeout_s: float = Field(
+        default=120.0,
+        gt=0,
+        le=3600,
+        description="seconds an FBX request may take, waiting included; then 504",
     )
     log_level: str = Field(default="info", pattern="^(critical|error|warning|info|debug)$")
 

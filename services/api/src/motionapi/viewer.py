@@ -12,6 +12,7 @@ import base64
 import hashlib
 import re
 from pathlib import Path
+from urllib.parse import quote
 
 from fastapi import APIRouter, FastAPI
 from fastapi.responses import HTMLResponse
@@ -56,6 +57,15 @@ def viewer_page() -> HTMLResponse:
             "(npm ci copies them from node_modules)"
         )
     return HTMLResponse(PAGE, headers=HEADERS)
+
+
+def viewer_url(src: str, body: str | None = None) -> str:
+    """The /viewer page showing ``src`` (a GLB output of this API: fetched with GET, or POSTed
+    ``body``, a JSON text, as a synthesis is); what the JSON resources link to."""
+    query = f"src={quote(src, safe='/:')}"
+    if body is not None:
+        query += f"&body={quote(body, safe='')}"
+    return f"/viewer?{query}"
 
 
 def install(app: FastAPI) -> None:

@@ -10,7 +10,8 @@ from fastapi import APIRouter, Header, Query, Response, status
 from fastapi.responses import JSONResponse
 
 from motionapi import idempotency
-from motionapi.deps import ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
+from motionapi.deps import FBXDep, ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
+from motionapi.exports import encode_output
 from motionapi.formats import FORMATS, negotiate
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
 from motionapi.motion_models import service
@@ -26,14 +27,15 @@ from motionapi.motion_models.schemas import (
 )
 from motionapi.openapi import example, problems
 from motionapi.pagination import Limit, Offset
-from motionmodel.io.export import encode_motion
+from motionapi.rigs.target import TargetRigDep, on_rig
+from motionapi.viewer import viewer_url
 
 # One router for the resource: /v1/models and its read-only view /v1/units (what the models
 # were trained on), so the prefix is on each path.
 router = APIRouter(prefix="/v1", tags=["models"])
 
 BVH_SAMPLE = "HIERARCHY\nROOT joint_Root\n{\n..."
-SYNTH_FORMATS = ("bvh", "glb", "gif", "png", "zip")
+SYNTH_FORMATS = ("bvh", "glb", "fbx", "gif", "png", "zip")
 SYNTHESIS_FACTS_EXAMPLE: dict[str, Any] = {
     "frames": 137,
     "fps": 30.0,
@@ -58,6 +60,7 @@ SYNTHESIS_FACTS_EXAMPLE: dict[str, Any] = {
         "mahalanobis_limit": 7.0,
         "constraint_errors": {"end_position_m": 1e-05},
     },
+    "links": {"viewer": "/viewer?src=/v1/models/0b7c5d4e-1111-4a2b-9c3d-5e6f7a8b9c0d/synthesize&body=%7B%7D"},
 }
 
 
@@ -154,7 +157,7 @@ def get_model(model_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Mo
 @router.post(
     "/models/{model_id}/synthesize",
     response_class=Response,
-    summary="Synthesise a motion as BVH, GLB, GIF, PNG or a zip of BVH",
+    summary="Synthesise a motion as BVH, GLB, FBX, GIF, PNG or a zip of BVH",
     responses={
         200: {
             "description": "the motion in the negotiated format (BVH unless asked otherwise), or "
@@ -168,7 +171,7 @@ def get_model(model_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Mo
                 },
             },
         },
-        **problems(401, 404, 406, 422),
+        **problems(401, 404, 406, 422, 503, 504),
     },
 )
 def synthesize(
@@ -177,16 +180,19 @@ def synthesize(
     session: SessionDep,
     models: ModelsDep,
     tenant: TenantDep,
+    rig: TargetRigDep,
+    fbx: FBXDep,
     requested: Annotated[
         str | None,
         Query(
             alias="format",
-            description="bvh (default), glb, gif, png, zip (one BVH per character), or json (the "
-            "facts and quality report alone)",
+            description="bvh (default), glb, fbx, gif, png, zip (one BVH per character), or json "
+            "(the facts and quality report alone)",
         ),
     ] = None,
     accept: Annotated[
-        str | None, Header(description="model/gltf-binary, application/x-bvh, image/gif, ...")
+        str | None,
+        Header(description="model/gltf-binary, model/vnd.autodesk.fbx, application/x-bvh, image/gif, ..."),
     ] = None,
 ) -> Response:
     """Synchronously: knobs (`{"speed": 1.2}`), raw `alpha`/`beta`, or a prior draw (`seed`),
@@ -199,18 +205,24 @@ def synthesize(
     fails is a 422 `/problems/unnatural-motion` carrying the report, unless `allow_unnatural`.
     The header `X-MotionModel-Synthesis` carries frames, pieces, the Mahalanobis distance,
     constraint errors and the quality report as JSON; `?format=json` (or `Accept:
-    application/json`) answers that JSON alone. Otherwise the format is `?format=` or the best
-    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), a GIF or
-    PNG preview, or a zip of one BVH per character; anything else is a 406."""
+    application/json`) answers that JSON alone, with `links.viewer`, the /viewer page playing
+    this very synthesis. Otherwise the format is `?format=` or the best
+    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), FBX
+    (the same, by Blender: a 503 with Retry-After when every converter is busy, 504 past the
+    time limit), a GIF or PNG preview, or a zip of one BVH per character; anything else is a
+    406. With `rig`, every character is performed by that rig (its joints, names and
+    proportions; planted feet stay planted)."""
     as_json = requested == "json" or (requested is None and _wants_json(accept))
     fmt = None if as_json else negotiate(requested, accept, SYNTH_FORMATS, "bvh")
     motions, facts = service.synthesize_motions(
         session=session, cache=models, tenant=tenant, model_id=model_id, request=body
     )
     if fmt is None:
-        return JSONResponse(facts)
+        src = f"/v1/models/{model_id}/synthesize" + (f"?rig={rig.id}" if rig is not None else "")
+        links = {"viewer": viewer_url(src, body.model_dump_json(exclude_defaults=True))}
+        return JSONResponse({**facts, "links": links})
     return Response(
-        content=encode_motion(motions, fmt.name),
+        content=encode_output(on_rig(motions, rig), fmt, fbx=fbx),
         media_type=fmt.media_type,
         headers={"X-MotionModel-Synthesis": json.dumps(facts, separators=(",", ":"))},
     )

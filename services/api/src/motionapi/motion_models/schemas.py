@@ -9,6 +9,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from motionapi.pagination import Page
+from motionapi.viewer import viewer_url
 from motionstore.callbacks import MAX_URL_LENGTH
 from motionstore.motion_models.tables import MotionModelRow
 
@@ -22,6 +23,11 @@ MODEL_EXAMPLE: dict[str, Any] = {
     "n": 10,
     "format_version": 1,
     "created_at": "2026-12-13T07:00:00Z",
+    "links": {
+        "self": "/v1/models/0b7c5d4e-1111-4a2b-9c3d-5e6f7a8b9c0d",
+        "synthesize": "/v1/models/0b7c5d4e-1111-4a2b-9c3d-5e6f7a8b9c0d/synthesize",
+        "viewer": "/viewer?src=/v1/models/0b7c5d4e-1111-4a2b-9c3d-5e6f7a8b9c0d/synthesize&body=%7B%7D",
+    },
 }
 
 
@@ -65,6 +71,10 @@ class ModelOut(BaseModel):
     n: int = Field(description="timing components")
     format_version: int
     created_at: dt.datetime
+    links: dict[str, str] = Field(
+        description="self; synthesize; viewer: the /viewer page playing its mean motion (add "
+        "`#key=<API key>`; change `body` for other knobs)"
+    )
 
     model_config = ConfigDict(json_schema_extra={"examples": [MODEL_EXAMPLE]})
 
@@ -80,6 +90,11 @@ class ModelOut(BaseModel):
             n=row.n,
             format_version=row.format_version,
             created_at=row.created_at,
+            links={
+                "self": f"/v1/models/{row.id}",
+                "synthesize": f"/v1/models/{row.id}/synthesize",
+                "viewer": viewer_url(f"/v1/models/{row.id}/synthesize", "{}"),
+            },
         )
 
 

@@ -1,4 +1,4 @@
-"""/v1/motions: upload, list, get, download BVH, relabel, delete, batch import."""
+"""/v1/motions: upload, list, get, download (BVH, GLB, FBX, previews; on a rig), relabel, delete, import."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ from fastapi import APIRouter, File, Form, Query, Request, Response, UploadFile,
 from motionapi import idempotency
 from motionapi.deps import (
     BlobsDep,
+    FBXDep,
     QueueDep,
     SessionDep,
     SettingsDep,
@@ -24,6 +25,7 @@ from motionapi.motions import service
 from motionapi.motions.schemas import MOTION_EXAMPLE, KeyframesBody, MotionOut, MotionPage, MotionPatch
 from motionapi.openapi import example, problems
 from motionapi.pagination import Limit, Offset
+from motionapi.rigs.target import TargetRigDep
 from motionstore.callbacks import MAX_URL_LENGTH
 
 router = APIRouter(prefix="/v1/motions", tags=["motions"])
@@ -206,7 +208,7 @@ def get_motion(motion_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> 
     summary="Download a motion as BVH",
     responses={
         **example(200, "the BVH text", "HIERARCHY\nROOT joint_Root\n{\n...", "application/x-bvh"),
-        **problems(401, 404),
+        **problems(401, 404, 422),
     },
 )
 def download_bvh(
@@ -214,6 +216,7 @@ def download_bvh(
     session: SessionDep,
     blobs: BlobsDep,
     tenant: TenantDep,
+    rig: TargetRigDep,
     rotation_order: Annotated[
         str | None,
         Query(pattern="^(XYZ|XZY|YXZ|YZX|ZXY|ZYX)$", description="rewrite every joint in this Euler order"),
@@ -221,12 +224,9 @@ def download_bvh(
     fps: Annotated[float | None, Query(gt=0, le=1000, description="resample to this frame rate")] = None,
 ) -> Response:
     """The clip as BVH: the uploaded bytes as they were (ASF/AMC uploads as converted BVH), or
-    rewritten in another rotation order and/or frame rate."""
-    if rotation_order is not None or fps is not None:
-        from motionapi.formats import FORMATS
-        from motionapi.motions.service import export_motion
-
-        export = export_motion(
+    rewritten in another rotation order and/or frame rate, or performed by another `rig`."""
+    if rotation_order is not None or fps is not None or rig is not None:
+        export = service.export_motion(
             session=session,
             blobs=blobs,
             tenant=tenant,
@@ -234,6 +234,7 @@ def download_bvh(
             fmt=FORMATS["bvh"],
             rotation_order=rotation_order,
             bvh_fps=fps,
+            rig=rig,
         )
         return Response(
             export.data,
@@ -301,15 +302,54 @@ def _binary(media: str, description: str) -> dict[int | str, Any]:
     "/{motion_id}/glb",
     response_class=Response,
     summary="Download a motion as GLB (binary glTF 2.0)",
-    responses={**_binary("model/gltf-binary", "a skinned, animated figure"), **problems(401, 404)},
+    responses={**_binary("model/gltf-binary", "a skinned, animated figure"), **problems(401, 404, 422)},
 )
-def download_glb(motion_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, tenant: TenantDep) -> Response:
+def download_glb(
+    motion_id: uuid.UUID, session: SessionDep, blobs: BlobsDep, tenant: TenantDep, rig: TargetRigDep
+) -> Response:
     """The clip as a GLB file: one node per joint, a skin and a box mesh per bone so viewers show a
     figure, one animation (every joint's rotation, the root's translation, LINEAR, seconds).
     Metres, +Y up, facing +Z. Opens in Blender, three.js, Babylon.js and glTF viewers."""
     fmt = FORMATS["glb"]
     return _send(
-        service.export_motion(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id, fmt=fmt)
+        service.export_motion(
+            session=session, blobs=blobs, tenant=tenant, motion_id=motion_id, fmt=fmt, rig=rig
+        )
+    )
+
+
+@router.get(
+    "/{motion_id}/fbx",
+    response_class=Response,
+    operation_id="downloadMotionFbx",
+    summary="Download a motion as FBX (binary FBX 7.4, made by Blender)",
+    responses={
+        **_binary("model/vnd.autodesk.fbx", "a skinned, animated armature, every frame keyed"),
+        **problems(401, 404, 422, 503, 504),
+    },
+)
+def download_fbx(
+    motion_id: uuid.UUID,
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    fbx: FBXDep,
+    rig: TargetRigDep,
+) -> Response:
+    """The clip as FBX: one armature with a bone per joint and its mesh skinned to it, the
+    animation baked at every frame; Y up, metres (Unity, Unreal, Maya and Blender import it).
+    Made by Blender headless in seconds, on a bounded pool: when every converter is busy the
+    answer is a 503 with Retry-After, past the server's time limit a 504."""
+    return _send(
+        service.export_motion(
+            session=session,
+            blobs=blobs,
+            tenant=tenant,
+            motion_id=motion_id,
+            fmt=FORMATS["fbx"],
+            rig=rig,
+            fbx=fbx,
+        )
     )
 
 
@@ -324,12 +364,19 @@ def preview_png(
     session: SessionDep,
     blobs: BlobsDep,
     tenant: TenantDep,
+    rig: TargetRigDep,
     poses: Annotated[int, Query(ge=1, le=16, description="how many key poses")] = 8,
 ) -> Response:
     """A strip of key poses seen from the side (walking left to right) above a top view of the
     root path, as PNG."""
     export = service.export_motion(
-        session=session, blobs=blobs, tenant=tenant, motion_id=motion_id, fmt=FORMATS["png"], poses=poses
+        session=session,
+        blobs=blobs,
+        tenant=tenant,
+        motion_id=motion_id,
+        fmt=FORMATS["png"],
+        poses=poses,
+        rig=rig,
     )
     return _send(export, inline=True)
 
@@ -345,6 +392,7 @@ def preview_gif(
     session: SessionDep,
     blobs: BlobsDep,
     tenant: TenantDep,
+    rig: TargetRigDep,
     fps: Annotated[float, Query(gt=0, le=30, description="frames per second of the GIF")] = 15.0,
     size: Annotated[int, Query(ge=64, le=640, description="pixels per view (the GIF is 2 views wide)")] = 320,
 ) -> Response:
@@ -358,6 +406,7 @@ def preview_gif(
         fmt=FORMATS["gif"],
         fps=fps,
         size=size,
+        rig=rig,
     )
     return _send(export, inline=True)
 

@@ -9,6 +9,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from motionapi.pagination import Page
+from motionapi.viewer import viewer_url
 from motionstore.motions.tables import Motion
 
 SUMMARY_EXAMPLE: dict[str, Any] = {
@@ -42,6 +43,13 @@ MOTION_EXAMPLE: dict[str, Any] = {
     "created_at": "2026-12-13T06:30:00Z",
     "updated_at": "2026-12-13T06:30:00Z",
     "bvh_url": "/v1/motions/7d9f1f0e-3a55-4f5e-8a51-0d6c2f1b9a10/bvh",
+    "links": {
+        "self": "/v1/motions/7d9f1f0e-3a55-4f5e-8a51-0d6c2f1b9a10",
+        "viewer": "/viewer?src=/v1/motions/7d9f1f0e-3a55-4f5e-8a51-0d6c2f1b9a10/glb",
+        "bvh": "/v1/motions/7d9f1f0e-3a55-4f5e-8a51-0d6c2f1b9a10/bvh",
+        "glb": "/v1/motions/7d9f1f0e-3a55-4f5e-8a51-0d6c2f1b9a10/glb",
+        "fbx": "/v1/motions/7d9f1f0e-3a55-4f5e-8a51-0d6c2f1b9a10/fbx",
+    },
 }
 
 
@@ -62,6 +70,10 @@ class MotionOut(BaseModel):
     created_at: dt.datetime
     updated_at: dt.datetime
     bvh_url: str
+    links: dict[str, str] = Field(
+        description="self; viewer: the /viewer page playing it (add `#key=<API key>`); bvh, glb, "
+        "fbx: its downloads (each takes `rig=`)"
+    )
 
     model_config = ConfigDict(json_schema_extra={"examples": [MOTION_EXAMPLE]})
 
@@ -80,7 +92,18 @@ class MotionOut(BaseModel):
             created_at=motion.created_at,
             updated_at=motion.updated_at,
             bvh_url=f"/v1/motions/{motion.id}/bvh",
+            links=motion_links(motion.id),
         )
+
+
+def motion_links(motion_id: uuid.UUID) -> dict[str, str]:
+    """Where a stored motion is shown and downloaded."""
+    base = f"/v1/motions/{motion_id}"
+    return {
+        "self": base,
+        "viewer": viewer_url(f"{base}/glb"),
+        **{fmt: f"{base}/{fmt}" for fmt in ("bvh", "glb", "fbx")},
+    }
 
 
 class MotionPage(Page[MotionOut]):

@@ -9,12 +9,13 @@ from typing import Any
 from sqlalchemy.orm import Session
 
 import motionmodel
+from motionapi.exports import FBXPool, encode_output
 from motionapi.formats import Export, Format, safe_filename
 from motionapi.jobs.service import checked_callback, enqueue
 from motionapi.motions import archives, clips
 from motionapi.motions.schemas import KeyframesBody
+from motionapi.rigs.reading import TargetRig, on_rig
 from motionapi.uploads import Upload, check_content_type, size_of
-from motionmodel.io.export import encode_motion
 from motionstore import jobs
 from motionstore.base import Page, TaskQueue
 from motionstore.blobs import BlobStore
@@ -193,20 +194,25 @@ def export_motion(
     size: int = 320,
     rotation_order: str | None = None,
     bvh_fps: float | None = None,
+    rig: TargetRig | None = None,
+    fbx: FBXPool | None = None,
 ) -> Export:
-    """A stored motion in ``fmt``. BVH is the uploaded file itself, byte for byte, unless a
-    ``rotation_order`` or a frame rate (``bvh_fps``) asks for it rewritten."""
+    """A stored motion in ``fmt``, performed by ``rig`` if given. BVH is the uploaded file
+    itself, byte for byte, unless a ``rotation_order``, a frame rate (``bvh_fps``) or a rig asks
+    for it rewritten. FBX runs on the ``fbx`` pool."""
     row, data = motion_bvh(session=session, blobs=blobs, tenant=tenant, motion_id=motion_id)
     per_format: dict[str, dict[str, Any]] = {
         "bvh": {"rotation_order": rotation_order, "fps": bvh_fps},
         "glb": {},
+        "fbx": {},
         "png": {"poses": poses},
         "gif": {"fps": fps, "size": size},
         "zip": {"rotation_order": rotation_order, "fps": bvh_fps},
     }
     options = per_format[fmt.name]
-    if fmt.name != "bvh" or any(v is not None for v in options.values()):
-        data = encode_motion(motionmodel.read_bvh(data, name=row.name), fmt.name, **options)
+    if fmt.name != "bvh" or rig is not None or any(v is not None for v in options.values()):
+        motions = on_rig([motionmodel.read_bvh(data, name=row.name)], rig)
+        data = encode_output(motions, fmt, fbx=fbx, **options)
     return Export(data, fmt, safe_filename(row.name, fmt.suffix))
 
 

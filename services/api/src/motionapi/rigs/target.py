@@ -1,0 +1,45 @@
+"""``rig=``, the query parameter of every motion output, as one FastAPI dependency.
+
+A route takes ``rig: TargetRigDep`` and passes its motions through ``on_rig(motions, rig)``
+(`motionapi.rigs.reading.on_rig`) before encoding them; that is all an output needs.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import Depends, Query
+
+from motionapi.deps import BlobsDep, RuntimeDep, SessionDep, TenantDep
+from motionapi.rigs import service
+from motionapi.rigs.reading import TargetRig, on_rig
+
+RIG_DESCRIPTION = (
+    "perform the motion on this rig: `builtin:<name>` (GET /v1/rigs lists them) or an uploaded "
+    "rig's id; the joints are matched by name and body part, feet that were planted stay planted"
+)
+
+
+def target_rig(
+    session: SessionDep,
+    blobs: BlobsDep,
+    tenant: TenantDep,
+    runtime: RuntimeDep,
+    rig: Annotated[str | None, Query(max_length=100, description=RIG_DESCRIPTION)] = None,
+) -> TargetRig | None:
+    """The rig ``?rig=`` names (404 if unknown), or None without one."""
+    if rig is None:
+        return None
+    return service.target_rig(
+        session=session,
+        blobs=blobs,
+        tenant=tenant,
+        cache=runtime.rigs,
+        data_dir=runtime.settings.data_dir,
+        rig_id=rig,
+    )
+
+
+TargetRigDep = Annotated[TargetRig | None, Depends(target_rig)]
+
+__all__ = ["TargetRigDep", "on_rig", "target_rig"]
