@@ -1,6 +1,8 @@
 # The API image (also runs the one-shot `migrate` service). Build from the repository root:
 #   docker build -f services/api/Dockerfile .
 FROM python:3.11-slim-bookworm
+# Blender headless writes the FBX outputs (motionmodel.io.fbx); its glTF importer needs Debian's numpy.
+RUN apt-get update && apt-get install -y --no-install-recommends blender python3-numpy && rm -rf /var/lib/apt/lists/*
 ENV PYTHONUNBUFFERED=1 UV_LINK_MODE=copy UV_PROJECT_ENVIRONMENT=/opt/venv PATH=/opt/venv/bin:$PATH
 RUN pip install --no-cache-dir "uv==0.13.14"
 WORKDIR /app

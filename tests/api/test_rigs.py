@@ -19,7 +19,10 @@ from motionapi.rigs.builtin import BUILTIN_RIGS
 from motionmodel.analysis.measurements import skating_ratio
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.motion import Motion
+from motionmodel.core.ops import slice_frames
+from motionmodel.io.glb_container import pack_glb
 from motionmodel.io.glb_read import read_glb_motion
+from motionmodel.io.gltf import glb_bytes
 from motionmodel.retarget import Rig, correspond
 from motionmodel.retarget.check import effector_errors
 from motionmodel.retarget.transfer import RestFrames
@@ -67,9 +70,12 @@ def mixamo_hierarchy(bandai_bvh: str) -> str:
     )
 
 
-def upload_rig(api: Api, name: str, data: bytes, **form: str) -> dict[str, Any]:
+def upload_rig(api: Api, filename: str, data: bytes, **form: str) -> dict[str, Any]:
     r = api.client.post(
-        "/v1/rigs", headers=api.auth(), files={"file": (name, data, "application/octet-stream")}, data=form
+        "/v1/rigs",
+        headers=api.auth(),
+        files={"file": (filename, data, "application/octet-stream")},
+        data=form,
     )
     assert r.status_code == 201, r.text
     assert r.headers["Location"] == f"/v1/rigs/{r.json()['id']}"
@@ -211,6 +217,23 @@ def test_an_explicit_map_names_the_joints_the_names_miss(api: Api, mocap_dir: Pa
     r = api.client.get(f"/v1/motions/{motion['id']}/bvh", headers=api.auth(), params={"rig": rig["id"]})
     assert r.status_code == 200, r.text
     check_on_rig(walk, mm.read_bvh(r.content), rig, {"UpperLeg_L": "thigh.L.001", "LowerLeg_R": "shin.R.002"})
+
+
+def test_a_glb_rig_is_its_skins_joints(api: Api, mocap_dir: Path, walk: Motion) -> None:
+    cmu = mm.read_bvh(mocap_dir / CMU)
+    rig = upload_rig(api, "cmu.glb", glb_bytes(slice_frames(cmu, 0, 2)), name="cmu character")
+    assert (rig["name"], rig["source_format"], rig["joints"]) == ("cmu character", "glb", 31)
+    assert [j["name"] for j in rig["hierarchy"]] == list(cmu.skeleton.names)
+    motion = upload(api, mocap_dir / WALK)
+    r = api.client.get(f"/v1/motions/{motion['id']}/glb", headers=api.auth(), params={"rig": rig["id"]})
+    assert r.status_code == 200, r.text
+    check_on_rig(walk, read_glb_motion(r.content), rig)
+    unskinned = api.client.post(
+        "/v1/rigs",
+        headers=api.auth(),
+        files={"file": ("no_skin.glb", pack_glb({"asset": {"version": "2.0"}}, b""), "model/gltf-binary")},
+    )
+    assert unskinned.status_code == 422 and "no skin" in unskinned.json()["detail"]
 
 
 # -- rig= on a stored motion ---------------------------------------------------------------------

@@ -165,6 +165,8 @@ def test_the_readme_curl_flow_runs_as_written(make_run: str, data_root: Path, tm
     assert walk.fps == pytest.approx(60.0, rel=1e-5)
     assert all(walk.skeleton.rotation_order(j) in (None, "ZXY") for j in range(walk.n_joints))
     assert motionmodel.read_bvh(tmp_path / "fast.bvh").n_frames > 30
+    assert motionmodel.read_bvh(tmp_path / "walk_on_rig.bvh").n_joints == 31  # the CMU rig's
+    assert (tmp_path / "walk_mixamo.fbx").read_bytes()[:18] == b"Kaydara FBX Binary"
     for name, magic in [
         ("walk.glb", b"glTF"),
         ("to_point.glb", b"glTF"),
