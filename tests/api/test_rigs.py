@@ -30,6 +30,7 @@ from motionstore.errors import TimedOut, Unavailable
 from tests.api.conftest import Api
 from tests.api.test_models_api import trained  # noqa: F401  (the fixture)
 from tests.api.test_motions_flow import upload
+from tests.motionmodel.io.gltf_validator import validate
 
 WALK = "walk/bandai2/dataset-2_walk_normal_001.bvh"
 CMU = "walk/cmu_cgspeed/02_01.bvh"
@@ -240,7 +241,7 @@ def test_a_glb_rig_is_its_skins_joints(api: Api, mocap_dir: Path, walk: Motion) 
 
 
 def test_a_stored_walk_on_the_uploaded_rigs_as_bvh_and_glb(
-    api: Api, rigs: dict[str, dict[str, Any]], mocap_dir: Path, walk: Motion
+    api: Api, rigs: dict[str, dict[str, Any]], mocap_dir: Path, walk: Motion, tmp_path: Path
 ) -> None:
     motion = upload(api, mocap_dir / WALK)
     for rig in rigs.values():
@@ -253,6 +254,11 @@ def test_a_stored_walk_on_the_uploaded_rigs_as_bvh_and_glb(
         from_glb = read_glb_motion(glb.content)
         assert list(from_glb.skeleton.names) == list(on_rig.skeleton.names)
         assert np.abs(forward_kinematics(from_glb) - forward_kinematics(on_rig)).max() < 1e-3
+        (tmp_path / f"{rig['name']}.glb").write_bytes(glb.content)
+    reports = validate(sorted(tmp_path.glob("*.glb")))
+    assert len(reports) == len(rigs)
+    for file, report in reports.items():
+        assert (report["numErrors"], report["numWarnings"]) == (0, 0), (file, report["messages"])
     # A built-in rig by its id, and the previews take a rig too.
     cmu = api.client.get(f"/v1/motions/{motion['id']}/bvh", headers=api.auth(), params={"rig": "builtin:cmu"})
     assert mm.read_bvh(cmu.content).skeleton.names == mm.read_bvh(mocap_dir / CMU).skeleton.names

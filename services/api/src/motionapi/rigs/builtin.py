@@ -2,7 +2,9 @@
 
 Each is the hierarchy of a clip in the shared data (read in place from ``MOTIONMODEL_DATA_DIR``,
 never copied into the package), so the output has exactly the joints, names and proportions a
-file of that family has. A server without the data offers none of them.
+file of that family has. A server without the data offers none of them. The shared data's
+SOURCES.md gives no licence for the Perception Neuron clip ("a local test fixture only"): an
+operator offering ``builtin:neuron`` publicly should check that first.
 """
 
 from __future__ import annotations
