@@ -22,6 +22,7 @@ from motionstore.errors import (
     InvalidInput,
     NotAcceptable,
     NotFound,
+    TimedOut,
     Unauthorized,
     UnnaturalOutput,
     UnsupportedMediaType,
@@ -123,6 +124,13 @@ PROBLEM_EXAMPLES: dict[int, dict[str, dict[str, Any]]] = {
     503: {
         "unavailable": _sent(
             unavailable_response("the database is unreachable or busy; retry shortly", "/v1/motions")
+        )
+    },
+    504: {
+        "timed-out": _sent(
+            domain_error_response(
+                TimedOut("the FBX conversion did not finish within 120 s"), f"/v1/motions/{SAMPLE_ID}/fbx"
+            )
         )
     },
 }

@@ -1,4 +1,5 @@
-"""The process-wide objects a request needs: engine, sessions, blob store, task queue, model cache."""
+"""The process-wide objects a request needs: engine, sessions, blob store, task queue, model and
+rig caches, the FBX pool."""
 
 from __future__ import annotations
 
@@ -7,9 +8,11 @@ from dataclasses import dataclass
 from sqlalchemy.engine import Engine
 from sqlalchemy.orm import Session, sessionmaker
 
+from motionapi.exports import FBXPool
 from motionapi.key_cache import KeyCache
 from motionapi.motion_models.cache import ModelCache
 from motionapi.queue import CeleryQueue
+from motionapi.rigs.cache import RigCache
 from motionapi.settings import ApiSettings
 from motionstore.base import TaskQueue
 from motionstore.blobs import BlobStore, blob_store_from_url
@@ -19,7 +22,7 @@ from motionstore.db import make_engine, make_sessionmaker
 @dataclass
 class Runtime:
     """What one API process holds: settings, engine and sessions, blobs, queue, loaded models and
-    recently authenticated keys."""
+    recently authenticated keys, rigs, and the pool FBX conversions run on."""
 
     settings: ApiSettings
     engine: Engine
@@ -28,6 +31,8 @@ class Runtime:
     queue: TaskQueue
     models: ModelCache
     keys: KeyCache
+    rigs: RigCache
+    fbx: FBXPool
 
     @classmethod
     def from_settings(cls, settings: ApiSettings, *, queue: TaskQueue | None = None) -> Runtime:
@@ -40,7 +45,12 @@ class Runtime:
             queue=queue or CeleryQueue(settings.broker_url),
             models=ModelCache(settings.model_cache_size),
             keys=KeyCache(settings.auth_cache_ttl_s),
+            rigs=RigCache(settings.rig_cache_size),
+            fbx=FBXPool(
+                workers=settings.fbx_workers, waiting=settings.fbx_waiting, timeout_s=settings.fbx_timeout_s
+            ),
         )
 
     def close(self) -> None:
+        self.fbx.close()
         self.engine.dispose()
