@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import uuid
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -17,7 +18,7 @@ from motionapi.tenants import service as tenants
 from motionstore.base import JobMessage, TaskSpec
 from motionstore.tables import metadata
 from motionworker.pipelines import import_motions
-from motionworker.runner import run_job
+from motionworker.runner import Pipeline, run_job
 
 BANDAI2 = ("walk", "bandai2")
 
@@ -51,15 +52,26 @@ class Api:
     def auth(self, key: str | None = None) -> dict[str, str]:
         return {"Authorization": f"Bearer {key or self.key}"}
 
-    def run_queued_jobs(self) -> list[str]:
+    def run_queued_jobs(self, pipeline: Pipeline = import_motions.run) -> list[str]:
         """Run every sent task in-process, as the worker would (same pipeline, same runner)."""
         outcomes = []
         while self.queue.sent:
             _, job_id = self.queue.sent.pop(0)
             outcomes.append(
-                run_job(job_id, import_motions.run, sessions=self.runtime.sessions, blobs=self.runtime.blobs)
+                run_job(job_id, pipeline, sessions=self.runtime.sessions, blobs=self.runtime.blobs)
             )
         return outcomes
+
+    def upload(self, path: Path, label: str) -> str:
+        """Upload one clip with one label; its motion id."""
+        r = self.client.post(
+            "/v1/motions",
+            headers=self.auth(),
+            files={"file": (path.name, path.read_bytes(), "application/octet-stream")},
+            data={"labels": [label]},
+        )
+        assert r.status_code == 201, r.text
+        return str(r.json()["id"])
 
     def stored_blobs(self) -> list[Path]:
         return sorted(p for p in self.blob_root.rglob("*") if p.is_file())
@@ -74,8 +86,9 @@ def make_settings(tmp_path: Path, **overrides: object) -> ApiSettings:
     )
 
 
-@pytest.fixture
-def api(tmp_path: Path) -> Iterator[Api]:
+@contextlib.contextmanager
+def open_api(tmp_path: Path) -> Iterator[Api]:
+    """An app on a fresh database and blob folder under ``tmp_path``, with tenants acme and globex."""
     settings = make_settings(tmp_path, max_upload_bytes=400_000)
     queue = RecordingQueue()
     app = create_app(settings, queue=queue)
@@ -86,6 +99,12 @@ def api(tmp_path: Path) -> Iterator[Api]:
         other = tenants.create_key(session=session, tenant_name="globex")
     with TestClient(app) as client:
         yield Api(client, runtime, queue, key, other, tmp_path / "blobs")
+
+
+@pytest.fixture
+def api(tmp_path: Path) -> Iterator[Api]:
+    with open_api(tmp_path) as opened:
+        yield opened
 
 
 @pytest.fixture(scope="session")

@@ -17,24 +17,11 @@ from tests.api.conftest import Api
 
 
 def _upload(api: Api, path: Path, label: str) -> str:
-    r = api.client.post(
-        "/v1/motions",
-        headers=api.auth(),
-        files={"file": (path.name, path.read_bytes(), "application/octet-stream")},
-        data={"labels": [label]},
-    )
-    assert r.status_code == 201, r.text
-    return str(r.json()["id"])
+    return api.upload(path, label)
 
 
 def _run(api: Api) -> list[str]:
-    outcomes = []
-    while api.queue.sent:
-        _, job_id = api.queue.sent.pop(0)
-        outcomes.append(
-            run_job(job_id, train_model.run, sessions=api.runtime.sessions, blobs=api.runtime.blobs)
-        )
-    return outcomes
+    return api.run_queued_jobs(train_model.run)
 
 
 @pytest.fixture

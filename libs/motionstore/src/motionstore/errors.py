@@ -99,3 +99,15 @@ class UnnaturalOutput(InvalidInput):
     def __init__(self, detail: str, quality: dict[str, Any]) -> None:
         super().__init__(detail)
         self.extra = {"quality": quality}
+
+
+class InvalidCommand(InvalidInput):
+    """A command that cannot be understood or carried out: a 422 carrying where (``character``,
+    ``field``, the script's ``offset``/``end``/``word`` or the plan's JSON ``path``) and what
+    would have been understood there (``expected``)."""
+
+    code = "invalid-command"
+
+    def __init__(self, detail: str, *, field: str, where: dict[str, Any]) -> None:
+        super().__init__(detail, [FileProblem(file=field, reason=str(where.get("message", detail)))])
+        self.extra = {"field": field, **where}

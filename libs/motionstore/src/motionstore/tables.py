@@ -6,6 +6,7 @@ from motionstore.base import Base
 from motionstore.blobs.tables import Blob, BlobContent
 from motionstore.idempotency.tables import IdempotencyKey
 from motionstore.jobs.tables import JOB_STATES, Job
+from motionstore.model_sets.tables import ModelSetMember, ModelSetRow
 from motionstore.motion_models.tables import MotionModelRow
 from motionstore.motions.tables import Motion, MotionKeyframes, MotionLabel
 from motionstore.tenants.tables import ApiKey, Tenant
@@ -21,6 +22,8 @@ __all__ = [
     "BlobContent",
     "IdempotencyKey",
     "Job",
+    "ModelSetMember",
+    "ModelSetRow",
     "Motion",
     "MotionKeyframes",
     "MotionLabel",

@@ -44,6 +44,14 @@ def _accepted(accept: str) -> list[tuple[float, int, str]]:
     return [(-q, order, media) for q, order, media in sorted(ranges)]
 
 
+def wants_json(accept: str | None) -> bool:
+    """``Accept`` names JSON before any motion format (a plain ``*/*`` does not)."""
+    if not accept:
+        return False
+    first = accept.split(",")[0].split(";")[0].strip().lower()
+    return first == "application/json"
+
+
 def negotiate(requested: str | None, accept: str | None, offered: tuple[str, ...], default: str) -> Format:
     """The format to answer in: ``?format=`` if given, else the best match of ``Accept``.
 

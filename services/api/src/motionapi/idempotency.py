@@ -11,7 +11,9 @@ from fastapi.responses import JSONResponse
 from pydantic import BaseModel
 from sqlalchemy.orm import Session
 
+from motionapi.jobs.schemas import JobOut
 from motionstore.idempotency.repository import IdempotencyRepository
+from motionstore.jobs.tables import Job
 from motionstore.tenants.tables import Tenant
 
 KeyHeader = Annotated[
@@ -60,3 +62,24 @@ def once(
         location=response.headers.get("Location"),
     )
     return body
+
+
+def job_once(
+    *,
+    session: Session,
+    tenant: Tenant,
+    key: str | None,
+    operation: str,
+    response: Response,
+    start: Callable[[], Job],
+) -> Any:
+    """:func:`once` for an operation that starts a job: 202 with the job and its ``Location``."""
+
+    def run() -> BaseModel:
+        job = start()
+        response.headers["Location"] = f"/v1/jobs/{job.id}"
+        return JobOut.of(job)
+
+    return once(
+        session=session, tenant=tenant, key=key, operation=operation, response=response, status=202, run=run
+    )

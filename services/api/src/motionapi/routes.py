@@ -4,14 +4,25 @@ from __future__ import annotations
 
 from fastapi import APIRouter
 
+from motionapi.commands.router import router as commands
 from motionapi.health.router import router as health
 from motionapi.jobs.router import router as jobs
+from motionapi.model_sets.router import router as model_sets
 from motionapi.motion_models.router import router as motion_models
 from motionapi.motions.router import router as motions
 from motionapi.trajectories.router import router as trajectories
 from motionapi.videos.router import router as videos
 
-ROUTERS: tuple[APIRouter, ...] = (health, motions, jobs, motion_models, videos, trajectories)
+ROUTERS: tuple[APIRouter, ...] = (
+    health,
+    motions,
+    jobs,
+    motion_models,
+    model_sets,
+    commands,
+    videos,
+    trajectories,
+)
 
 TAGS = [
     {
@@ -21,7 +32,13 @@ TAGS = [
     {"name": "jobs", "description": "Background work: state, progress, result or error; cancel."},
     {
         "name": "models",
-        "description": "Deformable motion models: train (a job), list, report, synthesise BVH; units.",
+        "description": "Deformable motion models: train (a job), list, report, synthesise BVH; units; "
+        "model sets (one model per action, trained in one job).",
+    },
+    {
+        "name": "commands",
+        "description": 'Command scripts ("walk four steps to A", "走四步到达点A") or plans played on a '
+        "model set: the motion, its plan and quality reports, or a job for a long one.",
     },
     {
         "name": "videos",

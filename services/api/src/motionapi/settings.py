@@ -34,6 +34,13 @@ class ApiSettings(StoreSettings):
     model_cache_size: int = Field(
         default=16, ge=1, le=4096, description="trained models each API process keeps loaded for synthesis"
     )
+    max_sync_command_steps: int = Field(
+        default=24,
+        ge=0,
+        le=10_000,
+        description="longest command (estimated steps over all characters) answered in the request; "
+        "longer ones run as a job",
+    )
     log_level: str = Field(default="info", pattern="^(critical|error|warning|info|debug)$")
 
 

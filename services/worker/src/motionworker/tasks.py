@@ -9,10 +9,12 @@ from collections.abc import Callable
 from celery import Celery, Task
 
 from motionstore.base import REGISTRY
+from motionstore.commands.tasks import RUN_COMMAND
+from motionstore.model_sets.tasks import TRAIN_MODEL_SET
 from motionstore.motion_models.tasks import TRAIN_MODEL
 from motionstore.motions.tasks import IMPORT_MOTIONS
 from motionstore.videos.tasks import TRACK_VIDEO
-from motionworker.pipelines import import_motions, track_video, train_model
+from motionworker.pipelines import import_motions, run_command, track_video, train_model, train_model_set
 from motionworker.runner import Pipeline
 from motionworker.webhooks import Delivery
 
@@ -21,6 +23,8 @@ log = logging.getLogger(__name__)
 PIPELINES: dict[str, Pipeline] = {
     IMPORT_MOTIONS.name: import_motions.run,
     TRAIN_MODEL.name: train_model.run,
+    TRAIN_MODEL_SET.name: train_model_set.run,
+    RUN_COMMAND.name: run_command.run,
     TRACK_VIDEO.name: track_video.run,
 }
 

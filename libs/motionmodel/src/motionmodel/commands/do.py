@@ -67,20 +67,6 @@ def register(subparsers: Any) -> None:
     parser.set_defaults(func=run)
 
 
-def _held(motion: Motion, n_frames: int) -> Motion:
-    """``motion`` holding its last pose up to ``n_frames`` (a GLB scene shares one time axis)."""
-    import numpy as np
-
-    extra = n_frames - motion.n_frames
-    if extra <= 0:
-        return motion
-
-    def hold(a: np.ndarray) -> np.ndarray:
-        return np.concatenate([a, np.repeat(a[-1:], extra, axis=0)])
-
-    return motion.map_frames(hold)
-
-
 def _names(result: PlannedMotion) -> list[str]:
     return [c.name or f"character_{k + 1}" for k, c in enumerate(result.characters)]
 
@@ -92,8 +78,7 @@ def _shown(result: PlannedMotion) -> Motion | Scene:
     motions = [c.motion for c in result.characters]
     if len(motions) == 1:
         return motions[0]
-    n = max(m.n_frames for m in motions)
-    return Scene.of([_held(m, n) for m in motions], _names(result))
+    return Scene.held(motions, _names(result))
 
 
 def write_planned(result: PlannedMotion, output: str) -> list[Path]:

@@ -191,3 +191,16 @@ class Scene:
     @classmethod
     def of(cls, motions: Sequence[Motion], names: Sequence[str] | None = None) -> Scene:
         return cls(list(motions), list(names) if names else [])
+
+    @classmethod
+    def held(cls, motions: Sequence[Motion], names: Sequence[str] | None = None) -> Scene:
+        """Motions of different lengths on one time axis: the shorter hold their last pose."""
+        n = max((m.n_frames for m in motions), default=0)
+
+        def hold(m: Motion) -> Motion:
+            extra = n - m.n_frames
+            if extra <= 0:
+                return m
+            return m.map_frames(lambda a: np.concatenate([a, np.repeat(a[-1:], extra, axis=0)]))
+
+        return cls.of([hold(m) for m in motions], names)

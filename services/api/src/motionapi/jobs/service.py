@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import uuid
 
+from pydantic import BaseModel
 from sqlalchemy.orm import Session
 
 from motionstore import jobs
@@ -25,6 +26,28 @@ def enqueue(*, session: Session, queue: TaskQueue, task: TaskSpec, job: Job) -> 
     except Exception as exc:
         jobs.fail(session, job.id, code="broker-unavailable", message=f"could not queue the job: {exc}")
         raise Unavailable(f"the job queue is unreachable: {exc}") from exc
+
+
+def start_job(
+    *,
+    session: Session,
+    queue: TaskQueue,
+    tenant: Tenant,
+    task: TaskSpec,
+    params: BaseModel,
+    callback_url: str | None = None,
+) -> Job:
+    """Commit a queued job of ``task`` with ``params`` and send it (see :func:`enqueue`)."""
+    job = jobs.create_job(
+        session,
+        job_id=uuid.uuid4(),
+        tenant_id=tenant.id,
+        kind=task.kind,
+        params=params.model_dump(mode="json"),
+        callback_url=callback_url,
+    )
+    enqueue(session=session, queue=queue, task=task, job=job)
+    return job
 
 
 def checked_callback(url: str | None, *, allow: AllowList | None) -> str | None:

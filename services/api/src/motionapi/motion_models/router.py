@@ -11,7 +11,7 @@ from fastapi.responses import JSONResponse
 
 from motionapi import idempotency
 from motionapi.deps import ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
-from motionapi.formats import FORMATS, negotiate
+from motionapi.formats import FORMATS, negotiate, wants_json
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
 from motionapi.motion_models import service
 from motionapi.motion_models.schemas import (
@@ -61,14 +61,6 @@ SYNTHESIS_FACTS_EXAMPLE: dict[str, Any] = {
 }
 
 
-def _wants_json(accept: str | None) -> bool:
-    """``Accept`` names JSON before any motion format (a plain ``*/*`` does not)."""
-    if not accept:
-        return False
-    first = accept.split(",")[0].split(";")[0].strip().lower()
-    return first == "application/json"
-
-
 @router.post(
     "/models",
     status_code=status.HTTP_202_ACCEPTED,
@@ -92,26 +84,19 @@ def start_training(
     by segment-wise DTW, geometry and timing PCA, named knobs. Poll `GET /v1/jobs/{id}` (the
     `Location` header); its stages are units, layout, alignment, pca, knobs, report, and its
     result holds the `model_id`."""
-
-    def run() -> Any:
-        job = service.start_training(
-            session=session,
-            queue=queue,
-            tenant=tenant,
-            request=body,
-            callback_allow=settings.callback_allow_list(),
-        )
-        response.headers["Location"] = f"/v1/jobs/{job.id}"
-        return JobOut.of(job)
-
-    return idempotency.once(
+    return idempotency.job_once(
         session=session,
         tenant=tenant,
         key=idempotency_key,
         operation="POST /v1/models",
         response=response,
-        status=202,
-        run=run,
+        start=lambda: service.start_training(
+            session=session,
+            queue=queue,
+            tenant=tenant,
+            request=body,
+            callback_allow=settings.callback_allow_list(),
+        ),
     )
 
 
@@ -202,7 +187,7 @@ def synthesize(
     application/json`) answers that JSON alone. Otherwise the format is `?format=` or the best
     match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), a GIF or
     PNG preview, or a zip of one BVH per character; anything else is a 406."""
-    as_json = requested == "json" or (requested is None and _wants_json(accept))
+    as_json = requested == "json" or (requested is None and wants_json(accept))
     fmt = None if as_json else negotiate(requested, accept, SYNTH_FORMATS, "bvh")
     motions, facts = service.synthesize_motions(
         session=session, cache=models, tenant=tenant, model_id=model_id, request=body

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from sqlalchemy.orm import Session
 
-from motionapi.jobs.service import checked_callback, enqueue
+from motionapi.jobs.service import checked_callback, start_job
 from motionapi.motion_models.cache import ModelCache
 from motionapi.motion_models.schemas import SynthesizeRequest, TrainRequest
 from motionapi.uploads import bad_file
@@ -20,7 +20,6 @@ from motionmodel.errors import MotionModelError, UnnaturalMotionError
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.generate import generate
 from motionmodel.model.storage import model_from_bytes
-from motionstore import jobs
 from motionstore.base import Page, TaskQueue
 from motionstore.callbacks import AllowList
 from motionstore.errors import FileProblem, InvalidInput, UnnaturalOutput
@@ -62,16 +61,14 @@ def start_training(
         name=request.name,
         leave_one_take_out=request.leave_one_take_out,
     )
-    job = jobs.create_job(
-        session,
-        job_id=uuid.uuid4(),
-        tenant_id=tenant.id,
-        kind=TRAIN_MODEL.kind,
-        params=params.model_dump(mode="json"),
+    return start_job(
+        session=session,
+        queue=queue,
+        tenant=tenant,
+        task=TRAIN_MODEL,
+        params=params,
         callback_url=callback_url,
     )
-    enqueue(session=session, queue=queue, task=TRAIN_MODEL, job=job)
-    return job
 
 
 def list_models(

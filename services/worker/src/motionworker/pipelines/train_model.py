@@ -7,12 +7,13 @@ re-delivered job finds the model it already stored and returns it instead of tra
 from __future__ import annotations
 
 import uuid
+from collections.abc import Callable
 from typing import Any
 
 from motionmodel.core.motion import Motion
 from motionmodel.errors import MotionModelError
 from motionmodel.io.bvh import read_bvh
-from motionmodel.model.deformable import FORMAT_VERSION
+from motionmodel.model.deformable import FORMAT_VERSION, DeformableModel
 from motionmodel.model.report import training_report
 from motionmodel.model.storage import model_to_bytes
 from motionmodel.model.training import check_clips, select_gait_units, train_units
@@ -31,11 +32,12 @@ def model_id_for(job_id: uuid.UUID) -> uuid.UUID:
     return uuid.uuid5(job_id, "model")
 
 
-def _select(context: JobContext, params: TrainModelParams) -> list[MotionRow]:
+def select_motions(context: JobContext, *, motion_ids: list[uuid.UUID], label: str | None) -> list[MotionRow]:
+    """The motions to train on: these ids (each must exist), or every motion with ``label``."""
     repo = MotionRepository(context.session, context.job.tenant_id)
-    if params.motion_ids:
+    if motion_ids:
         rows = []
-        for motion_id in params.motion_ids:
+        for motion_id in motion_ids:
             try:
                 rows.append(repo.get(motion_id))
             except NotFound:
@@ -43,10 +45,63 @@ def _select(context: JobContext, params: TrainModelParams) -> list[MotionRow]:
                     "motion-not-found", f"motion {motion_id} does not exist (or was deleted)"
                 ) from None
         return rows
-    page = repo.list(offset=0, limit=MAX_CLIPS + 1, label=params.label)
+    page = repo.list(offset=0, limit=MAX_CLIPS + 1, label=label)
     if page.total > MAX_CLIPS:
         raise JobFailed("too-many-clips", f"{page.total} motions match; train on at most {MAX_CLIPS}")
     return list(page.items)
+
+
+def load_clips(context: JobContext, rows: list[MotionRow], progress: Callable[[float], None]) -> list[Motion]:
+    """The rows' clips read from the blob store; ``progress`` hears the fraction read."""
+    clips: list[Motion] = []
+    for i, motion_row in enumerate(rows):
+        clips.append(read_bvh(context.blobs.get(motion_row.blob_key)).with_arrays(name=motion_row.name))
+        progress((i + 1) / len(rows))
+    return clips
+
+
+def trained_row(
+    clips: list[Motion],
+    rows: list[MotionRow],
+    *,
+    model_id: uuid.UUID,
+    job_id: uuid.UUID | None,
+    action: str,
+    variance: float,
+    name: str,
+    leave_one_take_out: bool,
+    progress: Callable[[str, float], None],
+) -> tuple[MotionModelRow, DeformableModel]:
+    """One model trained on ``clips``, and its row ready to add (raises the library's
+    MotionModelError). ``progress`` hears each stage with the fraction done of training and report."""
+    check_clips(clips)
+    progress("units", 0.02)
+    selection = select_gait_units(clips, action)
+    units = selection.units
+    model = train_units(
+        units, action=action, variance=variance, progress=lambda s, f: progress(s, 0.9 * f), takes=clips
+    )
+    model.info["groups"] = selection.groups
+    model.info["left_out"] = selection.left_out
+    model.info["clips"] = [c.name for c in clips]
+    model.info["motion_ids"] = [str(r.id) for r in rows]
+    progress("report", 0.9)
+    report = training_report(model, units, leave_one_take_out=leave_one_take_out)
+    report["motion_ids"] = [str(r.id) for r in rows]
+    row = MotionModelRow(
+        id=model_id,
+        job_id=job_id,
+        name=name or f"{action} model",
+        action=action,
+        variance=variance,
+        n_units=len(units),
+        m=model.m,
+        n=model.n,
+        format_version=FORMAT_VERSION,
+        report=report,
+        data=model_to_bytes(model),
+    )
+    return row, model
 
 
 def _to_result(row: MotionModelRow) -> dict[str, Any]:
@@ -61,49 +116,25 @@ def run(context: JobContext) -> dict[str, Any]:
     if models.exists(model_id):
         return _to_result(models.get(model_id))
     context.progress(0.0, "loading clips")
-    rows = _select(context, params)
+    rows = select_motions(context, motion_ids=params.motion_ids, label=params.label)
     if not rows:
         raise JobFailed("no-clips", f"no motions with label {params.label!r} to train on")
-    clips: list[Motion] = []
-    for i, motion_row in enumerate(rows):
-        clips.append(read_bvh(context.blobs.get(motion_row.blob_key)).with_arrays(name=motion_row.name))
-        context.progress(0.1 * (i + 1) / len(rows), "loading clips")
-
-    def progress(stage: str, fraction: float) -> None:
-        context.progress(0.1 + 0.8 * fraction, stage)
-
+    clips = load_clips(context, rows, lambda f: context.progress(0.1 * f, "loading clips"))
     try:
-        check_clips(clips)
-        context.progress(0.12, "units")
-        selection = select_gait_units(clips, params.action)
-        units = selection.units
-        model = train_units(
-            units, action=params.action, variance=params.variance, progress=progress, takes=clips
-        )
-        model.info["groups"] = selection.groups
-        model.info["left_out"] = selection.left_out
-        model.info["clips"] = [c.name for c in clips]
-        model.info["motion_ids"] = [str(r.id) for r in rows]
-        context.progress(0.9, "report")
-        report = training_report(model, units, leave_one_take_out=params.leave_one_take_out)
-    except MotionModelError as exc:
-        raise JobFailed("training-failed", str(exc)) from None
-    report["motion_ids"] = [str(r.id) for r in rows]
-    stored = models.add(
-        MotionModelRow(
-            id=model_id,
+        row, _ = trained_row(
+            clips,
+            rows,
+            model_id=model_id,
             job_id=job.id,
-            name=params.name or f"{params.action} model",
             action=params.action,
             variance=params.variance,
-            n_units=len(units),
-            m=model.m,
-            n=model.n,
-            format_version=FORMAT_VERSION,
-            report=report,
-            data=model_to_bytes(model),
+            name=params.name,
+            leave_one_take_out=params.leave_one_take_out,
+            progress=lambda stage, f: context.progress(0.1 + 0.9 * f, stage),
         )
-    )
+    except MotionModelError as exc:
+        raise JobFailed("training-failed", str(exc)) from None
+    stored = models.add(row)
     # Committed before the job turns succeeded: a crash in between re-runs and finds it.
     context.session.commit()
     return _to_result(stored)
