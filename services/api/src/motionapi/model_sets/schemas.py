@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from typing import Any
+from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -42,7 +42,9 @@ class ModelSetRequest(BaseModel):
     its clips) or ``actions`` (each action with its clips)."""
 
     name: str = Field("", max_length=255, description="how commands may name the set (newest wins)")
-    labels: list[str] = Field(default_factory=list, max_length=20)
+    labels: list[Annotated[str, Field(min_length=1, max_length=50)]] = Field(
+        default_factory=list, max_length=20, description="each an action's name and its clips' label"
+    )
     actions: list[ActionClips] = Field(default_factory=list, max_length=20)
     variance: float = Field(0.95, gt=0.0, le=1.0, description="kept-variance fraction of every model")
     callback_url: str | None = Field(
