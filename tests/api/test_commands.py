@@ -213,7 +213,7 @@ def test_a_long_command_is_a_job_whose_result_is_the_stored_motion(gaits: tuple[
     # A short one runs as a job too when asked (RFC 7240), and its motion is what the request gives.
     payload = {"scene": POINTS, "characters": [{"script": "walk four steps to A"}], "model_set": "gaits"}
     r = api.client.post("/v1/commands", headers={**api.auth(), "Prefer": "respond-async"}, json=payload)
-    assert r.status_code == 202
+    assert r.status_code == 202 and r.headers["Preference-Applied"] == "respond-async"
     assert api.run_queued_jobs(run_command.run) == ["succeeded"]
     link = api.client.get(r.headers["Location"], headers=api.auth()).json()["result"]["characters"][0]["bvh"]
     assert api.client.get(link, headers=api.auth()).content == _command(api, "walk four steps to A").content

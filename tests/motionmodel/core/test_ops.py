@@ -289,3 +289,16 @@ def test_planar_root_path_is_the_pelvis_ground_track() -> None:
     np.testing.assert_allclose(path, forward_kinematics(m)[:, m.skeleton.pelvis][:, [0, 2]], atol=1e-12)
     # Bandai's file root stays at the origin; the path is the Hips', which travels metres.
     assert np.linalg.norm(path[-1] - path[0]) > 5.0
+
+
+def test_scene_held_puts_motions_of_different_lengths_on_one_axis_holding_the_last_pose() -> None:
+    from motionmodel.core.motion import Scene
+
+    walk = clip(BANDAI_WALK)
+    short, long = walk[0:40], walk[10:100]
+    scene = Scene.held([short, long], ["a", "b"])
+    assert scene.n_frames == 90 and scene.names == ["a", "b"]
+    held = scene.motions[0]
+    np.testing.assert_array_equal(held.root_pos[:40], short.root_pos)
+    np.testing.assert_array_equal(held.rotations[40:], np.repeat(short.rotations[-1:], 50, axis=0))
+    assert scene.motions[1] is long

@@ -162,15 +162,15 @@ def run_command(
         raise NotAcceptable(
             f"BVH holds one character and this command has {len(cast.names)}: ask for zip or glb"
         )
-    if _respond_async(prefer) or cast.steps() > settings.max_sync_command_steps:
+    asked_async = _respond_async(prefer)
+    if asked_async or cast.steps() > settings.max_sync_command_steps:
         job = service.start_command_job(
             session=session, queue=queue, tenant=tenant, cast=cast, allow_unnatural=body.allow_unnatural
         )
-        return JSONResponse(
-            JobOut.of(job).model_dump(mode="json"),
-            status_code=202,
-            headers={"Location": f"/v1/jobs/{job.id}"},
-        )
+        headers = {"Location": f"/v1/jobs/{job.id}"}
+        if asked_async:
+            headers["Preference-Applied"] = "respond-async"
+        return JSONResponse(JobOut.of(job).model_dump(mode="json"), status_code=202, headers=headers)
     played = service.play(cast, allow_unnatural=body.allow_unnatural)
     facts = service.facts(cast, played)
     if fmt is None:
