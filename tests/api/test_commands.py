@@ -250,3 +250,24 @@ def test_a_set_with_an_action_that_cannot_train_fails_naming_it_and_stores_nothi
     reasons = [e["reason"] for e in r.json()["errors"]]
     assert "unknown action 'fly'" in reasons and "no motions have the label 'kick'" in reasons
     assert not api.queue.sent
+
+
+def test_a_facts_header_too_large_for_http_keeps_each_segments_verdict(gaits: tuple[Api, dict]) -> None:
+    api, _ = gaits
+    names = [f"walker_{k}" for k in range(10)]
+    body = {
+        "characters": [
+            {"name": n, "script": "walk one step, then walk one step", "start": [2.0 * k, 0.0]}
+            for k, n in enumerate(names)
+        ],
+        "model_set": "gaits",
+    }
+    r = api.client.post("/v1/commands?format=glb", headers=api.auth(), json=body)
+    assert r.status_code == 200, r.text
+    header = r.headers["X-MotionModel-Command"]
+    assert len(header) <= 8 * 1024
+    facts = json.loads(header)
+    assert facts["full"] == "?format=json" and [c["name"] for c in facts["characters"]] == names
+    for character in facts["characters"]:
+        assert [e["steps"] for e in character["timeline"]] == [1, 1]
+        assert all(set(e["quality"]) == {"natural", "problems"} for e in character["timeline"])

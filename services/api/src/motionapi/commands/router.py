@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, Header, Query, Response
@@ -188,5 +187,5 @@ def run_command(
     return Response(
         content=encode_motion(subject, fmt.name),
         media_type=fmt.media_type,
-        headers={FACTS_HEADER: json.dumps(facts, separators=(",", ":"))},
+        headers={FACTS_HEADER: service.facts_header(facts)},
     )

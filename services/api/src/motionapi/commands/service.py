@@ -9,6 +9,7 @@ the failure of a long one's job. Nothing is stored for a command that fails.
 
 from __future__ import annotations
 
+import json
 import uuid
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -165,6 +166,37 @@ def facts(cast: Cast, played: Sequence[CharacterMotion]) -> dict[str, Any]:
             {**c.to_dict(), "plan": plan.to_dict()} for c, plan in zip(played, cast.plans, strict=True)
         ]
     }
+
+
+MAX_FACTS_HEADER_BYTES = 8 * 1024
+"""The largest facts header sent in full: common HTTP clients and proxies refuse header blocks
+from 8 to 16 KiB, and ten characters with chained segments exceed that."""
+
+
+def facts_header(facts: dict[str, Any]) -> str:
+    """``facts`` as the header's JSON; when too large for a header, the timelines keep each
+    segment's verdict (natural, problems) and ``"full": "?format=json"`` says where the rest is."""
+    text = json.dumps(facts, separators=(",", ":"))
+    if len(text) <= MAX_FACTS_HEADER_BYTES:
+        return text
+
+    def verdict(quality: dict[str, Any] | None) -> dict[str, Any] | None:
+        return None if quality is None else {"natural": quality["natural"], "problems": quality["problems"]}
+
+    compact = {
+        "full": "?format=json",
+        "characters": [
+            {
+                "name": c["name"],
+                "frames": c["frames"],
+                "fps": c["fps"],
+                "quality": verdict(c["quality"]),
+                "timeline": [{**e, "quality": verdict(e["quality"])} for e in c["timeline"]],
+            }
+            for c in facts["characters"]
+        ],
+    }
+    return json.dumps(compact, separators=(",", ":"))
 
 
 def store_motions(
