@@ -61,7 +61,8 @@ def _command_error(k: int, field: str, exc: CommandError) -> InvalidCommand:
 
 
 def _model_ids(session: Session, tenant: Tenant, request: CommandRequest) -> dict[str, uuid.UUID]:
-    """Action -> model id, from the set or as given; a model of another action is refused."""
+    """Action -> model id, from the tenant's set or as given (each read as the tenant's: a
+    model of another tenant is a 404, one of another action a 422)."""
     if request.model_set is not None:
         return ModelSetRepository(session, tenant.id).find(request.model_set).model_ids
     given = dict(request.models or {})
@@ -82,7 +83,7 @@ def _model_ids(session: Session, tenant: Tenant, request: CommandRequest) -> dic
 
 def _model_set(session: Session, cache: ModelCache, tenant: Tenant, ids: dict[str, uuid.UUID]) -> ModelSet:
     models = {
-        action: loaded_model(session=session, cache=cache, tenant=tenant, model_id=model_id)
+        action: loaded_model(session=session, cache=cache, tenant=tenant, model_id=model_id, owned=True)
         for action, model_id in ids.items()
     }
     try:

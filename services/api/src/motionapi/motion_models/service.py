@@ -82,11 +82,13 @@ def get_model(*, session: Session, tenant: Tenant, model_id: uuid.UUID) -> Motio
 
 
 def loaded_model(
-    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID
+    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID, owned: bool = False
 ) -> DeformableModel:
-    """The model, from the cache or (once per process) from its stored arrays."""
+    """The model, from the cache or (once per process) from its stored arrays. ``owned``: the
+    caller already read it as the tenant's (a member of the tenant's set), so the cache is
+    asked without a query first."""
     repo = MotionModelRepository(session, tenant.id)
-    if not repo.exists(model_id):
+    if not owned and not repo.exists(model_id):
         repo.get(model_id)  # raises NotFound with the usual message
     model = cache.get(
         model_id, lambda: model_from_bytes(repo.get(model_id, with_data=True).data, source=str(model_id))
