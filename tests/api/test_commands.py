@@ -194,6 +194,15 @@ def test_a_bad_plan_is_422_at_its_json_path(gaits: tuple[Api, dict]) -> None:
         json={"characters": [{"script": "walk"}], "model_set": "no-such-set"},
     )
     assert r.status_code == 404
+    walk = gaits[1]["result"]["models"]["walk"]
+    for models, reason in [
+        ({"fly": walk}, "unknown action 'fly'"),
+        ({"run": walk}, f"model {walk} plays 'walk', not 'run'"),
+    ]:
+        r = api.client.post(
+            "/v1/commands", headers=api.auth(), json={"characters": [{"script": "run"}], "models": models}
+        )
+        assert r.status_code == 422 and r.json()["errors"][0]["reason"] == reason, r.text
 
 
 def test_a_long_command_is_a_job_whose_result_is_the_stored_motion(gaits: tuple[Api, dict]) -> None:

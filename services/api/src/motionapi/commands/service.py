@@ -25,7 +25,7 @@ from motionapi.motion_models.service import loaded_model
 from motionmodel.analysis.summary import summarize_motion
 from motionmodel.errors import CommandError, MotionModelError
 from motionmodel.io.bvh import format_bvh
-from motionmodel.semantics import Plan, parse
+from motionmodel.semantics import Plan, default_vocabulary, parse
 from motionmodel.semantics.planner import CHARACTER_SPACING_M, CharacterMotion, ModelSet, plan_motion
 from motionstore.base import TaskQueue
 from motionstore.blobs import BlobStore
@@ -67,8 +67,18 @@ def _model_ids(session: Session, tenant: Tenant, request: CommandRequest) -> dic
         return ModelSetRepository(session, tenant.id).find(request.model_set).model_ids
     given = dict(request.models or {})
     repo = MotionModelRepository(session, tenant.id)
+    vocabulary = default_vocabulary().actions
     wrong = []
     for action, model_id in given.items():
+        if action not in vocabulary:
+            wrong.append(
+                FileProblem(
+                    file=f"models/{action}",
+                    reason=f"unknown action {action!r}",
+                    expected=", ".join(a for a, w in vocabulary.items() if w.kind != "turn"),
+                )
+            )
+            continue
         row = repo.get(model_id)
         if row.action != action:
             wrong.append(
