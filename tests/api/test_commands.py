@@ -280,3 +280,20 @@ def test_a_facts_header_too_large_for_http_keeps_each_segments_verdict(gaits: tu
     for character in facts["characters"]:
         assert [e["steps"] for e in character["timeline"]] == [1, 1]
         assert all(set(e["quality"]) == {"natural", "problems"} for e in character["timeline"])
+
+
+def test_the_document_names_run_command_with_english_and_chinese_examples(api: Api) -> None:
+    spec = api.client.get("/openapi.json").json()
+    op = spec["paths"]["/v1/commands"]["post"]
+    assert op["operationId"] == "runCommand"
+    examples = op["requestBody"]["content"]["application/json"]["examples"]
+    scripts = {name: e["value"]["characters"][0].get("script") for name, e in examples.items()}
+    assert scripts["english"] == "walk four steps to A" and scripts["chinese"] == "走四步到达点A"
+    assert {"200", "202", "406", "422"} <= set(op["responses"])
+    ids = {
+        spec["paths"]["/v1/model-sets"]["post"]["operationId"],
+        spec["paths"]["/v1/model-sets"]["get"]["operationId"],
+    }
+    assert ids == {"createModelSet", "listModelSets"}
+    plan = spec["components"]["schemas"]["CharacterCommand"]["properties"]["plan"]
+    assert "segments" in str(plan)  # the plan's JSON schema, inline
