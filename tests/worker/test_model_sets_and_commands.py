@@ -3,6 +3,7 @@ set per job however often it is delivered, and a command's motions stored once."
 
 from __future__ import annotations
 
+import functools
 import uuid
 from pathlib import Path
 
@@ -118,3 +119,11 @@ def test_a_set_job_reports_progress_per_action_and_is_stored_once(
         stored = session.get_one(Motion, uuid.UUID(character["motion_id"]))
         motion = read_bvh(store.blobs.get(stored.blob_key))
     assert character["name"] == "anna" and measure(motion).step_count == 30
+
+    # Past the tenant's quota the command fails and stores nothing.
+    over_id = _queue(store, RUN_COMMAND.kind, command)
+    over = functools.partial(run_command.run, quota_bytes=1)
+    assert run_job(over_id, over, sessions=store.sessions, blobs=store.blobs) == "failed"
+    with store.sessions() as session:
+        assert session.get_one(Job, over_id).error_code == "limit-exceeded"
+    assert _count(store, Motion) == before + 1

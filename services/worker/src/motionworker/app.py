@@ -20,13 +20,14 @@ from motionmodel.core import kernels
 from motionstore import jobs
 from motionstore.base import JobMessage, celery_config, spec_for_kind, utcnow
 from motionstore.blobs import blob_store_from_url
+from motionstore.commands.tasks import RUN_COMMAND
 from motionstore.db import make_engine, make_sessionmaker
 from motionstore.jobs.tables import Job
 from motionstore.motions import ingest
 from motionstore.motions.tasks import IMPORT_MOTIONS
 from motionstore.tenants.tables import Tenant
 from motionworker import clips, webhooks
-from motionworker.pipelines import import_motions
+from motionworker.pipelines import import_motions, run_command
 from motionworker.reaper import PeriodicReaper
 from motionworker.runner import Pipeline, run_job
 from motionworker.settings import WorkerSettings, load_settings
@@ -52,7 +53,10 @@ class Worker:
             quota_bytes=settings.tenant_quota_bytes or None,
         )
         bound: Pipeline = functools.partial(import_motions.run, limits=limits)
-        pipelines = {**PIPELINES, IMPORT_MOTIONS.name: bound}
+        commands: Pipeline = functools.partial(
+            run_command.run, quota_bytes=settings.tenant_quota_bytes or None
+        )
+        pipelines = {**PIPELINES, IMPORT_MOTIONS.name: bound, RUN_COMMAND.name: commands}
         register_tasks(self.celery, self.run, pipelines)
         register_callback_task(
             self.celery,

@@ -43,7 +43,8 @@ def _models(context: JobContext, params: RunCommandParams) -> ModelSet:
         raise JobFailed("incompatible-models", str(exc)) from None
 
 
-def run(context: JobContext) -> dict[str, Any]:
+def run(context: JobContext, *, quota_bytes: int | None = None) -> dict[str, Any]:
+    """Play, then store (within the tenant's ``quota_bytes``, when set)."""
     job = context.job
     params = RunCommandParams.model_validate(job.params)
     motions = MotionRepository(context.session, job.tenant_id)
@@ -88,6 +89,7 @@ def run(context: JobContext) -> dict[str, Any]:
                 motion_id=motion_id,
                 source_job_id=job.id,
                 source_name=f"command: {character.name}",
+                quota_bytes=quota_bytes,
             )
         out.append(
             {
