@@ -15,11 +15,12 @@ from motionmodel.io.bvh import read_bvh
 from motionmodel.semantics import parse
 from motionstore import jobs
 from motionstore.commands.tasks import RUN_COMMAND, CharacterCommand, RunCommandParams
+from motionstore.errors import LimitExceeded
 from motionstore.jobs.tables import Job
 from motionstore.model_sets.tables import ModelSetRow
 from motionstore.model_sets.tasks import TRAIN_MODEL_SET, ActionTraining, TrainModelSetParams
 from motionstore.motion_models.tables import MotionModelRow
-from motionstore.motions.ingest import store_clip
+from motionstore.motions.ingest import ParsedClip, store_clip, store_clips
 from motionstore.motions.tables import Motion
 from motionworker.clips import parse_clip
 from motionworker.pipelines import run_command, train_model_set
@@ -127,3 +128,20 @@ def test_a_set_job_reports_progress_per_action_and_is_stored_once(
     with store.sessions() as session:
         assert session.get_one(Job, over_id).error_code == "limit-exceeded"
     assert _count(store, Motion) == before + 1
+
+
+def test_clips_stored_together_are_all_or_none_within_the_quota(
+    store: Store, clips: dict[str, bytes]
+) -> None:
+    parsed = [parse_clip(name, data, name=name) for name, data in list(clips.items())[:2]]
+    assert all(isinstance(p, ParsedClip) for p in parsed)
+    together = [(uuid.uuid4(), p, "together") for p in parsed if isinstance(p, ParsedClip)]
+    room = len(together[0][1].bvh) + 1  # room for one of the two, not both
+    with store.sessions() as session, pytest.raises(LimitExceeded, match="quota"):
+        store_clips(session, store.blobs, tenant_id=store.tenant_id, clips=together, quota_bytes=room)
+    assert _count(store, Motion) == 0 and not list(store.blobs.root.rglob("*.bvh"))
+    with store.sessions() as session:
+        rows = store_clips(session, store.blobs, tenant_id=store.tenant_id, clips=together)
+        again = store_clips(session, store.blobs, tenant_id=store.tenant_id, clips=together)
+        assert [r.id for r in again] == [r.id for r in rows] == [i for i, _, _ in together]
+    assert _count(store, Motion) == 2

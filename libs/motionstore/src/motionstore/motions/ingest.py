@@ -136,6 +136,39 @@ def store_clip(
     return motion
 
 
+def store_clips(
+    session: Session,
+    blobs: BlobStore,
+    *,
+    tenant_id: uuid.UUID,
+    clips: Sequence[tuple[uuid.UUID, ParsedClip, str]],
+    source_job_id: uuid.UUID | None = None,
+    quota_bytes: int | None = None,
+) -> list[Motion]:
+    """Several clips that belong together (a command's characters), as (motion id, clip,
+    source name): the quota is checked for all of them first, so one past it stores none; an
+    id already stored (a re-run) is returned as it is."""
+    BlobRepository(session).check_quota(tenant_id, sum(len(c.bvh) for _, c, _ in clips), quota_bytes)
+    repo = MotionRepository(session, tenant_id)
+    out = []
+    for motion_id, clip, source_name in clips:
+        if repo.exists(motion_id):
+            out.append(repo.get(motion_id))
+            continue
+        out.append(
+            store_clip(
+                session,
+                blobs,
+                tenant_id=tenant_id,
+                clip=clip,
+                motion_id=motion_id,
+                source_job_id=source_job_id,
+                source_name=source_name,
+            )
+        )
+    return out
+
+
 def delete_motion(session: Session, blobs: BlobStore, motion: Motion) -> None:
     """Delete a motion's rows, then its blob (a crash in between leaves an orphan blob, never a
     row pointing at nothing)."""

@@ -35,7 +35,7 @@ from motionstore.errors import FileProblem, InvalidCommand, InvalidInput
 from motionstore.jobs.tables import Job
 from motionstore.model_sets.repository import ModelSetRepository
 from motionstore.motion_models.repository import MotionModelRepository
-from motionstore.motions.ingest import ParsedClip, store_clip
+from motionstore.motions.ingest import ParsedClip, store_clips
 from motionstore.tenants.tables import Tenant
 
 
@@ -218,28 +218,26 @@ def store_motions(
     played: Sequence[CharacterMotion],
     quota_bytes: int | None = None,
 ) -> list[dict[str, str]]:
-    """Store each character's motion as a motion (BVH) and return where to fetch it."""
-    out = []
-    for character in played:
-        motion = character.motion
-        clip = ParsedClip.of(
-            motion,
-            bvh=format_bvh(motion).encode(),
-            source_format="bvh",
-            summary=dict(summarize_motion(motion).to_dict()),
+    """Store each character's motion as a motion (BVH; all or, past the quota, none) and
+    return where to fetch it."""
+    clips = [
+        (
+            uuid.uuid4(),
+            ParsedClip.of(
+                c.motion,
+                bvh=format_bvh(c.motion).encode(),
+                source_format="bvh",
+                summary=dict(summarize_motion(c.motion).to_dict()),
+            ),
+            f"command: {c.name}",
         )
-        row = store_clip(
-            session,
-            blobs,
-            tenant_id=tenant.id,
-            clip=clip,
-            source_name=f"command: {character.name}",
-            quota_bytes=quota_bytes,
-        )
-        out.append(
-            {"motion_id": str(row.id), "bvh": f"/v1/motions/{row.id}/bvh", "glb": f"/v1/motions/{row.id}/glb"}
-        )
-    return out
+        for c in played
+    ]
+    rows = store_clips(session, blobs, tenant_id=tenant.id, clips=clips, quota_bytes=quota_bytes)
+    return [
+        {"motion_id": str(r.id), "bvh": f"/v1/motions/{r.id}/bvh", "glb": f"/v1/motions/{r.id}/glb"}
+        for r in rows
+    ]
 
 
 def start_command_job(

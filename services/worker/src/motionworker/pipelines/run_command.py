@@ -19,8 +19,7 @@ from motionmodel.semantics.planner import CharacterMotion, ModelSet, plan_motion
 from motionstore.commands.tasks import RunCommandParams
 from motionstore.errors import NotFound
 from motionstore.motion_models.repository import MotionModelRepository
-from motionstore.motions.ingest import ParsedClip, json_safe, store_clip
-from motionstore.motions.repository import MotionRepository
+from motionstore.motions.ingest import ParsedClip, json_safe, store_clips
 from motionworker.runner import JobContext, JobFailed
 
 
@@ -47,7 +46,6 @@ def run(context: JobContext, *, quota_bytes: int | None = None) -> dict[str, Any
     """Play, then store (within the tenant's ``quota_bytes``, when set)."""
     job = context.job
     params = RunCommandParams.model_validate(job.params)
-    motions = MotionRepository(context.session, job.tenant_id)
     context.progress(0.0, "loading models")
     models = _models(context, params)
     played: list[CharacterMotion] = []
@@ -71,33 +69,32 @@ def run(context: JobContext, *, quota_bytes: int | None = None) -> dict[str, Any
             ) from None
     # Stored only once every character played: a failing command leaves nothing behind.
     context.progress(0.9, "storing")
-    out: list[dict[str, Any]] = []
+    clips = []
     for k, (character, result) in enumerate(zip(params.characters, played, strict=True)):
-        motion_id = motion_id_for(job.id, k)
-        if not motions.exists(motion_id):
-            motion = result.motion.with_arrays(name=character.name)
-            store_clip(
-                context.session,
-                context.blobs,
-                tenant_id=job.tenant_id,
-                clip=ParsedClip.of(
-                    motion,
-                    bvh=format_bvh(motion).encode(),
-                    source_format="bvh",
-                    summary=dict(summarize_motion(motion).to_dict()),
-                ),
-                motion_id=motion_id,
-                source_job_id=job.id,
-                source_name=f"command: {character.name}",
-                quota_bytes=quota_bytes,
-            )
-        out.append(
-            {
-                **result.to_dict(),
-                "name": character.name,
-                "motion_id": str(motion_id),
-                "bvh": f"/v1/motions/{motion_id}/bvh",
-                "glb": f"/v1/motions/{motion_id}/glb",
-            }
+        motion = result.motion.with_arrays(name=character.name)
+        clip = ParsedClip.of(
+            motion,
+            bvh=format_bvh(motion).encode(),
+            source_format="bvh",
+            summary=dict(summarize_motion(motion).to_dict()),
         )
+        clips.append((motion_id_for(job.id, k), clip, f"command: {character.name}"))
+    stored = store_clips(
+        context.session,
+        context.blobs,
+        tenant_id=job.tenant_id,
+        clips=clips,
+        source_job_id=job.id,
+        quota_bytes=quota_bytes,
+    )
+    out = [
+        {
+            **result.to_dict(),
+            "name": character.name,
+            "motion_id": str(row.id),
+            "bvh": f"/v1/motions/{row.id}/bvh",
+            "glb": f"/v1/motions/{row.id}/glb",
+        }
+        for character, result, row in zip(params.characters, played, stored, strict=True)
+    ]
     return json_safe({"characters": out})
