@@ -6,6 +6,7 @@ from motionstore.base import Base
 from motionstore.blobs.tables import Blob, BlobContent
 from motionstore.idempotency.tables import IdempotencyKey
 from motionstore.jobs.tables import JOB_STATES, Job
+from motionstore.model_sets.tables import ModelSetMember, ModelSetRow
 from motionstore.motion_models.tables import MotionModelRow
 from motionstore.motions.tables import Motion, MotionKeyframes, MotionLabel
 from motionstore.rigs.tables import Rig
@@ -22,6 +23,8 @@ __all__ = [
     "BlobContent",
     "IdempotencyKey",
     "Job",
+    "ModelSetMember",
+    "ModelSetRow",
     "Motion",
     "MotionKeyframes",
     "MotionLabel",

@@ -61,6 +61,13 @@ class ApiSettings(StoreSettings):
         le=3600,
         description="seconds an FBX request may take, waiting included; then 504",
     )
+    max_sync_command_steps: int = Field(
+        default=24,
+        ge=0,
+        le=10_000,
+        description="longest command (estimated steps over all characters) answered in the request; "
+        "longer ones run as a job",
+    )
     log_level: str = Field(default="info", pattern="^(critical|error|warning|info|debug)$")
 
 

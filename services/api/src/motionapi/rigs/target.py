@@ -6,9 +6,11 @@ A route takes ``rig: TargetRigDep`` and passes its motions through ``on_rig(moti
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Annotated
 
 from fastapi import Depends, Query
+from fastapi.concurrency import run_in_threadpool
 
 from motionapi.deps import BlobsDep, RuntimeDep, SessionDep, TenantDep
 from motionapi.rigs import service
@@ -20,23 +22,27 @@ RIG_DESCRIPTION = (
 )
 
 
-def target_rig(
+async def target_rig(
     session: SessionDep,
     blobs: BlobsDep,
     tenant: TenantDep,
     runtime: RuntimeDep,
     rig: Annotated[str | None, Query(max_length=100, description=RIG_DESCRIPTION)] = None,
 ) -> TargetRig | None:
-    """The rig ``?rig=`` names (404 if unknown), or None without one."""
+    """The rig ``?rig=`` names (404 if unknown), or None without one. Async, so that the many
+    requests without a rig do not pay a thread hand-off; reading one runs in the thread pool."""
     if rig is None:
         return None
-    return service.target_rig(
-        session=session,
-        blobs=blobs,
-        tenant=tenant,
-        cache=runtime.rigs,
-        data_dir=runtime.settings.data_dir,
-        rig_id=rig,
+    return await run_in_threadpool(
+        partial(
+            service.target_rig,
+            session=session,
+            blobs=blobs,
+            tenant=tenant,
+            cache=runtime.rigs,
+            data_dir=runtime.settings.data_dir,
+            rig_id=rig,
+        )
     )
 
 
