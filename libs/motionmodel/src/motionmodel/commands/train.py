@@ -1,4 +1,8 @@
-"""`motionmodel train --action walk FILES... -o MODEL [--variance 0.95] [--report REPORT.json]`."""
+"""`motionmodel train --action NAME FILES... -o MODEL [--variance 0.95] [--report REPORT.json]`.
+
+NAME is any action of the vocabulary with takes: a gait (cut into cycles) or a non-cyclic
+action, optionally with its side ("wave_right", "bow", "stand", "walk_start"; see
+``model.actions``)."""
 
 from __future__ import annotations
 
@@ -21,10 +25,34 @@ def _variance(text: str) -> float:
     return value
 
 
+def _gaits() -> tuple[str, ...]:
+    from motionmodel.model.units import GAIT_ACTIONS
+
+    return GAIT_ACTIONS
+
+
+def _action(text: str) -> str:
+    from motionmodel.model.actions import STAND, START_SUFFIX, split_name
+    from motionmodel.semantics.vocabulary import default_vocabulary
+
+    known = default_vocabulary().actions
+    base, side = split_name(text)
+    gait_start = text.endswith(START_SUFFIX) and text[: -len(START_SUFFIX)] in _gaits()
+    if text in _gaits() or text == STAND or gait_start:
+        return text
+    if base in known and known[base].kind == "gesture" and (side is None or side in known[base].sides):
+        return text
+    gestures = sorted(a for a, w in known.items() if w.kind == "gesture")
+    raise argparse.ArgumentTypeError(
+        f"--action {text!r} is not an action with takes: a gait ({', '.join(_gaits())}), stand, "
+        f"walk_start, or a gesture [_right|_left|_both] ({', '.join(gestures)})"
+    )
+
+
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "train",
-        help="train a deformable motion model (walk or run) from motion files",
+        help="train a deformable motion model of any action (walk, run, wave_right, bow, ...)",
         description="Cut the clips into gait cycles (left foot landing to left foot landing), align "
         "them to a reference by segment-wise DTW, and fit the geometry and timing PCA and the "
         "named knobs. Writes one model file (.npz).",
@@ -33,7 +61,12 @@ def register(subparsers: Any) -> None:
         "files", nargs="+", metavar="FILES", help="motion files (.bvh, or .amc with one .asf beside it)"
     )
     parser.add_argument(
-        "--action", default="walk", choices=("walk", "run"), help="the unit's action (default walk)"
+        "--action",
+        default="walk",
+        type=_action,
+        help="the unit's action (default walk): a gait (" + ", ".join(_gaits()) + "), stand, walk_start, "
+        "run_start, or a gesture with its side where it has one (wave_right, raise_hand_both, bow, "
+        "punch_left, ...)",
     )
     parser.add_argument(
         "-o", "--output", required=True, metavar="MODEL", help="model file to write, e.g. walk.npz"
@@ -63,6 +96,8 @@ def run(args: argparse.Namespace) -> int:
             clips.append(read_motion(f))
             bar(k + 1, len(args.files))
     check_clips(clips)
+    if args.action not in _gaits():
+        return _run_action(args, clips)
     selection = select_gait_units(clips, args.action)
     units = selection.units
     with ProgressBar("train", unit="%") as bar:
@@ -101,4 +136,39 @@ def run(args: argparse.Namespace) -> int:
                 else "n/a"
             )
         )
+    return 0
+
+
+def _run_action(args: argparse.Namespace, clips: list[Any]) -> int:
+    """A non-cyclic action: one unit per take (``model.actions.train_action``)."""
+    from motionmodel.commands.progress import ProgressBar
+    from motionmodel.model.actions import train_action
+    from motionmodel.model.storage import save_model
+
+    with ProgressBar("train", unit="%") as bar:
+        model = train_action(
+            clips,
+            args.action,
+            variance=args.variance,
+            progress=lambda _stage, fraction: bar(round(100 * fraction), 100),
+        )
+    model.info["clips"] = [Path(f).name for f in args.files]
+    save_model(model, args.output)
+    print(
+        f"{args.output}: {args.action} model from {model.info['units']} units of {model.info['takes']} "
+        f"takes, m={model.m} geometry and n={model.n} timing components, {model.duration():.2f} s"
+    )
+    if model.info.get("few_takes"):
+        print(f"  few takes: {model.info['note']}")
+    for name in model.info["left_out"]:
+        print(f"  left out {name}: no {args.action} between two standing poses")
+    if args.report:
+        report: dict[str, Any] = {
+            key: model.info[key]
+            for key in ("units", "takes", "few_takes", "note", "left_out", "label_sequence", "sources")
+            if key in model.info
+        }
+        report.update({"m": model.m, "n": model.n, "duration_s": model.duration()})
+        Path(args.report).write_text(json.dumps(report, indent=2))
+        print(f"{args.report}: training report")
     return 0

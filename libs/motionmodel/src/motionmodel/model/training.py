@@ -193,9 +193,10 @@ def foot_plan(
 
 
 def fit_subspaces(
-    alignment: Alignment, weights: np.ndarray, variance: float
+    alignment: Alignment, weights: np.ndarray, variance: float, tempo_sd: float | None = None
 ) -> tuple[Subspace, Subspace, PCA, PCA]:
-    """Geometry PCA on weighted stacked shapes, timing PCA on the warps' log increments."""
+    """Geometry PCA on weighted stacked shapes, timing PCA on the warps' log increments; with
+    ``tempo_sd``, the timing subspace also gets ``with_tempo``'s direction."""
     n, n_ref, _ = alignment.shapes.shape
     X = alignment.shapes.reshape(n, -1) * np.tile(weights, n_ref)
     Z = np.stack([log_increments_from_warp(w) for w in alignment.warps])
@@ -203,7 +204,31 @@ def fit_subspaces(
     t = PCA(variance).fit(Z)
     geometry = Subspace(g.mean_, g.components_, g.explained_variance_, g.explained_variance_ratio_)
     timing = Subspace(t.mean_, t.components_, t.explained_variance_, t.explained_variance_ratio_)
+    if tempo_sd is not None:
+        timing = with_tempo(timing, tempo_sd)
     return geometry, timing, g, t
+
+
+def with_tempo(timing: Subspace, sd: float) -> Subspace:
+    """``timing`` plus a uniform-tempo direction (every log slope raised alike: the whole unit
+    played faster or slower), orthogonalised against its components, prior sd ``sd`` in log
+    rate. One or two takes give no or one timing component; with this one a model of them
+    still time-scales its take (``generate(duration=...)``)."""
+    d = np.ones(len(timing.mean)) / np.sqrt(len(timing.mean))
+    if timing.n:
+        d = d - timing.components.T @ (timing.components @ d)
+    norm = float(np.linalg.norm(d))
+    if norm < 1e-6:  # the takes' own timing already spans a uniform change
+        return timing
+    d /= norm
+    # In these coordinates a coefficient c shifts every log slope by c / sqrt(len): sd is per slope.
+    variance = (sd * np.sqrt(len(timing.mean))) ** 2
+    return Subspace(
+        timing.mean,
+        np.vstack([timing.components, d[None]]),
+        np.append(timing.variance, variance),
+        np.append(timing.variance_ratio, 0.0),
+    )
 
 
 def prior_covariance(params: np.ndarray) -> np.ndarray:
@@ -219,6 +244,14 @@ def prior_covariance(params: np.ndarray) -> np.ndarray:
     shrink = min(1.0, size / max(n, 1))
     diag = np.diag(np.maximum(np.diag(sample), 1e-12))
     return (1.0 - shrink) * sample + shrink * diag
+
+
+def _with_floor(covariance: np.ndarray, geometry: Subspace, timing: Subspace) -> np.ndarray:
+    """``covariance`` with each diagonal entry raised to at least its component's variance:
+    the units' coefficients on the tempo direction are all zero (it is not in their data), and
+    its prior is the one ``with_tempo`` gave it."""
+    floor = np.concatenate([geometry.variance, timing.variance])
+    return covariance + np.diag(np.maximum(floor - np.diag(covariance), 0.0))
 
 
 def timing_bounds(warps: np.ndarray) -> np.ndarray:
@@ -256,6 +289,8 @@ def train_units(
     progress: Progress | None = None,
     takes: Sequence[Motion | Scene] | None = None,
     linear_time: bool = False,
+    min_units: int = MIN_UNITS,
+    tempo_sd: float | None = None,
 ) -> DeformableModel:
     """A model from unit instances of one label sequence (see ``units.cut_units``).
 
@@ -272,6 +307,9 @@ def train_units(
         against 0.014); default: the units, pooled by take
     linear_time : time-normalise the units linearly instead of aligning them by DTW (a
         baseline for benchmarks: the timing model then only learns each unit's length)
+    min_units : the fewest units accepted (``MIN_UNITS``; ``model.actions`` trains an action
+        of one or two takes with 1 and says so in its report)
+    tempo_sd : add a uniform-tempo timing direction of this prior sd (``with_tempo``)
 
     Raises
     ------
@@ -279,9 +317,10 @@ def train_units(
         too few units, mixed label sequences, skeletons or frame rates
     """
     timer = StageTimer(progress)
-    if len(units) < MIN_UNITS:
+    least = max(min_units, 1)
+    if len(units) < least:
         raise ModelError(
-            f"too few units to train: got {len(units)}, need at least {MIN_UNITS} (for a walk or run, "
+            f"too few units to train: got {len(units)}, need at least {least} (for a walk or run, "
             "each clip gives one unit per complete left-to-left gait cycle)"
         )
     labels = {u.labels for u in units}
@@ -296,7 +335,7 @@ def train_units(
     timer.done("layout", 0.2)
     alignment = align_units(units, layout, reference=reference, linear=linear_time)
     timer.done("alignment", 0.6)
-    geometry, timing, _, _ = fit_subspaces(alignment, layout.weights, variance)
+    geometry, timing, _, _ = fit_subspaces(alignment, layout.weights, variance, tempo_sd)
     timer.done("pca", 0.8)
     ref = units[alignment.reference]
     params = np.concatenate(
@@ -323,7 +362,9 @@ def train_units(
         timing=timing,
         reference_poses=layout.encode(ref.motions),
         feet=foot_plan(ref, units, alignment.warps),
-        prior_covariance=prior_covariance(params),
+        prior_covariance=_with_floor(prior_covariance(params), geometry, timing)
+        if tempo_sd
+        else prior_covariance(params),
         timing_bounds=timing_bounds(alignment.warps),
         info={
             "units": len(units),

@@ -23,7 +23,18 @@ from motionmodel.analysis.keyframes import Keyframe
 from motionmodel.core.motion import Motion, Scene
 from motionmodel.errors import ModelError
 
-GAIT_ACTIONS = ("walk", "run")
+GAIT_ACTIONS = (
+    "walk",
+    "run",
+    "dash",
+    "walk_backward",
+    "sidestep_left",
+    "sidestep_right",
+    "walk_turn_left",
+    "walk_turn_right",
+)
+"""Actions cut into cycles at left foot landings: every gait of the vocabulary, and the
+turning walks' cycles (walk/bandai2_turns)."""
 CYCLE_START = "left_foot_strike"
 STEP_SPLIT = "right_foot_strike"
 
