@@ -1,16 +1,23 @@
-"""Plans into motion: each locomotion segment a constrained ``generate`` call, chained and joined.
+"""Plans into motion: each segment a constrained ``generate`` call, chained and joined.
 
 A character's segments play in order, each starting where the previous one ended (pelvis
-ground position and heading of its last frame) and leading with the foot that did not just
-land. Joins are inertialised exactly as ``synthesis.play`` joins pieces (the same
+ground position and heading of its last frame) and, for a gait, leading with the foot that did
+not just land. Joins are inertialised exactly as ``synthesis.play`` joins pieces (the same
 ``synthesis.inertialisation``): the pose and velocity difference at the join decays over
-``BLEND_SECONDS``, so root and joints continue in position and velocity.
+``BLEND_SECONDS`` (longer where the pelvis changes speed), so root and joints continue in
+position and velocity; every join gets its own quality report (``JoinQuality``).
 
-Turns ("turn left", "face B") have no model of their own (no standing or turning-in-place
-model yet): a turn before any locomotion sets the character's start heading; any other turn
-becomes the end heading of the locomotion segment before it ("walk to A, then face B" arrives
-at A facing B). Only actions with a model in the `ModelSet` play; gestures, standing and the
-rest are refused with the vocabulary of what the set can play.
+Gaits play steps to a place; gestures and standing play whole units from standing pose to
+standing pose where the character is (``action_segments``: the side picks the model,
+repetitions chain units, a duration sets their count and tempo). A first or last gait begins
+or ends standing when the set has the models for it (``standing_ends``), and a run followed
+by standing walks its last two steps.
+
+Turns ("turn left", "face B") have no model of their own (no turning-in-place model yet): a
+turn before any gait sets the character's start heading; a turn after a gait becomes that
+gait's end heading ("walk to A, then face B" arrives at A facing B); a turn after a gesture is
+refused. Only actions with a model in the `ModelSet` play; the rest are refused with the
+vocabulary of what the set can play.
 """
 
 from __future__ import annotations
@@ -32,12 +39,24 @@ from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.footplant import pin_feet
 from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import BLEND_SECONDS, inertialisation, span_range
+from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
 from motionmodel.semantics.plan import Plan, Segment, SegmentProblem, Target, check_segment
+from motionmodel.semantics.standing_ends import (
+    CLOSING_STEPS,
+    ENDS,
+    closing_model,
+    is_start,
+    opening_model,
+    standing_ends_apply,
+    start_strikes,
+)
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 
 Point = tuple[float, float]
 CHARACTER_SPACING_M = 1.5
 """Where characters without a given start stand: along +X, this far apart."""
+JOIN_WINDOW_SECONDS = 1.0
+"""How much motion either side of a join its own quality report measures."""
 JOIN_LOOKBACK_SECONDS = 2.0
 """How much of the previous motion a join looks at for its own largest acceleration."""
 
@@ -106,9 +125,11 @@ class ModelSet:
 
     @property
     def playable(self) -> tuple[str, ...]:
-        """What a script may ask of this set: its actions, and turning (folded into a gait's
-        start or end heading, see the module docstring)."""
-        return tuple(sorted({*self.models, "turn"}))
+        """What a script may ask of this set: its actions (a sided model "wave_right" under
+        "wave" too), and turning (folded into a gait's start or end heading, see the module
+        docstring)."""
+        known = default_vocabulary().actions
+        return tuple(sorted({*(a for a in playable_actions(self.models) if a in known), "turn"}))
 
     @property
     def fps(self) -> float:
@@ -153,14 +174,35 @@ class TimelineEntry:
         }
 
 
+@dataclass(frozen=True)
+class JoinQuality:
+    """The quality report of the ``JOIN_WINDOW_SECONDS`` either side of one join (frame
+    ``frame``, from the segment ``before`` to ``after``, labels as in the timeline)."""
+
+    frame: int
+    before: str
+    after: str
+    quality: QualityReport | None
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "frame": self.frame,
+            "before": self.before,
+            "after": self.after,
+            "quality": self.quality.to_dict() if self.quality is not None else None,
+        }
+
+
 @dataclass(frozen=True, eq=False)
 class CharacterMotion:
-    """One character's motion, its timeline and the quality report over the whole of it."""
+    """One character's motion, its timeline, the quality report over the whole of it and
+    one over the frames around each join."""
 
     name: str | None
     motion: Motion
     timeline: tuple[TimelineEntry, ...]
     quality: QualityReport | None
+    joins: tuple[JoinQuality, ...] = ()
 
     def to_dict(self) -> dict[str, object]:
         return {
@@ -169,6 +211,7 @@ class CharacterMotion:
             "fps": self.motion.fps,
             "timeline": [e.to_dict() for e in self.timeline],
             "quality": self.quality.to_dict() if self.quality is not None else None,
+            "joins": [j.to_dict() for j in self.joins],
         }
 
 
@@ -269,7 +312,7 @@ def _steps_for(
 def _first_frame_sway(model: DeformableModel, lead: str) -> float:
     """The mean shape's heading at the first frame of a chain led by ``lead``, relative to the
     piece's mean heading: ``generate`` takes the mean heading, a join needs the first frame's."""
-    lo, _ = span_range(model, "cycle" if lead == "right" else "second")
+    lo = 0 if model.split_frame is None else span_range(model, "cycle" if lead == "right" else "second")[0]
     return float(model.shape(np.zeros(model.m))[lo, 3])
 
 
@@ -382,6 +425,15 @@ def _jobs(
                 heading += math.radians(float(facing.turn or 0.0))
             continue
         job = jobs[-1]
+        if vocabulary.actions[job.segment.action].kind != "locomotion":
+            raise _segment_error(
+                plan,
+                c,
+                s,
+                "turning on the spot is not built yet: a turn shapes the walk or run before it, "
+                "or the start heading when it comes first",
+                models.actions,
+            )
         job.turns.append(s)
         if facing.toward is not None:
             job.face, job.turn = facing.toward, 0.0
@@ -429,6 +481,148 @@ def _generate(plan: Plan, c: int, job: _Job, model: DeformableModel, r: _Request
         raise _segment_error(plan, c, job.index, f"{exc}") from exc
 
 
+def _model_of(plan: Plan, c: int, job: _Job, models: ModelSet, vocabulary: Vocabulary) -> DeformableModel:
+    """The model that plays the job's segment (a gesture's side picks among its models)."""
+    segment = job.segment
+    if vocabulary.actions[segment.action].kind == "locomotion":
+        return models[segment.action]
+    model, sides = model_for(models.models, segment.action, segment.side)
+    if model is None:
+        hand = f" with the {segment.side} hand" if segment.side else ""
+        raise _segment_error(
+            plan, c, job.index, f"the model set has no {segment.action!r}{hand}; it has sides {sides}", sides
+        )
+    if segment.target is not None:
+        raise _segment_error(
+            plan, c, job.index, f"{segment.action} happens where the character stands: walk there first"
+        )
+    return model
+
+
+def _play_locomotion(
+    plan: Plan,
+    c: int,
+    job: _Job,
+    model: DeformableModel,
+    points: Mapping[str, Point],
+    lead: str,
+    start: Point,
+    heading: float,
+    allow_unnatural: bool,
+    others: int = 0,
+) -> tuple[Generated, int]:
+    """A walk or run segment: its steps (``others`` of them played by its opening and closing,
+    ``standing_ends``), end point and end heading (turns folded in). Returns the motion and
+    the segment's steps in all."""
+    target = _place(job.segment.target, points) if job.segment.target is not None else None
+    steps = _steps_for(job.segment, model, start, heading, target) - (others if job.segment.steps else 0)
+    end_heading: float | None = None
+    if job.face is not None and target is not None:
+        end_heading = _heading_toward(target, _place(job.face, points)) + job.turn
+    request = _Request(steps, lead, target, start, heading, None, allow_unnatural, job.segment.duration)
+    if job.has_end_heading and end_heading is None:
+        # The end heading depends on where or how this segment ends: play it once to see.
+        trial = _generate(plan, c, job, model, replace(request, allow_unnatural=True))
+        end_at, end_yaw = _end_state(trial.motions[0], model)
+        base = _heading_toward(end_at, _place(job.face, points)) if job.face is not None else end_yaw
+        end_heading = base + job.turn
+    request = replace(request, end_heading=end_heading)
+    return _generate(plan, c, job, model, request), steps + others
+
+
+def _play_action(
+    plan: Plan,
+    c: int,
+    job: _Job,
+    model: DeformableModel,
+    start: Point,
+    heading: float,
+    allow_unnatural: bool,
+) -> Generated:
+    """A gesture or standing segment: whole units from standing to standing, repeated and
+    time-scaled to the segment's repetitions and duration, where the character stands."""
+    scale = next((k.scale for k in job.segment.knobs if k.name == "duration"), None)
+    count, duration = repetitions_and_duration(job.segment, model, scale)
+    try:
+        return generate(
+            model,
+            cycles=count,
+            duration=duration,
+            start=start,
+            start_heading_deg=math.degrees(heading),
+            allow_unnatural=allow_unnatural,
+        )
+    except ModelError as exc:  # UnnaturalMotionError too
+        one = model.duration()
+        raise _segment_error(
+            plan,
+            c,
+            job.index,
+            f"{exc} (one {model.action} lasts {one:.1f} s here; {count} of them {count * one:.1f} s)",
+        ) from exc
+
+
+def _one_kind_unnatural(quality: QualityReport | None, used: Sequence[DeformableModel]) -> bool:
+    """Whether the whole output's report fails for a chain of one kind of action.
+
+    A chain of gaits is judged as a whole against their takes. A chain that mixes gaits and
+    gestures is not: the whole output's speed is an average no stretch moves at (a run at
+    2.5 m/s and a bow at 0 read as 0.5 m/s), so its jerk is compared with slow takes the run
+    is nothing like; there the segments' and the joins' own reports decide.
+    """
+    gait = {m.split_frame is not None for m in used}
+    return quality is not None and not quality.natural and len(gait) == 1
+
+
+SLOWING_STEPS = 2
+"""Walking steps a run ends with before standing (the Bandai runs here all end in mid-stride:
+stopping from 2-3 m/s in a blend slides the feet and jerks the pelvis, 1.5-1.7x its takes)."""
+
+
+def _slowing_model(job: _Job, models: ModelSet, stops: bool, stands_after: bool) -> DeformableModel | None:
+    """The walk a run to a place slows down with when the character stands after it."""
+    segment = job.segment
+    if segment.action != "run" or not stops or not stands_after or segment.target is None:
+        return None
+    if segment.steps is not None or job.has_end_heading:
+        return None  # exactly N running steps, or a facing at the end: the run's own
+    return models.models.get("walk")
+
+
+def _play_run_then_walk(
+    plan: Plan,
+    c: int,
+    job: _Job,
+    run: DeformableModel,
+    walk: DeformableModel,
+    points: Mapping[str, Point],
+    lead: str,
+    start: Point,
+    heading: float,
+    allow_unnatural: bool,
+) -> tuple[Generated, int, Generated] | None:
+    """A run to a place that walks its last ``SLOWING_STEPS`` steps: the run ends that walk's
+    mean distance short of the place, on the line from where it starts. None for a place too
+    near to run to and then walk those steps (the run then stops in the join's blend)."""
+    target = _place(job.segment.target, points) if job.segment.target is not None else start
+    dx, dz = target[0] - start[0], target[1] - start[1]
+    distance = math.hypot(dx, dz)
+    stride = float(np.hypot(*(walk.shape()[-1, :2] - walk.shape()[0, :2])))  # one cycle: two steps
+    short = stride * SLOWING_STEPS / 2.0
+    if distance <= 2.0 * short:
+        return None
+    waypoint = (target[0] - dx / distance * short, target[1] - dz / distance * short)
+    shortened = replace(job, segment=replace(job.segment, target=Target(position=waypoint)))
+    ran, steps = _play_locomotion(plan, c, shortened, run, points, lead, start, heading, allow_unnatural)
+    at, yaw = _end_state(ran.motions[0], walk)
+    last = replace(job, segment=replace(job.segment, action="walk", steps=SLOWING_STEPS, knobs=()))
+    walk_lead = _lead_after(ran)
+    walked, _ = _play_locomotion(
+        plan, c, last, walk, points, walk_lead, at, yaw - _first_frame_sway(walk, walk_lead), allow_unnatural
+    )
+    return ran, steps + SLOWING_STEPS, walked
+
+
 def _play_character(
     plan: Plan,
     c: int,
@@ -437,6 +631,7 @@ def _play_character(
     start: Point,
     heading: float,
     allow_unnatural: bool,
+    ends: str = "start",
 ) -> CharacterMotion:
     from motionmodel.semantics.describe import describe_segment
 
@@ -446,29 +641,80 @@ def _play_character(
     motion: Motion | None = None
     previous: Generated | None = None
     timeline: list[TimelineEntry] = []
-    for job in jobs:
-        model = models[job.segment.action]
+    used: list[DeformableModel] = []  # the model of every piece played, in order
+    labels: list[str] = []  # and its label, for the joins
+    join_frames: list[tuple[int, int]] = []  # (frame, index of the piece after it)
+    kinds = [vocabulary.actions[j.segment.action].kind for j in jobs]
+    # ends: "start" opens a first gait with its start model, "stand" with the standing idle,
+    # "none" plays gaits from and to mid-stride (``standing_ends``)
+    closes = ends != "none" and kinds[-1] == "locomotion" and closing_model(models.models) is not None
+    already = 0  # steps the opening played of the first segment's
+    opener = None
+    if kinds[0] == "locomotion" and ends != "none":
+        first = jobs[0].segment
+        left = first.steps - (CLOSING_STEPS if closes and len(jobs) == 1 else 0) if first.steps else None
+        opener = opening_model(models.models, first.action, left, ends == "start")
+    if opener is not None:
+        played = generate(opener, start=start, start_heading_deg=math.degrees(heading), allow_unnatural=True)
+        motion, previous = played.motions[0], played
+        used.append(opener)
+        labels.append("start to " + jobs[0].segment.action if is_start(opener) else "stand")
+        already = start_strikes(opener) if is_start(opener) else 0
+
+    def add(piece: Motion, model: DeformableModel, label: str) -> int:
+        """Join ``piece`` on; the frame it begins at."""
+        nonlocal motion
+        begin = 0 if motion is None else motion.n_frames - 1
+        if motion is not None:
+            join_frames.append((begin, len(used)))
+        motion = piece if motion is None else join(motion, piece, model)
+        used.append(model)
+        labels.append(label)
+        return begin
+
+    for i, job in enumerate(jobs):
+        model = _model_of(plan, c, job, models, vocabulary)
         lead = _lead_after(previous)
         if motion is not None:
             start, last_yaw = _end_state(motion, model)
             heading = last_yaw - _first_frame_sway(model, lead)
-        target = _place(job.segment.target, points) if job.segment.target is not None else None
-        steps = _steps_for(job.segment, model, start, heading, target)
-        end_heading: float | None = None
-        if job.face is not None and target is not None:
-            end_heading = _heading_toward(target, _place(job.face, points)) + job.turn
-        request = _Request(steps, lead, target, start, heading, None, allow_unnatural, job.segment.duration)
-        if job.has_end_heading and end_heading is None:
-            # The end heading depends on where or how this segment ends: play it once to see.
-            trial = _generate(plan, c, job, model, replace(request, allow_unnatural=True))
-            end_at, end_yaw = _end_state(trial.motions[0], model)
-            base = _heading_toward(end_at, _place(job.face, points)) if job.face is not None else end_yaw
-            end_heading = base + job.turn
-        request = replace(request, end_heading=end_heading)
-        result = _generate(plan, c, job, model, request)
-        piece = result.motions[0]
-        begin = 0 if motion is None else motion.n_frames - 1
-        motion = piece if motion is None else join(motion, piece, model)
+        steps: int | None = None
+        label = describe_segment(job.segment, vocabulary, "en")
+        stops = i == len(jobs) - 1 or kinds[i + 1] != "locomotion"
+        slowing = _slowing_model(
+            job, models, stops, closing_model(models.models) is not None or i < len(jobs) - 1
+        )
+        slowed = None
+        if kinds[i] == "locomotion" and slowing is not None:
+            slowed = _play_run_then_walk(
+                plan, c, job, model, slowing, points, lead, start, heading, allow_unnatural
+            )
+        if slowed is not None and slowing is not None:
+            result, steps, slow = slowed
+            steps += CLOSING_STEPS if closes and i == len(jobs) - 1 else 0
+            begin = add(result.motions[0], model, label)
+            add(slow.motions[0], slowing, f"{label}: walking the last steps")
+        elif kinds[i] == "locomotion":
+            others = (already if i == 0 else 0) + (CLOSING_STEPS if closes and i == len(jobs) - 1 else 0)
+            result, steps = _play_locomotion(
+                plan, c, job, model, points, lead, start, heading, allow_unnatural, others
+            )
+            begin = add(result.motions[0], model, label)
+        else:
+            result = _play_action(plan, c, job, model, start, heading, allow_unnatural)
+            begin = add(result.motions[0], model, label)
+        if i == 0:
+            begin = 0  # the opening belongs to the first segment
+        previous = result
+        closing = closing_model(models.models) if closes and i == len(jobs) - 1 else None
+        if closing is not None:
+            assert motion is not None
+            at, yaw = _end_state(motion, closing)
+            stop = generate(
+                closing, start=at, start_heading_deg=math.degrees(yaw - _first_frame_sway(closing, "right"))
+            )
+            add(stop.motions[0], closing, "stand")
+        assert motion is not None
         entry_frames = (begin, motion.n_frames - 1)
         for s in sorted([job.index, *job.turns]):
             segment = segments[s]
@@ -484,25 +730,39 @@ def _play_character(
                     span=segment.span,
                 )
             )
-        previous = result
     assert motion is not None
-    if len(jobs) == 1:
+    joins: list[JoinQuality] = []
+    if len(used) == 1:
         # One segment: the whole output is the segment's, and so is its report.
         quality = previous.quality if previous is not None else None
     else:
-        reference = combined_reference(models[a] for a in sorted({j.segment.action for j in jobs}))
+        reference = combined_reference({m.action: m for m in used}.values())
         quality = quality_report([motion], reference) if reference is not None else None
-    if quality is not None and not quality.natural and not allow_unnatural and len(jobs) > 1:
+        half = round(JOIN_WINDOW_SECONDS * motion.fps)
+        for frame, k in join_frames:
+            window = motion[max(0, frame - half) : min(motion.n_frames, frame + half + 1)]
+            local = combined_reference({m.action: m for m in used[k - 1 : k + 1]}.values())
+            report = quality_report([window], local) if local is not None else None
+            joins.append(JoinQuality(frame, labels[k - 1], labels[k], report))
+    failed = [(j, j.quality) for j in joins if j.quality is not None and not j.quality.natural]
+    if not allow_unnatural and len(used) > 1 and (failed or _one_kind_unnatural(quality, used)):
         # Every segment passed on its own, so the joins are at fault: point at the whole chain.
         opening, last = segments[jobs[0].index], segments[-1]
-        message = "the joined motion would not move like the training takes: " + "; ".join(quality.problems)
+        problems = [
+            f"at frame {j.frame} ({j.before} -> {j.after}): {p}" for j, q in failed for p in q.problems
+        ]
+        if not failed and quality is not None:
+            problems = quality.problems
+        message = "the joined motion would not move like the training takes: " + "; ".join(problems)
         if opening.span is not None and last.span is not None:
             lo, hi = opening.span[0], last.span[1]
             word = plan.script[lo:hi] if plan.script is not None else None
             raise CommandError(message, offset=lo, end=hi, word=word)
         raise CommandError(message, path=f"/characters/{c}")
     name = plan.characters[c].name
-    return CharacterMotion(name, motion.with_arrays(name=name or "character"), tuple(timeline), quality)
+    return CharacterMotion(
+        name, motion.with_arrays(name=name or "character"), tuple(timeline), quality, tuple(joins)
+    )
 
 
 def plan_motion(
@@ -547,5 +807,18 @@ def plan_motion(
             s0 = (float(start[0]) + CHARACTER_SPACING_M * c, float(start[1]))
         h0 = heading.get(character.name, 0.0) if isinstance(heading, Mapping) else heading
         point = (float(s0[0]), float(s0[1]))
-        out.append(_play_character(plan, c, models, scene, point, math.radians(float(h0)), allow_unnatural))
+        h = math.radians(float(h0))
+        segments = plan.characters[c].segments
+        tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
+        for k, ends in enumerate(tries):
+            try:
+                played = _play_character(plan, c, models, scene, point, h, allow_unnatural, ends)
+                break
+            except CommandError:
+                # A start walks two steps straight on, a closing takes one step and moves no
+                # further: a target behind, or one step or two to A, may be reachable only with
+                # less of them (``standing_ends``).
+                if k == len(tries) - 1:
+                    raise
+        out.append(played)
     return PlannedMotion(plan, tuple(out))
