@@ -11,9 +11,13 @@ Trains on ``walk/bandai2`` and ``run/bandai2`` and writes PNGs:
   differences of the written joint positions) of syntheses (the mean, a speed knob, a prior
   draw, steps to a point) beside a real take;
 - ``warps_<action>.png``: the warp slopes of every training cycle (clip frames per reference
-  frame over the cycle's mean rate), with the slope bounds.
+  frame over the cycle's mean rate), with the slope bounds;
+- ``command_chain.png``: the chained command "walk to A, then wave with the right hand, then
+  run to B, then bow" on the walk, run and action models (gestures, standing, start to walk):
+  the pelvis path from above, coloured by segment, with the points and the joins, and a side
+  view of each segment's key pose, with the quality figures at every join.
 
-    python scripts/figures.py [--out benchmarks/results/figures]
+    python scripts/figures.py [--out benchmarks/results/figures] [--only models|command]
 """
 
 from __future__ import annotations
@@ -180,6 +184,107 @@ def warps_figure(clips: list, action: str, path: Path) -> None:
     plt.close(fig)
 
 
+CHAIN_SCRIPT = "walk to A, then wave with the right hand, then run to B, then bow"
+CHAIN_POINTS = {"A": (0.0, 3.0), "B": (4.0, 9.0)}
+ACTION_TAKES = {
+    "wave_right": "misc/wave/dataset-2_wave-right-hand_*.bvh",
+    "bow": "misc/bow/*.bvh",
+    "stand": "misc/[bgcs]*/dataset-1_*.bvh",
+    "walk_start": "walk/bandai2/dataset-2_walk_normal_*.bvh",
+}
+SEGMENT_COLOURS = ("tab:blue", "tab:orange", "tab:red", "tab:green", "tab:purple", "tab:brown")
+
+
+def _key_frame(motion: object, lo: int, hi: int, action: str) -> int:
+    """The segment's key pose: a gesture's semantic keyframe (the hand highest, the bow deepest),
+    a gait's middle frame."""
+    from motionmodel.analysis.semantic_keyframes import semantic_keyframes
+
+    if action in ("wave", "bow"):
+        piece = motion[lo : hi + 1]  # type: ignore[index]
+        keys = [k for k in semantic_keyframes(piece, action) if k.label in ("hand_highest", "bow_deepest")]
+        if keys:
+            return lo + max(keys, key=lambda k: k.end - k.start).frame
+    return (lo + hi) // 2
+
+
+def command_figure(path: Path) -> None:
+    """The chained command's top view and key poses (see the module docstring)."""
+    from motionmodel.model.actions import train_action
+    from motionmodel.render.figures import SIDE, figure_of
+    from motionmodel.semantics import parse
+    from motionmodel.semantics.planner import ModelSet, plan_motion
+
+    models = []
+    for action in ("walk", "run"):
+        clips = [read_bvh(f) for f in sorted((DATA / "mocap" / action / "bandai2").glob("*.bvh"))]
+        models.append(train_model(clips, action=action))
+    for name, pattern in ACTION_TAKES.items():
+        models.append(train_action([read_bvh(f) for f in sorted((DATA / "mocap").glob(pattern))], name))
+    model_set = ModelSet.of(models)
+    plan = parse(CHAIN_SCRIPT, actions=model_set.playable, points=CHAIN_POINTS)
+    (character,) = plan_motion(plan, model_set, points=CHAIN_POINTS).characters
+    motion = character.motion
+    stick = figure_of(motion)
+    root = stick.root
+    n = len(character.timeline)
+    fig = plt.figure(figsize=(4 * n, 9))
+    grid = fig.add_gridspec(2, n, height_ratios=(1.3, 1.0))
+    top = fig.add_subplot(grid[0, :])
+    for k, entry in enumerate(character.timeline):
+        colour = SEGMENT_COLOURS[k % len(SEGMENT_COLOURS)]
+        lo, hi = entry.start_frame, entry.end_frame
+        top.plot(
+            root[lo : hi + 1, 0], root[lo : hi + 1, 2], color=colour, lw=2, label=f"{k + 1}. {entry.label}"
+        )
+        key = _key_frame(motion, lo, hi, entry.action)
+        top.plot(root[key, 0], root[key, 2], "o", color=colour, ms=6)
+        ax = fig.add_subplot(grid[1, k])
+        pts = stick.points[key]
+        for (a, b), side in zip(stick.segments, stick.sides, strict=True):
+            shade = {1: 0.45, 0: 0.0, -1: -0.3}[int(side)]
+            ax.plot(
+                [pts[a] @ np.asarray(SIDE.right), pts[b] @ np.asarray(SIDE.right)],
+                [pts[a, 1], pts[b, 1]],
+                color=colour,
+                alpha=1.0 if shade <= 0 else 0.55,
+                lw=2,
+            )
+        ax.axhline(0.0, color="grey", lw=1)
+        ax.set_aspect("equal")
+        centre = float((pts @ np.asarray(SIDE.right)).mean())
+        ax.set_xlim(centre - 1.0, centre + 1.0)
+        ax.set_ylim(-0.05, 1.9)
+        ax.set_title(f"{k + 1}. {entry.label}\nframe {key} (of {lo}-{hi}), side view (z, y)", fontsize=9)
+        ax.set_xlabel("z (m)")
+    for i, j in enumerate(character.joins):
+        q = j.quality
+        top.plot(root[j.frame, 0], root[j.frame, 2], "kx", ms=9)
+        if q is not None:
+            top.annotate(
+                f"{i + 1}. {j.before} -> {j.after}: pelvis {q.pelvis_accel_ratio:.2f}x, "
+                f"joints {q.joint_accel_ratio:.2f}x, skating {q.skating:.1%}",
+                (root[j.frame, 0], root[j.frame, 2]),
+                fontsize=7,
+                xytext=(14, -12 * i),  # joins at one place (before and after the wave) stack
+                textcoords="offset points",
+                arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "grey"},
+            )
+    for name, (x, z) in CHAIN_POINTS.items():
+        top.plot(x, z, "k*", ms=14)
+        top.annotate(name, (x, z), fontsize=12, xytext=(8, 4), textcoords="offset points")
+    top.plot(root[0, 0], root[0, 2], "ks", ms=8)
+    top.annotate("start", (root[0, 0], root[0, 2]), fontsize=9, xytext=(8, -4), textcoords="offset points")
+    top.set_aspect("equal")
+    top.set_xlabel("x (m)")
+    top.set_ylabel("z (m)")
+    top.legend(loc="upper left", fontsize=8)
+    top.set_title(f"top view: {CHAIN_SCRIPT!r}; x = joins (join window acceleration p99 / takes')")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument(
@@ -187,9 +292,15 @@ def main() -> int:
         default="benchmarks/results/figures",
         help="folder for the PNGs (default benchmarks/results/figures)",
     )
+    parser.add_argument("--only", choices=("models", "command"), help="only these figures (default all)")
     args = parser.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.only in (None, "command"):
+        command_figure(out / "command_chain.png")
+        print(f"command: wrote {out}/command_chain.png")
+    if args.only == "command":
+        return 0
     for action in ("walk", "run"):
         clips = [read_bvh(f) for f in sorted((DATA / "mocap" / action / "bandai2").glob("*.bvh"))]
         model = train_model(clips, action=action)
