@@ -3,14 +3,18 @@
 from __future__ import annotations
 
 import itertools
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from motionmodel.analysis.measurements import measure
 from motionmodel.analysis.semantic_keyframes import body_tracks, bows, hand_raises, standing_pose
+from motionmodel.cli import main
 from motionmodel.core import ops
 from motionmodel.errors import CommandError
+from motionmodel.io.bvh import read_bvh
+from motionmodel.model.storage import save_model
 from motionmodel.semantics import parse
 from motionmodel.semantics.planner import ModelSet, PlannedMotion, plan_motion
 
@@ -166,3 +170,19 @@ def test_one_or_two_steps_leave_no_room_for_standing_ends_and_play_as_before(eve
     (character,) = play("walk two steps to A", everything, {"A": (0.0, 1.2)}).characters
     assert measure(character.motion).step_count == 2
     assert character.joins == ()
+
+
+def test_the_cli_acts_out_the_chain_from_model_files_and_reports_every_join(
+    everything: ModelSet, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    files = []
+    for name in ("walk", "run", "wave_right", "bow", "stand", "walk_start"):
+        files.append(str(tmp_path / f"{name}.npz"))
+        save_model(everything[name], files[-1])
+    out = tmp_path / "chain.bvh"
+    args = ["do", *files, CHAIN_ZH, "--point", "A=0,3", "--point", "B=4,9", "-o", str(out)]
+    assert main(args) == 0
+    printed = capsys.readouterr().out
+    assert printed.count("join at frame") == 5
+    assert "wave with the right hand -> run to B" in printed
+    assert read_bvh(out).n_frames == play(CHAIN_EN, everything, POINTS).characters[0].motion.n_frames

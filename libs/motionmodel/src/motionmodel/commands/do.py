@@ -24,12 +24,13 @@ def _named_point(text: str) -> tuple[str, tuple[float, float]]:
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "do",
-        help="act out a command script (English or Chinese) with walk and run models",
+        help="act out a command script (English or Chinese) with gait and action models",
         description='Turn a script such as "walk four steps to A, then run to B" or "走四步到达点A" into '
         "motion: every segment is a constrained synthesis from where the previous one ended, joined "
         "smoothly. The last argument is the script, or a plan as a .json file; the others are model "
-        "files (one per action, trained on one skeleton). Only actions with a model play (today the "
-        "gaits: walk, run); turns become the heading a walk or run ends with.",
+        "files (one per action, trained on one skeleton: `motionmodel train --action NAME`). Only "
+        "actions with a model play; turns become the heading a walk or run ends with. With a stand "
+        "(and walk_start) model, gaits begin and end standing.",
     )
     parser.add_argument(
         "inputs", nargs="+", metavar="MODEL.npz... SCRIPT", help="model files, then the script or PLAN.json"
@@ -173,7 +174,12 @@ def run(args: argparse.Namespace) -> int:
             print(f"  {entry.start_frame:5d}-{entry.end_frame:<5d} {entry.label}{steps}")
             if entry.quality is not None:
                 print("\n".join("    " + line for line in quality_lines(entry.quality)))
+        for j in character.joins:
+            print(f"  join at frame {j.frame}: {j.before} -> {j.after}")
+            if j.quality is not None:
+                print("\n".join("    " + line for line in quality_lines(j.quality)))
         if character.quality is not None and len(character.timeline) > 1:
-            print("  the whole motion, joins included:")
+            # A chain of gaits and gestures has no one speed: its segments and joins decide.
+            print("  the whole motion, joins included (compared with the takes of its mean speed):")
             print("\n".join("    " + line for line in quality_lines(character.quality)))
     return 0
