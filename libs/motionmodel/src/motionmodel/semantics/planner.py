@@ -562,6 +562,18 @@ def _play_action(
         ) from exc
 
 
+START_CONE_DEG = 45.0
+"""A start-to-walk opens a walk to a place within this of straight ahead; its two steps go
+straight on, so a place behind is walked to from the standing idle (measured: to (-2, -3)
+from the origin facing +Z, 15 steps with the start and its U-turn)."""
+
+
+def _ahead(start: Point, heading: float, target: Point) -> bool:
+    """Whether ``target`` lies within ``START_CONE_DEG`` of the heading from ``start``."""
+    off = math.remainder(_heading_toward(start, target) - heading, 2.0 * math.pi)
+    return abs(math.degrees(off)) <= START_CONE_DEG
+
+
 def _one_kind_unnatural(quality: QualityReport | None, used: Sequence[DeformableModel]) -> bool:
     """Whether the whole output's report fails for a chain of one kind of action.
 
@@ -653,7 +665,8 @@ def _play_character(
     if kinds[0] == "locomotion" and ends != "none":
         first = jobs[0].segment
         left = first.steps - (CLOSING_STEPS if closes and len(jobs) == 1 else 0) if first.steps else None
-        opener = opening_model(models.models, first.action, left, ends == "start")
+        straight = first.target is None or _ahead(start, heading, _place(first.target, points))
+        opener = opening_model(models.models, first.action, left, ends == "start" and straight)
     if opener is not None:
         played = generate(opener, start=start, start_heading_deg=math.degrees(heading), allow_unnatural=True)
         motion, previous = played.motions[0], played
