@@ -86,8 +86,9 @@ def test_standing_and_start_units_come_from_still_frames(
     stands = standing_units(action_takes["stand"])
     assert len(stands) >= 5
     assert all(u.n_frames >= 30 and stands_at_both_ends(u.motions[0]) for u in stands)
-    # Of the 48 walks of walk/bandai2 only walk_normal_001 opens standing still; the others
-    # start mid-stride (double support has the standing pose, not its stillness).
+    # Of the 34 walks of walk/bandai2 (and of every Bandai walk and run here) only walk_normal_001
+    # opens standing still; the others start mid-stride (double support has the standing pose,
+    # not its stillness).
     (start,) = start_units(walk_clips, "walk")
     assert start.source == "dataset-2_walk_normal_001"
     assert start.labels[0] == "stand_before" and start.labels[-1] == "left_foot_strike"
