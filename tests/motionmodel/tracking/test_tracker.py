@@ -9,6 +9,7 @@ import pytest
 
 from motionmodel.errors import TrackingError
 from motionmodel.tracking.boxes import Detections, iou_matrix, non_max_suppression
+from motionmodel.tracking.extension import ExtensionConfig, FreeDetections, extend_track
 from motionmodel.tracking.offline import OfflineConfig, refine_tracks
 from motionmodel.tracking.pipeline import track_detections
 from motionmodel.tracking.tracker import REFERENCE_STEP, OnlineTracker, TrackerConfig
@@ -182,3 +183,42 @@ def test_bad_config_and_features() -> None:
     tracker = OnlineTracker()
     with pytest.raises(TrackingError, match="features"):
         tracker.update(0, Detections(np.zeros((2, 4)) + 1, np.ones(2)), np.zeros((1, 64)))
+
+
+def test_a_track_start_grows_back_over_the_weak_detections_before_it() -> None:
+    # A person entering: weak detections for 8 frames (one of them missed), then confident ones.
+    # Online, weak boxes never start a track; offline, the track looks back and takes them.
+    a = _walk((0.0, 100.0), (3.0, 0.0), 30)
+    scores = np.ones(30)
+    scores[:8] = 0.3
+    missed = {(0, 4)}
+    online = track_detections(_steps([a], [scores], drop=missed), offline=False)
+    assert [t.frames[0] for t in online] == [8]
+    (track,) = track_detections(_steps([a], [scores], drop=missed))
+    assert track.frames.tolist() == list(range(30))
+    assert track.interpolated.tolist() == [f == 4 for f in range(30)]
+    assert track.scores is not None and track.scores[:4].tolist() == [0.3] * 4
+    # Two missed frames in a row end the look back; without the extension nothing is taken.
+    (short,) = track_detections(_steps([a], [scores], drop={(0, 4), (0, 5)}))
+    assert short.frames[0] == 6
+    (plain,) = track_detections(_steps([a], [scores]), offline_config=OfflineConfig(extension=None))
+    assert plain.frames[0] == 8
+
+
+def test_the_look_back_takes_no_duplicate_of_another_kept_track() -> None:
+    # Track a starts at frame 5 walking right; free weak boxes lie on its backward path in frames
+    # 0-4. In frames 0-1 walker b's track passes there too, and the free box there overlaps b's own
+    # box by more than half: b's duplicate, not a's weak detection, so a's look back stops at 2.
+    a = _walk((0.0, 100.0), (3.0, 0.0), 20)[5:]
+    path = _walk((0.0, 100.0), (3.0, 0.0), 5)
+    b_boxes = path[:2] + np.array([4.0, 0.0, 0.0, 0.0])
+    free = {f: Detections(path[f : f + 1], np.array([0.3])) for f in range(5)}
+    pool = FreeDetections(free)
+    pool.exclude_overlaps(np.array([0, 1]), b_boxes, ExtensionConfig().max_overlap_kept)
+    frames, boxes, scores = extend_track(np.arange(5, 20), a, np.ones(15), pool)
+    assert frames.tolist() == list(range(2, 20))
+    np.testing.assert_allclose(boxes[:3], path[2:5])
+    assert scores[:3].tolist() == [0.3] * 3
+    # Taken boxes are gone from the pool: a second track on the same path finds nothing.
+    again, _, _ = extend_track(np.arange(5, 20), a, np.ones(15), pool)
+    assert again[0] == 5

@@ -7,7 +7,7 @@ soon after where the first was heading, looking alike; the frames between are fi
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.ndimage import gaussian_filter1d
@@ -15,7 +15,8 @@ from scipy.optimize import linear_sum_assignment
 
 from motionmodel.io.trajectories import Trajectory
 from motionmodel.tracking.appearance import appearance_distance
-from motionmodel.tracking.boxes import feet_points
+from motionmodel.tracking.boxes import Detections, feet_points
+from motionmodel.tracking.extension import ExtensionConfig, FreeDetections, extend_track
 from motionmodel.tracking.tracker import Tracklet
 
 _INFEASIBLE = 1e6
@@ -42,6 +43,8 @@ class OfflineConfig:
         dropped: a detector's false alarm on a fixed object (a sign, a bin) gives the same box
         frame after frame, while a person, even standing, moves by more (0 keeps every track).
     frozen_frames : detections needed before a track can be called frozen.
+    extension : how a final track's start grows back over detections no track took (None: not);
+        needs the free detections given to :func:`refine_tracks`.
     """
 
     max_gap: int = 20
@@ -55,6 +58,7 @@ class OfflineConfig:
     velocity_frames: int = 8
     frozen_jitter: float = 0.02
     frozen_frames: int = 10
+    extension: ExtensionConfig | None = field(default_factory=ExtensionConfig)
 
 
 @dataclass
@@ -204,6 +208,7 @@ def refine_tracks(
     config: OfflineConfig | None = None,
     *,
     n_frames: int | None = None,
+    free: dict[int, Detections] | None = None,
 ) -> list[Trajectory]:
     """Link, fill, smooth and filter tracklets into final tracks with ids 1..K by first appearance.
 
@@ -213,6 +218,9 @@ def refine_tracks(
     config : the offline pass's tuning.
     n_frames : frames the tracker saw, if known. ``min_length`` is capped at it: in a clip
         shorter than ``min_length`` a person seen in every frame is not a stub.
+    free : per frame index, the detections none of ``tracklets`` took
+        (:meth:`OnlineTracker.free_detections`); with ``config.extension``, the kept tracks'
+        starts grow back over them (:func:`extend_track`), longest tracks first.
 
     Returns
     -------
@@ -222,7 +230,7 @@ def refine_tracks(
     cfg = config or OfflineConfig()
     min_length = cfg.min_length if n_frames is None else min(cfg.min_length, max(n_frames, 1))
     chains = link_tracklets(tracklets, cfg)
-    merged = []
+    kept: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
     for chain in chains:
         frames = np.concatenate([np.asarray(tracklets[i].frames) for i in chain])
         boxes = np.concatenate([np.asarray(tracklets[i].boxes).reshape(-1, 4) for i in chain])
@@ -238,6 +246,19 @@ def refine_tracks(
             continue
         if _frozen(boxes, cfg):
             continue
+        kept.append((frames, boxes, scores))
+    if free is not None and cfg.extension is not None:
+        pool = FreeDetections(free)
+        if kept:
+            pool.exclude_overlaps(
+                np.concatenate([k[0] for k in kept]),
+                np.concatenate([k[1] for k in kept]),
+                cfg.extension.max_overlap_kept,
+            )
+        for k in sorted(range(len(kept)), key=lambda k: -len(kept[k][0])):
+            kept[k] = extend_track(*kept[k], pool, cfg.extension)
+    merged = []
+    for frames, boxes, scores in kept:
         frames, boxes, scores, interp = _interpolate(frames, boxes, scores, cfg.max_gap)
         boxes = _smooth(frames, boxes, cfg.smooth_sigma, cfg.size_sigma)
         merged.append((frames, boxes, scores, interp))

@@ -102,7 +102,7 @@ def track_detections(
     t1 = time.perf_counter()
     tracklets = tracker.tracklets(at_end=offline)
     tracks = (
-        refine_tracks(tracklets, offline_config, n_frames=n_steps)
+        refine_tracks(tracklets, offline_config, n_frames=n_steps, free=tracker.free_detections(tracklets))
         if offline
         else tracks_from_tracklets(tracklets)
     )
@@ -195,7 +195,8 @@ def track_video(
     if step == 0:
         raise VideoError(f"{path}: no frame in the requested range")
     t0 = time.perf_counter()
-    tracks = refine_tracks(tracker.tracklets(at_end=True), offline_config, n_frames=step)
+    tracklets = tracker.tracklets(at_end=True)
+    tracks = refine_tracks(tracklets, offline_config, n_frames=step, free=tracker.free_detections(tracklets))
     tracks = [_to_video_frames(t, start, stride) for t in tracks]
     t1 = time.perf_counter()
     timings["offline"] += t1 - t0

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import statistics
 from collections import deque
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -160,6 +161,9 @@ class OnlineTracker:
         self._tracks: list[Tracklet] = []
         self._finished: list[Tracklet] = []
         self._next_id = 1
+        # Per frame, every kept detection and the id of the track that took it (0: none), so the
+        # offline pass can hand a final track the boxes nobody kept used (see :meth:`free_detections`).
+        self._seen: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] = []
 
     def _adapt(self, step: float) -> None:
         self.config = self.base_config.scaled(step / REFERENCE_STEP)
@@ -267,6 +271,9 @@ class OnlineTracker:
                 self._record(t, frame_index, boxes[d], scores[d], feats[d])
             self._measure_speed(frame_index, matched_tracks)
 
+        owner = np.zeros(len(boxes), dtype=np.int64)
+        for t, d in matches:
+            owner[d] = self._tracks[t].id
         unmatched = np.setdiff1d(all_tracks, matched_tracks)
         self._misses[unmatched] += 1
         self._hits[unmatched] = 0
@@ -278,7 +285,9 @@ class OnlineTracker:
             overlap = iou_matrix(self.predicted_boxes(), boxes[births]).max(axis=0)
             births = [d for d, o in zip(births, overlap, strict=True) if o < 0.5]
         if births:
+            owner[births] = np.arange(self._next_id, self._next_id + len(births))
             self._spawn(frame_index, boxes[births], scores[births], feats[births])
+        self._seen.append((frame_index, boxes, scores, owner))
         return [tr.id for tr in self._tracks if tr.confirmed and tr.frames and tr.frames[-1] == frame_index]
 
     def _record(self, t: int, frame_index: int, box: np.ndarray, score: float, feat: np.ndarray) -> None:
@@ -336,6 +345,21 @@ class OnlineTracker:
         """
         out = self._finished + [tr for tr in self._tracks if tr.confirmed or at_end]
         return sorted(out, key=lambda tr: tr.id)
+
+    def free_detections(self, kept: Iterable[Tracklet]) -> dict[int, Detections]:
+        """Per frame index, the detections (at or above ``low_score``) that none of ``kept`` took.
+
+        Those of tentative tracks that died are free again, and so are the low-confidence ones no
+        track was there to take: a person is often detected weakly for a few frames before the
+        detections are confident enough to start a track, which the offline pass can look back for.
+        """
+        ids = np.array(sorted({tr.id for tr in kept}), dtype=np.int64)
+        out = {}
+        for frame_index, boxes, scores, owner in self._seen:
+            free = ~np.isin(owner, ids)
+            if free.any():
+                out[frame_index] = Detections(boxes[free], scores[free])
+        return out
 
 
 def _assign(
