@@ -212,7 +212,7 @@ def test_the_look_back_takes_no_duplicate_of_another_kept_track() -> None:
     a = _walk((0.0, 100.0), (3.0, 0.0), 20)[5:]
     path = _walk((0.0, 100.0), (3.0, 0.0), 5)
     b_boxes = path[:2] + np.array([4.0, 0.0, 0.0, 0.0])
-    free = {f: Detections(path[f : f + 1], np.array([0.3])) for f in range(5)}
+    free = {f: (Detections(path[f : f + 1], np.array([0.3])), np.zeros((1, 64))) for f in range(5)}
     pool = FreeDetections(free)
     pool.exclude_overlaps(np.array([0, 1]), b_boxes, ExtensionConfig().max_overlap_kept)
     frames, boxes, scores = extend_track(np.arange(5, 20), a, np.ones(15), pool)
@@ -222,3 +222,20 @@ def test_the_look_back_takes_no_duplicate_of_another_kept_track() -> None:
     # Taken boxes are gone from the pool: a second track on the same path finds nothing.
     again, _, _ = extend_track(np.arange(5, 20), a, np.ones(15), pool)
     assert again[0] == 5
+
+
+def test_the_look_back_takes_no_detection_that_looks_like_someone_else() -> None:
+    # The same weak boxes on the track's backward path, but the first two in another colour.
+    a = _walk((0.0, 100.0), (3.0, 0.0), 20)[5:]
+    path = _walk((0.0, 100.0), (3.0, 0.0), 5)
+    red, blue = np.zeros(64), np.zeros(64)
+    red[[0, 32]] = 1.0
+    blue[[5, 37]] = 1.0
+    free = {
+        f: (Detections(path[f : f + 1], np.array([0.3])), (blue if f < 2 else red)[None, :]) for f in range(5)
+    }
+    frames, _, _ = extend_track(np.arange(5, 20), a, np.ones(15), FreeDetections(free), feature=red)
+    assert frames.tolist() == list(range(2, 20))
+    # A track without appearance (features not given) takes them all.
+    frames, _, _ = extend_track(np.arange(5, 20), a, np.ones(15), FreeDetections(free))
+    assert frames.tolist() == list(range(20))

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motionmodel.tracking.appearance import N_FEATURES, appearance_distance
 from motionmodel.tracking.boxes import Detections, iou_matrix
 
 
@@ -28,6 +29,8 @@ class ExtensionConfig:
     velocity_frames : first frames of the track whose box centres give its velocity (a line fit).
     max_overlap_kept : a free detection overlapping a kept track's box in its frame by more than
         this is that person's duplicate or fragment, not someone else's weak detection: never taken.
+    max_appearance : appearance distance from the track's first frames above which a free
+        detection is not taken (the tracker's and the linking's gate).
     """
 
     # Chosen on the tuned rows (PETS09-S2L1, TUD-Campus, S2L1 every 2nd frame): 0.5, the overlap
@@ -37,14 +40,16 @@ class ExtensionConfig:
     max_miss: int = 1
     velocity_frames: int = 8
     max_overlap_kept: float = 0.5
+    max_appearance: float = 0.25
 
 
 class FreeDetections:
     """Detections per frame index that no track has taken yet; :func:`extend_track` takes them."""
 
-    def __init__(self, by_frame: dict[int, Detections]) -> None:
-        self._dets = by_frame
-        self._taken = {f: np.zeros(len(d), dtype=bool) for f, d in by_frame.items()}
+    def __init__(self, by_frame: dict[int, tuple[Detections, np.ndarray]]) -> None:
+        self._dets = {f: d for f, (d, _) in by_frame.items()}
+        self._feats = {f: x for f, (_, x) in by_frame.items()}
+        self._taken = {f: np.zeros(len(d), dtype=bool) for f, d in self._dets.items()}
 
     def exclude_overlaps(self, frames: np.ndarray, boxes: np.ndarray, max_iou: float) -> None:
         """Mark taken every detection overlapping one of ``boxes`` (in its frame) by more than ``max_iou``."""
@@ -55,13 +60,21 @@ class FreeDetections:
             iou = iou_matrix(boxes[frames == f], dets.boxes)
             self._taken[int(f)] |= iou.max(axis=0) > max_iou
 
-    def best(self, frame: int, box: np.ndarray, min_iou: float) -> int | None:
-        """Index of the untaken detection of ``frame`` that overlaps ``box`` most, if by ``min_iou``."""
+    def best(
+        self, frame: int, box: np.ndarray, min_iou: float, feature: np.ndarray, max_appearance: float
+    ) -> int | None:
+        """Index of the untaken detection of ``frame`` that overlaps ``box`` most, if by ``min_iou``,
+        among those that look like ``feature`` (appearance distance at most ``max_appearance``;
+        a detection or a track without appearance passes)."""
         dets = self._dets.get(frame)
         if dets is None:
             return None
         iou = iou_matrix(box[None, :], dets.boxes)[0]
         iou[self._taken[frame]] = 0.0
+        feats = self._feats[frame]
+        if np.any(feature > 0):
+            app = appearance_distance(feature, feats)[0]
+            iou[(app > max_appearance) & np.any(feats > 0, axis=1)] = 0.0
         j = int(np.argmax(iou))
         return j if iou[j] >= min_iou else None
 
@@ -86,6 +99,7 @@ def extend_track(
     scores: np.ndarray,
     free: FreeDetections,
     config: ExtensionConfig | None = None,
+    feature: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One track's frames, boxes and scores with its start grown back over ``free`` detections.
 
@@ -95,6 +109,7 @@ def extend_track(
     boxes : array, shape (n, 4), (left, top, width, height) pixels.
     scores : array, shape (n,).
     free : detections nobody took; those this track takes are marked taken.
+    feature : array, shape (64,), the track's appearance over its first frames, if known.
 
     Returns
     -------
@@ -102,6 +117,7 @@ def extend_track(
     frames between them are left for interpolation).
     """
     cfg = config or ExtensionConfig()
+    look = np.zeros(N_FEATURES, dtype=np.float32) if feature is None else feature
     velocity = _start_velocity(frames, boxes, cfg.velocity_frames)
     anchor_frame = int(frames[0])
     anchor = boxes[0].copy()
@@ -113,7 +129,7 @@ def extend_track(
     while f >= 0 and miss <= cfg.max_miss:
         pred = anchor.copy()
         pred[:2] += velocity * (f - anchor_frame)
-        j = free.best(f, pred, cfg.min_iou)
+        j = free.best(f, pred, cfg.min_iou, look, cfg.max_appearance)
         if j is None:
             miss += 1
         else:

@@ -20,6 +20,7 @@ from motionmodel.tracking.extension import ExtensionConfig, FreeDetections, exte
 from motionmodel.tracking.tracker import Tracklet
 
 _INFEASIBLE = 1e6
+_LOOK_FRAMES = 10  # frames at a tracklet's end whose mean appearance stands for that end
 
 
 @dataclass(frozen=True)
@@ -71,7 +72,7 @@ class _Piece:
 
 
 def _piece(tr: Tracklet) -> _Piece:
-    k = 10
+    k = _LOOK_FRAMES
     start = Tracklet(tr.id, features=tr.features[:k]).mean_feature()
     end = Tracklet(tr.id, features=tr.features[-k:]).mean_feature()
     return _Piece(np.asarray(tr.frames), np.asarray(tr.boxes), np.asarray(tr.scores), start, end)
@@ -208,7 +209,7 @@ def refine_tracks(
     config: OfflineConfig | None = None,
     *,
     n_frames: int | None = None,
-    free: dict[int, Detections] | None = None,
+    free: dict[int, tuple[Detections, np.ndarray]] | None = None,
 ) -> list[Trajectory]:
     """Link, fill, smooth and filter tracklets into final tracks with ids 1..K by first appearance.
 
@@ -218,7 +219,7 @@ def refine_tracks(
     config : the offline pass's tuning.
     n_frames : frames the tracker saw, if known. ``min_length`` is capped at it: in a clip
         shorter than ``min_length`` a person seen in every frame is not a stub.
-    free : per frame index, the detections none of ``tracklets`` took
+    free : per frame index, the detections none of ``tracklets`` took and their appearance
         (:meth:`OnlineTracker.free_detections`); with ``config.extension``, the kept tracks'
         starts grow back over them (:func:`extend_track`), longest tracks first.
 
@@ -231,6 +232,7 @@ def refine_tracks(
     min_length = cfg.min_length if n_frames is None else min(cfg.min_length, max(n_frames, 1))
     chains = link_tracklets(tracklets, cfg)
     kept: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+    looks: list[np.ndarray] = []  # each kept track's appearance over its first frames
     for chain in chains:
         frames = np.concatenate([np.asarray(tracklets[i].frames) for i in chain])
         boxes = np.concatenate([np.asarray(tracklets[i].boxes).reshape(-1, 4) for i in chain])
@@ -247,6 +249,8 @@ def refine_tracks(
         if _frozen(boxes, cfg):
             continue
         kept.append((frames, boxes, scores))
+        first = tracklets[chain[0]]
+        looks.append(Tracklet(first.id, features=first.features[:_LOOK_FRAMES]).mean_feature())
     if free is not None and cfg.extension is not None:
         pool = FreeDetections(free)
         if kept:
@@ -256,7 +260,7 @@ def refine_tracks(
                 cfg.extension.max_overlap_kept,
             )
         for k in sorted(range(len(kept)), key=lambda k: -len(kept[k][0])):
-            kept[k] = extend_track(*kept[k], pool, cfg.extension)
+            kept[k] = extend_track(*kept[k], pool, cfg.extension, looks[k])
     merged = []
     for frames, boxes, scores in kept:
         frames, boxes, scores, interp = _interpolate(frames, boxes, scores, cfg.max_gap)

@@ -163,7 +163,8 @@ class OnlineTracker:
         self._next_id = 1
         # Per frame, every kept detection and the id of the track that took it (0: none), so the
         # offline pass can hand a final track the boxes nobody kept used (see :meth:`free_detections`).
-        self._seen: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] = []
+        # Appearance is kept in half precision: it is compared at a 0.25 gate, and long videos pile up.
+        self._seen: list[tuple[int, np.ndarray, np.ndarray, np.ndarray, np.ndarray]] = []
 
     def _adapt(self, step: float) -> None:
         self.config = self.base_config.scaled(step / REFERENCE_STEP)
@@ -287,7 +288,7 @@ class OnlineTracker:
         if births:
             owner[births] = np.arange(self._next_id, self._next_id + len(births))
             self._spawn(frame_index, boxes[births], scores[births], feats[births])
-        self._seen.append((frame_index, boxes, scores, owner))
+        self._seen.append((frame_index, boxes, scores, feats.astype(np.float16), owner))
         return [tr.id for tr in self._tracks if tr.confirmed and tr.frames and tr.frames[-1] == frame_index]
 
     def _record(self, t: int, frame_index: int, box: np.ndarray, score: float, feat: np.ndarray) -> None:
@@ -346,8 +347,9 @@ class OnlineTracker:
         out = self._finished + [tr for tr in self._tracks if tr.confirmed or at_end]
         return sorted(out, key=lambda tr: tr.id)
 
-    def free_detections(self, kept: Iterable[Tracklet]) -> dict[int, Detections]:
-        """Per frame index, the detections (at or above ``low_score``) that none of ``kept`` took.
+    def free_detections(self, kept: Iterable[Tracklet]) -> dict[int, tuple[Detections, np.ndarray]]:
+        """Per frame index, the detections (at or above ``low_score``) that none of ``kept`` took,
+        with their (N, 64) appearance features (zeros where none were given).
 
         Those of tentative tracks that died are free again, and so are the low-confidence ones no
         track was there to take: a person is often detected weakly for a few frames before the
@@ -355,10 +357,10 @@ class OnlineTracker:
         """
         ids = np.array(sorted({tr.id for tr in kept}), dtype=np.int64)
         out = {}
-        for frame_index, boxes, scores, owner in self._seen:
+        for frame_index, boxes, scores, feats, owner in self._seen:
             free = ~np.isin(owner, ids)
             if free.any():
-                out[frame_index] = Detections(boxes[free], scores[free])
+                out[frame_index] = (Detections(boxes[free], scores[free]), feats[free].astype(np.float32))
         return out
 
 
