@@ -69,3 +69,12 @@ def test_keyframe_frames_and_export_numbers_are_bounded(api: Api) -> None:
         assert (
             api.client.get(f"/v1/motions/{motion}/preview.gif?{query}", headers=api.auth()).status_code == 422
         )
+
+
+def test_a_single_valued_query_parameter_given_twice_is_a_422(api: Api) -> None:
+    response = api.client.get("/v1/jobs?kind=a&kind=b", headers=api.auth())
+    assert response.status_code == 422
+    problem = response.json()
+    assert problem["type"] == "/problems/invalid-request"
+    assert "more than once" in response.text and "kind" in response.text
+    assert api.client.get("/v1/jobs?kind=a", headers=api.auth()).status_code == 200

@@ -7,12 +7,14 @@ from __future__ import annotations
 import io
 import json
 import re
+import threading
 import uuid
 import zipfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from motionapi.exports import FBXPool
 from motionapi.motion_models.router import SYNTH_FORMATS
 from motionapi.openapi import BINARY
 from motionapi.problems import PROBLEM_JSON
@@ -118,6 +120,8 @@ JSON_BODIES: dict[str, Any] = {
     "setMotionKeyframes": {"keyframes": []},
     "trainModel": {"label": "walk", "action": "walk"},
     "synthesize": {},
+    "runCommand": {"scene": {"A": [0.8, 2.2]}, "characters": [{"script": "walk to A"}], "model_set": "gaits"},
+    "createModelSet": {"name": "gaits", "labels": ["walk"]},
 }
 
 
@@ -228,6 +232,15 @@ def test_documented_problems_are_what_the_service_sends(api: Api, bandai2_clips:
     api.queue.broken = True
     probe.check(ops["importMotions"][2], 503, client.post("/v1/motions:batch", headers=auth, files=files))
     probe.check(ops["getReadiness"][2], 503, client.get("/readyz"))
+    # Every FBX converter busy past the time limit: 504 (one converter, held by a blocked task).
+    gate = threading.Event()
+    api.runtime.fbx = FBXPool(workers=1, waiting=1, timeout_s=0.05)
+    api.runtime.fbx._executor.submit(gate.wait)
+    try:
+        fbx = client.get(f"/v1/motions/{first.json()['id']}/fbx", headers=auth)
+        probe.check(ops["downloadMotionFbx"][2], 504, fbx)
+    finally:
+        gate.set()
 
     documented = {int(s) for _, _, op in _operations(probe.spec) for s in op["responses"] if s[0] in "45"}
     assert {status for _, status in probe.provoked} == documented

@@ -25,13 +25,26 @@ MAX_EXAMPLES = 15
 # Server errors and conformance (status codes, content types, headers, bodies as documented), and
 # schema-invalid requests rejected. Not "schema-valid requests accepted": a well-formed but bad
 # BVH is valid to the schema and rightly a 422.
+
+
+@schemathesis.check
+def negative_data_rejected(
+    ctx: schemathesis.CheckContext, response: schemathesis.Response, case: schemathesis.Case
+) -> bool | None:
+    """schemathesis's own check, with a 413 counted as a rejection: a schema-invalid body over
+    the size limit is refused for its size before its content is read."""
+    if response.status_code == 413:
+        return None
+    return negative_data_rejection(ctx, response, case)
+
+
 CHECKS = [
     not_a_server_error,
     status_code_conformance,
     content_type_conformance,
     response_headers_conformance,
     response_schema_conformance,
-    negative_data_rejection,
+    negative_data_rejected,
 ]
 
 

@@ -9,6 +9,7 @@ from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
 if TYPE_CHECKING:
+    from ..models.model_detail_links import ModelDetailLinks
     from ..models.model_detail_report import ModelDetailReport
 
 
@@ -29,6 +30,8 @@ class ModelDetail:
         n (int): timing components
         format_version (int):
         created_at (datetime.datetime):
+        links (ModelDetailLinks): self; synthesize; viewer: the /viewer page playing its mean motion (add `#key=<API
+            key>`; change `body` for other knobs)
         report (ModelDetailReport):
     """
 
@@ -41,6 +44,7 @@ class ModelDetail:
     n: int
     format_version: int
     created_at: datetime.datetime
+    links: ModelDetailLinks
     report: ModelDetailReport
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
@@ -63,6 +67,8 @@ class ModelDetail:
 
         created_at = self.created_at.isoformat()
 
+        links = self.links.to_dict()
+
         report = self.report.to_dict()
 
         field_dict: dict[str, Any] = {}
@@ -78,6 +84,7 @@ class ModelDetail:
                 "n": n,
                 "format_version": format_version,
                 "created_at": created_at,
+                "links": links,
                 "report": report,
             }
         )
@@ -86,6 +93,7 @@ class ModelDetail:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.model_detail_links import ModelDetailLinks  # noqa: PLC0415
         from ..models.model_detail_report import ModelDetailReport  # noqa: PLC0415
 
         d = dict(src_dict)
@@ -107,6 +115,8 @@ class ModelDetail:
 
         created_at = datetime.datetime.fromisoformat(d.pop("created_at"))
 
+        links = ModelDetailLinks.from_dict(d.pop("links"))
+
         report = ModelDetailReport.from_dict(d.pop("report"))
 
         model_detail = cls(
@@ -119,6 +129,7 @@ class ModelDetail:
             n=n,
             format_version=format_version,
             created_at=created_at,
+            links=links,
             report=report,
         )
 

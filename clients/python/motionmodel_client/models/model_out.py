@@ -2,11 +2,15 @@ from __future__ import annotations
 
 import datetime
 from collections.abc import Mapping
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 from uuid import UUID
 
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
+
+if TYPE_CHECKING:
+    from ..models.model_out_links import ModelOutLinks
+
 
 T = TypeVar("T", bound="ModelOut")
 
@@ -25,6 +29,8 @@ class ModelOut:
         n (int): timing components
         format_version (int):
         created_at (datetime.datetime):
+        links (ModelOutLinks): self; synthesize; viewer: the /viewer page playing its mean motion (add `#key=<API key>`;
+            change `body` for other knobs)
     """
 
     id: UUID
@@ -36,6 +42,7 @@ class ModelOut:
     n: int
     format_version: int
     created_at: datetime.datetime
+    links: ModelOutLinks
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -57,6 +64,8 @@ class ModelOut:
 
         created_at = self.created_at.isoformat()
 
+        links = self.links.to_dict()
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -70,6 +79,7 @@ class ModelOut:
                 "n": n,
                 "format_version": format_version,
                 "created_at": created_at,
+                "links": links,
             }
         )
 
@@ -77,6 +87,8 @@ class ModelOut:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.model_out_links import ModelOutLinks  # noqa: PLC0415
+
         d = dict(src_dict)
         id = UUID(d.pop("id"))
 
@@ -96,6 +108,8 @@ class ModelOut:
 
         created_at = datetime.datetime.fromisoformat(d.pop("created_at"))
 
+        links = ModelOutLinks.from_dict(d.pop("links"))
+
         model_out = cls(
             id=id,
             name=name,
@@ -106,6 +120,7 @@ class ModelOut:
             n=n,
             format_version=format_version,
             created_at=created_at,
+            links=links,
         )
 
         model_out.additional_properties = d

@@ -9,6 +9,7 @@ from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
 if TYPE_CHECKING:
+    from ..models.motion_out_links import MotionOutLinks
     from ..models.motion_out_summary import MotionOutSummary
 
 
@@ -32,6 +33,8 @@ class MotionOut:
         created_at (datetime.datetime):
         updated_at (datetime.datetime):
         bvh_url (str):
+        links (MotionOutLinks): self; viewer: the /viewer page playing it (add `#key=<API key>`); bvh, glb, fbx: its
+            downloads (each takes `rig=`)
     """
 
     id: UUID
@@ -46,6 +49,7 @@ class MotionOut:
     created_at: datetime.datetime
     updated_at: datetime.datetime
     bvh_url: str
+    links: MotionOutLinks
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -73,6 +77,8 @@ class MotionOut:
 
         bvh_url = self.bvh_url
 
+        links = self.links.to_dict()
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -89,6 +95,7 @@ class MotionOut:
                 "created_at": created_at,
                 "updated_at": updated_at,
                 "bvh_url": bvh_url,
+                "links": links,
             }
         )
 
@@ -96,6 +103,7 @@ class MotionOut:
 
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
+        from ..models.motion_out_links import MotionOutLinks  # noqa: PLC0415
         from ..models.motion_out_summary import MotionOutSummary  # noqa: PLC0415
 
         d = dict(src_dict)
@@ -123,6 +131,8 @@ class MotionOut:
 
         bvh_url = d.pop("bvh_url")
 
+        links = MotionOutLinks.from_dict(d.pop("links"))
+
         motion_out = cls(
             id=id,
             name=name,
@@ -136,6 +146,7 @@ class MotionOut:
             created_at=created_at,
             updated_at=updated_at,
             bvh_url=bvh_url,
+            links=links,
         )
 
         motion_out.additional_properties = d

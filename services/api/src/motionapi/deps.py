@@ -7,6 +7,7 @@ from typing import Annotated, Any
 
 from fastapi import Depends, Request, UploadFile
 from fastapi.concurrency import run_in_threadpool
+from fastapi.dependencies.utils import field_annotation_is_sequence
 from fastapi.exceptions import RequestValidationError
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 from sqlalchemy.orm import Session
@@ -122,27 +123,28 @@ def require_multipart(request: Request, *, what: str, example: str) -> None:
 
 async def reject_unknown_query(request: Request) -> None:
     """422 for a query parameter the operation does not take (a typo such as ``?lable=walk``
-    would otherwise be ignored silently and list everything). Only the API's own operations
-    under ``/v1``: the browser viewer's page reads its query in the browser."""
+    would otherwise be ignored silently and list everything), and for a single-valued one given
+    twice (FastAPI would keep the last: ``?kind=a&kind=b`` listed kind b). Only the API's own
+    operations under ``/v1``: the browser viewer's page reads its query in the browser."""
     if not request.url.path.startswith("/v1/"):
         return
     route = request.scope.get("route")
     dependant = getattr(route, "dependant", None)
     if dependant is None:
         return
-    known = {param.alias for param in _query_params(dependant)}
-    unknown = sorted(set(request.query_params) - known)
-    if unknown:
-        raise RequestValidationError(
-            [
-                {
-                    "loc": ("query", name),
-                    "msg": "not a parameter of this operation",
-                    "type": "extra_forbidden",
-                }
-                for name in unknown
-            ]
-        )
+    params = {param.alias: param for param in _query_params(dependant)}
+    given = request.query_params
+    errors = [
+        {"loc": ("query", name), "msg": "not a parameter of this operation", "type": "extra_forbidden"}
+        for name in sorted(set(given) - set(params))
+    ]
+    errors += [
+        {"loc": ("query", name), "msg": "given more than once; it takes one value", "type": "too_long"}
+        for name, param in sorted(params.items())
+        if len(given.getlist(name)) > 1 and not field_annotation_is_sequence(param.field_info.annotation)
+    ]
+    if errors:
+        raise RequestValidationError(errors)
 
 
 def _query_params(dependant: Any) -> list[Any]:

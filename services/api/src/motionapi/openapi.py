@@ -25,7 +25,8 @@ DESCRIPTIONS = {
     413: "body over the size limit",
     415: "content type not accepted",
     422: "invalid input: the file, line and reason (or the field) are in `errors`",
-    503: "a dependency is unreachable; retry after `Retry-After` seconds",
+    503: "a dependency is unreachable, or every FBX converter is busy; retry after `Retry-After` seconds",
+    504: "the work did not finish within its time limit (an FBX conversion)",
 }
 HEADERS: dict[int, dict[str, Any]] = {
     401: {

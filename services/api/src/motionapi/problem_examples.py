@@ -127,7 +127,7 @@ PROBLEM_EXAMPLES: dict[int, dict[str, dict[str, Any]]] = {
         )
     },
     504: {
-        "timed-out": _sent(
+        "timeout": _sent(
             domain_error_response(
                 TimedOut("the FBX conversion did not finish within 120 s"), f"/v1/motions/{SAMPLE_ID}/fbx"
             )

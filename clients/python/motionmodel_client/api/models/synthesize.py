@@ -18,6 +18,7 @@ def _get_kwargs(
     *,
     body: SynthesizeRequest,
     format_: None | str | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
     accept: None | str | Unset = UNSET,
 ) -> dict[str, Any]:
     headers: dict[str, Any] = {}
@@ -32,6 +33,13 @@ def _get_kwargs(
     else:
         json_format_ = format_
     params["format"] = json_format_
+
+    json_rig: None | str | Unset
+    if isinstance(rig, Unset):
+        json_rig = UNSET
+    else:
+        json_rig = rig
+    params["rig"] = json_rig
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
@@ -92,6 +100,11 @@ def _parse_response(*, client: AuthenticatedClient | Client, response: httpx.Res
 
         return response_503
 
+    if response.status_code == 504:
+        response_504 = Problem.from_dict(response.json())
+
+        return response_504
+
     if client.raise_on_unexpected_status:
         raise errors.UnexpectedStatus(response.status_code, response.content)
     else:
@@ -113,9 +126,10 @@ def sync_detailed(
     client: AuthenticatedClient,
     body: SynthesizeRequest,
     format_: None | str | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
     accept: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
-    """Synthesise a motion as BVH, GLB, GIF, PNG or a zip of BVH
+    """Synthesise a motion as BVH, GLB, FBX, GIF, PNG or a zip of BVH
 
      Synchronously: knobs (`{"speed": 1.2}`), raw `alpha`/`beta`, or a prior draw (`seed`),
     `cycles` or `steps`, and constraints (`to` [x, z] metres, end `heading` degrees,
@@ -127,15 +141,23 @@ def sync_detailed(
     fails is a 422 `/problems/unnatural-motion` carrying the report, unless `allow_unnatural`.
     The header `X-MotionModel-Synthesis` carries frames, pieces, the Mahalanobis distance,
     constraint errors and the quality report as JSON; `?format=json` (or `Accept:
-    application/json`) answers that JSON alone. Otherwise the format is `?format=` or the best
-    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), a GIF or
-    PNG preview, or a zip of one BVH per character; anything else is a 406.
+    application/json`) answers that JSON alone, with `links.viewer`, the /viewer page playing
+    this very synthesis. Otherwise the format is `?format=` or the best
+    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), FBX
+    (the same, by Blender: a 503 with Retry-After when every converter is busy, 504 past the
+    time limit), a GIF or PNG preview, or a zip of one BVH per character; anything else is a
+    406. With `rig`, every character is performed by that rig (its joints, names and
+    proportions; planted feet stay planted).
 
     Args:
         model_id (UUID):
-        format_ (None | str | Unset): bvh (default), glb, gif, png, zip (one BVH per character),
-            or json (the facts and quality report alone)
-        accept (None | str | Unset): model/gltf-binary, application/x-bvh, image/gif, ...
+        format_ (None | str | Unset): bvh (default), glb, fbx, gif, png, zip (one BVH per
+            character), or json (the facts and quality report alone)
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
+        accept (None | str | Unset): model/gltf-binary, model/vnd.autodesk.fbx, application/x-bvh,
+            image/gif, ...
         body (SynthesizeRequest): What to synthesise. Knobs, then raw alpha/beta (leading
             components), else a prior draw
             with ``seed``, else the mean; ``cycles`` or ``steps``; optional constraints.
@@ -152,6 +174,7 @@ def sync_detailed(
         model_id=model_id,
         body=body,
         format_=format_,
+        rig=rig,
         accept=accept,
     )
 
@@ -168,9 +191,10 @@ def sync(
     client: AuthenticatedClient,
     body: SynthesizeRequest,
     format_: None | str | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
     accept: None | str | Unset = UNSET,
 ) -> File | Problem | None:
-    """Synthesise a motion as BVH, GLB, GIF, PNG or a zip of BVH
+    """Synthesise a motion as BVH, GLB, FBX, GIF, PNG or a zip of BVH
 
      Synchronously: knobs (`{"speed": 1.2}`), raw `alpha`/`beta`, or a prior draw (`seed`),
     `cycles` or `steps`, and constraints (`to` [x, z] metres, end `heading` degrees,
@@ -182,15 +206,23 @@ def sync(
     fails is a 422 `/problems/unnatural-motion` carrying the report, unless `allow_unnatural`.
     The header `X-MotionModel-Synthesis` carries frames, pieces, the Mahalanobis distance,
     constraint errors and the quality report as JSON; `?format=json` (or `Accept:
-    application/json`) answers that JSON alone. Otherwise the format is `?format=` or the best
-    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), a GIF or
-    PNG preview, or a zip of one BVH per character; anything else is a 406.
+    application/json`) answers that JSON alone, with `links.viewer`, the /viewer page playing
+    this very synthesis. Otherwise the format is `?format=` or the best
+    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), FBX
+    (the same, by Blender: a 503 with Retry-After when every converter is busy, 504 past the
+    time limit), a GIF or PNG preview, or a zip of one BVH per character; anything else is a
+    406. With `rig`, every character is performed by that rig (its joints, names and
+    proportions; planted feet stay planted).
 
     Args:
         model_id (UUID):
-        format_ (None | str | Unset): bvh (default), glb, gif, png, zip (one BVH per character),
-            or json (the facts and quality report alone)
-        accept (None | str | Unset): model/gltf-binary, application/x-bvh, image/gif, ...
+        format_ (None | str | Unset): bvh (default), glb, fbx, gif, png, zip (one BVH per
+            character), or json (the facts and quality report alone)
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
+        accept (None | str | Unset): model/gltf-binary, model/vnd.autodesk.fbx, application/x-bvh,
+            image/gif, ...
         body (SynthesizeRequest): What to synthesise. Knobs, then raw alpha/beta (leading
             components), else a prior draw
             with ``seed``, else the mean; ``cycles`` or ``steps``; optional constraints.
@@ -208,6 +240,7 @@ def sync(
         client=client,
         body=body,
         format_=format_,
+        rig=rig,
         accept=accept,
     ).parsed
 
@@ -218,9 +251,10 @@ async def asyncio_detailed(
     client: AuthenticatedClient,
     body: SynthesizeRequest,
     format_: None | str | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
     accept: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
-    """Synthesise a motion as BVH, GLB, GIF, PNG or a zip of BVH
+    """Synthesise a motion as BVH, GLB, FBX, GIF, PNG or a zip of BVH
 
      Synchronously: knobs (`{"speed": 1.2}`), raw `alpha`/`beta`, or a prior draw (`seed`),
     `cycles` or `steps`, and constraints (`to` [x, z] metres, end `heading` degrees,
@@ -232,15 +266,23 @@ async def asyncio_detailed(
     fails is a 422 `/problems/unnatural-motion` carrying the report, unless `allow_unnatural`.
     The header `X-MotionModel-Synthesis` carries frames, pieces, the Mahalanobis distance,
     constraint errors and the quality report as JSON; `?format=json` (or `Accept:
-    application/json`) answers that JSON alone. Otherwise the format is `?format=` or the best
-    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), a GIF or
-    PNG preview, or a zip of one BVH per character; anything else is a 406.
+    application/json`) answers that JSON alone, with `links.viewer`, the /viewer page playing
+    this very synthesis. Otherwise the format is `?format=` or the best
+    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), FBX
+    (the same, by Blender: a 503 with Retry-After when every converter is busy, 504 past the
+    time limit), a GIF or PNG preview, or a zip of one BVH per character; anything else is a
+    406. With `rig`, every character is performed by that rig (its joints, names and
+    proportions; planted feet stay planted).
 
     Args:
         model_id (UUID):
-        format_ (None | str | Unset): bvh (default), glb, gif, png, zip (one BVH per character),
-            or json (the facts and quality report alone)
-        accept (None | str | Unset): model/gltf-binary, application/x-bvh, image/gif, ...
+        format_ (None | str | Unset): bvh (default), glb, fbx, gif, png, zip (one BVH per
+            character), or json (the facts and quality report alone)
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
+        accept (None | str | Unset): model/gltf-binary, model/vnd.autodesk.fbx, application/x-bvh,
+            image/gif, ...
         body (SynthesizeRequest): What to synthesise. Knobs, then raw alpha/beta (leading
             components), else a prior draw
             with ``seed``, else the mean; ``cycles`` or ``steps``; optional constraints.
@@ -257,6 +299,7 @@ async def asyncio_detailed(
         model_id=model_id,
         body=body,
         format_=format_,
+        rig=rig,
         accept=accept,
     )
 
@@ -271,9 +314,10 @@ async def asyncio(
     client: AuthenticatedClient,
     body: SynthesizeRequest,
     format_: None | str | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
     accept: None | str | Unset = UNSET,
 ) -> File | Problem | None:
-    """Synthesise a motion as BVH, GLB, GIF, PNG or a zip of BVH
+    """Synthesise a motion as BVH, GLB, FBX, GIF, PNG or a zip of BVH
 
      Synchronously: knobs (`{"speed": 1.2}`), raw `alpha`/`beta`, or a prior draw (`seed`),
     `cycles` or `steps`, and constraints (`to` [x, z] metres, end `heading` degrees,
@@ -285,15 +329,23 @@ async def asyncio(
     fails is a 422 `/problems/unnatural-motion` carrying the report, unless `allow_unnatural`.
     The header `X-MotionModel-Synthesis` carries frames, pieces, the Mahalanobis distance,
     constraint errors and the quality report as JSON; `?format=json` (or `Accept:
-    application/json`) answers that JSON alone. Otherwise the format is `?format=` or the best
-    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), a GIF or
-    PNG preview, or a zip of one BVH per character; anything else is a 406.
+    application/json`) answers that JSON alone, with `links.viewer`, the /viewer page playing
+    this very synthesis. Otherwise the format is `?format=` or the best
+    match of `Accept`: BVH (character 1), GLB (every character, skinned and animated), FBX
+    (the same, by Blender: a 503 with Retry-After when every converter is busy, 504 past the
+    time limit), a GIF or PNG preview, or a zip of one BVH per character; anything else is a
+    406. With `rig`, every character is performed by that rig (its joints, names and
+    proportions; planted feet stay planted).
 
     Args:
         model_id (UUID):
-        format_ (None | str | Unset): bvh (default), glb, gif, png, zip (one BVH per character),
-            or json (the facts and quality report alone)
-        accept (None | str | Unset): model/gltf-binary, application/x-bvh, image/gif, ...
+        format_ (None | str | Unset): bvh (default), glb, fbx, gif, png, zip (one BVH per
+            character), or json (the facts and quality report alone)
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
+        accept (None | str | Unset): model/gltf-binary, model/vnd.autodesk.fbx, application/x-bvh,
+            image/gif, ...
         body (SynthesizeRequest): What to synthesise. Knobs, then raw alpha/beta (leading
             components), else a prior draw
             with ``seed``, else the mean; ``cycles`` or ``steps``; optional constraints.
@@ -312,6 +364,7 @@ async def asyncio(
             client=client,
             body=body,
             format_=format_,
+            rig=rig,
             accept=accept,
         )
     ).parsed

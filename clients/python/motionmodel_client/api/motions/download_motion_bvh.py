@@ -17,6 +17,7 @@ def _get_kwargs(
     *,
     rotation_order: None | str | Unset = UNSET,
     fps: float | None | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
 ) -> dict[str, Any]:
 
     params: dict[str, Any] = {}
@@ -34,6 +35,13 @@ def _get_kwargs(
     else:
         json_fps = fps
     params["fps"] = json_fps
+
+    json_rig: None | str | Unset
+    if isinstance(rig, Unset):
+        json_rig = UNSET
+    else:
+        json_rig = rig
+    params["rig"] = json_rig
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
@@ -95,16 +103,20 @@ def sync_detailed(
     client: AuthenticatedClient,
     rotation_order: None | str | Unset = UNSET,
     fps: float | None | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
     """Download a motion as BVH
 
      The clip as BVH: the uploaded bytes as they were (ASF/AMC uploads as converted BVH), or
-    rewritten in another rotation order and/or frame rate.
+    rewritten in another rotation order and/or frame rate, or performed by another `rig`.
 
     Args:
         motion_id (UUID):
         rotation_order (None | str | Unset): rewrite every joint in this Euler order
         fps (float | None | Unset): resample to this frame rate
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -118,6 +130,7 @@ def sync_detailed(
         motion_id=motion_id,
         rotation_order=rotation_order,
         fps=fps,
+        rig=rig,
     )
 
     response = client.get_httpx_client().request(
@@ -133,16 +146,20 @@ def sync(
     client: AuthenticatedClient,
     rotation_order: None | str | Unset = UNSET,
     fps: float | None | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
 ) -> File | Problem | None:
     """Download a motion as BVH
 
      The clip as BVH: the uploaded bytes as they were (ASF/AMC uploads as converted BVH), or
-    rewritten in another rotation order and/or frame rate.
+    rewritten in another rotation order and/or frame rate, or performed by another `rig`.
 
     Args:
         motion_id (UUID):
         rotation_order (None | str | Unset): rewrite every joint in this Euler order
         fps (float | None | Unset): resample to this frame rate
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -157,6 +174,7 @@ def sync(
         client=client,
         rotation_order=rotation_order,
         fps=fps,
+        rig=rig,
     ).parsed
 
 
@@ -166,16 +184,20 @@ async def asyncio_detailed(
     client: AuthenticatedClient,
     rotation_order: None | str | Unset = UNSET,
     fps: float | None | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
     """Download a motion as BVH
 
      The clip as BVH: the uploaded bytes as they were (ASF/AMC uploads as converted BVH), or
-    rewritten in another rotation order and/or frame rate.
+    rewritten in another rotation order and/or frame rate, or performed by another `rig`.
 
     Args:
         motion_id (UUID):
         rotation_order (None | str | Unset): rewrite every joint in this Euler order
         fps (float | None | Unset): resample to this frame rate
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -189,6 +211,7 @@ async def asyncio_detailed(
         motion_id=motion_id,
         rotation_order=rotation_order,
         fps=fps,
+        rig=rig,
     )
 
     response = await client.get_async_httpx_client().request(**kwargs)
@@ -202,16 +225,20 @@ async def asyncio(
     client: AuthenticatedClient,
     rotation_order: None | str | Unset = UNSET,
     fps: float | None | Unset = UNSET,
+    rig: None | str | Unset = UNSET,
 ) -> File | Problem | None:
     """Download a motion as BVH
 
      The clip as BVH: the uploaded bytes as they were (ASF/AMC uploads as converted BVH), or
-    rewritten in another rotation order and/or frame rate.
+    rewritten in another rotation order and/or frame rate, or performed by another `rig`.
 
     Args:
         motion_id (UUID):
         rotation_order (None | str | Unset): rewrite every joint in this Euler order
         fps (float | None | Unset): resample to this frame rate
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -227,5 +254,6 @@ async def asyncio(
             client=client,
             rotation_order=rotation_order,
             fps=fps,
+            rig=rig,
         )
     ).parsed

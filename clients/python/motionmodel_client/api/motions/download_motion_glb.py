@@ -9,18 +9,32 @@ import httpx
 from ... import errors
 from ...client import AuthenticatedClient, Client
 from ...models.problem import Problem
-from ...types import File, Response
+from ...types import UNSET, File, Response, Unset
 
 
 def _get_kwargs(
     motion_id: UUID,
+    *,
+    rig: None | str | Unset = UNSET,
 ) -> dict[str, Any]:
+
+    params: dict[str, Any] = {}
+
+    json_rig: None | str | Unset
+    if isinstance(rig, Unset):
+        json_rig = UNSET
+    else:
+        json_rig = rig
+    params["rig"] = json_rig
+
+    params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
     _kwargs: dict[str, Any] = {
         "method": "get",
         "url": "/v1/motions/{motion_id}/glb".format(
             motion_id=quote(str(motion_id), safe=""),
         ),
+        "params": params,
     }
 
     return _kwargs
@@ -71,6 +85,7 @@ def sync_detailed(
     motion_id: UUID,
     *,
     client: AuthenticatedClient,
+    rig: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
     """Download a motion as GLB (binary glTF 2.0)
 
@@ -80,6 +95,9 @@ def sync_detailed(
 
     Args:
         motion_id (UUID):
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -91,6 +109,7 @@ def sync_detailed(
 
     kwargs = _get_kwargs(
         motion_id=motion_id,
+        rig=rig,
     )
 
     response = client.get_httpx_client().request(
@@ -104,6 +123,7 @@ def sync(
     motion_id: UUID,
     *,
     client: AuthenticatedClient,
+    rig: None | str | Unset = UNSET,
 ) -> File | Problem | None:
     """Download a motion as GLB (binary glTF 2.0)
 
@@ -113,6 +133,9 @@ def sync(
 
     Args:
         motion_id (UUID):
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -125,6 +148,7 @@ def sync(
     return sync_detailed(
         motion_id=motion_id,
         client=client,
+        rig=rig,
     ).parsed
 
 
@@ -132,6 +156,7 @@ async def asyncio_detailed(
     motion_id: UUID,
     *,
     client: AuthenticatedClient,
+    rig: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
     """Download a motion as GLB (binary glTF 2.0)
 
@@ -141,6 +166,9 @@ async def asyncio_detailed(
 
     Args:
         motion_id (UUID):
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -152,6 +180,7 @@ async def asyncio_detailed(
 
     kwargs = _get_kwargs(
         motion_id=motion_id,
+        rig=rig,
     )
 
     response = await client.get_async_httpx_client().request(**kwargs)
@@ -163,6 +192,7 @@ async def asyncio(
     motion_id: UUID,
     *,
     client: AuthenticatedClient,
+    rig: None | str | Unset = UNSET,
 ) -> File | Problem | None:
     """Download a motion as GLB (binary glTF 2.0)
 
@@ -172,6 +202,9 @@ async def asyncio(
 
     Args:
         motion_id (UUID):
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -185,5 +218,6 @@ async def asyncio(
         await asyncio_detailed(
             motion_id=motion_id,
             client=client,
+            rig=rig,
         )
     ).parsed

@@ -17,6 +17,7 @@ def _get_kwargs(
     *,
     fps: float | Unset = 15.0,
     size: int | Unset = 320,
+    rig: None | str | Unset = UNSET,
 ) -> dict[str, Any]:
 
     params: dict[str, Any] = {}
@@ -24,6 +25,13 @@ def _get_kwargs(
     params["fps"] = fps
 
     params["size"] = size
+
+    json_rig: None | str | Unset
+    if isinstance(rig, Unset):
+        json_rig = UNSET
+    else:
+        json_rig = rig
+    params["rig"] = json_rig
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
@@ -85,6 +93,7 @@ def sync_detailed(
     client: AuthenticatedClient,
     fps: float | Unset = 15.0,
     size: int | Unset = 320,
+    rig: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
     """An animated preview: stick figures from the side and the front
 
@@ -95,6 +104,9 @@ def sync_detailed(
         motion_id (UUID):
         fps (float | Unset): frames per second of the GIF Default: 15.0.
         size (int | Unset): pixels per view (the GIF is 2 views wide) Default: 320.
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -108,6 +120,7 @@ def sync_detailed(
         motion_id=motion_id,
         fps=fps,
         size=size,
+        rig=rig,
     )
 
     response = client.get_httpx_client().request(
@@ -123,6 +136,7 @@ def sync(
     client: AuthenticatedClient,
     fps: float | Unset = 15.0,
     size: int | Unset = 320,
+    rig: None | str | Unset = UNSET,
 ) -> File | Problem | None:
     """An animated preview: stick figures from the side and the front
 
@@ -133,6 +147,9 @@ def sync(
         motion_id (UUID):
         fps (float | Unset): frames per second of the GIF Default: 15.0.
         size (int | Unset): pixels per view (the GIF is 2 views wide) Default: 320.
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -147,6 +164,7 @@ def sync(
         client=client,
         fps=fps,
         size=size,
+        rig=rig,
     ).parsed
 
 
@@ -156,6 +174,7 @@ async def asyncio_detailed(
     client: AuthenticatedClient,
     fps: float | Unset = 15.0,
     size: int | Unset = 320,
+    rig: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
     """An animated preview: stick figures from the side and the front
 
@@ -166,6 +185,9 @@ async def asyncio_detailed(
         motion_id (UUID):
         fps (float | Unset): frames per second of the GIF Default: 15.0.
         size (int | Unset): pixels per view (the GIF is 2 views wide) Default: 320.
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -179,6 +201,7 @@ async def asyncio_detailed(
         motion_id=motion_id,
         fps=fps,
         size=size,
+        rig=rig,
     )
 
     response = await client.get_async_httpx_client().request(**kwargs)
@@ -192,6 +215,7 @@ async def asyncio(
     client: AuthenticatedClient,
     fps: float | Unset = 15.0,
     size: int | Unset = 320,
+    rig: None | str | Unset = UNSET,
 ) -> File | Problem | None:
     """An animated preview: stick figures from the side and the front
 
@@ -202,6 +226,9 @@ async def asyncio(
         motion_id (UUID):
         fps (float | Unset): frames per second of the GIF Default: 15.0.
         size (int | Unset): pixels per view (the GIF is 2 views wide) Default: 320.
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -217,5 +244,6 @@ async def asyncio(
             client=client,
             fps=fps,
             size=size,
+            rig=rig,
         )
     ).parsed

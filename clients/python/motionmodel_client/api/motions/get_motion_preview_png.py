@@ -16,11 +16,19 @@ def _get_kwargs(
     motion_id: UUID,
     *,
     poses: int | Unset = 8,
+    rig: None | str | Unset = UNSET,
 ) -> dict[str, Any]:
 
     params: dict[str, Any] = {}
 
     params["poses"] = poses
+
+    json_rig: None | str | Unset
+    if isinstance(rig, Unset):
+        json_rig = UNSET
+    else:
+        json_rig = rig
+    params["rig"] = json_rig
 
     params = {k: v for k, v in params.items() if v is not UNSET and v is not None}
 
@@ -81,6 +89,7 @@ def sync_detailed(
     *,
     client: AuthenticatedClient,
     poses: int | Unset = 8,
+    rig: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
     """A still preview: key poses and the root path
 
@@ -90,6 +99,9 @@ def sync_detailed(
     Args:
         motion_id (UUID):
         poses (int | Unset): how many key poses Default: 8.
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -102,6 +114,7 @@ def sync_detailed(
     kwargs = _get_kwargs(
         motion_id=motion_id,
         poses=poses,
+        rig=rig,
     )
 
     response = client.get_httpx_client().request(
@@ -116,6 +129,7 @@ def sync(
     *,
     client: AuthenticatedClient,
     poses: int | Unset = 8,
+    rig: None | str | Unset = UNSET,
 ) -> File | Problem | None:
     """A still preview: key poses and the root path
 
@@ -125,6 +139,9 @@ def sync(
     Args:
         motion_id (UUID):
         poses (int | Unset): how many key poses Default: 8.
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -138,6 +155,7 @@ def sync(
         motion_id=motion_id,
         client=client,
         poses=poses,
+        rig=rig,
     ).parsed
 
 
@@ -146,6 +164,7 @@ async def asyncio_detailed(
     *,
     client: AuthenticatedClient,
     poses: int | Unset = 8,
+    rig: None | str | Unset = UNSET,
 ) -> Response[File | Problem]:
     """A still preview: key poses and the root path
 
@@ -155,6 +174,9 @@ async def asyncio_detailed(
     Args:
         motion_id (UUID):
         poses (int | Unset): how many key poses Default: 8.
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -167,6 +189,7 @@ async def asyncio_detailed(
     kwargs = _get_kwargs(
         motion_id=motion_id,
         poses=poses,
+        rig=rig,
     )
 
     response = await client.get_async_httpx_client().request(**kwargs)
@@ -179,6 +202,7 @@ async def asyncio(
     *,
     client: AuthenticatedClient,
     poses: int | Unset = 8,
+    rig: None | str | Unset = UNSET,
 ) -> File | Problem | None:
     """A still preview: key poses and the root path
 
@@ -188,6 +212,9 @@ async def asyncio(
     Args:
         motion_id (UUID):
         poses (int | Unset): how many key poses Default: 8.
+        rig (None | str | Unset): perform the motion on this rig: `builtin:<name>` (GET /v1/rigs
+            lists them) or an uploaded rig's id; the joints are matched by name and body part, feet
+            that were planted stay planted
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -202,5 +229,6 @@ async def asyncio(
             motion_id=motion_id,
             client=client,
             poses=poses,
+            rig=rig,
         )
     ).parsed

@@ -12,7 +12,7 @@ from motionapi.commands.schemas import EXAMPLE_EN, EXAMPLE_TWO, EXAMPLE_ZH, Comm
 from motionapi.deps import BlobsDep, ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
 from motionapi.formats import FORMATS, negotiate, wants_json
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
-from motionapi.openapi import example, problems
+from motionapi.openapi import binary_content, example, problems
 from motionapi.rigs.target import TargetRigDep, on_rig
 from motionmodel.core.motion import Scene
 from motionmodel.io.export import encode_motion
@@ -90,13 +90,10 @@ def _respond_async(prefer: str | None) -> bool:
             "description": "the motion in the negotiated format (BVH for one character, a zip of "
             "BVH for several, unless asked otherwise), or with `?format=json` the plans, "
             "timelines and quality reports with links to the stored motions",
+            # The motion formats first, as binary strings (a client generator reads the first).
             "content": {
-                "application/x-bvh": {"example": "HIERARCHY\nROOT joint_Root\n{\n..."},
+                **binary_content(*(FORMATS[f].media_type for f in COMMAND_FORMATS)),
                 "application/json": {"example": COMMAND_FACTS_EXAMPLE},
-                **{
-                    FORMATS[f].media_type: {"schema": {"type": "string", "format": "binary"}}
-                    for f in COMMAND_FORMATS[1:]
-                },
             },
         },
         **example(202, "a long command's job", {**JOB_EXAMPLE, "kind": "commands.run", "state": "queued"}),
@@ -156,6 +153,8 @@ def run_command(
     words. A longer command, or any with `Prefer: respond-async`, is `202` with a job
     (`Location`) whose result lists the stored motions; nothing is stored for one that fails."""
     as_json = requested == "json" or (requested is None and wants_json(accept))
+    if not as_json:
+        negotiate(requested, accept, COMMAND_FORMATS, "bvh")  # an unoffered format is a 406 before any work
     cast = service.checked_cast(session=session, cache=models, tenant=tenant, request=body)
     several = len(cast.names) > 1
     fmt = None if as_json else negotiate(requested, accept, COMMAND_FORMATS, "zip" if several else "bvh")
