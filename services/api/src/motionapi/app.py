@@ -6,6 +6,7 @@ import logging
 from collections.abc import AsyncIterator, Callable
 from contextlib import asynccontextmanager
 
+from anyio import to_thread
 from fastapi import Depends, FastAPI
 
 from motionapi import docs, openapi, problems, viewer
@@ -67,6 +68,9 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
 
         contact_kernels.warm_up()  # the quality report's, which every synthesis runs
         decimal_text.warm_up()  # the BVH writer's
+        # Sync routes and their database work run on this many threads. Most of a request's
+        # work holds the GIL, so threads beyond a few only queue for it, and each switch costs.
+        to_thread.current_default_thread_limiter().total_tokens = settings.api_threads
         yield
         runtime.close()
 

@@ -19,6 +19,12 @@ class ApiSettings(StoreSettings):
     api_workers: int = Field(
         default=1, ge=1, le=64, description="uvicorn worker processes (each with its own pool and cache)"
     )
+    api_threads: int = Field(
+        default=8,
+        ge=1,
+        le=1000,
+        description="threads each API process runs sync routes on (their database work and synthesis)",
+    )
     max_upload_bytes: int = Field(default=32 * MIB, gt=0, description="largest single-clip upload")
     max_batch_bytes: int = Field(default=512 * MIB, gt=0, description="largest zip upload")
     max_batch_files: int = Field(default=5000, gt=0, description="most entries in one zip")
