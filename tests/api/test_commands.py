@@ -297,3 +297,20 @@ def test_the_document_names_run_command_with_english_and_chinese_examples(api: A
     assert ids == {"createModelSet", "listModelSets"}
     plan = spec["components"]["schemas"]["CharacterCommand"]["properties"]["plan"]
     assert "segments" in str(plan)  # the plan's JSON schema, inline
+
+
+def test_a_command_on_a_rig_is_performed_by_that_rig(gaits: tuple[Api, dict]) -> None:
+    api, _ = gaits
+    plain = _command(api, "walk four steps to A")
+    url = "/v1/commands?rig=builtin:mixamo"
+    payload = {"scene": POINTS, "characters": [{"script": "walk four steps to A"}], "model_set": "gaits"}
+    on_rig = api.client.post(url, headers=api.auth(), json=payload)
+    assert plain.status_code == on_rig.status_code == 200, on_rig.text
+    rig = api.client.get("/v1/rigs/builtin:mixamo", headers=api.auth()).json()
+    source, performed = read_bvh(plain.content), read_bvh(on_rig.content)
+    assert performed.skeleton.names != source.skeleton.names
+    assert performed.skeleton.n_joints == rig["joints"]
+    assert performed.skeleton.names[0] == "mixamorig:Hips"
+    assert performed.n_frames == source.n_frames
+    unknown = api.client.post("/v1/commands?rig=builtin:nobody", headers=api.auth(), json=payload)
+    assert unknown.status_code == 404 and unknown.json()["type"] == "/problems/not-found"
