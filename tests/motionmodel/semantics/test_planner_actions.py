@@ -185,4 +185,6 @@ def test_the_cli_acts_out_the_chain_from_model_files_and_reports_every_join(
     printed = capsys.readouterr().out
     assert printed.count("join at frame") == 5
     assert "wave with the right hand -> run to B" in printed
+    # A walk, a wave, a run and a bow have no one speed to judge the whole by: no verdict on it.
+    assert "the whole motion: not judged as one" in printed and "NOT natural" not in printed
     assert read_bvh(out).n_frames == play(CHAIN_EN, everything, POINTS).characters[0].motion.n_frames
