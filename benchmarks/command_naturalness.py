@@ -1,0 +1,316 @@
+"""Chained commands measured as a user would: the CLI trains and performs a script, an independent
+parser (bvhio) reads the BVH back, and finite differences, foot heights and speeds give every
+figure. Nothing of motionmodel's measurement code (quality reports, contact detector) is used
+on the outputs; only the timeline's frame ranges are read from ``--report``.
+
+Every segment is compared with the real takes of its action (the same measures over each whole
+take), every join with the real takes' windows of the same length (the jerkiest window of any
+take of either action it joins). Steps are counted as feet coming down at a new place (see
+``Body.strikes``: the detector a reader would write, not the project's).
+
+    python benchmarks/command_naturalness.py [--out benchmarks/results/command_naturalness.md]
+                                             [--plot benchmarks/results/figures/command_speed.png]
+"""
+
+from __future__ import annotations
+
+import argparse
+import glob
+import itertools
+import json
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from bench_bvh import DATA
+from naturalness_table import CM, positions
+
+BIN = Path(sys.executable).parent
+JOIN_WINDOW_S = 1.0
+FLOOR_TOLERANCE_M = 0.04
+PLANT_SPEED_MPS = 0.4
+NEW_PLACE_M = 0.10
+
+TAKES = {
+    "walk": "walk/bandai2/*.bvh",
+    "walk_start": "walk/bandai2/dataset-2_walk_normal_*.bvh",
+    "run": "run/bandai2/*.bvh",
+    "stand": "misc/[bgcs]*/dataset-1_*.bvh",
+    "wave_right": "misc/wave/dataset-2_wave-right-hand_*.bvh",
+    "bow": "misc/bow/*.bvh",
+}
+"""The takes each model is trained from (as the CLI user of README's commands flow would)."""
+COMPARE = {
+    "walk": "walk/bandai2/dataset-2_walk_normal_00*.bvh",
+    "run": "run/bandai2/dataset-2_run_normal_*.bvh",
+}
+COMPARE |= {"wave": TAKES["wave_right"], "bow": TAKES["bow"]}
+"""The real takes each segment's action is compared with."""
+
+SCRIPTS = (
+    ("chain", "walk to A, then wave with the right hand, then run to B, then bow", {"A": "3,4", "B": "-2,8"}),
+    ("four steps", "walk four steps to A", {"A": "1,2.2"}),
+    ("four steps behind", "walk four steps to A", {"A": "-0.6,-2.0"}),
+    ("十步", "走十步到达点A", {"A": "4,4.5"}),
+)
+
+
+@dataclass
+class Body:
+    """A motion's world positions in metres, its frame rate and the joints a reader names."""
+
+    pos: np.ndarray
+    fps: float
+    pelvis: int
+    feet: tuple[int, int]
+
+    @classmethod
+    def read(
+        cls, path: Path, metres_per_unit: float = CM, toes: tuple[str, str] = ("Toes_L", "Toes_R")
+    ) -> Body:
+        pos, pelvis, fps = positions(path)  # in metres if the file is in centimetres
+        lines = path.read_text().splitlines()
+        names = [line.split()[-1] for line in lines if line.strip().startswith(("ROOT", "JOINT"))]
+        feet = (names.index(toes[0]), names.index(toes[1]))
+        return cls(pos * (metres_per_unit / CM), fps, pelvis, feet)
+
+    def accel(self) -> np.ndarray:
+        p = self.pos
+        return np.linalg.norm(p[2:] - 2 * p[1:-1] + p[:-2], axis=-1) * self.fps**2
+
+    def ground_speed(self) -> np.ndarray:
+        ground = self.pos[:, self.pelvis][:, [0, 2]]
+        return np.linalg.norm(np.diff(ground, axis=0), axis=1) * self.fps
+
+    def strikes(self) -> list[int]:
+        """Frames where a foot comes down at a new place: a plant (the toe within 4 cm of its floor
+        height and slower than 0.4 m/s) at least 10 cm from where that foot was last planted."""
+        out = []
+        for j in self.feet:
+            p = self.pos[:, j]
+            floor = np.percentile(p[:, 1], 5)
+            speed = np.r_[np.inf, np.linalg.norm(np.diff(p, axis=0), axis=1) * self.fps]
+            planted = (p[:, 1] < floor + FLOOR_TOLERANCE_M) & (speed < PLANT_SPEED_MPS)
+            edges = np.flatnonzero(np.diff(np.r_[0, planted.astype(int), 0]))
+            last = None
+            for a, b in zip(edges[::2], edges[1::2], strict=True):
+                where = p[a:b][:, [0, 2]].mean(axis=0)
+                if last is not None and np.linalg.norm(where - last) > NEW_PLACE_M:
+                    out.append(int(a))
+                last = where
+        return sorted(out)
+
+    def smoothed_speed(self) -> np.ndarray:
+        """Pelvis ground speed averaged over 0.1 s (a lurch survives it; frame noise does not)."""
+        from scipy.ndimage import uniform_filter1d
+
+        return uniform_filter1d(self.ground_speed(), max(1, round(0.1 * self.fps)))
+
+    def stop_seconds(self) -> float:
+        """How long the last stop takes: from the last frame at 70% of the walking speed (the
+        median over the moving frames) to the first after it under 0.1 m/s."""
+        v = self.smoothed_speed()
+        moving = v[v > 0.3]
+        if not moving.size:
+            return float("nan")
+        fast = np.flatnonzero(v > 0.7 * np.median(moving))[-1]
+        slow = np.flatnonzero(v[fast:] < 0.1)
+        return float(slow[0] / self.fps) if slow.size else float("nan")
+
+    def still_at_ends(self) -> tuple[float, float]:
+        """The fastest joint speed over the first and the last 0.3 s."""
+        n = max(2, int(0.3 * self.fps))
+        v = np.linalg.norm(np.diff(self.pos, axis=0), axis=-1) * self.fps
+        return float(v[:n].max()), float(v[-n:].max())
+
+
+def p99(a: np.ndarray) -> float:
+    return float(np.percentile(a, 99)) if a.size else 0.0
+
+
+def window_p99(body: Body, length: int) -> tuple[float, float]:
+    """The jerkiest window of ``length`` frames in a take: (pelvis p99, all joints p99)."""
+    acc = body.accel()
+    if len(acc) <= length:
+        return p99(acc[:, body.pelvis]), p99(acc)
+    step = max(1, length // 4)
+    spans = [acc[s : s + length] for s in range(0, len(acc) - length, step)]
+    return max(p99(w[:, body.pelvis]) for w in spans), max(p99(w) for w in spans)
+
+
+STEP_SWEEP = tuple(range(1, 11))
+"""``walk N steps to A`` with A straight ahead at N x 0.62 m (a normal step of these takes) and
+45 degrees to the right at the same distance."""
+
+
+def step_sweep(models: list[str], work: Path, real_walks: list[Body], real_stop: Body) -> list[str]:
+    peak = max(float(b.smoothed_speed().max()) for b in real_walks)
+    lines = [
+        "## walk N steps to A",
+        "",
+        f"Real: the normal walk takes' fastest pelvis ground speed (0.1 s average) is {peak:.2f} m/s; "
+        f"CMU 131_01 (a walk that ends standing) stops in {real_stop.stop_seconds():.2f} s.",
+        "",
+        "| N | A | feet down | cm from A | fastest / real | stop (s) | still at start / end (m/s) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for n in STEP_SWEEP:
+        for angle in (0.0, 45.0):
+            d = 0.62 * n
+            goal = np.array([d * np.sin(np.radians(angle)), d * np.cos(np.radians(angle))])
+            out = work / f"steps_{n}_{angle:g}.bvh"
+            run = cli(
+                "do",
+                *models,
+                f"walk {n} steps to A",
+                "--point",
+                f"A={goal[0]:.3f},{goal[1]:.3f}",
+                "-o",
+                str(out),
+            )
+            where = f"({goal[0]:.2f}, {goal[1]:.2f})"
+            if run.returncode != 0:
+                lines.append(
+                    f"| {n} | {where} | refused: {(run.stderr or run.stdout).strip().splitlines()[-1]} |"
+                )
+                continue
+            body = Body.read(out)
+            end = np.linalg.norm(body.pos[-1, body.pelvis][[0, 2]] - goal)
+            fastest = float(body.smoothed_speed().max())
+            still = "{:.2f} / {:.2f}".format(*body.still_at_ends())
+            lines.append(
+                f"| {n} | {where} | {len(body.strikes())} | {100 * end:.1f} | {fastest:.2f} / "
+                f"{fastest / peak:.2f}x | {body.stop_seconds():.2f} | {still} |"
+            )
+    return [*lines, ""]
+
+
+def cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([str(BIN / "motionmodel"), *args], capture_output=True, text=True, check=False)
+
+
+def train(work: Path) -> list[str]:
+    mocap = DATA / "mocap"
+    models = []
+    for action, pattern in TAKES.items():
+        out = work / f"{action}.npz"
+        run = cli("train", "--action", action, *sorted(glob.glob(str(mocap / pattern))), "-o", str(out))
+        if run.returncode != 0:
+            raise SystemExit(f"motionmodel train --action {action}: {run.stderr or run.stdout}")
+        models.append(str(out))
+    return models
+
+
+def plot_speed(path: Path, body: Body, timeline: list[dict], takes: dict[str, Body]) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(11, 4))
+    t = np.arange(len(body.pos) - 1) / body.fps
+    ax.plot(t, body.ground_speed(), color="k", lw=1.4, label="command: " + SCRIPTS[0][1])
+    for name, take in takes.items():
+        tt = np.arange(len(take.pos) - 1) / take.fps
+        ax.plot(tt, take.ground_speed(), lw=0.9, alpha=0.7, label=f"real take: {name}")
+    for seg in timeline:
+        ax.axvline(seg["start_frame"] / body.fps, color="grey", ls=":", lw=0.8)
+        ax.text(seg["start_frame"] / body.fps + 0.05, 2.9, seg["label"], fontsize=7, rotation=0)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("pelvis ground speed (m/s)")
+    ax.set_ylim(0, 3.2)
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
+    here = Path(__file__).parent / "results"
+    parser.add_argument("--out", default=str(here / "command_naturalness.md"))
+    parser.add_argument("--plot", default=str(here / "figures" / "command_speed.png"))
+    args = parser.parse_args()
+    mocap = DATA / "mocap"
+    real = {a: [Body.read(Path(p)) for p in sorted(glob.glob(str(mocap / g)))] for a, g in COMPARE.items()}
+    lines = ["# Chained commands beside the real takes (bvhio, finite differences; m/s2)", ""]
+    with tempfile.TemporaryDirectory() as tmp:
+        work = Path(tmp)
+        models = train(work)
+        for key, script, points in SCRIPTS:
+            out, report = work / f"{len(lines)}.bvh", work / f"{len(lines)}.json"
+            point_args = [a for n, xz in points.items() for a in ("--point", f"{n}={xz}")]
+            lines += [f'## {key}: "{script}" ({", ".join(f"{n}=({xz})" for n, xz in points.items())})', ""]
+            run = cli("do", *models, script, *point_args, "-o", str(out), "--report", str(report))
+            if run.returncode != 0:
+                lines += [f"- refused: {(run.stderr or run.stdout).strip().splitlines()[-1]}", ""]
+                continue
+            body = Body.read(out)
+            timeline = json.loads(report.read_text())["characters"][0]["timeline"]
+            acc = body.accel()
+            goal = np.array([float(v) for v in list(points.values())[-1].split(",")])
+            arrive = max(s["end_frame"] for s in timeline if s["action"] in ("walk", "run"))
+            reach = [np.linalg.norm(body.pos[f, body.pelvis][[0, 2]] - goal) for f in (arrive, -1)]
+            lines += [
+                f"- {len(body.pos)} frames; feet coming down: {len(body.strikes())}; pelvis "
+                f"{100 * reach[0]:.1f} cm from {list(points)[-1]} when it arrives (frame {arrive}), "
+                f"{100 * reach[1]:.1f} cm at the end; fastest joint over the "
+                "first / last 0.3 s: {:.2f} / {:.2f} m/s".format(*body.still_at_ends()),
+                "",
+                "| segment (away from joins) | frames | pelvis p99 | takes | joints p99 | takes |",
+                "|---|---|---|---|---|---|",
+            ]
+            half = int(JOIN_WINDOW_S * body.fps / 2)
+            for k, seg in enumerate(timeline):
+                # Inside the segment, away from the join windows (those are compared below).
+                a = seg["start_frame"] + (half if k > 0 else 0)
+                b = min(seg["end_frame"], len(acc)) - (half if k < len(timeline) - 1 else 0)
+                takes = real.get(seg["action"], [])
+                seg_acc = acc[a:b]
+                rp = [p99(t.accel()[:, t.pelvis]) for t in takes]
+                rj = [p99(t.accel()) for t in takes]
+                lines.append(
+                    f"| {seg['label']} | {a}-{b} | {p99(seg_acc[:, body.pelvis]):.1f} | "
+                    + (f"{min(rp):.1f}-{max(rp):.1f}" if rp else "-")
+                    + f" | {p99(seg_acc):.1f} | "
+                    + (f"{min(rj):.0f}-{max(rj):.0f}" if rj else "-")
+                    + " |"
+                )
+            lines += [
+                "",
+                "| join | window | pelvis p99 | jerkiest take window | joints p99 | jerkiest take window |",
+            ]
+            lines.append("|---|---|---|---|---|---|")
+            for before, after in itertools.pairwise(timeline):
+                f = after["start_frame"]
+                w = acc[max(0, f - half) : f + half]
+                takes = real.get(before["action"], []) + real.get(after["action"], [])
+                limits = [window_p99(t, 2 * half) for t in takes]
+                lines.append(
+                    f"| {before['label']} -> {after['label']} | {f - half}-{f + half} | "
+                    f"{p99(w[:, body.pelvis]):.1f} | {max(lp for lp, _ in limits):.1f} | {p99(w):.1f} | "
+                    f"{max(lj for _, lj in limits):.0f} |"
+                )
+            lines.append("")
+            if key == "chain":
+                plot_speed(
+                    Path(args.plot),
+                    body,
+                    timeline,
+                    {"walk_normal_001": real["walk"][0], "run_normal_001": real["run"][0]},
+                )
+        # CMU units: 1 = 1/0.45 inch (mocap/SOURCES.md).
+        stop = Body.read(mocap / "walk/cmu_3dsmax/131_01.bvh", 0.0254 / 0.45, ("LeftToe", "RightToe"))
+        lines += step_sweep(models, work, real["walk"], stop)
+    text = "\n".join(lines) + "\n"
+    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+    Path(args.out).write_text(text, encoding="utf-8")
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
