@@ -1,4 +1,4 @@
-"""Semantic keyframes of non-cyclic actions: a raised hand's top, wave strokes, a bow's depth, strikes.
+"""Semantic keyframes of non-cyclic actions: a hand's top, wave strokes, a bow's depth, strikes, grasps.
 
 Also standing (the pose every command starts and ends in) and where an action begins and ends
 inside a take. Everything is measured relative to the body (heights against the pelvis, head
@@ -64,6 +64,10 @@ class SemanticThresholds:
         other foot planted in the runs here)
     still_speed : m/s; standing still means every joint slower than this
     min_duration : s; the shortest raise, bow or standing span
+    grasp_share : a hand reaching down to grasp is below this share of the take's standing
+        pelvis height: the iClone pick-up's scooping hand goes to 0.24-0.31 of it, its other
+        hand to 0.46-0.52 (retargeted onto the Bandai skeleton); hands hang at 0.92-0.93 in
+        standing, and no hand of the Bandai gestures here goes below 0.76 (a guide)
     """
 
     raise_share: float = 0.4
@@ -77,6 +81,7 @@ class SemanticThresholds:
     kick_lift: float = 0.25
     still_speed: float = 0.25
     min_duration: float = 0.2
+    grasp_share: float = 0.4
 
 
 @dataclass(frozen=True)
@@ -365,6 +370,35 @@ def strikes(tracks: BodyTracks, limb: str = "hand") -> list[SemanticKeyframe]:
     return sorted(out, key=lambda k: k.frame)
 
 
+# ---------------------------------------------------------------- grasps
+
+
+def grasps(tracks: BodyTracks) -> list[SemanticKeyframe]:
+    """Each reach down to pick something up, labelled ``grasp`` at the frame the hand is
+    lowest (value: its height, m).
+
+    A hand reaches down while it is below ``grasp_share`` of the take's standing pelvis height
+    (the 90th percentile of the pelvis's height). Both hands down at once is one grasp with
+    side "both", at the frame where the higher of the two is lowest.
+    """
+    th = tracks.thresholds
+    n = _min_frames(tracks)
+    standing = float(np.percentile(tracks.pelvis[:, 1], 90.0))
+    height = {side: tracks.hands[side][:, 1] for side in SIDES}
+    down = {side: clean_mask(height[side] < th.grasp_share * standing, n, n) for side in SIDES}
+    both_mask = down["left"] & down["right"]
+    out = []
+    for a, b in _episodes(both_mask, n):
+        high = np.maximum(height["left"][a:b], height["right"][a:b])
+        f = a + int(np.argmin(high))
+        out.append(SemanticKeyframe(f, "grasp", "both", a, b, float(high[f - a])))
+    for side in SIDES:
+        for a, b in _episodes(down[side] & ~both_mask, n):
+            f = a + int(np.argmin(height[side][a:b]))
+            out.append(SemanticKeyframe(f, "grasp", side, a, b, float(height[side][f])))
+    return sorted(out, key=lambda k: k.frame)
+
+
 # ---------------------------------------------------------------- by action
 
 DETECTORS = {
@@ -375,6 +409,7 @@ DETECTORS = {
     "bow": ("bow",),
     "punch": ("punch",),
     "kick": ("kick",),
+    "pick_up": ("grasp",),
 }
 """Which detectors an action's takes are read with (an action not listed has only its start and end)."""
 
@@ -410,6 +445,8 @@ def semantic_keyframes(
             out += bows(tracks)
         elif detector in ("punch", "kick"):
             out += strikes(tracks, "hand" if detector == "punch" else "foot")
+        elif detector == "grasp":
+            out += grasps(tracks)
     return sorted(out, key=lambda k: (k.frame, k.label))
 
 

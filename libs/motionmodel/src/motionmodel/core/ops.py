@@ -323,8 +323,9 @@ def align_to(b: Motion, a: Motion, frame: int) -> Motion:
     return transform_motion(b, yaw, pivot, target)
 
 
-def concatenate(a: Motion, b: Motion, *, blend_frames: int = 0) -> Motion:
-    """``a`` followed by ``b``, with ``b`` placed where and facing how ``a`` ends.
+def concatenate(a: Motion, b: Motion, *, blend_frames: int = 0, align: bool = True) -> Motion:
+    """``a`` followed by ``b``, with ``b`` placed where and facing how ``a`` ends (with
+    ``align``; without, ``b`` is taken where it is).
 
     With ``blend_frames = N > 0`` the last N frames of ``a`` and the first N of ``b`` overlap:
     ``b`` is aligned to ``a``'s frame ``T_a - N`` and the overlap cross-fades (smoothstep
@@ -340,7 +341,8 @@ def concatenate(a: Motion, b: Motion, *, blend_frames: int = 0) -> Motion:
         raise MotionShapeError(
             f"blend_frames must be in [0, {min(a.n_frames, b.n_frames)}] for these motions, got {n}"
         )
-    b = align_to(b, a, a.n_frames - max(n, 1))
+    if align:
+        b = align_to(b, a, a.n_frames - max(n, 1))
     if n == 0:
         return stack_frames([a, b])
     s = (np.arange(1, n + 1) / (n + 1))[:, None]

@@ -30,15 +30,17 @@ from motionmodel.analysis.semantic_keyframes import (
 )
 from motionmodel.core.motion import Motion
 from motionmodel.errors import ModelError
+from motionmodel.model.repeated_units import first_repetition, repetitions
 from motionmodel.model.units import MotionUnit
 
 UNIT_START = "stand_before"
 UNIT_END = "stand_after"
-MAIN_LABELS = ("hand_highest", "bow_deepest", "punch_strike", "kick_strike")
+MAIN_LABELS = ("hand_highest", "bow_deepest", "punch_strike", "kick_strike", "grasp")
 """The semantic keyframes a unit is aligned on. A raise aligns on where the hand goes up and
 comes down (``hand_up``, ``hand_down``: its episode's ends), not on its highest frame, which
 falls anywhere in a wave's plateau (frame 9 of one take, 200 of another); wave strokes are not
-used either: takes differ in their count."""
+used either: takes differ in their count. A unit holds one grasp: a take that repeats its
+pick-up without standing between gives one spliced unit (``repeated_units``)."""
 STAND_MIN_SECONDS = 1.0
 """The shortest standing-still span that becomes an idle unit."""
 
@@ -55,6 +57,9 @@ def _main_keyframes(events: Sequence[SemanticKeyframe], side: str | None) -> lis
     that side (a "both" raise counts for either hand when the side has none) as its up and
     down frames, else the deepest point of the bow; empty when the take has none of them."""
     main = [e for e in events if e.label in MAIN_LABELS]
+    grasps = [e for e in main if e.label == "grasp" and (side is None or e.side in (side, "both"))]
+    if grasps:
+        return [Keyframe(e.frame, e.label) for e in grasps]
     strikes = [e for e in main if e.label.endswith("_strike") and (side is None or e.side == side)]
     if strikes:
         return [Keyframe(e.frame, e.label) for e in strikes]
@@ -105,6 +110,10 @@ def action_unit(motion: Motion, action: str, *, side: str | None = None, standin
         raise ModelError(f"take {motion.name!r} does not stand {where} its {action}")
     if end - start < 3:
         raise ModelError(f"take {motion.name!r}: no action between frames {start} and {end}")
+    if len(main) > 1 and all(k.label == "grasp" for k in main):
+        spliced, grasp = first_repetition(motion, tracks, [k.frame for k in main], start, end)
+        one = (Keyframe(0, UNIT_START), Keyframe(grasp, "grasp"), Keyframe(spliced.n_frames - 1, UNIT_END))
+        return MotionUnit((spliced,), one, action, motion.name, start)
     inner = [Keyframe(k.frame - start, k.label) for k in main if start < k.frame < end]
     keys = (Keyframe(0, UNIT_START), *inner, Keyframe(end - start, UNIT_END))
     return MotionUnit((motion[start : end + 1],), keys, action, motion.name, start)
@@ -144,4 +153,24 @@ def standing_units(clips: Sequence[Motion], *, min_seconds: float = STAND_MIN_SE
             if (b - a) / m.fps >= min_seconds:
                 keys = (Keyframe(0, UNIT_START), Keyframe(b - 1 - a, UNIT_END))
                 out.append(MotionUnit((m[a:b],), keys, "stand", m.name, a))
+    return out
+
+
+def reference_takes(clips: Sequence[Motion], action: str, *, side: str | None = None) -> list[Motion]:
+    """The takes an action's output is judged against: each take, or for a take that repeats
+    its action without standing between (``repeated_units``) each of its repetitions."""
+    out: list[Motion] = []
+    for m in clips:
+        tracks = body_tracks(m)
+        main = _main_keyframes(semantic_keyframes(m, action, tracks=tracks), side)
+        if len(main) < 2 or not all(k.label == "grasp" for k in main):
+            out.append(m)
+            continue
+        pose, idx = standing_pose(tracks), np.arange(m.n_frames)
+        start = _stillest(tracks, idx[pose & (idx < main[0].frame)])
+        end = _stillest(tracks, idx[pose & (idx > main[-1].frame)])
+        if start is None or end is None:
+            out.append(m)
+            continue
+        out.extend(repetitions(m, tracks, [k.frame for k in main], start, end))
     return out

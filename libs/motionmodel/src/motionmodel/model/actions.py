@@ -20,7 +20,7 @@ from motionmodel.analysis.keyframes import Keyframe
 from motionmodel.analysis.semantic_keyframes import body_tracks, standing_pose
 from motionmodel.core.motion import Motion
 from motionmodel.errors import ModelError
-from motionmodel.model.action_units import UNIT_START, action_units, standing_units
+from motionmodel.model.action_units import UNIT_START, action_units, reference_takes, standing_units
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.training import MIN_UNITS, Progress, check_clips, train_model, train_units
 from motionmodel.model.units import CYCLE_START, GAIT_ACTIONS, MotionUnit, foot_events
@@ -31,6 +31,8 @@ TEMPO_SD = 0.15
 """Prior sd of the uniform tempo of a model of few takes, in log rate (about 16%: a gesture
 played that much faster or slower than its take is still one a person makes)."""
 SIDES = ("right", "left", "both")
+SPELLINGS = {"pickup": "pick_up"}
+"""Other names an action is trained under (``train_action("pickup", ...)`` is "pick_up")."""
 
 
 def model_name(action: str, side: str | None = None) -> str:
@@ -39,11 +41,13 @@ def model_name(action: str, side: str | None = None) -> str:
 
 
 def split_name(name: str) -> tuple[str, str | None]:
-    """("wave", "right") from "wave_right"; (name, None) for a name without a side."""
+    """("wave", "right") from "wave_right"; (name, None) for a name without a side. Other
+    spellings of an action (``SPELLINGS``: "pickup_left") give its vocabulary name."""
     for side in SIDES:
         if name.endswith(f"_{side}") and len(name) > len(side) + 1:
-            return name[: -len(side) - 1], side
-    return name, None
+            base = name[: -len(side) - 1]
+            return SPELLINGS.get(base, base), side
+    return SPELLINGS.get(name, name), None
 
 
 def start_units(clips: Sequence[Motion], gait: str) -> list[MotionUnit]:
@@ -82,6 +86,14 @@ def train_action(
     """A model of the action ``name`` (a gait, "stand", "walk_start", or a gesture with an
     optional side: "wave_right", "bow") from its takes.
 
+    An action is named as the vocabulary does or by another spelling (``SPELLINGS``): a
+    "pickup" model is kept as "pick_up". A pick-up's unit opens standing, reaches the grasp
+    (its hand lowest) and closes standing; a take that repeats it without standing between
+    gives one unit (``repeated_units``). The iClone take scoops with its right hand; a
+    left-hand model learns from it mirrored and retargeted back onto its skeleton
+    (``retarget(mirror(take), take.skeleton)``: a mirror keeps a skeleton's rest pose only
+    when its bones' axes are symmetric in the world, and Bandai's are not).
+
     Raises
     ------
     ModelError
@@ -91,6 +103,7 @@ def train_action(
     if name in GAIT_ACTIONS:
         return train_model(clips, action=name, variance=variance, progress=progress)
     action, side = split_name(name)
+    name = model_name(action, side)
     if name == STAND:
         units = standing_units(clips)
         if not units:
@@ -104,6 +117,8 @@ def train_action(
     few = len(units) < MIN_UNITS
     used = {u.source for u in units}
     takes = None if name == STAND else [m for m in clips if m.name in used]
+    if takes and units[0].labels.count("grasp"):
+        takes = reference_takes(takes, action, side=side)
     model = train_units(
         units,
         action=name,

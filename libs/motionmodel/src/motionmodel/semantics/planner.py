@@ -236,6 +236,7 @@ class _Job:
     face: Target | None = None
     turn: float = 0.0
     turns: list[int] = field(default_factory=list)
+    approach: Target | None = None  # a walk to where the object at this place is picked up
 
     @property
     def has_end_heading(self) -> bool:
@@ -411,6 +412,8 @@ def _jobs(
     for s, segment in enumerate(plan.characters[c].segments):
         _check(plan, c, s, vocabulary, models, points)
         if vocabulary.actions[segment.action].kind != "turn":
+            if vocabulary.actions[segment.action].takes_object and segment.target is not None:
+                jobs.append(approach_job(plan, c, s, models))
             jobs.append(_Job(s, segment, turns=leading))
             leading = []
             continue
@@ -492,7 +495,7 @@ def _model_of(plan: Plan, c: int, job: _Job, models: ModelSet, vocabulary: Vocab
         raise _segment_error(
             plan, c, job.index, f"the model set has no {segment.action!r}{hand}; it has sides {sides}", sides
         )
-    if segment.target is not None:
+    if segment.target is not None and not vocabulary.actions[segment.action].takes_object:
         raise _segment_error(
             plan, c, job.index, f"{segment.action} happens where the character stands: walk there first"
         )
@@ -691,6 +694,11 @@ def _play_character(
         if motion is not None:
             start, last_yaw = _end_state(motion, model)
             heading = last_yaw - _first_frame_sway(model, lead)
+        if job.approach is not None:
+            placed = place_approach(plan, c, job, jobs[i + 1], models, points, start, heading)
+            if placed is None:
+                continue  # already standing where the hand reaches the object
+            job = placed
         steps: int | None = None
         label = describe_segment(job.segment, vocabulary, "en")
         stops = i == len(jobs) - 1 or kinds[i + 1] != "locomotion"
@@ -716,10 +724,16 @@ def _play_character(
         else:
             result = _play_action(plan, c, job, model, start, heading, allow_unnatural)
             begin = add(result.motions[0], model, label)
+            if vocabulary.actions[job.segment.action].takes_object and job.segment.target is not None:
+                assert motion is not None
+                motion = reach_for_object(plan, c, job, model, motion, begin, points)
         if i == 0:
             begin = 0  # the opening belongs to the first segment
         previous = result
-        closing = closing_model(models.models) if closes and i == len(jobs) - 1 else None
+        # The walk up to an object stops standing before the pick-up bends down (from mid-stride
+        # the join's blend jerked the joints 1.3x the takes' at the side of the path).
+        stops_here = (closes and i == len(jobs) - 1) or job.approach is not None
+        closing = closing_model(models.models) if stops_here else None
         if closing is not None:
             assert motion is not None
             at, yaw = _end_state(motion, closing)
@@ -730,7 +744,7 @@ def _play_character(
         assert motion is not None
         entry_frames = (begin, motion.n_frames - 1)
         for s in sorted([job.index, *job.turns]):
-            segment = segments[s]
+            segment = job.segment if job.approach is not None and s == job.index else segments[s]
             is_turn = s != job.index
             timeline.append(
                 TimelineEntry(
@@ -835,3 +849,86 @@ def plan_motion(
                     raise
         out.append(played)
     return PlannedMotion(plan, tuple(out))
+
+
+# -- picking up an object at a place (the geometry and the reach: ``semantics.pickup``) --------
+
+REACH_TOLERANCE_M = 0.05
+"""How near the object the hand must be at the grasp: the issue's 5 cm."""
+
+
+def approach_job(plan: Plan, c: int, s: int, models: ModelSet) -> _Job:
+    """The walk before "pick up the object at B" (segment ``s``), to be placed once the
+    character's position is known (``place_approach``)."""
+    segment = plan.characters[c].segments[s]
+    if "walk" not in models.models:
+        raise _segment_error(
+            plan,
+            c,
+            s,
+            f"{segment.action} at a place walks there first: the model set has no walk",
+            models.actions,
+        )
+    return _Job(s, Segment("walk", target=segment.target, span=segment.span), approach=segment.target)
+
+
+def place_approach(
+    plan: Plan,
+    c: int,
+    job: _Job,
+    pick: _Job,
+    models: ModelSet,
+    points: Mapping[str, Point],
+    start: Point,
+    heading: float,
+) -> _Job | None:
+    """The approach walk to the stance for the pick-up ``pick``: facing the way from ``start``
+    to the object, where the take's hand lands on it. None when the character already stands
+    near enough for the reach to make up the rest (``pickup.NEAR_M``), after another segment."""
+    from motionmodel.semantics import pickup
+
+    model = _model_of(plan, c, pick, models, default_vocabulary())
+    grasp = pickup.grasp_of(model)
+    assert job.approach is not None
+    place = _place(job.approach, points)
+    if job.index != 0 and pickup.hand_miss(grasp, start, heading, place) < pickup.NEAR_M:
+        return None
+    facing = _heading_toward(start, place)
+    at = pickup.stance(grasp, place, facing)
+    walk = replace(job.segment, target=Target(position=(round(at[0], 4), round(at[1], 4))))
+    # Facing the object from the stance is facing the approach turned by the hand's angle.
+    return replace(job, segment=walk, face=Target(position=place), turn=-pickup.reach_angle(grasp))
+
+
+def reach_for_object(
+    plan: Plan,
+    c: int,
+    job: _Job,
+    model: DeformableModel,
+    motion: Motion,
+    begin: int,
+    points: Mapping[str, Point],
+) -> Motion:
+    """``motion`` (ending with the pick-up that begins at frame ``begin``) with the reaching
+    hand on the object at the pick-up's grasp; a CommandError when the arm cannot reach it."""
+    from motionmodel.analysis.semantic_keyframes import body_tracks, grasps
+    from motionmodel.semantics import pickup
+
+    grasp = pickup.grasp_of(model)
+    assert job.segment.target is not None
+    target = pickup.object_point(grasp, _place(job.segment.target, points))
+    found = [g for g in grasps(body_tracks(motion[begin:])) if g.side in (grasp.side, "both")]
+    if not found:
+        raise _segment_error(plan, c, job.index, f"the {model.action} played shows no grasp to place")
+    frame = begin + min(found, key=lambda g: g.value).frame
+    out = pickup.reach_object(motion, grasp, frame, begin, motion.n_frames - 1, target)
+    miss = float(np.linalg.norm(pickup.hand_at(out, grasp, frame) - target))
+    if miss > REACH_TOLERANCE_M:
+        raise _segment_error(
+            plan,
+            c,
+            job.index,
+            f"the hand cannot reach the object from where the walk ends: {100 * miss:.0f} cm short "
+            f"at the grasp (allowed {100 * REACH_TOLERANCE_M:.0f} cm)",
+        )
+    return out

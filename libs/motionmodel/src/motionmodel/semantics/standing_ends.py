@@ -16,6 +16,7 @@ from collections.abc import Mapping, Sequence
 from motionmodel.model.actions import STAND, START_SUFFIX
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.semantics.plan import Segment
+from motionmodel.semantics.vocabulary import default_vocabulary
 
 STRIKE_SUFFIX = "_foot_strike"
 CLOSING_STEPS = 1
@@ -52,11 +53,19 @@ def standing_ends_apply(
     if ends == "stand":
         return stand and any(_is_gait(s, models) for s in (segments[0], segments[-1]))
     first = segments[0]
-    return models.get(first.action + START_SUFFIX) is not None and _is_gait(first, models)
+    return models.get(_gait_of(first) + START_SUFFIX) is not None and _is_gait(first, models)
+
+
+def _gait_of(segment: Segment) -> str:
+    """The action a segment begins with: a walk for picking up an object at a place."""
+    words = default_vocabulary().actions.get(segment.action)
+    return (
+        "walk" if words is not None and words.takes_object and segment.target is not None else segment.action
+    )
 
 
 def _is_gait(segment: Segment, models: Mapping[str, DeformableModel]) -> bool:
-    model = models.get(segment.action)
+    model = models.get(_gait_of(segment))
     return model is not None and model.split_frame is not None
 
 
