@@ -266,3 +266,17 @@ def test_the_cli_walks_to_a_and_picks_up_at_b(
     motion = read_bvh(out)
     _, hand = hand_at_grasp(motion, "right", 0)
     assert np.linalg.norm(hand[[0, 2]] - np.array([2.0, 5.0])) < REACH_M
+
+
+def test_the_cli_retargets_the_take_at_the_rigs_rate_and_twists_and_it_trains(
+    tmp_path: Path, mocap_dir: Path, pickup_take: Motion
+) -> None:
+    out = tmp_path / "pickup_bandai.bvh"
+    walk = str(mocap_dir / WALK)
+    code = main(["retarget", str(mocap_dir / PICKUP), str(out), "--rig", walk, "--twists-like", walk])
+    assert code == 0
+    written = read_bvh(out)
+    assert written.fps == pytest.approx(pickup_take.fps) and written.n_frames == pickup_take.n_frames
+    np.testing.assert_allclose(forward_kinematics(written), forward_kinematics(pickup_take), atol=1e-3)
+    model_path = tmp_path / "pick_up.npz"
+    assert main(["train", "--action", "pickup", str(out), "-o", str(model_path)]) == 0

@@ -1,4 +1,5 @@
-"""`motionmodel retarget IN OUT --rig RIG.bvh|.glb [--map FILE.json]`: a motion onto another skeleton."""
+"""`motionmodel retarget IN OUT --rig RIG.bvh|.glb [--map FILE.json] [--fps FPS] [--twists-like TAKE]`:
+a motion onto another skeleton."""
 
 from __future__ import annotations
 
@@ -7,6 +8,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from motionmodel.commands.convert import _positive_fps
 from motionmodel.errors import RetargetError
 from motionmodel.io.formats import read_motion, write_motion
 
@@ -28,6 +30,16 @@ def register(subparsers: Any) -> None:
         dest="joint_map",
         metavar="FILE.json",
         help='a JSON object of source joint name -> target joint name, e.g. {"Hips": "pelvis"}',
+    )
+    parser.add_argument(
+        "--fps", type=_positive_fps, metavar="FPS", help="resample the output to this rate (e.g. 30)"
+    )
+    parser.add_argument(
+        "--twists-like",
+        metavar="TAKE",
+        help="a take on the rig's skeleton whose first frame the output's bones twist like, so "
+        "that the output joins that rig's own actions (the iClone pick-up before a Bandai walk); "
+        "the output takes its frame rate unless --fps is given",
     )
     parser.set_defaults(func=run)
 
@@ -61,5 +73,18 @@ def run(args: argparse.Namespace) -> int:
     joint_map = read_joint_map(args.joint_map) if args.joint_map else None
     rig = read_rig(args.rig)
     motion = read_motion(args.input)
-    write_motion(retarget(motion, rig, joint_map=joint_map), args.output)
+    out = retarget(motion, rig, joint_map=joint_map)
+    like = read_motion(args.twists_like) if args.twists_like else None
+    fps = args.fps if args.fps is not None or like is None else like.fps
+    if fps is not None:
+        from motionmodel.core.ops import resample
+
+        out = resample(out, fps)
+    if like is not None:
+        from motionmodel.retarget.twists import twists_like
+
+        if not like.skeleton.same_topology(out.skeleton):
+            raise RetargetError(f"{args.twists_like}: not a take on the rig's skeleton ({like.n_joints} j)")
+        out = twists_like(out, like)
+    write_motion(out, args.output)
     return 0
