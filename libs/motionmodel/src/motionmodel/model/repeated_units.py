@@ -24,8 +24,11 @@ from motionmodel.core.rotations import quat_rotate, quats_about_y
 from motionmodel.errors import ModelError
 
 SPLICE_SECONDS = 0.5
-"""The cross-fade at the splice. Both sides are near still there (the pick-up: its fastest
-joint at 0.11 and 0.13 m/s), so a short fade moves nothing far."""
+"""The cross-fade at the splice, where both sides are near still (the pick-up's fastest joint
+at 0.11-0.13 m/s there). The pick-up unit's largest joint acceleration (``action_units`` on the
+retargeted take): 19.0 m/s2 with 0.3 s, 15.7 with 0.5, 15.9 and 16.5
+with 0.7 and 0.9 s, against the take's own 17.9; its p99 11.2-11.5 for all four (the take's
+9.6: the unit is the take's densest stretch, the bend from standing and the rise)."""
 JUMP_SIGMA_FRAMES = 1.0
 """The Gaussian (frames) the spliced unit's pelvis ground path is smoothed with (``without_jumps``)."""
 STILLNESS_SECONDS = 0.2

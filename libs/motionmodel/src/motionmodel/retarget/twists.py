@@ -2,7 +2,7 @@
 
 `retarget` matches where every bone points, but a bone's turn about its own axis (its twist)
 is free: it moves no joint. The iClone pick-up on Bandai comes out with its spine, shoulders
-and upper arms twisted 90-170 degrees from how the Bandai takes hold the same standing pose,
+and upper arms twisted 86-169 degrees from how the Bandai takes hold the same standing pose,
 the children turned back to match. Both read the same positions, but a blend of local
 rotations between the two (the planner's joins) swings the arm through 280 m/s2. Here each
 joint with one child is turned about that child's bone, once for the whole motion, by the twist

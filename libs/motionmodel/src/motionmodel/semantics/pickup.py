@@ -39,7 +39,7 @@ Point = tuple[float, float]
 BLEND_SECONDS = 0.8
 """How long the reach is blended in before the grasp and out after it. The take's hand goes
 from standing to the grasp in 1.1 s; a correction of 10 cm along a quintic over 0.8 s
-accelerates the hand by at most 0.9 m/s2 (the take's hands: p99 about 10)."""
+accelerates the hand by at most 0.9 m/s2 (the take's joints: p99 9.6 m/s2)."""
 ARM_SLACK = 0.95
 """Share of the arm's length the elbow may open to; beyond it the spine bends toward B."""
 NEAR_M = 0.15

@@ -13,6 +13,11 @@ repetitions chain units, a duration sets their count and tempo). A first or last
 or ends standing when the set has the models for it (``standing_ends``), and a run followed
 by standing walks its last two steps.
 
+"pick up the object at B" walks to where the take's hand lands on B (``semantics.pickup``:
+the stance from the hand's offset at the grasp), plays the pick-up there, joined as any gesture
+after a walk, and puts the hand on B at the grasp by IK on the arm (``approach_job``, ``place_approach``,
+``reach_for_object`` at the end of this module).
+
 Turns ("turn left", "face B") have no model of their own (no turning-in-place model yet): a
 turn before any gait sets the character's start heading; a turn after a gait becomes that
 gait's end heading ("walk to A, then face B" arrives at A facing B); a turn after a gesture is
@@ -730,10 +735,7 @@ def _play_character(
         if i == 0:
             begin = 0  # the opening belongs to the first segment
         previous = result
-        # The walk up to an object stops standing before the pick-up bends down (from mid-stride
-        # the join's blend jerked the joints 1.3x the takes' at the side of the path).
-        stops_here = (closes and i == len(jobs) - 1) or job.approach is not None
-        closing = closing_model(models.models) if stops_here else None
+        closing = closing_model(models.models) if closes and i == len(jobs) - 1 else None
         if closing is not None:
             assert motion is not None
             at, yaw = _end_state(motion, closing)
