@@ -11,6 +11,7 @@ from motionmodel.errors import CommandError, MotionModelError
 from motionmodel.model.knobs import KNOB_UNITS
 from motionmodel.semantics import (
     PLAN_SCHEMA,
+    TRAINABLE_ACTIONS,
     Facing,
     Knob,
     Plan,
@@ -20,6 +21,7 @@ from motionmodel.semantics import (
     describe,
     parse,
     plan_from_dict,
+    trainable_actions,
 )
 from motionmodel.semantics.vocabulary import Vocabulary
 
@@ -142,6 +144,33 @@ def test_several_characters():
     assert parse("A picks up the box at Q").characters[0].segments == (
         Segment("pick_up", target=Target(point="Q")),
     )
+
+
+def test_listed_characters_check_the_names_a_script_gives_and_read_chinese_ones():
+    plan = parse("A walks to P; B waves")
+    assert parse("A走到P；B挥手", characters=["A", "B"]) == plan
+    xiao = parse("小明走到P；小红：挥手", characters=["小明", "小红"])
+    assert [c.name for c in xiao.characters] == ["小明", "小红"]
+    assert [c.segments for c in xiao.characters] == [c.segments for c in plan.characters]
+    for script, offset, word in (("A walks to P; C waves", 14, "C"), ("A：走到P；C：挥手", 6, "C")):
+        with pytest.raises(CommandError, match="no character 'C' in this command") as info:
+            parse(script, characters=["A", "B"])
+        assert (info.value.offset, info.value.word, info.value.expected) == (offset, word, ("A", "B"))
+    assert parse("walk to P", characters=["A"]).characters[0].name is None  # unnamed: the caller's
+    plan_json = {"characters": [{"name": "C", "segments": [{"action": "bow"}]}]}
+    with pytest.raises(CommandError, match="no character 'C'") as info:
+        Plan.from_dict(plan_json, characters=["A"])
+    assert info.value.path == "/characters/0/name"
+    assert Plan.from_dict(plan_json, characters=["C"]).characters[0].name == "C"
+
+
+def test_trainable_actions_are_the_gaits_their_starts_standing_and_every_gesture_side():
+    names = trainable_actions()
+    assert names is TRAINABLE_ACTIONS or names == TRAINABLE_ACTIONS
+    assert len(set(names)) == len(names)
+    assert {"walk", "run", "walk_start", "run_start", "stand", "wave", "wave_right", "bow"} <= set(names)
+    assert {"kick_left", "punch_right", "raise_hand_both", "guide_left"} <= set(names)
+    assert not {"turn", "bow_left", "guide_both", "kick_both"} & set(names)  # no model, or no such side
 
 
 def test_scene_points_allow_multi_word_and_chinese_names():

@@ -56,6 +56,9 @@ _PUBLIC = {
     "summarize_motion": "motionmodel.analysis.summary",
     "DeformableModel": "motionmodel.model.deformable",
     "train_model": "motionmodel.model.training",
+    "train_action": "motionmodel.model.actions",
+    "TRAINABLE_ACTIONS": "motionmodel.semantics.trainable",
+    "trainable_actions": "motionmodel.semantics.trainable",
     "generate": "motionmodel.model.generate",
     "save_model": "motionmodel.model.storage",
     "load_model": "motionmodel.model.storage",
@@ -84,6 +87,7 @@ _PUBLIC = {
 }
 
 __all__ = [
+    "TRAINABLE_ACTIONS",
     "ASFAMCParseError",
     "BVHParseError",
     "ClipLimitError",
@@ -145,7 +149,9 @@ __all__ = [
     "step_count",
     "summarize_motion",
     "track_video",
+    "train_action",
     "train_model",
+    "trainable_actions",
     "write_bvh",
     "write_glb",
     "write_mot",
@@ -191,6 +197,7 @@ if TYPE_CHECKING:
     from motionmodel.io.glb_read import read_glb, read_glb_motion, scene_from_glb
     from motionmodel.io.gltf import glb_bytes, write_glb
     from motionmodel.io.trajectories import Trajectory, read_mot, read_trajectories, write_mot
+    from motionmodel.model.actions import train_action
     from motionmodel.model.deformable import DeformableModel
     from motionmodel.model.generate import generate
     from motionmodel.model.storage import load_model, save_model
@@ -198,6 +205,7 @@ if TYPE_CHECKING:
     from motionmodel.render.animation import write_preview_animation
     from motionmodel.render.preview import write_preview_png
     from motionmodel.retarget.api import retarget
+    from motionmodel.semantics.trainable import TRAINABLE_ACTIONS, trainable_actions
     from motionmodel.tracking.ground import Homography
     from motionmodel.tracking.pipeline import TrackingResult, track_video
 

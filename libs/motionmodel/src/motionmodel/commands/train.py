@@ -32,20 +32,12 @@ def _gaits() -> tuple[str, ...]:
 
 
 def _action(text: str) -> str:
-    from motionmodel.model.actions import STAND, START_SUFFIX, split_name
-    from motionmodel.semantics.vocabulary import default_vocabulary
+    from motionmodel.semantics.trainable import trainable_actions
 
-    known = default_vocabulary().actions
-    base, side = split_name(text)
-    gait_start = text.endswith(START_SUFFIX) and text[: -len(START_SUFFIX)] in _gaits()
-    if text in _gaits() or text == STAND or gait_start:
+    if text in trainable_actions():
         return text
-    if base in known and known[base].kind == "gesture" and (side is None or side in known[base].sides):
-        return text
-    gestures = sorted(a for a, w in known.items() if w.kind == "gesture")
     raise argparse.ArgumentTypeError(
-        f"--action {text!r} is not an action with takes: a gait ({', '.join(_gaits())}), stand, "
-        f"walk_start, or a gesture [_right|_left|_both] ({', '.join(gestures)})"
+        f"--action {text!r} is not an action with takes: one of {', '.join(trainable_actions())}"
     )
 
 
@@ -143,6 +135,7 @@ def _run_action(args: argparse.Namespace, clips: list[Any]) -> int:
     """A non-cyclic action: one unit per take (``model.actions.train_action``)."""
     from motionmodel.commands.progress import ProgressBar
     from motionmodel.model.actions import train_action
+    from motionmodel.model.report import action_report
     from motionmodel.model.storage import save_model
 
     with ProgressBar("train", unit="%") as bar:
@@ -163,12 +156,7 @@ def _run_action(args: argparse.Namespace, clips: list[Any]) -> int:
     for name in model.info["left_out"]:
         print(f"  left out {name}: no {args.action} between two standing poses")
     if args.report:
-        report: dict[str, Any] = {
-            key: model.info[key]
-            for key in ("units", "takes", "few_takes", "note", "left_out", "label_sequence", "sources")
-            if key in model.info
-        }
-        report.update({"m": model.m, "n": model.n, "duration_s": model.duration()})
+        report = action_report(model)
         Path(args.report).write_text(json.dumps(report, indent=2))
         print(f"{args.report}: training report")
     return 0

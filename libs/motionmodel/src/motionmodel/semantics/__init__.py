@@ -13,10 +13,12 @@ from motionmodel.semantics.plan import (
     plan_to_dict,
 )
 from motionmodel.semantics.schema import PLAN_SCHEMA
+from motionmodel.semantics.trainable import TRAINABLE_ACTIONS, trainable_actions
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary, load_vocabulary
 
 __all__ = [
     "PLAN_SCHEMA",
+    "TRAINABLE_ACTIONS",
     "CharacterPlan",
     "Facing",
     "Knob",
@@ -30,4 +32,5 @@ __all__ = [
     "parse",
     "plan_from_dict",
     "plan_to_dict",
+    "trainable_actions",
 ]

@@ -4,7 +4,8 @@ English words are matched as phrases (longest first, "pick up", "with long strid
 third-person -s of a verb removed ("A walks"). Chinese has no spaces, so a run of Han characters
 is cut by forward maximum matching against the same lexicon, numerals read as numbers
 ("二十", "两"). Words outside the lexicon are names (of points or characters) in English; in
-Chinese, names are the Latin letters and digits between the characters ("到达点A").
+Chinese, names are the Latin letters and digits between the characters ("到达点A"), and the
+scene's points and the cast's names when they are listed ("小明走到门口").
 """
 
 from __future__ import annotations
@@ -195,15 +196,18 @@ def _vocabulary_tables(vocabulary: Vocabulary) -> tuple[dict, dict]:
     return en, zh
 
 
-def build_lexicon(vocabulary: Vocabulary, points: Collection[str] | None = None) -> Lexicon:
-    """The phrase tables for ``vocabulary``; the scene's ``points`` are names, matched before words."""
-    return _lexicon(vocabulary, frozenset(points or ()))
+def build_lexicon(
+    vocabulary: Vocabulary, points: Collection[str] | None = None, characters: Collection[str] | None = None
+) -> Lexicon:
+    """The phrase tables for ``vocabulary``; the scene's ``points`` and the command's
+    ``characters`` are names, matched before words."""
+    return _lexicon(vocabulary, frozenset(points or ()) | frozenset(characters or ()))
 
 
 @functools.lru_cache(maxsize=64)
 def _lexicon(vocabulary: Vocabulary, points: frozenset[str]) -> Lexicon:
-    # Cached: a scene's points repeat across requests, and building the tables is most of
-    # the cost of parsing a short script.
+    # Cached: a scene's points (and a cast's names) repeat across requests, and building the
+    # tables is most of the cost of parsing a short script.
     en_base, zh_base = _vocabulary_tables(vocabulary)
     en, zh = dict(en_base), dict(zh_base)
     for p in sorted(points):

@@ -1,7 +1,9 @@
 """Command scripts (English or Chinese) into plans: "walk four steps to A, then wave" -> `Plan`.
 
-A script is characters separated by ";" (each optionally named: "A: walk to P; B: wave" or
-"A walks to P; B waves"), each a sequence of segments separated by "then", ",", "然后", "，".
+A script is characters separated by ";" (each optionally named: "A: walk to P; B: wave",
+"A walks to P; B waves", "A走到P；B挥手"), each a sequence of segments separated by "then",
+",", "然后", "，". Which names a script may give can be listed (the command's cast): another
+name is then an error at its offset, and Chinese or multi-word names are recognised.
 Inside a segment the words may come in any order around one verb, which is what lets the same
 parser read "walk four steps to A" and "走四步到达点A" (and "在B点捡起物体") into one plan.
 Hand-written rather than a grammar library: motionmodel depends on numpy, scipy and opencv
@@ -93,11 +95,13 @@ class _Parser:
         vocabulary: Vocabulary,
         actions: Collection[str] | None,
         points: Collection[str] | None,
+        characters: Collection[str] | None = None,
     ) -> None:
         self.text = text
         self.vocabulary = vocabulary
         self.actions = None if actions is None else frozenset(actions)
         self.points = None if points is None else frozenset(points)
+        self.characters = None if characters is None else frozenset(characters)
         self.understood = (
             tuple(sorted(self.actions)) if self.actions is not None else tuple(vocabulary.actions)
         )
@@ -363,6 +367,15 @@ class _Parser:
 
     # ------------------------------------------------------------ the whole script
 
+    def _check_character(self, name_lx: Lexeme) -> None:
+        """A clause's character must be one of the listed ones (when they are listed)."""
+        if self.characters is not None and name_lx.text not in self.characters:
+            known = tuple(sorted(self.characters))
+            shown = ", ".join(known) if known else "none"
+            raise _error(
+                f"no character {name_lx.text!r} in this command (its characters: {shown})", name_lx, known
+            )
+
     def plan(self) -> Plan:
         text = self.text
         if len(text) > MAX_SCRIPT_CHARS:
@@ -372,7 +385,7 @@ class _Parser:
                 end=len(text),
                 word=text[MAX_SCRIPT_CHARS : MAX_SCRIPT_CHARS + 20],
             )
-        lexicon = build_lexicon(self.vocabulary, self.points)
+        lexicon = build_lexicon(self.vocabulary, self.points, self.characters)
         try:
             lexemes = lex(text, lexicon, self.vocabulary)
         except CommandError as err:
@@ -390,8 +403,12 @@ class _Parser:
         name_lexemes: list[Lexeme | None] = []
         for clause in _split(lexemes, (lx_.CHARSEP,)):
             k = 0
-            if len(clause) > 1 and clause[1].kind == lx_.COLON and _IDENTIFIER.fullmatch(clause[0].text):
-                k = 2  # "A: walk", also "S: wave" where S is a word too
+            if (
+                len(clause) > 1
+                and clause[1].kind == lx_.COLON
+                and (clause[0].kind == lx_.NAME or _IDENTIFIER.fullmatch(clause[0].text))
+            ):
+                k = 2  # "A: walk", also "S: wave" where S is a word too, and "小明：挥手"
                 name_lx: Lexeme | None = clause[0]
             else:
                 while k < len(clause) and clause[k].kind == lx_.FILLER:
@@ -409,6 +426,8 @@ class _Parser:
                     k += 1
                 elif k < len(clause) and clause[k].kind == lx_.COLON:
                     raise _error("a character's name comes before ':'", clause[k], ("A: walk to P",))
+            if name_lx is not None:
+                self._check_character(name_lx)
             rest = clause[k:] if name_lx is not None else clause
             colon = next((lx for lx in rest if lx.kind == lx_.COLON), None)
             if colon is not None:
@@ -436,6 +455,7 @@ def parse(
     *,
     actions: Collection[str] | None = None,
     points: Collection[str] | None = None,
+    characters: Collection[str] | None = None,
     vocabulary: Vocabulary | None = None,
 ) -> Plan:
     """The plan a command script asks for.
@@ -447,6 +467,9 @@ def parse(
         action of the vocabulary. An action outside it is an error naming the ones there are.
     points : the scene's named points; None allows any name. Multi-word and Chinese names
         ("front door", "门口") are recognised only when listed here.
+    characters : the names the script may give its characters ("A walks to P; B waves");
+        None allows any one-word Latin name. Another name is an error at its offset listing
+        these; Chinese and multi-word names ("小明") are recognised only when listed here.
     vocabulary : the words; `default_vocabulary()` if omitted
 
     Raises
@@ -464,8 +487,8 @@ def parse(
             raise CommandError(
                 f"the vocabulary has no action {unknown[0]!r}", expected=tuple(vocabulary.actions)
             )
-    if points is not None:
-        bad = [p for p in points if not isinstance(p, str) or not p.strip()]
+    for kind, names in (("point", points), ("character", characters)):
+        bad = [p for p in names or () if not isinstance(p, str) or not p.strip()]
         if bad:
-            raise CommandError(f"a point's name must be non-empty text, got {bad[0]!r}")
-    return _Parser(text, vocabulary, actions, points).plan()
+            raise CommandError(f"a {kind}'s name must be non-empty text, got {bad[0]!r}")
+    return _Parser(text, vocabulary, actions, points, characters).plan()

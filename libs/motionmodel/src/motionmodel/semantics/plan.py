@@ -362,8 +362,10 @@ def plan_from_dict(
     vocabulary: Vocabulary | None = None,
     actions: Collection[str] | None = None,
     points: Collection[str] | None = None,
+    characters: Collection[str] | None = None,
 ) -> Plan:
-    """A plan from its JSON form, checked like a parsed script (errors carry a JSON pointer)."""
+    """A plan from its JSON form, checked like a parsed script (errors carry a JSON pointer);
+    ``characters`` (None: any) are the names its characters may have."""
     vocabulary = vocabulary or default_vocabulary()
     r = _Reader()
     d = r.obj(data, "", ("version", "characters", "script"), ("characters",))
@@ -377,6 +379,13 @@ def plan_from_dict(
         cp = f"/characters/{i}"
         c = r.obj(c, cp, ("name", "segments"), ("segments",))
         name = None if c.get("name") is None else r.string(c["name"], cp + "/name")
+        if name is not None and characters is not None and name not in characters:
+            known = tuple(sorted(characters))
+            raise CommandError(
+                f"no character {name!r} in this command (its characters: {', '.join(known) or 'none'})",
+                path=cp + "/name",
+                expected=known,
+            )
         segs = c["segments"]
         if not isinstance(segs, list) or not segs:
             raise r.fail("expected a non-empty list of segments", cp + "/segments")
