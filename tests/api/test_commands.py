@@ -254,10 +254,19 @@ def test_a_set_with_an_action_that_cannot_train_fails_naming_it_and_stores_nothi
         "failed"
     )
     assert api.client.get("/v1/models", headers=api.auth()).json()["total"] == models
-    r = api.client.post("/v1/model-sets", headers=api.auth(), json={"labels": ["walk", "fly", "kick"]})
+    # An action the library cannot train is the schema's 422, naming the field and the actions.
+    r = api.client.post("/v1/model-sets", headers=api.auth(), json={"labels": ["walk", "fly"]})
+    assert r.status_code == 422
+    (error,) = r.json()["errors"]
+    assert (
+        error["field"] == "body.labels.1"
+        and "'wave_right'" in error["reason"]
+        and "'stand'" in error["reason"]
+    )
+    r = api.client.post("/v1/model-sets", headers=api.auth(), json={"labels": ["walk", "kick", "walk"]})
     assert r.status_code == 422
     reasons = [e["reason"] for e in r.json()["errors"]]
-    assert "unknown action 'fly'" in reasons and "no motions have the label 'kick'" in reasons
+    assert reasons == ["no motions have the label 'kick'", "'walk' is given twice"]
     assert not api.queue.sent
 
 

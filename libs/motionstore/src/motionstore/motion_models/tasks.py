@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import uuid
-from typing import Literal
 
 from pydantic import BaseModel, Field
 
@@ -11,12 +10,14 @@ from motionstore.base import TaskSpec, register
 
 
 class TrainModelParams(BaseModel):
-    """Which clips to train on (ids, or every motion with a label), the unit's action, the
-    kept variance, and whether to compute the leave-one-take-out error (one retraining per take)."""
+    """Which clips to train on (ids, or every motion with a label), the unit's action (one of
+    the library's trainable names: the API checks it, and the worker again, since motionstore
+    does not read motionmodel), the kept variance, and whether to compute the
+    leave-one-take-out error (one retraining per take)."""
 
     motion_ids: list[uuid.UUID] = Field(default_factory=list)
     label: str | None = None
-    action: Literal["walk", "run"] = "walk"
+    action: str = Field("walk", min_length=1, max_length=50)
     variance: float = Field(0.95, gt=0.0, le=1.0)
     name: str = ""
     leave_one_take_out: bool = False

@@ -8,7 +8,14 @@ from fastapi import APIRouter, Body, Header, Query, Response
 from fastapi.responses import JSONResponse
 
 from motionapi.commands import service
-from motionapi.commands.schemas import EXAMPLE_EN, EXAMPLE_TWO, EXAMPLE_ZH, CommandRequest
+from motionapi.commands.schemas import (
+    EXAMPLE_CAST,
+    EXAMPLE_CAST_ZH,
+    EXAMPLE_EN,
+    EXAMPLE_TWO,
+    EXAMPLE_ZH,
+    CommandRequest,
+)
 from motionapi.deps import BlobsDep, ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
 from motionapi.formats import FORMATS, negotiate, wants_json
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
@@ -113,6 +120,14 @@ def run_command(
                 "english": {"summary": "walk four steps to A", "value": EXAMPLE_EN},
                 "chinese": {"summary": "走四步到达点A (the same command in Chinese)", "value": EXAMPLE_ZH},
                 "two characters": {"summary": "a script and a plan, two characters", "value": EXAMPLE_TWO},
+                "one script, two characters": {
+                    "summary": "A walks to P; B waves (a script naming its characters)",
+                    "value": EXAMPLE_CAST,
+                },
+                "one script, two characters, chinese": {
+                    "summary": "小明走到P；小红挥手 (Chinese names, declared)",
+                    "value": EXAMPLE_CAST_ZH,
+                },
             }
         ),
     ],
@@ -140,9 +155,13 @@ def run_command(
     """Each character has a `script` (English or Chinese: "walk four steps to A, then run to
     B", "走四步到达点A") or a `plan` (the JSON a script becomes), and starts at `start` facing
     `heading`; `scene` names the points scripts mention; `model_set` (id or name) or `models`
-    (action -> model id) say what plays each action. Scripts are checked first: an unknown word,
-    action or point is a 422 `/problems/invalid-command` with the character, the offset, the
-    word and what is understood there (a plan's errors carry its JSON `path`).
+    (action -> model id) say what plays each action. An entry without a `name` may script
+    several characters by name ("A walks to P; B waves", "A走到P；B挥手"): each is one motion,
+    as if it had its own entry; an entry with only a `name` declares a character for such a
+    script (its start and heading; scripts then name declared characters only). Scripts are
+    checked first: an unknown word, action, point or character is a 422
+    `/problems/invalid-command` with the entry (`character`), the offset, the word and what is
+    understood there (a plan's errors carry its JSON `path`).
 
     A command of at most `MOTIONMODEL_MAX_SYNC_COMMAND_STEPS` estimated steps over all
     characters (24 by default: counted steps as given, a target's distance over 0.5 m, two

@@ -19,7 +19,19 @@ _PLAN_SCHEMA = {k: v for k, v in PLAN_SCHEMA.items() if not k.startswith("$")}
 
 
 class CharacterCommand(BaseModel):
-    """One character: a script or a plan (one character's), where it starts and what it faces."""
+    """One entry of the cast: a character with its script or plan, a script for several
+    characters, or a character that another entry's script names.
+
+    - With ``name`` and a script or plan: that character, and the script is its alone (a
+      clause naming another character is a 422 at the name).
+    - Without ``name``: every character its script (or plan) names plays, in its order, one
+      motion each, exactly as if each had its own entry here ("A walks to P; B waves",
+      "A走到P；B挥手"); an unnamed script is one character, named character_N.
+    - With ``name`` and neither script nor plan: a character declared for an unnamed entry's
+      script to name, giving its start and heading. Once the request declares one, scripts
+      may name declared characters only (another name is a 422 at its offset, listing them),
+      and Chinese or multi-word names ("小明") are recognised.
+    """
 
     name: Name | None = Field(None, description="the character's name in the output (default character_N)")
     script: str | None = Field(
@@ -29,15 +41,25 @@ class CharacterCommand(BaseModel):
         None, description="the plan itself (what a script becomes)", json_schema_extra=_PLAN_SCHEMA
     )
     start: Point | None = Field(
-        None, description="ground (x, z) metres where the pelvis starts (default: 1.5 m apart along +X)"
+        None,
+        description="ground (x, z) metres where the pelvis starts (default: 1.5 m apart along +X "
+        "in the order of the output; the first of a script's several characters starts here, the "
+        "others 1.5 m apart along +X from it)",
     )
     heading: Degrees = Field(0.0, description="degrees the character first faces (0 faces +Z, 90 faces +X)")
 
     @model_validator(mode="after")
     def _one_source(self) -> CharacterCommand:
-        if (self.script is None) == (self.plan is None):
-            raise ValueError("give script or plan, not both and not neither")
+        if self.script is not None and self.plan is not None:
+            raise ValueError("give script or plan, not both")
+        if self.script is None and self.plan is None and self.name is None:
+            raise ValueError("give script or plan, or a name to declare a character a script names")
         return self
+
+    @property
+    def declared(self) -> bool:
+        """A character declared for another entry's script (nothing of its own to play)."""
+        return self.script is None and self.plan is None
 
 
 EXAMPLE_EN: dict[str, Any] = {
@@ -49,6 +71,24 @@ EXAMPLE_ZH: dict[str, Any] = {
     "scene": {"A": [0.8, 2.2]},
     "characters": [{"script": "走四步到达点A"}],
     "model_set": "gaits",
+}
+EXAMPLE_CAST: dict[str, Any] = {
+    "scene": {"P": [2.0, 4.0]},
+    "characters": [
+        {"script": "A walks to P; B waves with the right hand"},
+        {"name": "B", "start": [-1.5, 0.0], "heading": 90.0},
+        {"name": "A"},
+    ],
+    "model_set": "greeter",
+}
+EXAMPLE_CAST_ZH: dict[str, Any] = {
+    "scene": {"P": [2.0, 4.0]},
+    "characters": [
+        {"script": "小明走到P；小红挥手"},
+        {"name": "小明"},
+        {"name": "小红", "start": [3.0, 0.0]},
+    ],
+    "model_set": "greeter",
 }
 EXAMPLE_TWO: dict[str, Any] = {
     "scene": {"P": [2.0, 4.0], "Q": [-1.0, 3.0]},
@@ -66,8 +106,8 @@ EXAMPLE_TWO: dict[str, Any] = {
 
 
 class CommandRequest(BaseModel):
-    """What to play: the scene's named points, the characters, and the models (a set, or one
-    model per action)."""
+    """What to play: the scene's named points, the characters (see `CharacterCommand`: one
+    script may play several), and the models (a set, or one model per action)."""
 
     scene: dict[Name, Point] = Field(
         default_factory=dict, max_length=100, description='named ground points, e.g. {"A": [3.0, 4.0]}'
@@ -81,7 +121,9 @@ class CommandRequest(BaseModel):
         False, description="return the motion even when a quality report fails (by default a 422)"
     )
 
-    model_config = ConfigDict(json_schema_extra={"examples": [EXAMPLE_EN, EXAMPLE_ZH, EXAMPLE_TWO]})
+    model_config = ConfigDict(
+        json_schema_extra={"examples": [EXAMPLE_EN, EXAMPLE_ZH, EXAMPLE_TWO, EXAMPLE_CAST, EXAMPLE_CAST_ZH]}
+    )
 
     @model_validator(mode="after")
     def _one_model_source(self) -> CommandRequest:

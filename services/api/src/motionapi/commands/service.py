@@ -1,8 +1,9 @@
 """Commands: check each character's script or plan against the models, then play it in the
 request (short) or queue a job that stores the motions (long).
 
-Every character is parsed (or its plan read) and checked before anything runs, so unknown
-words, actions and points are a 422 in the request whatever its length; what only playing
+Every entry is parsed (or its plan read) and checked before anything runs, and a script that
+names several characters becomes one plan per character (``checked_cast``), so unknown
+words, actions, points and characters are a 422 in the request whatever its length; what only playing
 finds (a target its steps cannot reach, an unnatural result) is a 422 of a short command, or
 the failure of a long one's job. Nothing is stored for a command that fails.
 """
@@ -11,7 +12,7 @@ from __future__ import annotations
 
 import json
 import uuid
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,7 +26,7 @@ from motionapi.motion_models.service import loaded_model
 from motionmodel.analysis.summary import summarize_motion
 from motionmodel.errors import CommandError, MotionModelError
 from motionmodel.io.bvh import format_bvh
-from motionmodel.semantics import Plan, default_vocabulary, parse
+from motionmodel.semantics import TRAINABLE_ACTIONS, Plan, parse
 from motionmodel.semantics.planner import CHARACTER_SPACING_M, CharacterMotion, ModelSet, plan_motion
 from motionstore.base import TaskQueue
 from motionstore.blobs import BlobStore
@@ -41,7 +42,8 @@ from motionstore.tenants.tables import Tenant
 
 @dataclass(frozen=True)
 class Cast:
-    """A checked command: each character's name, one-character plan, start and heading."""
+    """A checked command: each character's name, one-character plan, start and heading, and
+    the request entry it came from (a script may play several: their errors point there)."""
 
     names: tuple[str, ...]
     plans: tuple[Plan, ...]
@@ -50,6 +52,7 @@ class Cast:
     points: dict[str, tuple[float, float]]
     model_ids: dict[str, uuid.UUID]
     models: ModelSet
+    entries: tuple[int, ...]
 
     def steps(self) -> int:
         return sum(estimated_steps(p, self.points, s) for p, s in zip(self.plans, self.starts, strict=True))
@@ -67,15 +70,14 @@ def _model_ids(session: Session, tenant: Tenant, request: CommandRequest) -> dic
         return ModelSetRepository(session, tenant.id).find(request.model_set).model_ids
     given = dict(request.models or {})
     repo = MotionModelRepository(session, tenant.id)
-    vocabulary = default_vocabulary().actions
     wrong = []
     for action, model_id in given.items():
-        if action not in vocabulary:
+        if action not in TRAINABLE_ACTIONS:
             wrong.append(
                 FileProblem(
                     file=f"models/{action}",
                     reason=f"unknown action {action!r}",
-                    expected=", ".join(a for a, w in vocabulary.items() if w.kind != "turn"),
+                    expected=", ".join(TRAINABLE_ACTIONS),
                 )
             )
             continue
@@ -104,66 +106,109 @@ def _model_set(session: Session, cache: ModelCache, tenant: Tenant, ids: dict[st
         ) from None
 
 
-def _plan(k: int, character: CharacterCommand, models: ModelSet, points: dict[str, Any]) -> Plan:
-    """The character's one-character plan, checked against the set's actions and the scene."""
-    field = "script" if character.script is not None else "plan"
+def _plan(
+    k: int,
+    entry: CharacterCommand,
+    models: ModelSet,
+    points: dict[str, Any],
+    declared: Collection[str],
+) -> Plan:
+    """The entry's plan, checked against the set's actions, the scene and the names it may
+    give: a named entry's script is its own; an unnamed one names the declared characters,
+    or any when none is declared."""
+    field = "script" if entry.script is not None else "plan"
+    names = (entry.name,) if entry.name is not None else (tuple(declared) or None)
     try:
-        if character.script is not None:
-            plan = parse(character.script, actions=models.playable, points=points)
-        else:
-            plan = Plan.from_dict(character.plan, actions=models.playable, points=points)
+        if entry.script is not None:
+            return parse(entry.script, actions=models.playable, points=points, characters=names)
+        return Plan.from_dict(entry.plan, actions=models.playable, points=points, characters=names)
     except CommandError as exc:
         raise _command_error(k, field, exc) from None
-    if len(plan.characters) != 1:
-        message = f"this {field} has {len(plan.characters)} characters: give each its own entry in characters"
-        raise _command_error(k, field, CommandError(message))
-    return plan
+
+
+def _given_twice(names: Sequence[str], file: str) -> InvalidInput | None:
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if not twice:
+        return None
+    return InvalidInput(
+        f"character names must differ: {', '.join(twice)} given twice",
+        [FileProblem(file=file, field="name", reason=f"{n!r} given twice") for n in twice],
+    )
 
 
 def checked_cast(*, session: Session, cache: ModelCache, tenant: Tenant, request: CommandRequest) -> Cast:
-    """The command's characters checked against its models and scene (422s say where and what)."""
+    """The command's characters checked against its models and scene (422s say where and
+    what): one per entry with a script or plan, or one per character an unnamed entry's
+    script names, in order; a declared entry (a name alone) places the character of its name."""
+    entries = request.characters
+    twice = _given_twice([c.name for c in entries if c.name is not None], "characters")
+    if twice is not None:
+        raise twice
     ids = _model_ids(session, tenant, request)
     models = _model_set(session, cache, tenant, ids)
     points = {name: (float(p[0]), float(p[1])) for name, p in request.scene.items()}
-    plans = tuple(_plan(k, c, models, points) for k, c in enumerate(request.characters))
-    names = tuple(
-        c.name or p.characters[0].name or f"character_{k + 1}"
-        for k, (c, p) in enumerate(zip(request.characters, plans, strict=True))
-    )
-    if len(set(names)) != len(names):
-        twice = sorted({n for n in names if names.count(n) > 1})
+    declared = {c.name: c for c in entries if c.declared and c.name is not None}
+    names: list[str] = []
+    plans: list[Plan] = []
+    starts: list[tuple[float, float]] = []
+    headings: list[float] = []
+    origin: list[int] = []
+    for k, entry in enumerate(entries):
+        if entry.declared:
+            continue
+        plan = _plan(k, entry, models, points, declared)
+        for i, character in enumerate(plan.characters):
+            name = entry.name or character.name or f"character_{len(names) + 1}"
+            placed = declared.get(name)
+            if placed is not None and placed.start is not None:
+                start = (float(placed.start[0]), float(placed.start[1]))
+            elif entry.start is not None:
+                start = (float(entry.start[0]) + CHARACTER_SPACING_M * i, float(entry.start[1]))
+            else:
+                start = (CHARACTER_SPACING_M * len(names), 0.0)
+            turned = placed is not None and "heading" in placed.model_fields_set
+            names.append(name)
+            plans.append(Plan((character,), script=plan.script))
+            starts.append(start)
+            headings.append(float(placed.heading if turned and placed is not None else entry.heading))
+            origin.append(k)
+    twice = _given_twice(names, "characters")
+    if twice is not None:
+        raise twice
+    idle = [(k, c.name) for k, c in enumerate(entries) if c.declared and c.name not in names]
+    if idle:
         raise InvalidInput(
-            f"character names must differ: {', '.join(twice)} given twice",
-            [FileProblem(file="characters", field="name", reason=f"{n!r} given twice") for n in twice],
+            f"no script names {', '.join(repr(n) for _, n in idle)}: a declared character needs an "
+            "unnamed entry's script to name it",
+            [
+                FileProblem(file=f"characters/{k}", field="name", reason=f"no script names {n!r}")
+                for k, n in idle
+            ],
         )
-    starts = tuple(
-        (float(c.start[0]), float(c.start[1])) if c.start is not None else (CHARACTER_SPACING_M * k, 0.0)
-        for k, c in enumerate(request.characters)
+    return Cast(
+        tuple(names), tuple(plans), tuple(starts), tuple(headings), points, ids, models, tuple(origin)
     )
-    headings = tuple(float(c.heading) for c in request.characters)
-    return Cast(names, plans, starts, headings, points, ids, models)
 
 
 def play(cast: Cast, *, allow_unnatural: bool) -> list[CharacterMotion]:
     """Every character's motion, named as in the output (a refusal is a 422 at its words)."""
     out = []
-    for k, plan in enumerate(cast.plans):
+    for i, (k, plan) in enumerate(zip(cast.entries, cast.plans, strict=True)):
         field = "script" if plan.script is not None else "plan"
         try:
             played = plan_motion(
                 plan,
                 cast.models,
                 points=cast.points,
-                start=cast.starts[k],
-                heading=cast.headings[k],
+                start=cast.starts[i],
+                heading=cast.headings[i],
                 allow_unnatural=allow_unnatural,
             ).characters[0]
         except CommandError as exc:
             raise _command_error(k, field, exc) from None
+        name = cast.names[i]
         out.append(
-            CharacterMotion(
-                cast.names[k], played.motion.with_arrays(name=cast.names[k]), played.timeline, played.quality
-            )
+            CharacterMotion(name, played.motion.with_arrays(name=name), played.timeline, played.quality)
         )
     return out
 

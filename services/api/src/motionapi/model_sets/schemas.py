@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import datetime as dt
 import uuid
-from typing import Annotated, Any
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from motionapi.motion_models.schemas import TrainableAction
 from motionapi.pagination import Page
 from motionstore.callbacks import MAX_URL_LENGTH
 from motionstore.model_sets.tables import ModelSetRow
@@ -26,9 +27,11 @@ MODEL_SET_EXAMPLE: dict[str, Any] = {
 class ActionClips(BaseModel):
     """The clips one action's model is trained on: these motions, or every motion with ``label``."""
 
-    action: str = Field(min_length=1, max_length=50, description="an action of the command vocabulary")
+    action: TrainableAction = Field(description="the model's action, as for POST /v1/models")
     motion_ids: list[uuid.UUID] = Field(default_factory=list, max_length=500)
     label: str | None = Field(None, min_length=1, max_length=100)
+
+    model_config = ConfigDict(use_enum_values=True)
 
     @model_validator(mode="after")
     def _one_selection(self) -> ActionClips:
@@ -42,7 +45,7 @@ class ModelSetRequest(BaseModel):
     its clips) or ``actions`` (each action with its clips)."""
 
     name: str = Field("", max_length=255, description="how commands may name the set (newest wins)")
-    labels: list[Annotated[str, Field(min_length=1, max_length=50)]] = Field(
+    labels: list[TrainableAction] = Field(
         default_factory=list, max_length=20, description="each an action's name and its clips' label"
     )
     actions: list[ActionClips] = Field(default_factory=list, max_length=20)
@@ -54,6 +57,7 @@ class ModelSetRequest(BaseModel):
     )
 
     model_config = ConfigDict(
+        use_enum_values=True,
         json_schema_extra={
             "examples": [
                 {"name": "gaits", "labels": ["walk", "run"]},
@@ -61,8 +65,18 @@ class ModelSetRequest(BaseModel):
                     "name": "gaits",
                     "actions": [{"action": "walk", "label": "walk"}, {"action": "run", "label": "dash"}],
                 },
+                {
+                    "name": "greeter",
+                    "actions": [
+                        {"action": "walk", "label": "walk"},
+                        {"action": "walk_start", "label": "walk"},
+                        {"action": "stand", "label": "bow"},
+                        {"action": "wave_right", "label": "wave"},
+                        {"action": "bow", "label": "bow"},
+                    ],
+                },
             ]
-        }
+        },
     )
 
     @model_validator(mode="after")

@@ -6,7 +6,6 @@ from sqlalchemy.orm import Session
 
 from motionapi.jobs.service import checked_callback, start_job
 from motionapi.model_sets.schemas import ModelSetRequest
-from motionmodel.semantics import default_vocabulary
 from motionstore.base import Page, TaskQueue
 from motionstore.callbacks import AllowList
 from motionstore.errors import FileProblem, InvalidInput
@@ -19,25 +18,15 @@ from motionstore.tenants.tables import Tenant
 
 
 def _problems(session: Session, tenant: Tenant, request: ModelSetRequest) -> list[FileProblem]:
-    """What is wrong with each action before anything is queued: an action outside the command
-    vocabulary (which is also what a model may be trained for; whether the library can train
-    it from these clips is the job's to say), an action twice, clips that do not exist."""
-    known = [a for a, words in default_vocabulary().actions.items() if words.kind != "turn"]
+    """What is wrong with each action before anything is queued (the schema has already
+    checked that each is a trainable action; whether the library can train it from these
+    clips is the job's to say): an action twice, clips that do not exist."""
     motions = MotionRepository(session, tenant.id)
     seen: set[str] = set()
     out = []
     for k, wanted in enumerate(request.per_action()):
         at = f"actions/{k}" if request.actions else f"labels/{k}"
-        if wanted.action not in known:
-            out.append(
-                FileProblem(
-                    file=at,
-                    field="action",
-                    reason=f"unknown action {wanted.action!r}",
-                    expected=", ".join(known),
-                )
-            )
-        elif wanted.action in seen:
+        if wanted.action in seen:
             out.append(FileProblem(file=at, field="action", reason=f"{wanted.action!r} is given twice"))
         seen.add(wanted.action)
         missing = [str(m) for m in wanted.motion_ids if not motions.exists(m)]

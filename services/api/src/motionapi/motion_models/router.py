@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 import uuid
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any
 
 from fastapi import APIRouter, Header, Query, Response, status
 from fastapi.responses import JSONResponse
@@ -21,6 +21,7 @@ from motionapi.motion_models.schemas import (
     ModelOut,
     ModelPage,
     SynthesizeRequest,
+    TrainableAction,
     TrainRequest,
     UnitList,
     UnitOut,
@@ -85,10 +86,13 @@ def start_training(
     settings: SettingsDep,
     idempotency_key: idempotency.KeyHeader = None,
 ) -> JobOut:
-    """Train on the given motions (or every motion with a label): cut into gait cycles, align
-    by segment-wise DTW, geometry and timing PCA, named knobs. Poll `GET /v1/jobs/{id}` (the
-    `Location` header); its stages are units, layout, alignment, pca, knobs, report, and its
-    result holds the `model_id`."""
+    """Train a model of `action` on the given motions (or every motion with a label). A gait is
+    cut into cycles; any other action (a gait's start, standing, a gesture with its side)
+    becomes one unit per take, from standing to standing. Then segment-wise DTW, geometry and
+    timing PCA, and the named knobs of a gait. Poll `GET /v1/jobs/{id}` (the `Location`
+    header): its stages are units, layout, alignment, pca, knobs, report, and its result holds
+    the `model_id`. A job whose takes do not show the action fails with the reason. A model
+    of one or two takes is `few_takes`."""
     return idempotency.job_once(
         session=session,
         tenant=tenant,
@@ -120,10 +124,16 @@ def list_models(
     tenant: TenantDep,
     offset: Offset = 0,
     limit: Limit = 50,
-    action: Annotated[Literal["walk", "run"] | None, Query(description="only models of this action")] = None,
+    action: Annotated[TrainableAction | None, Query(description="only models of this action")] = None,
 ) -> ModelPage:
     """The tenant's trained models, newest first."""
-    page = service.list_models(session=session, tenant=tenant, offset=offset, limit=limit, action=action)
+    page = service.list_models(
+        session=session,
+        tenant=tenant,
+        offset=offset,
+        limit=limit,
+        action=None if action is None else action.value,
+    )
     return ModelPage(items=[ModelOut.of(r) for r in page.items], total=page.total, offset=offset, limit=limit)
 
 

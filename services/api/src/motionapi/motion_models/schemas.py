@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime as dt
+import enum
 import uuid
 from typing import Annotated, Any, Literal
 
@@ -10,6 +11,8 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from motionapi.pagination import Page
 from motionapi.viewer import viewer_url
+from motionmodel.model.units import GAIT_ACTIONS
+from motionmodel.semantics.trainable import TRAINABLE_ACTIONS
 from motionstore.callbacks import MAX_URL_LENGTH
 from motionstore.motion_models.tables import MotionModelRow
 
@@ -21,6 +24,7 @@ MODEL_EXAMPLE: dict[str, Any] = {
     "units": 227,
     "m": 9,
     "n": 10,
+    "few_takes": False,
     "format_version": 1,
     "created_at": "2026-12-13T07:00:00Z",
     "links": {
@@ -31,16 +35,29 @@ MODEL_EXAMPLE: dict[str, Any] = {
 }
 
 
+# The library's names as one named enum of the OpenAPI document (its clients get one type),
+# so an unknown one is a 422 naming them all. Fields of this type keep the plain name
+# (``use_enum_values``).
+TrainableAction = enum.StrEnum("TrainableAction", [(a, a) for a in TRAINABLE_ACTIONS])  # type: ignore[misc]
+
+
 class TrainRequest(BaseModel):
     """Train on these motions, or on every motion with ``label`` (one of the two)."""
 
     motion_ids: list[uuid.UUID] = Field(default_factory=list, max_length=500)
     label: str | None = Field(None, max_length=100)
-    action: Literal["walk", "run"] = "walk"
+    action: TrainableAction = Field(
+        TrainableAction("walk"),
+        validate_default=True,
+        description="a gait (cut into cycles: walk, run, ...), a gait's start from standing "
+        "(walk_start), the standing idle (stand), or a gesture, bare or with its side "
+        "(wave, wave_right, bow, punch_left, ...)",
+    )
     variance: float = Field(0.95, gt=0.0, le=1.0, description="kept-variance fraction of both PCAs")
     name: str = Field("", max_length=255)
     leave_one_take_out: bool = Field(
-        False, description="also compute the leave-one-take-out error (retrains once per take: slow)"
+        False,
+        description="also compute the leave-one-take-out error (retrains once per take: slow; gaits only)",
     )
     callback_url: str | None = Field(
         None,
@@ -49,13 +66,24 @@ class TrainRequest(BaseModel):
     )
 
     model_config = ConfigDict(
-        json_schema_extra={"examples": [{"label": "walk", "action": "walk", "variance": 0.95}]}
+        use_enum_values=True,
+        json_schema_extra={
+            "examples": [
+                {"label": "walk", "action": "walk", "variance": 0.95},
+                {"label": "wave", "action": "wave_right"},
+            ]
+        },
     )
 
     @model_validator(mode="after")
     def _one_selection(self) -> TrainRequest:
         if bool(self.motion_ids) == (self.label is not None):
             raise ValueError("give motion_ids or label, not both and not neither")
+        if self.leave_one_take_out and self.action not in GAIT_ACTIONS:
+            raise ValueError(
+                f"leave_one_take_out is computed for gaits only ({', '.join(GAIT_ACTIONS)}), "
+                f"not {self.action!r}: a non-cyclic action has one unit per take"
+            )
         return self
 
 
@@ -69,6 +97,11 @@ class ModelOut(BaseModel):
     units: int
     m: int = Field(description="geometry components")
     n: int = Field(description="timing components")
+    few_takes: bool = Field(
+        False,
+        description="trained on fewer takes than a PCA needs: it replays them at other tempos "
+        "(the report's `note` says how little it knows)",
+    )
     format_version: int
     created_at: dt.datetime
     links: dict[str, str] = Field(
@@ -88,6 +121,7 @@ class ModelOut(BaseModel):
             units=row.n_units,
             m=row.m,
             n=row.n,
+            few_takes=bool(row.report.get("few_takes", False)),
             format_version=row.format_version,
             created_at=row.created_at,
             links={

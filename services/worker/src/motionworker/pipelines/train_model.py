@@ -1,4 +1,5 @@
-"""Model training: the job's clips -> gait cycles -> alignment -> PCA -> knobs -> one stored model.
+"""Model training: the job's clips -> units (gait cycles, or one unit per take of any other
+action) -> alignment -> PCA -> knobs -> one stored model.
 
 The model's id is ``uuid5(job id, "model")`` and its row carries the job id (unique), so a
 re-delivered job finds the model it already stored and returns it instead of training again.
@@ -11,12 +12,15 @@ from collections.abc import Callable
 from typing import Any
 
 from motionmodel.core.motion import Motion
-from motionmodel.errors import MotionModelError
+from motionmodel.errors import ModelError, MotionModelError
 from motionmodel.io.bvh import read_bvh
+from motionmodel.model.actions import train_action
 from motionmodel.model.deformable import FORMAT_VERSION, DeformableModel
-from motionmodel.model.report import training_report
+from motionmodel.model.report import action_report, training_report
 from motionmodel.model.storage import model_to_bytes
 from motionmodel.model.training import check_clips, select_gait_units, train_units
+from motionmodel.model.units import GAIT_ACTIONS
+from motionmodel.semantics.trainable import TRAINABLE_ACTIONS
 from motionstore.errors import NotFound
 from motionstore.motion_models.repository import MotionModelRepository
 from motionstore.motion_models.tables import MotionModelRow
@@ -26,6 +30,7 @@ from motionstore.motions.tables import Motion as MotionRow
 from motionworker.runner import JobContext, JobFailed
 
 MAX_CLIPS = 500
+Progress = Callable[[str, float], None]
 
 
 def model_id_for(job_id: uuid.UUID) -> uuid.UUID:
@@ -60,6 +65,33 @@ def load_clips(context: JobContext, rows: list[MotionRow], progress: Callable[[f
     return clips
 
 
+def _gait_model(
+    clips: list[Motion], action: str, variance: float, leave_one_take_out: bool, progress: Progress
+) -> tuple[DeformableModel, dict[str, Any]]:
+    """A gait's model from its cycles, and its training report."""
+    progress("units", 0.02)
+    selection = select_gait_units(clips, action)
+    units = selection.units
+    model = train_units(
+        units, action=action, variance=variance, progress=lambda s, f: progress(s, 0.9 * f), takes=clips
+    )
+    model.info["groups"] = selection.groups
+    model.info["left_out"] = selection.left_out
+    progress("report", 0.9)
+    return model, training_report(model, units, leave_one_take_out=leave_one_take_out)
+
+
+def _action_model(
+    clips: list[Motion], action: str, variance: float, progress: Progress
+) -> tuple[DeformableModel, dict[str, Any]]:
+    """A non-cyclic action's model (one unit per take), and its report (``few_takes`` and
+    what it left out)."""
+    progress("units", 0.02)
+    model = train_action(clips, action, variance=variance, progress=lambda s, f: progress(s, 0.9 * f))
+    progress("report", 0.9)
+    return model, action_report(model)
+
+
 def trained_row(
     clips: list[Motion],
     rows: list[MotionRow],
@@ -70,23 +102,20 @@ def trained_row(
     variance: float,
     name: str,
     leave_one_take_out: bool,
-    progress: Callable[[str, float], None],
+    progress: Progress,
 ) -> tuple[MotionModelRow, DeformableModel]:
-    """One model trained on ``clips``, and its row ready to add (raises the library's
-    MotionModelError). ``progress`` hears each stage with the fraction done of training and report."""
+    """One model of ``action`` trained on ``clips``, and its row ready to add (raises the
+    library's MotionModelError). ``progress`` hears each stage with the fraction done of
+    training and report."""
+    if action not in TRAINABLE_ACTIONS:  # the API checked; a job queued by other means may not be
+        raise ModelError(f"unknown action {action!r}: one of {', '.join(TRAINABLE_ACTIONS)}")
     check_clips(clips)
-    progress("units", 0.02)
-    selection = select_gait_units(clips, action)
-    units = selection.units
-    model = train_units(
-        units, action=action, variance=variance, progress=lambda s, f: progress(s, 0.9 * f), takes=clips
-    )
-    model.info["groups"] = selection.groups
-    model.info["left_out"] = selection.left_out
+    if action in GAIT_ACTIONS:
+        model, report = _gait_model(clips, action, variance, leave_one_take_out, progress)
+    else:
+        model, report = _action_model(clips, action, variance, progress)
     model.info["clips"] = [c.name for c in clips]
     model.info["motion_ids"] = [str(r.id) for r in rows]
-    progress("report", 0.9)
-    report = training_report(model, units, leave_one_take_out=leave_one_take_out)
     report["motion_ids"] = [str(r.id) for r in rows]
     row = MotionModelRow(
         id=model_id,
@@ -94,7 +123,7 @@ def trained_row(
         name=name or f"{action} model",
         action=action,
         variance=variance,
-        n_units=len(units),
+        n_units=int(report["units"]),
         m=model.m,
         n=model.n,
         format_version=FORMAT_VERSION,
