@@ -24,8 +24,8 @@ from motionmodel_client.models import (
     Problem,
     SynthesizeRequest,
     SynthesizeRequestKnobs,
+    TrainableAction,
     TrainRequest,
-    TrainRequestAction,
     UploadMotionBody,
 )
 from motionmodel_client.types import File
@@ -73,7 +73,7 @@ def model_id(api: Api, bandai2_clips: list[Path]) -> tuple[AuthenticatedClient, 
         assert isinstance(uploaded.parsed, MotionOut) and uploaded.parsed.labels == ["walk"]
         assert uploaded.headers["Location"] == f"/v1/motions/{uploaded.parsed.id}"
     started = train_model.sync_detailed(
-        client=client, body=TrainRequest(label="walk", action=TrainRequestAction.WALK, name="w")
+        client=client, body=TrainRequest(label="walk", action=TrainableAction.WALK, name="w")
     )
     assert started.status_code == 202 and isinstance(started.parsed, JobOut), started.content
     assert started.parsed.state == "queued" and started.parsed.kind == "models.train"

@@ -19,7 +19,6 @@ from .joint_out import JointOut
 from .keyframe_in import KeyframeIn
 from .keyframes_body import KeyframesBody
 from .list_jobs_state_type_0 import ListJobsStateType0
-from .list_models_action_type_0 import ListModelsActionType0
 from .model_detail import ModelDetail
 from .model_detail_links import ModelDetailLinks
 from .model_detail_report import ModelDetailReport
@@ -49,7 +48,7 @@ from .synthesize_request import SynthesizeRequest
 from .synthesize_request_knobs import SynthesizeRequestKnobs
 from .synthesize_request_lead import SynthesizeRequestLead
 from .train_request import TrainRequest
-from .train_request_action import TrainRequestAction
+from .trainable_action import TrainableAction
 from .trajectory_set_out import TrajectorySetOut
 from .unit_list import UnitList
 from .unit_out import UnitOut
@@ -81,7 +80,6 @@ __all__ = (
     "KeyframeIn",
     "KeyframesBody",
     "ListJobsStateType0",
-    "ListModelsActionType0",
     "ModelDetail",
     "ModelDetailLinks",
     "ModelDetailReport",
@@ -110,8 +108,8 @@ __all__ = (
     "SynthesizeRequest",
     "SynthesizeRequestKnobs",
     "SynthesizeRequestLead",
+    "TrainableAction",
     "TrainRequest",
-    "TrainRequestAction",
     "TrajectorySetOut",
     "UnitList",
     "UnitOut",

@@ -7,6 +7,7 @@ from uuid import UUID
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..models.trainable_action import TrainableAction
 from ..types import UNSET, Unset
 
 T = TypeVar("T", bound="ActionClips")
@@ -17,18 +18,18 @@ class ActionClips:
     """The clips one action's model is trained on: these motions, or every motion with ``label``.
 
     Attributes:
-        action (str): an action of the command vocabulary
+        action (TrainableAction):
         motion_ids (list[UUID] | Unset):
         label (None | str | Unset):
     """
 
-    action: str
+    action: TrainableAction
     motion_ids: list[UUID] | Unset = UNSET
     label: None | str | Unset = UNSET
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
-        action = self.action
+        action = self.action.value
 
         motion_ids: list[str] | Unset = UNSET
         if not isinstance(self.motion_ids, Unset):
@@ -60,7 +61,7 @@ class ActionClips:
     @classmethod
     def from_dict(cls: type[T], src_dict: Mapping[str, Any]) -> T:
         d = dict(src_dict)
-        action = d.pop("action")
+        action = TrainableAction(d.pop("action"))
 
         _motion_ids = d.pop("motion_ids", UNSET)
         motion_ids: list[UUID] | Unset = UNSET

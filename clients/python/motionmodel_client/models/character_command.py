@@ -17,15 +17,28 @@ T = TypeVar("T", bound="CharacterCommand")
 
 @_attrs_define
 class CharacterCommand:
-    """One character: a script or a plan (one character's), where it starts and what it faces.
+    """One entry of the cast: a character with its script or plan, a script for several
+    characters, or a character that another entry's script names.
 
-    Attributes:
-        name (None | str | Unset): the character's name in the output (default character_N)
-        script (None | str | Unset): English or Chinese
-        plan (CharacterCommandPlanType0 | None | Unset): What a command script means: one plan per character, each a
-            sequence of segments.
-        start (list[float] | None | Unset): ground (x, z) metres where the pelvis starts (default: 1.5 m apart along +X)
-        heading (float | Unset): degrees the character first faces (0 faces +Z, 90 faces +X) Default: 0.0.
+    - With ``name`` and a script or plan: that character, and the script is its alone (a
+      clause naming another character is a 422 at the name).
+    - Without ``name``: every character its script (or plan) names plays, in its order, one
+      motion each, exactly as if each had its own entry here ("A walks to P; B waves",
+      "A走到P；B挥手"); an unnamed script is one character, named character_N.
+    - With ``name`` and neither script nor plan: a character declared for an unnamed entry's
+      script to name, giving its start and heading. Once the request declares one, scripts
+      may name declared characters only (another name is a 422 at its offset, listing them),
+      and Chinese or multi-word names ("小明") are recognised.
+
+        Attributes:
+            name (None | str | Unset): the character's name in the output (default character_N)
+            script (None | str | Unset): English or Chinese
+            plan (CharacterCommandPlanType0 | None | Unset): What a command script means: one plan per character, each a
+                sequence of segments.
+            start (list[float] | None | Unset): ground (x, z) metres where the pelvis starts (default: 1.5 m apart along +X
+                in the order of the output; the first of a script's several characters starts here, the others 1.5 m apart along
+                +X from it)
+            heading (float | Unset): degrees the character first faces (0 faces +Z, 90 faces +X) Default: 0.0.
     """
 
     name: None | str | Unset = UNSET

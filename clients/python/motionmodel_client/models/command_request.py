@@ -19,8 +19,8 @@ T = TypeVar("T", bound="CommandRequest")
 
 @_attrs_define
 class CommandRequest:
-    """What to play: the scene's named points, the characters, and the models (a set, or one
-    model per action).
+    """What to play: the scene's named points, the characters (see `CharacterCommand`: one
+    script may play several), and the models (a set, or one model per action).
 
         Attributes:
             characters (list[CharacterCommand]):

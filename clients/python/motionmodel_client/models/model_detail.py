@@ -8,6 +8,8 @@ from uuid import UUID
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..types import UNSET, Unset
+
 if TYPE_CHECKING:
     from ..models.model_detail_links import ModelDetailLinks
     from ..models.model_detail_report import ModelDetailReport
@@ -33,6 +35,8 @@ class ModelDetail:
         links (ModelDetailLinks): self; synthesize; viewer: the /viewer page playing its mean motion (add `#key=<API
             key>`; change `body` for other knobs)
         report (ModelDetailReport):
+        few_takes (bool | Unset): trained on fewer takes than a PCA needs: it replays them at other tempos (the report's
+            `note` says how little it knows) Default: False.
     """
 
     id: UUID
@@ -46,6 +50,7 @@ class ModelDetail:
     created_at: datetime.datetime
     links: ModelDetailLinks
     report: ModelDetailReport
+    few_takes: bool | Unset = False
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -71,6 +76,8 @@ class ModelDetail:
 
         report = self.report.to_dict()
 
+        few_takes = self.few_takes
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -88,6 +95,8 @@ class ModelDetail:
                 "report": report,
             }
         )
+        if few_takes is not UNSET:
+            field_dict["few_takes"] = few_takes
 
         return field_dict
 
@@ -119,6 +128,8 @@ class ModelDetail:
 
         report = ModelDetailReport.from_dict(d.pop("report"))
 
+        few_takes = d.pop("few_takes", UNSET)
+
         model_detail = cls(
             id=id,
             name=name,
@@ -131,6 +142,7 @@ class ModelDetail:
             created_at=created_at,
             links=links,
             report=report,
+            few_takes=few_takes,
         )
 
         model_detail.additional_properties = d

@@ -8,6 +8,8 @@ from uuid import UUID
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..types import UNSET, Unset
+
 if TYPE_CHECKING:
     from ..models.model_out_links import ModelOutLinks
 
@@ -31,6 +33,8 @@ class ModelOut:
         created_at (datetime.datetime):
         links (ModelOutLinks): self; synthesize; viewer: the /viewer page playing its mean motion (add `#key=<API key>`;
             change `body` for other knobs)
+        few_takes (bool | Unset): trained on fewer takes than a PCA needs: it replays them at other tempos (the report's
+            `note` says how little it knows) Default: False.
     """
 
     id: UUID
@@ -43,6 +47,7 @@ class ModelOut:
     format_version: int
     created_at: datetime.datetime
     links: ModelOutLinks
+    few_takes: bool | Unset = False
     additional_properties: dict[str, Any] = _attrs_field(init=False, factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
@@ -66,6 +71,8 @@ class ModelOut:
 
         links = self.links.to_dict()
 
+        few_takes = self.few_takes
+
         field_dict: dict[str, Any] = {}
         field_dict.update(self.additional_properties)
         field_dict.update(
@@ -82,6 +89,8 @@ class ModelOut:
                 "links": links,
             }
         )
+        if few_takes is not UNSET:
+            field_dict["few_takes"] = few_takes
 
         return field_dict
 
@@ -110,6 +119,8 @@ class ModelOut:
 
         links = ModelOutLinks.from_dict(d.pop("links"))
 
+        few_takes = d.pop("few_takes", UNSET)
+
         model_out = cls(
             id=id,
             name=name,
@@ -121,6 +132,7 @@ class ModelOut:
             format_version=format_version,
             created_at=created_at,
             links=links,
+            few_takes=few_takes,
         )
 
         model_out.additional_properties = d

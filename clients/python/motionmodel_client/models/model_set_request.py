@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING, Any, TypeVar, cast
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
+from ..models.trainable_action import TrainableAction
 from ..types import UNSET, Unset
 
 if TYPE_CHECKING:
@@ -22,14 +23,14 @@ class ModelSetRequest:
 
         Attributes:
             name (str | Unset): how commands may name the set (newest wins) Default: ''.
-            labels (list[str] | Unset): each an action's name and its clips' label
+            labels (list[TrainableAction] | Unset): each an action's name and its clips' label
             actions (list[ActionClips] | Unset):
             variance (float | Unset): kept-variance fraction of every model Default: 0.95.
             callback_url (None | str | Unset): public http(s) URL POSTed a signed body when the job ends
     """
 
     name: str | Unset = ""
-    labels: list[str] | Unset = UNSET
+    labels: list[TrainableAction] | Unset = UNSET
     actions: list[ActionClips] | Unset = UNSET
     variance: float | Unset = 0.95
     callback_url: None | str | Unset = UNSET
@@ -40,7 +41,10 @@ class ModelSetRequest:
 
         labels: list[str] | Unset = UNSET
         if not isinstance(self.labels, Unset):
-            labels = self.labels
+            labels = []
+            for labels_item_data in self.labels:
+                labels_item = labels_item_data.value
+                labels.append(labels_item)
 
         actions: list[dict[str, Any]] | Unset = UNSET
         if not isinstance(self.actions, Unset):
@@ -80,7 +84,14 @@ class ModelSetRequest:
         d = dict(src_dict)
         name = d.pop("name", UNSET)
 
-        labels = cast(list[str], d.pop("labels", UNSET))
+        _labels = d.pop("labels", UNSET)
+        labels: list[TrainableAction] | Unset = UNSET
+        if _labels is not UNSET:
+            labels = []
+            for labels_item_data in _labels:
+                labels_item = TrainableAction(labels_item_data)
+
+                labels.append(labels_item)
 
         _actions = d.pop("actions", UNSET)
         actions: list[ActionClips] | Unset = UNSET

@@ -7,7 +7,7 @@ from uuid import UUID
 from attrs import define as _attrs_define
 from attrs import field as _attrs_field
 
-from ..models.train_request_action import TrainRequestAction
+from ..models.trainable_action import TrainableAction
 from ..types import UNSET, Unset
 
 T = TypeVar("T", bound="TrainRequest")
@@ -20,17 +20,17 @@ class TrainRequest:
     Attributes:
         motion_ids (list[UUID] | Unset):
         label (None | str | Unset):
-        action (TrainRequestAction | Unset):  Default: TrainRequestAction.WALK.
+        action (TrainableAction | Unset):
         variance (float | Unset): kept-variance fraction of both PCAs Default: 0.95.
         name (str | Unset):  Default: ''.
-        leave_one_take_out (bool | Unset): also compute the leave-one-take-out error (retrains once per take: slow)
-            Default: False.
+        leave_one_take_out (bool | Unset): also compute the leave-one-take-out error (retrains once per take: slow;
+            gaits only) Default: False.
         callback_url (None | str | Unset): public http(s) URL POSTed a signed body when the job ends
     """
 
     motion_ids: list[UUID] | Unset = UNSET
     label: None | str | Unset = UNSET
-    action: TrainRequestAction | Unset = TrainRequestAction.WALK
+    action: TrainableAction | Unset = UNSET
     variance: float | Unset = 0.95
     name: str | Unset = ""
     leave_one_take_out: bool | Unset = False
@@ -109,11 +109,11 @@ class TrainRequest:
         label = _parse_label(d.pop("label", UNSET))
 
         _action = d.pop("action", UNSET)
-        action: TrainRequestAction | Unset
+        action: TrainableAction | Unset
         if isinstance(_action, Unset):
             action = UNSET
         else:
-            action = TrainRequestAction(_action)
+            action = TrainableAction(_action)
 
         variance = d.pop("variance", UNSET)
 

@@ -134,9 +134,13 @@ def sync_detailed(
      Each character has a `script` (English or Chinese: "walk four steps to A, then run to
     B", "走四步到达点A") or a `plan` (the JSON a script becomes), and starts at `start` facing
     `heading`; `scene` names the points scripts mention; `model_set` (id or name) or `models`
-    (action -> model id) say what plays each action. Scripts are checked first: an unknown word,
-    action or point is a 422 `/problems/invalid-command` with the character, the offset, the
-    word and what is understood there (a plan's errors carry its JSON `path`).
+    (action -> model id) say what plays each action. An entry without a `name` may script
+    several characters by name ("A walks to P; B waves", "A走到P；B挥手"): each is one motion,
+    as if it had its own entry; an entry with only a `name` declares a character for such a
+    script (its start and heading; scripts then name declared characters only). Scripts are
+    checked first: an unknown word, action, point or character is a 422
+    `/problems/invalid-command` with the entry (`character`), the offset, the word and what is
+    understood there (a plan's errors carry its JSON `path`).
 
     A command of at most `MOTIONMODEL_MAX_SYNC_COMMAND_STEPS` estimated steps over all
     characters (24 by default: counted steps as given, a target's distance over 0.5 m, two
@@ -155,9 +159,9 @@ def sync_detailed(
             that were planted stay planted
         accept (None | str | Unset): application/x-bvh, model/gltf-binary, ...
         prefer (None | str | Unset): `respond-async` runs the command as a job whatever its length
-        body (CommandRequest): What to play: the scene's named points, the characters, and the
-            models (a set, or one
-            model per action).
+        body (CommandRequest): What to play: the scene's named points, the characters (see
+            `CharacterCommand`: one
+            script may play several), and the models (a set, or one model per action).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -196,9 +200,13 @@ def sync(
      Each character has a `script` (English or Chinese: "walk four steps to A, then run to
     B", "走四步到达点A") or a `plan` (the JSON a script becomes), and starts at `start` facing
     `heading`; `scene` names the points scripts mention; `model_set` (id or name) or `models`
-    (action -> model id) say what plays each action. Scripts are checked first: an unknown word,
-    action or point is a 422 `/problems/invalid-command` with the character, the offset, the
-    word and what is understood there (a plan's errors carry its JSON `path`).
+    (action -> model id) say what plays each action. An entry without a `name` may script
+    several characters by name ("A walks to P; B waves", "A走到P；B挥手"): each is one motion,
+    as if it had its own entry; an entry with only a `name` declares a character for such a
+    script (its start and heading; scripts then name declared characters only). Scripts are
+    checked first: an unknown word, action, point or character is a 422
+    `/problems/invalid-command` with the entry (`character`), the offset, the word and what is
+    understood there (a plan's errors carry its JSON `path`).
 
     A command of at most `MOTIONMODEL_MAX_SYNC_COMMAND_STEPS` estimated steps over all
     characters (24 by default: counted steps as given, a target's distance over 0.5 m, two
@@ -217,9 +225,9 @@ def sync(
             that were planted stay planted
         accept (None | str | Unset): application/x-bvh, model/gltf-binary, ...
         prefer (None | str | Unset): `respond-async` runs the command as a job whatever its length
-        body (CommandRequest): What to play: the scene's named points, the characters, and the
-            models (a set, or one
-            model per action).
+        body (CommandRequest): What to play: the scene's named points, the characters (see
+            `CharacterCommand`: one
+            script may play several), and the models (a set, or one model per action).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -253,9 +261,13 @@ async def asyncio_detailed(
      Each character has a `script` (English or Chinese: "walk four steps to A, then run to
     B", "走四步到达点A") or a `plan` (the JSON a script becomes), and starts at `start` facing
     `heading`; `scene` names the points scripts mention; `model_set` (id or name) or `models`
-    (action -> model id) say what plays each action. Scripts are checked first: an unknown word,
-    action or point is a 422 `/problems/invalid-command` with the character, the offset, the
-    word and what is understood there (a plan's errors carry its JSON `path`).
+    (action -> model id) say what plays each action. An entry without a `name` may script
+    several characters by name ("A walks to P; B waves", "A走到P；B挥手"): each is one motion,
+    as if it had its own entry; an entry with only a `name` declares a character for such a
+    script (its start and heading; scripts then name declared characters only). Scripts are
+    checked first: an unknown word, action, point or character is a 422
+    `/problems/invalid-command` with the entry (`character`), the offset, the word and what is
+    understood there (a plan's errors carry its JSON `path`).
 
     A command of at most `MOTIONMODEL_MAX_SYNC_COMMAND_STEPS` estimated steps over all
     characters (24 by default: counted steps as given, a target's distance over 0.5 m, two
@@ -274,9 +286,9 @@ async def asyncio_detailed(
             that were planted stay planted
         accept (None | str | Unset): application/x-bvh, model/gltf-binary, ...
         prefer (None | str | Unset): `respond-async` runs the command as a job whatever its length
-        body (CommandRequest): What to play: the scene's named points, the characters, and the
-            models (a set, or one
-            model per action).
+        body (CommandRequest): What to play: the scene's named points, the characters (see
+            `CharacterCommand`: one
+            script may play several), and the models (a set, or one model per action).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -313,9 +325,13 @@ async def asyncio(
      Each character has a `script` (English or Chinese: "walk four steps to A, then run to
     B", "走四步到达点A") or a `plan` (the JSON a script becomes), and starts at `start` facing
     `heading`; `scene` names the points scripts mention; `model_set` (id or name) or `models`
-    (action -> model id) say what plays each action. Scripts are checked first: an unknown word,
-    action or point is a 422 `/problems/invalid-command` with the character, the offset, the
-    word and what is understood there (a plan's errors carry its JSON `path`).
+    (action -> model id) say what plays each action. An entry without a `name` may script
+    several characters by name ("A walks to P; B waves", "A走到P；B挥手"): each is one motion,
+    as if it had its own entry; an entry with only a `name` declares a character for such a
+    script (its start and heading; scripts then name declared characters only). Scripts are
+    checked first: an unknown word, action, point or character is a 422
+    `/problems/invalid-command` with the entry (`character`), the offset, the word and what is
+    understood there (a plan's errors carry its JSON `path`).
 
     A command of at most `MOTIONMODEL_MAX_SYNC_COMMAND_STEPS` estimated steps over all
     characters (24 by default: counted steps as given, a target's distance over 0.5 m, two
@@ -334,9 +350,9 @@ async def asyncio(
             that were planted stay planted
         accept (None | str | Unset): application/x-bvh, model/gltf-binary, ...
         prefer (None | str | Unset): `respond-async` runs the command as a job whatever its length
-        body (CommandRequest): What to play: the scene's named points, the characters, and the
-            models (a set, or one
-            model per action).
+        body (CommandRequest): What to play: the scene's named points, the characters (see
+            `CharacterCommand`: one
+            script may play several), and the models (a set, or one model per action).
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

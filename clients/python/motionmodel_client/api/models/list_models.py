@@ -5,9 +5,9 @@ import httpx
 
 from ... import errors
 from ...client import AuthenticatedClient, Client
-from ...models.list_models_action_type_0 import ListModelsActionType0
 from ...models.model_page import ModelPage
 from ...models.problem import Problem
+from ...models.trainable_action import TrainableAction
 from ...types import UNSET, Response, Unset
 
 
@@ -15,7 +15,7 @@ def _get_kwargs(
     *,
     offset: int | Unset = 0,
     limit: int | Unset = 50,
-    action: ListModelsActionType0 | None | Unset = UNSET,
+    action: None | TrainableAction | Unset = UNSET,
 ) -> dict[str, Any]:
 
     params: dict[str, Any] = {}
@@ -27,7 +27,7 @@ def _get_kwargs(
     json_action: None | str | Unset
     if isinstance(action, Unset):
         json_action = UNSET
-    elif isinstance(action, ListModelsActionType0):
+    elif isinstance(action, TrainableAction):
         json_action = action.value
     else:
         json_action = action
@@ -85,7 +85,7 @@ def sync_detailed(
     client: AuthenticatedClient,
     offset: int | Unset = 0,
     limit: int | Unset = 50,
-    action: ListModelsActionType0 | None | Unset = UNSET,
+    action: None | TrainableAction | Unset = UNSET,
 ) -> Response[ModelPage | Problem]:
     """List models
 
@@ -94,7 +94,7 @@ def sync_detailed(
     Args:
         offset (int | Unset): items to skip Default: 0.
         limit (int | Unset): items per page Default: 50.
-        action (ListModelsActionType0 | None | Unset): only models of this action
+        action (None | TrainableAction | Unset): only models of this action
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -122,7 +122,7 @@ def sync(
     client: AuthenticatedClient,
     offset: int | Unset = 0,
     limit: int | Unset = 50,
-    action: ListModelsActionType0 | None | Unset = UNSET,
+    action: None | TrainableAction | Unset = UNSET,
 ) -> ModelPage | Problem | None:
     """List models
 
@@ -131,7 +131,7 @@ def sync(
     Args:
         offset (int | Unset): items to skip Default: 0.
         limit (int | Unset): items per page Default: 50.
-        action (ListModelsActionType0 | None | Unset): only models of this action
+        action (None | TrainableAction | Unset): only models of this action
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -154,7 +154,7 @@ async def asyncio_detailed(
     client: AuthenticatedClient,
     offset: int | Unset = 0,
     limit: int | Unset = 50,
-    action: ListModelsActionType0 | None | Unset = UNSET,
+    action: None | TrainableAction | Unset = UNSET,
 ) -> Response[ModelPage | Problem]:
     """List models
 
@@ -163,7 +163,7 @@ async def asyncio_detailed(
     Args:
         offset (int | Unset): items to skip Default: 0.
         limit (int | Unset): items per page Default: 50.
-        action (ListModelsActionType0 | None | Unset): only models of this action
+        action (None | TrainableAction | Unset): only models of this action
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.
@@ -189,7 +189,7 @@ async def asyncio(
     client: AuthenticatedClient,
     offset: int | Unset = 0,
     limit: int | Unset = 50,
-    action: ListModelsActionType0 | None | Unset = UNSET,
+    action: None | TrainableAction | Unset = UNSET,
 ) -> ModelPage | Problem | None:
     """List models
 
@@ -198,7 +198,7 @@ async def asyncio(
     Args:
         offset (int | Unset): items to skip Default: 0.
         limit (int | Unset): items per page Default: 50.
-        action (ListModelsActionType0 | None | Unset): only models of this action
+        action (None | TrainableAction | Unset): only models of this action
 
     Raises:
         errors.UnexpectedStatus: If the server returns an undocumented status code and Client.raise_on_unexpected_status is True.

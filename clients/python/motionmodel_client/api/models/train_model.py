@@ -92,10 +92,13 @@ def sync_detailed(
 ) -> Response[JobOut | Problem]:
     """Train a deformable motion model in the background
 
-     Train on the given motions (or every motion with a label): cut into gait cycles, align
-    by segment-wise DTW, geometry and timing PCA, named knobs. Poll `GET /v1/jobs/{id}` (the
-    `Location` header); its stages are units, layout, alignment, pca, knobs, report, and its
-    result holds the `model_id`.
+     Train a model of `action` on the given motions (or every motion with a label). A gait is
+    cut into cycles; any other action (a gait's start, standing, a gesture with its side)
+    becomes one unit per take, from standing to standing. Then segment-wise DTW, geometry and
+    timing PCA, and the named knobs of a gait. Poll `GET /v1/jobs/{id}` (the `Location`
+    header): its stages are units, layout, alignment, pca, knobs, report, and its result holds
+    the `model_id`. A job whose takes do not show the action fails with the reason. A model
+    of one or two takes is `few_takes`.
 
     Args:
         idempotency_key (None | str | Unset): any printable ASCII token; a retry with the same key
@@ -131,10 +134,13 @@ def sync(
 ) -> JobOut | Problem | None:
     """Train a deformable motion model in the background
 
-     Train on the given motions (or every motion with a label): cut into gait cycles, align
-    by segment-wise DTW, geometry and timing PCA, named knobs. Poll `GET /v1/jobs/{id}` (the
-    `Location` header); its stages are units, layout, alignment, pca, knobs, report, and its
-    result holds the `model_id`.
+     Train a model of `action` on the given motions (or every motion with a label). A gait is
+    cut into cycles; any other action (a gait's start, standing, a gesture with its side)
+    becomes one unit per take, from standing to standing. Then segment-wise DTW, geometry and
+    timing PCA, and the named knobs of a gait. Poll `GET /v1/jobs/{id}` (the `Location`
+    header): its stages are units, layout, alignment, pca, knobs, report, and its result holds
+    the `model_id`. A job whose takes do not show the action fails with the reason. A model
+    of one or two takes is `few_takes`.
 
     Args:
         idempotency_key (None | str | Unset): any printable ASCII token; a retry with the same key
@@ -165,10 +171,13 @@ async def asyncio_detailed(
 ) -> Response[JobOut | Problem]:
     """Train a deformable motion model in the background
 
-     Train on the given motions (or every motion with a label): cut into gait cycles, align
-    by segment-wise DTW, geometry and timing PCA, named knobs. Poll `GET /v1/jobs/{id}` (the
-    `Location` header); its stages are units, layout, alignment, pca, knobs, report, and its
-    result holds the `model_id`.
+     Train a model of `action` on the given motions (or every motion with a label). A gait is
+    cut into cycles; any other action (a gait's start, standing, a gesture with its side)
+    becomes one unit per take, from standing to standing. Then segment-wise DTW, geometry and
+    timing PCA, and the named knobs of a gait. Poll `GET /v1/jobs/{id}` (the `Location`
+    header): its stages are units, layout, alignment, pca, knobs, report, and its result holds
+    the `model_id`. A job whose takes do not show the action fails with the reason. A model
+    of one or two takes is `few_takes`.
 
     Args:
         idempotency_key (None | str | Unset): any printable ASCII token; a retry with the same key
@@ -202,10 +211,13 @@ async def asyncio(
 ) -> JobOut | Problem | None:
     """Train a deformable motion model in the background
 
-     Train on the given motions (or every motion with a label): cut into gait cycles, align
-    by segment-wise DTW, geometry and timing PCA, named knobs. Poll `GET /v1/jobs/{id}` (the
-    `Location` header); its stages are units, layout, alignment, pca, knobs, report, and its
-    result holds the `model_id`.
+     Train a model of `action` on the given motions (or every motion with a label). A gait is
+    cut into cycles; any other action (a gait's start, standing, a gesture with its side)
+    becomes one unit per take, from standing to standing. Then segment-wise DTW, geometry and
+    timing PCA, and the named knobs of a gait. Poll `GET /v1/jobs/{id}` (the `Location`
+    header): its stages are units, layout, alignment, pca, knobs, report, and its result holds
+    the `model_id`. A job whose takes do not show the action fails with the reason. A model
+    of one or two takes is `few_takes`.
 
     Args:
         idempotency_key (None | str | Unset): any printable ASCII token; a retry with the same key
