@@ -269,6 +269,12 @@ def test_a_declared_character_no_script_names_or_a_name_given_twice_is_a_422(
     assert r.status_code == 422 and "'B' given twice" in r.text  # type: ignore[attr-defined]
     r = _cast(api, {"plan": {"characters": [{"name": "C", "segments": [{"action": "bow"}]}]}}, {"name": "A"})
     assert r.status_code == 422 and r.json()["path"] == "/characters/0/name"  # type: ignore[attr-defined]
+    # A plan of two characters whose second cannot play: the path names it in the entry's plan.
+    far = {"action": "walk", "steps": 2, "target": {"position": [0.0, 9.0]}}
+    plan = {"characters": [{"name": "A", "segments": [{"action": "bow"}]}, {"name": "B", "segments": [far]}]}
+    r = _cast(api, {"plan": plan})
+    assert r.status_code == 422, r.text  # type: ignore[attr-defined]
+    assert (r.json()["field"], r.json()["path"]) == ("characters/0/plan", "/characters/1/segments/0")  # type: ignore[attr-defined]
 
 
 def test_a_long_script_of_two_characters_is_one_job_storing_a_motion_each(greeter: tuple[Api, dict]) -> None:

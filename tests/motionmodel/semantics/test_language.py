@@ -157,6 +157,9 @@ def test_listed_characters_check_the_names_a_script_gives_and_read_chinese_ones(
             parse(script, characters=["A", "B"])
         assert (info.value.offset, info.value.word, info.value.expected) == (offset, word, ("A", "B"))
     assert parse("walk to P", characters=["A"]).characters[0].name is None  # unnamed: the caller's
+    with pytest.raises(CommandError, match="no character of this command") as info:
+        parse("小明走到P；小刚挥手", characters=["小明", "小红"])
+    assert (info.value.offset, info.value.word, info.value.expected) == (6, "小刚", ("小明", "小红"))
     plan_json = {"characters": [{"name": "C", "segments": [{"action": "bow"}]}]}
     with pytest.raises(CommandError, match="no character 'C'") as info:
         Plan.from_dict(plan_json, characters=["A"])

@@ -391,6 +391,18 @@ class _Parser:
         except CommandError as err:
             if err.word is None or not err.message.startswith("unknown word"):
                 raise
+            before = text[: err.offset].rstrip()
+            if self.characters is not None and (not before or before[-1] in ";；\n"):
+                # where a character's name goes: a Chinese name the cast does not have ("小刚挥手")
+                known = tuple(sorted(self.characters))
+                raise CommandError(
+                    f"unknown word {err.word!r}: no character of this command (its characters: "
+                    f"{', '.join(known) or 'none'}) and no action",
+                    offset=err.offset,
+                    end=err.end,
+                    word=err.word,
+                    expected=known,
+                ) from None
             # the lexer knows the vocabulary, not which of its actions this model set has
             raise CommandError(
                 err.message, offset=err.offset, end=err.end, word=err.word, expected=self.understood

@@ -115,10 +115,18 @@ PLAN_SCHEMA: dict[str, Any] = {
         "characters": {
             "type": "array",
             "minItems": 1,
+            "description": "one entry per character, in order; a script names them before their "
+            "actions ('A walks to P; B waves', 'A走到P；B挥手')",
             "items": {
                 "type": "object",
                 "properties": {
-                    "name": {"type": ["string", "null"], "minLength": 1},
+                    "name": {
+                        "type": ["string", "null"],
+                        "minLength": 1,
+                        "description": "the character's name; null for a script's only, unnamed "
+                        "character; with several, each has its own. Where the command lists its "
+                        "characters, one of those (another is refused at this path)",
+                    },
                     "segments": {"type": "array", "minItems": 1, "items": _SEGMENT},
                 },
                 "required": ["segments"],

@@ -53,6 +53,8 @@ class Cast:
     model_ids: dict[str, uuid.UUID]
     models: ModelSet
     entries: tuple[int, ...]
+    clauses: tuple[int, ...]
+    """Which character of its entry's plan each is (a plan's errors name it in their path)."""
 
     def steps(self) -> int:
         return sum(estimated_steps(p, self.points, s) for p, s in zip(self.plans, self.starts, strict=True))
@@ -136,6 +138,23 @@ def _given_twice(names: Sequence[str], file: str) -> InvalidInput | None:
     )
 
 
+def _placement(
+    entry: CharacterCommand, declared: CharacterCommand | None, i: int, index: int
+) -> tuple[tuple[float, float], float]:
+    """Where the ``i``-th character of ``entry``'s script starts and what it faces: its
+    declared entry's start and heading where given; else the entry's (the script's later
+    characters ``CHARACTER_SPACING_M`` apart along +X from its start); else, as for an entry
+    of its own, ``CHARACTER_SPACING_M`` times its ``index`` in the output along +X."""
+    if declared is not None and declared.start is not None:
+        start = (float(declared.start[0]), float(declared.start[1]))
+    elif entry.start is not None:
+        start = (float(entry.start[0]) + CHARACTER_SPACING_M * i, float(entry.start[1]))
+    else:
+        start = (CHARACTER_SPACING_M * index, 0.0)
+    turned = declared is not None and "heading" in declared.model_fields_set
+    return start, float(declared.heading if declared is not None and turned else entry.heading)
+
+
 def checked_cast(*, session: Session, cache: ModelCache, tenant: Tenant, request: CommandRequest) -> Cast:
     """The command's characters checked against its models and scene (422s say where and
     what): one per entry with a script or plan, or one per character an unnamed entry's
@@ -153,25 +172,20 @@ def checked_cast(*, session: Session, cache: ModelCache, tenant: Tenant, request
     starts: list[tuple[float, float]] = []
     headings: list[float] = []
     origin: list[int] = []
+    clauses: list[int] = []
     for k, entry in enumerate(entries):
         if entry.declared:
             continue
         plan = _plan(k, entry, models, points, declared)
         for i, character in enumerate(plan.characters):
             name = entry.name or character.name or f"character_{len(names) + 1}"
-            placed = declared.get(name)
-            if placed is not None and placed.start is not None:
-                start = (float(placed.start[0]), float(placed.start[1]))
-            elif entry.start is not None:
-                start = (float(entry.start[0]) + CHARACTER_SPACING_M * i, float(entry.start[1]))
-            else:
-                start = (CHARACTER_SPACING_M * len(names), 0.0)
-            turned = placed is not None and "heading" in placed.model_fields_set
+            start, heading = _placement(entry, declared.get(name), i, len(names))
             names.append(name)
             plans.append(Plan((character,), script=plan.script))
             starts.append(start)
-            headings.append(float(placed.heading if turned and placed is not None else entry.heading))
+            headings.append(heading)
             origin.append(k)
+            clauses.append(i)
     twice = _given_twice(names, "characters")
     if twice is not None:
         raise twice
@@ -186,7 +200,27 @@ def checked_cast(*, session: Session, cache: ModelCache, tenant: Tenant, request
             ],
         )
     return Cast(
-        tuple(names), tuple(plans), tuple(starts), tuple(headings), points, ids, models, tuple(origin)
+        tuple(names),
+        tuple(plans),
+        tuple(starts),
+        tuple(headings),
+        points,
+        ids,
+        models,
+        tuple(origin),
+        tuple(clauses),
+    )
+
+
+def _in_entry(exc: CommandError, clause: int) -> CommandError:
+    """``exc`` of a character played alone, its plan path (``/characters/0/...``) pointing at
+    the character's place in its entry's plan instead."""
+    prefix = "/characters/0"
+    if clause == 0 or exc.path is None or not exc.path.startswith(prefix):
+        return exc
+    path = f"/characters/{clause}{exc.path[len(prefix) :]}"
+    return CommandError(
+        exc.message, offset=exc.offset, end=exc.end, word=exc.word, path=path, expected=exc.expected
     )
 
 
@@ -205,7 +239,7 @@ def play(cast: Cast, *, allow_unnatural: bool) -> list[CharacterMotion]:
                 allow_unnatural=allow_unnatural,
             ).characters[0]
         except CommandError as exc:
-            raise _command_error(k, field, exc) from None
+            raise _command_error(k, field, _in_entry(exc, cast.clauses[i])) from None
         name = cast.names[i]
         out.append(
             CharacterMotion(name, played.motion.with_arrays(name=name), played.timeline, played.quality)
