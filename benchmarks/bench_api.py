@@ -380,7 +380,11 @@ def measure_backend(name: str, env: dict[str, str], tmp: Path, args: argparse.Na
         }
         for op in args.operations:
             levels = ((1,) if op == "upload" else ()) + CONNECTIONS
-            for c in levels:
+            for run, c in enumerate(levels):
+                if op == "upload":
+                    # wrk's counters restart every run: a digit per run keeps the takes new (a
+                    # re-upload of a stored take is a cheaper request, answered 200).
+                    plan[op]["template"] = (head + str(run + 1), tail)
                 before = tree_usage(api.pid)
                 r = wrk(base, seconds=args.seconds, connections=c, scripts=tmp, **plan[op])
                 runs.append(summarise(name, op, c, r, before, tree_usage(api.pid)))

@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import AsyncIterator
 from typing import Annotated, Any
 
+from anyio import CapacityLimiter, to_thread
+from anyio.lowlevel import RunVar
 from fastapi import Depends, Request, UploadFile
 from fastapi.concurrency import run_in_threadpool
 from fastapi.dependencies.utils import field_annotation_is_sequence
@@ -38,15 +40,33 @@ async def get_runtime(request: Request) -> Runtime:
 RuntimeDep = Annotated[Runtime, Depends(get_runtime)]
 
 
+# Threads that close sessions still holding a connection, apart from the routes' threads: with
+# the routes' limiter, a session waiting for a thread to give its connection back could wait
+# forever behind routes that hold every thread while waiting for a connection (128 concurrent
+# uploads of stored clips left the pool empty until its timeout, then answered 503).
+_closing_limiter: RunVar[CapacityLimiter] = RunVar("motionapi_session_closing")
+CLOSING_THREADS = 4
+
+
+def _closing_threads() -> CapacityLimiter:
+    try:
+        return _closing_limiter.get()
+    except LookupError:
+        limiter = CapacityLimiter(CLOSING_THREADS)
+        _closing_limiter.set(limiter)
+        return limiter
+
+
 async def get_session(runtime: RuntimeDep) -> AsyncIterator[Session]:
     """A session for the request. Making one does no I/O (it connects at its first query); closing
-    one that still holds a connection rolls back, which is I/O, so that runs in the thread pool."""
+    one that still holds a connection rolls back, which is I/O, so that runs in a thread (of its
+    own limiter, not the routes')."""
     session = runtime.sessions()
     try:
         yield session
     finally:
         if session.in_transaction():
-            await run_in_threadpool(session.close)
+            await to_thread.run_sync(session.close, limiter=_closing_threads())
         else:
             session.close()
 

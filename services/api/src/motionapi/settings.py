@@ -20,7 +20,7 @@ class ApiSettings(StoreSettings):
         default=1, ge=1, le=64, description="uvicorn worker processes (each with its own pool and cache)"
     )
     api_threads: int = Field(
-        default=40,
+        default=8,
         ge=1,
         le=1000,
         description="threads each API process runs sync routes on (their database work and synthesis)",

@@ -75,7 +75,9 @@ def upload_motion(
     if existing is not None:
         if set(labels) - set(existing.labels):  # the new labels still apply to the stored clip
             MotionRepository(session, tenant.id).set_labels(existing, [*existing.labels, *labels])
-            session.commit()
+        # End the transaction here, in the route's thread: a session still holding its
+        # connection when the route returns has to wait for a thread to close it.
+        session.commit()
         return existing, False
     motion = ingest.store_clip(
         session, blobs, tenant_id=tenant.id, clip=clip, labels=labels, quota_bytes=quota_bytes
