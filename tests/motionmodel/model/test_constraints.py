@@ -11,7 +11,8 @@ from motionmodel.analysis.measurements import measure, skating_ratio
 from motionmodel.core import ops
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.errors import ModelError, UnnaturalMotionError
-from motionmodel.model.constraints import Constraints, FootPlant, HandTarget, solve
+from motionmodel.model import constraints
+from motionmodel.model.constraints import Constraints, FootPlant, HandTarget, _Chain, solve
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.generate import generate
 from motionmodel.model.synthesis import Span, synthesize_chain
@@ -110,3 +111,58 @@ def test_an_unreachable_request_is_refused_with_what_is_reachable(walk_model: De
     assert isinstance(distance, float) and distance > 8.0
     assert forced.quality is not None and not forced.quality.natural
     assert forced.quality.pelvis_accel_ratio > 2.0
+
+
+@pytest.mark.parametrize("spans", [["cycle"], ["first", "cycle", "cycle", "second"], ["cycle"] * 6])
+def test_the_end_pose_jacobian_equals_central_differences(
+    walk_model: DeformableModel, spans: list[Span]
+) -> None:
+    chain = _Chain(walk_model, spans, np.array([0.3, -0.2]), 0.7)
+    rng = np.random.default_rng(len(spans))
+    m = walk_model.m
+    alphas = rng.standard_normal((len(spans), m)) * walk_model.sigma[:m]
+    turns = rng.standard_normal(len(spans)) * 0.4
+    d_alpha, d_turn = chain.end_pose_jacobian(alphas, turns)
+
+    def end(a: np.ndarray, t: np.ndarray) -> np.ndarray:
+        position, heading, _ = chain.end_pose(a, t)
+        return np.array([position[0], position[1], heading])
+
+    h = 1e-6
+    for k in range(len(spans)):
+        for j in range(m):
+            step = np.zeros_like(alphas)
+            step[k, j] = h
+            numeric = (end(alphas + step, turns) - end(alphas - step, turns)) / (2 * h)
+            np.testing.assert_allclose(d_alpha[:, k, j], numeric, atol=1e-7)
+        step_t = np.zeros_like(turns)
+        step_t[k] = h
+        numeric = (end(alphas, turns + step_t) - end(alphas, turns - step_t)) / (2 * h)
+        np.testing.assert_allclose(d_turn[:, k], numeric, atol=1e-7)
+
+
+@pytest.mark.parametrize(
+    ("target", "heading"), [((0.8, 2.2), None), ((-3.0, -2.0), None), ((4.0, 4.0), 90.0)]
+)
+def test_the_closed_form_solve_finds_what_finite_differences_find(
+    walk_model: DeformableModel,
+    target: tuple[float, float],
+    heading: float | None,
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    c = Constraints(end_position=target, end_heading=None if heading is None else math.radians(heading))
+    spans: list[Span] = ["first", "cycle", "cycle", "cycle", "second"]
+    closed = solve(walk_model, spans, c)
+    real_least_squares = constraints.least_squares
+    monkeypatch.setattr(
+        constraints, "least_squares", lambda *a, **kw: real_least_squares(*a, **{**kw, "jac": "2-point"})
+    )
+    numeric = solve(walk_model, spans, c)
+    assert closed.errors["end_position_m"] < 0.005 and numeric.errors["end_position_m"] < 0.005
+    if heading is not None:
+        assert closed.errors["end_heading_deg"] < 0.5
+    # The same optimum: parameters within a thousandth of their prior spread, turns of 0.01 degree.
+    for a, b in zip(closed.pieces, numeric.pieces, strict=True):
+        np.testing.assert_allclose(a.alpha, b.alpha, atol=1e-3 * float(walk_model.sigma.max()))
+        assert abs(a.turn - b.turn) < math.radians(0.01)
+    assert closed.mahalanobis == pytest.approx(numeric.mahalanobis, rel=1e-3)

@@ -17,6 +17,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 from scipy.optimize import least_squares
@@ -115,6 +116,20 @@ def _frame_of(model: DeformableModel, label: str) -> int:
     )
 
 
+class _EndTerms(NamedTuple):
+    """Per piece and reference step: the bend's cosine and sine (masked to the piece's span)
+    and the turned steps; per piece: frame yaw, end heading, world displacement."""
+
+    cos: np.ndarray
+    sin: np.ndarray
+    bx: np.ndarray
+    bz: np.ndarray
+    yaws: np.ndarray
+    h1: np.ndarray
+    wx: np.ndarray
+    wz: np.ndarray
+
+
 class _Chain:
     """The chain's placement per piece, mirroring ``synthesis.play``."""
 
@@ -136,6 +151,12 @@ class _Chain:
         self._step_mask = ((t >= self._lo[:, None]) & (t < self._hi[:, None])).astype(np.float64)
         # The typical sway of the pelvis heading at the unit's last frame, from the mean cycle.
         self.end_sway = float(ref[-1, 2] - np.mean(ref[:, 2]))
+        # For end_pose_jacobian: the components' per-step ground displacement (m, n_ref - 1, 2)
+        # and their heading at each piece's first and last frame (pieces, m).
+        comp = self.root.comp
+        self._step_comp = np.diff(comp[:, :, :2], axis=1)
+        self._heading_lo = comp[:, self._lo, 2].T
+        self._heading_hi = comp[:, self._hi, 2].T
 
     def place(
         self, alphas: np.ndarray, turns: np.ndarray
@@ -157,16 +178,16 @@ class _Chain:
             yaw_end = float(bent[-1, 2] + yaw)
         return out
 
-    def end_pose(self, alphas: np.ndarray, turns: np.ndarray) -> tuple[np.ndarray, float, float]:
-        """The chain's end: root (x, z), root heading, and the last piece's end heading (its h
-        plus its frame yaw), all pieces at once (the same sums as ``place``)."""
+    def _end_terms(self, alphas: np.ndarray, turns: np.ndarray) -> _EndTerms:
+        """What ``end_pose`` and its Jacobian share, all pieces at once on the full reference
+        axis (each piece's own span masked in)."""
         rows = self.root.mean[None] + np.einsum("km,mtc->ktc", alphas, self.root.comp)
         n_pieces = len(self.spans)
-        # All pieces at once on the full reference axis; each piece's own span is masked in.
         steps = np.diff(rows[:, :, :2], axis=1)
         mid = turns[:, None] * self._step_fraction
-        bx, bz = rotate_ground(mid, steps[..., 0], steps[..., 1])
-        disp = np.stack([(bx * self._step_mask).sum(axis=1), (bz * self._step_mask).sum(axis=1)], axis=1)
+        cos, sin = np.cos(mid) * self._step_mask, np.sin(mid) * self._step_mask
+        bx = cos * steps[..., 0] + sin * steps[..., 1]
+        bz = -sin * steps[..., 0] + cos * steps[..., 1]
         k = np.arange(n_pieces)
         h0 = rows[k, self._lo, 2]
         h1 = rows[k, self._hi, 2] + turns
@@ -175,9 +196,52 @@ class _Chain:
         yaws[0] = self.heading
         if n_pieces > 1:
             yaws[1:] = self.heading + np.cumsum(h1[:-1] - h0[1:])
-        wx, wz = rotate_ground(yaws, disp[:, 0], disp[:, 1])
-        end = self.start + np.array([wx.sum(), wz.sum()])
-        return end, float(yaws[-1] + h1[-1]), float(yaws[-1])
+        disp_x, disp_z = bx.sum(axis=1), bz.sum(axis=1)
+        wx, wz = rotate_ground(yaws, disp_x, disp_z)
+        return _EndTerms(cos, sin, bx, bz, yaws, h1, wx, wz)
+
+    def end_pose(self, alphas: np.ndarray, turns: np.ndarray) -> tuple[np.ndarray, float, float]:
+        """The chain's end: root (x, z), root heading, and the last piece's end heading (its h
+        plus its frame yaw), all pieces at once (the same sums as ``place``)."""
+        t = self._end_terms(alphas, turns)
+        end = self.start + np.array([t.wx.sum(), t.wz.sum()])
+        return end, float(t.yaws[-1] + t.h1[-1]), float(t.yaws[-1])
+
+    def end_pose_jacobian(self, alphas: np.ndarray, turns: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Derivatives of :meth:`end_pose`'s root (x, z) and root heading by each piece's alpha
+        and turn, in closed form: (3, pieces, m) and (3, pieces), rows x, z, heading.
+
+        A piece's ground displacement is linear in its alpha before the bend turns its steps;
+        the bend turns step t by ``turn * fraction_t`` (so d/dturn rotates each step by 90
+        degrees, scaled by its fraction); a piece's frame yaw adds the heading changes of the
+        pieces before it, so the alphas and turns of earlier pieces also turn every later
+        piece's displacement. Equal to finite differences of ``end_pose`` (tested)."""
+        t = self._end_terms(alphas, turns)
+        n_pieces = len(self.spans)
+        dx_comp, dz_comp = self._step_comp[..., 0], self._step_comp[..., 1]
+        disp_x_alpha = t.cos @ dx_comp.T + t.sin @ dz_comp.T  # (pieces, m)
+        disp_z_alpha = -t.sin @ dx_comp.T + t.cos @ dz_comp.T
+        disp_x_turn = (self._step_fraction * t.bz).sum(axis=1)
+        disp_z_turn = -(self._step_fraction * t.bx).sum(axis=1)
+        cy, sy = np.cos(t.yaws), np.sin(t.yaws)
+        # yaw_k = heading + sum_{p<k} h1_p - sum_{1<=p<=k} h0_p: by piece p's alpha and turn.
+        before = np.tril(np.ones((n_pieces, n_pieces)), -1)
+        through = np.tril(np.ones((n_pieces, n_pieces)))
+        through[:, 0] = 0.0
+        yaw_alpha = before[:, :, None] * self._heading_hi[None] - through[:, :, None] * self._heading_lo[None]
+        # d(world displacement)/d(yaw) turns it by 90 degrees: (wz, -wx).
+        d_alpha = np.empty((3, n_pieces, self.model.m))
+        d_alpha[0] = cy[:, None] * disp_x_alpha + sy[:, None] * disp_z_alpha
+        d_alpha[0] += np.einsum("k,kpm->pm", t.wz, yaw_alpha)
+        d_alpha[1] = -sy[:, None] * disp_x_alpha + cy[:, None] * disp_z_alpha
+        d_alpha[1] -= np.einsum("k,kpm->pm", t.wx, yaw_alpha)
+        d_alpha[2] = yaw_alpha[-1]
+        d_alpha[2, -1] += self._heading_hi[-1]
+        d_turn = np.empty((3, n_pieces))
+        d_turn[0] = cy * disp_x_turn + sy * disp_z_turn + t.wz @ before
+        d_turn[1] = -sy * disp_x_turn + cy * disp_z_turn - t.wx @ before
+        d_turn[2] = 1.0
+        return d_alpha, d_turn
 
     def joint_world(
         self,
@@ -344,6 +408,28 @@ def solve(
             out.append((w - np.asarray(ht.point)) / c.position_tolerance)
         return np.concatenate(out)
 
+    def jacobian(x: np.ndarray) -> np.ndarray:
+        """d residuals / dx in closed form, for the residuals above without foot, hand or
+        duration terms (those are left to finite differences)."""
+        params, turns = unpack(x)
+        n_x = n_sets * P + n_pieces
+        blocks = [np.zeros((n_sets * P, n_x)), np.zeros((n_pieces, n_x))]
+        blocks[0][:, : n_sets * P] = np.kron(np.eye(n_sets), model.prior_whitener)
+        blocks[1][:, n_sets * P :] = np.eye(n_pieces) / SIGMA_TURN
+        if c.end_position is not None or c.end_heading is not None:
+            d_alpha, d_turn = chain.end_pose_jacobian(params[:, :m], turns)
+            if not per_piece:  # one alpha shared by every piece
+                d_alpha = d_alpha.sum(axis=1, keepdims=True)
+            end_rows = np.zeros((3, n_x))
+            end_rows[:, : n_sets * P].reshape(3, n_sets, P)[:, :, :m] = d_alpha
+            end_rows[:, n_sets * P :] = d_turn
+            if c.end_position is not None:
+                blocks.append(end_rows[:2] / c.position_tolerance)
+            if c.end_heading is not None:
+                blocks.append(end_rows[2:] / c.heading_tolerance)
+        return np.concatenate(blocks)
+
+    closed_form = not (foot_jobs or hand_jobs or c.duration is not None)
     x0 = np.concatenate([np.tile(center, n_sets), np.zeros(n_pieces)])
     if c.end_position is not None:
         x0[n_sets * P :] = _initial_turns(
@@ -354,7 +440,14 @@ def solve(
         result_x, nfev = x0, 0
     else:
         res = least_squares(
-            residuals, x0, method="lm", x_scale=scale, max_nfev=max_evaluations, xtol=1e-8, ftol=1e-8
+            residuals,
+            x0,
+            jac=jacobian if closed_form else "2-point",
+            method="lm",
+            x_scale=scale,
+            max_nfev=max_evaluations,
+            xtol=1e-8,
+            ftol=1e-8,
         )
         result_x, nfev = res.x, int(res.nfev)
     params, turns = unpack(result_x)
