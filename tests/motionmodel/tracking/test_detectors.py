@@ -54,6 +54,31 @@ def test_bgsub_splits_two_people_walking_side_by_side() -> None:
     assert len(whole.detect(frame)) == 1
 
 
+def test_bgsub_ignores_a_change_of_light_but_not_a_person() -> None:
+    # A patch of textured ground lit brighter (a cloud moving off) keeps its texture, so it
+    # correlates with the plate; a person in front of the ground does not.
+    rng = np.random.default_rng(3)
+    bg = cv2.GaussianBlur(rng.integers(40, 180, (120, 200, 3), dtype=np.uint8), (5, 5), 0)
+    scale = PersonScale(slope=0.0, intercept=50.0, aspect=0.4)
+    frame = bg.copy()
+    lit = frame[30:90, 120:160].astype(np.float64) * 1.25 + 10
+    frame[30:90, 120:160] = np.clip(lit, 0, 255).astype(np.uint8)
+    cv2.rectangle(frame, (40, 40), (59, 89), (20, 20, 200), -1)
+    person = np.array([[40, 40, 20, 50]], dtype=float)
+    found = {}
+    for threshold in (0.75, 0.0):
+        det = BackgroundSubtractionDetector(
+            scale=scale, min_person_height=0.0, regular_width=False, max_texture_match=threshold
+        )
+        det.prime([bg] * 3)
+        found[threshold] = det.detect(frame)
+    assert len(found[0.75]) == 1 and iou_matrix(person, found[0.75].boxes).max() > 0.8
+    # Without the test the lit patch is reported as well (cut into person-wide boxes).
+    assert len(found[0.0]) > 1
+    lit_patch = np.array([[120, 30, 40, 60]], dtype=float)
+    assert iou_matrix(lit_patch, found[0.0].boxes).max() > 0.3
+
+
 def test_person_scale_fit_is_robust_to_merged_blobs() -> None:
     rng = np.random.default_rng(1)
     feet = rng.uniform(100, 350, 200)

@@ -70,7 +70,9 @@ def test_pets_s2l1_whole_video_no_loss(pets_dir: Path, pets_video: Path) -> None
     assert full.clear.mota >= 0.79 and full.clear.idf1 >= 0.77 and full.hota.hota >= 0.57
     # Every second frame (3.5 frames/s): people move twice as far per frame, and the tracker
     # adapts its motion model to it (benchmarks/bench_tracking.py: 0.653 / 0.718 MOTA / IDF1 before).
+    # The background model also follows the light half as fast per second: patches of ground lit
+    # differently were reported as people until the texture test (0.691 / 0.745 before it).
     result = track_video(pets_video, detector="combined", fps=7.0, stride=2)
     keep = (gt.frames - 1) % 2 == 0
     half = _score(gt.select(keep), result.tracks)
-    assert half.clear.mota >= 0.68 and half.clear.idf1 >= 0.73
+    assert half.clear.mota >= 0.80 and half.clear.idf1 >= 0.81

@@ -40,6 +40,10 @@ class BackgroundSubtractionDetector:
     regular_width : once the scale is known, give each single-person box the learnt width/height
         ratio around the blob's centre, instead of the blob's own width (which a pole or a
         swinging arm changes from frame to frame).
+    max_texture_match : a blob whose pixels correlate with the primed background plate above
+        this (normalised cross-correlation of grey levels) is the scene itself under other light
+        (a cloud, a camera gain change), not something in front of it: not reported. 0 turns
+        the test off; it needs :meth:`prime`.
 
     Attributes
     ----------
@@ -64,6 +68,7 @@ class BackgroundSubtractionDetector:
         work_scale: float = 1.0,
         min_person_height: float = 1.0 / 15.0,
         regular_width: bool = True,
+        max_texture_match: float = 0.75,
     ) -> None:
         if method not in ("mog2", "knn"):
             raise TrackingError(f"background subtraction method must be 'mog2' or 'knn', got {method!r}")
@@ -79,6 +84,9 @@ class BackgroundSubtractionDetector:
         self.work_scale = work_scale
         self.min_person_height = min_person_height
         self.regular_width = regular_width
+        self.max_texture_match = max_texture_match
+        self._plate_green: np.ndarray | None = None
+        self._small = np.zeros((0, 0, 3), np.uint8)  # the last frame at the working size
         self.scale_: PersonScale | None = scale
         self._fixed_scale = scale is not None
         self._samples: deque[np.ndarray] = deque(maxlen=3000)
@@ -114,6 +122,7 @@ class BackgroundSubtractionDetector:
             return
         stack = np.stack([self._resize(check_frame(f)) for f in frames])
         plate = np.median(stack, axis=0).astype(np.uint8)
+        self._plate_green = plate[:, :, 1].astype(np.float32)
         self._subtractor = self._make_subtractor()
         self._subtractor.apply(plate, learningRate=1.0)
         self._learning_rate = 0.0
@@ -133,6 +142,7 @@ class BackgroundSubtractionDetector:
     def foreground(self, frame: np.ndarray) -> np.ndarray:
         """Update the model with ``frame`` and return its cleaned foreground mask (uint8 0/255)."""
         small = self._resize(check_frame(frame))
+        self._small = small
         raw = self._subtractor.apply(small, learningRate=self._learning_rate)
         fg: np.ndarray = np.where(raw > _FOREGROUND_LEVEL, 255, 0).astype(np.uint8)
         fg = cv2.morphologyEx(fg, cv2.MORPH_OPEN, cv2.getStructuringElement(cv2.MORPH_RECT, (2, 2)))
@@ -161,6 +171,9 @@ class BackgroundSubtractionDetector:
                 expected = float(self.scale_.height_at((y + h) / self.work_scale)) * self.work_scale
                 if expected < self.min_person_height * h_img:
                     continue
+            lit = self._plate_green is not None and self.max_texture_match > 0
+            if lit and self._texture_match(self._small, labels, k, (x, y, w, h)) > self.max_texture_match:
+                continue
             first = len(boxes)
             for part, part_area in self._split(box, labels, k, area):
                 scores.append(self._score(part, part_area))
@@ -171,6 +184,26 @@ class BackgroundSubtractionDetector:
             return Detections.empty()
         out = np.stack(boxes) / self.work_scale
         return Detections(out, np.asarray(scores))
+
+    def _texture_match(
+        self, small: np.ndarray, labels: np.ndarray, k: int, box: tuple[int, int, int, int]
+    ) -> float:
+        """Normalised cross-correlation of the frame and the plate over blob ``k``'s pixels.
+
+        Light changes scale and shift grey levels but keep the scene's texture (on PETS09-S2L1 the
+        blobs with no person in them reach 0.94, while those of people stay under 0.72). The green
+        channel (most of luminance) and every second row and column are enough for a correlation.
+        """
+        assert self._plate_green is not None
+        x, y, w, h = box
+        rows, cols = slice(y, y + h, 2), slice(x, x + w, 2)
+        mask = labels[rows, cols] == k
+        a = small[rows, cols, 1][mask].astype(np.float32)
+        b = self._plate_green[rows, cols][mask]
+        a -= a.mean()
+        b = b - b.mean()
+        denom = float(np.sqrt(float(a @ a) * float(b @ b)))
+        return float(a @ b) / denom if denom > 0 else 0.0
 
     def _maybe_sample(self, box: np.ndarray, area: int, w_img: int, h_img: int) -> None:
         """Keep blobs that look like one whole person (upright, solid, not cut by the frame edge)."""
