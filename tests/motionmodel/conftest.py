@@ -28,6 +28,8 @@ ACTION_TAKES = {
     "punch_left": "misc/punch/dataset-1_*.bvh",
     "stand": "misc/[bgcs]*/dataset-1_*.bvh",
     "walk_start": "walk/bandai2/dataset-2_walk_normal_*.bvh",
+    "turn_left": "misc/guide/dataset-1_guide_*.bvh",
+    "turn_right": "misc/guide/dataset-1_guide_*.bvh",
 }
 """The takes each action model of the tests is trained from (``motionmodel train --action``'s
 names; the others of the vocabulary train the same way, see benchmarks/actions)."""

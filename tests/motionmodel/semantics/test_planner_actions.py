@@ -126,13 +126,14 @@ def test_a_gesture_needs_its_model_and_happens_where_the_character_stands(everyt
         play("wave with the left hand", right_only)
 
 
-def test_turning_after_a_gesture_is_refused_until_there_is_a_turn_on_the_spot(everything: ModelSet) -> None:
+def test_turning_after_a_gesture_needs_turn_models(everything: ModelSet) -> None:
     script = "bow, then turn left"
-    with pytest.raises(CommandError, match="turning on the spot is not built yet") as info:
-        play(script, everything)
+    no_turns = ModelSet({k: v for k, v in everything.models.items() if not k.startswith("turn_")})
+    with pytest.raises(CommandError, match="turning on the spot needs turn_left and turn_right") as info:
+        play(script, no_turns)
     assert info.value.offset == script.index("turn")
-    # A turn that comes first still sets the start heading; "face B" after a walk its end heading.
-    (character,) = play("face B, then bow", everything, POINTS).characters
+    # A turn that comes first still sets the start heading.
+    (character,) = play("face B, then bow", no_turns, POINTS).characters
     assert character.quality is not None and character.quality.natural
 
 

@@ -3,11 +3,12 @@
 Gaits (walk, run, dash, walking backwards, sidesteps, turning walks) are cut into cycles at
 left foot landings (``training.select_gait_units``). Gestures become one unit per take,
 standing pose to standing pose (``action_units``), standing idle is the takes' standing-still
-spans, and starting to walk is a take's opening from its standing pose to its first left
-landing. A non-cyclic action with fewer than ``training.MIN_UNITS`` takes still gets a model:
-its PCA has no or one geometry direction, and a uniform-tempo timing direction
-(``training.with_tempo``) lets it play its take faster or slower; the model's info says how
-few takes it has (``few_takes``).
+spans, starting to walk is a take's opening from its standing pose to its first left
+landing, and turning on the spot ("turn_left", "turn_right") is every standing pivot of the
+takes and of their mirror images (``turn_units``). A non-cyclic action with fewer than
+``training.MIN_UNITS`` takes still gets a model: its PCA has no or one geometry direction,
+and a uniform-tempo timing direction (``training.with_tempo``) lets it play its take faster
+or slower; the model's info says how few takes it has (``few_takes``).
 """
 
 from __future__ import annotations
@@ -23,9 +24,11 @@ from motionmodel.errors import ModelError
 from motionmodel.model.action_units import UNIT_START, action_units, standing_units
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.training import MIN_UNITS, Progress, check_clips, train_model, train_units
+from motionmodel.model.turn_units import turn_units, unit_sources
 from motionmodel.model.units import CYCLE_START, GAIT_ACTIONS, MotionUnit, foot_events
 
 STAND = "stand"
+TURN = "turn"
 START_SUFFIX = "_start"
 TEMPO_SD = 0.15
 """Prior sd of the uniform tempo of a model of few takes, in log rate (about 16%: a gesture
@@ -95,6 +98,12 @@ def train_action(
         units = standing_units(clips)
         if not units:
             raise ModelError(f"none of the {len(clips)} takes stands still for a second or more")
+    elif action == TURN and side in ("left", "right"):
+        units = turn_units(clips, side)
+        if not units:
+            raise ModelError(
+                f"none of the {len(clips)} takes (or their mirror images) turns {side} on the spot"
+            )
     elif name.endswith(START_SUFFIX) and name[: -len(START_SUFFIX)] in GAIT_ACTIONS:
         units = start_units(clips, name[: -len(START_SUFFIX)])
         if not units:
@@ -104,6 +113,8 @@ def train_action(
     few = len(units) < MIN_UNITS
     used = {u.source for u in units}
     takes = None if name == STAND else [m for m in clips if m.name in used]
+    if action == TURN:
+        takes = unit_sources(units, clips)  # a right turn may come from a left one's mirror image
     model = train_units(
         units,
         action=name,

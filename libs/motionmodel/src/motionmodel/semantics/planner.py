@@ -30,17 +30,19 @@ from pathlib import Path
 import numpy as np
 
 from motionmodel.analysis.contacts import detect_contacts
+from motionmodel.analysis.keyframes import foot_plants
 from motionmodel.analysis.quality import QualityReference, QualityReport, TakeFigures, quality_report
 from motionmodel.core import ops
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import heading_angles
 from motionmodel.errors import CommandError, ModelError, UnnaturalMotionError
+from motionmodel.model.actions import START_SUFFIX
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.footplant import pin_feet
 from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import BLEND_SECONDS, inertialisation, span_range
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
-from motionmodel.semantics.plan import Plan, Segment, SegmentProblem, Target, check_segment
+from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
 from motionmodel.semantics.standing_ends import (
     CLOSING_STEPS,
     ENDS,
@@ -50,6 +52,8 @@ from motionmodel.semantics.standing_ends import (
     standing_ends_apply,
     start_strikes,
 )
+from motionmodel.semantics.turn_in_place import TurnPiece, turn_models, turn_on_the_spot
+from motionmodel.semantics.two_steps import TWO_STEPS, first_step_to, two_step_models
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 
 Point = tuple[float, float]
@@ -236,6 +240,7 @@ class _Job:
     face: Target | None = None
     turn: float = 0.0
     turns: list[int] = field(default_factory=list)
+    implicit: bool = False  # a turn the planner added (toward a first gait's place behind)
 
     @property
     def has_end_heading(self) -> bool:
@@ -403,12 +408,18 @@ def _check(
 def _jobs(
     plan: Plan, c: int, models: ModelSet, points: Mapping[str, Point], start: Point, heading: float
 ) -> tuple[list[_Job], float]:
-    """The character's locomotion segments with its turns folded in, and its start heading
-    (turns before the first locomotion segment set it)."""
+    """The character's segments to play, with the turns after a gait folded in as its end
+    heading, and its start heading. With turn models in the set (``turn_in_place``) only a
+    turn between two gaits is folded; every other turns on the spot, and a first gait to a
+    place behind (without a step count) turns toward it first. Without them, turns before
+    the first gait set the start heading and a turn after a gesture is refused."""
     vocabulary = default_vocabulary()
+    on_the_spot = bool(turn_models(models.models))
     jobs: list[_Job] = []
     leading: list[int] = []
-    for s, segment in enumerate(plan.characters[c].segments):
+    segments = plan.characters[c].segments
+    kinds = [vocabulary.actions[x.action].kind if x.action in vocabulary.actions else None for x in segments]
+    for s, segment in enumerate(segments):
         _check(plan, c, s, vocabulary, models, points)
         if vocabulary.actions[segment.action].kind != "turn":
             jobs.append(_Job(s, segment, turns=leading))
@@ -417,6 +428,14 @@ def _jobs(
         facing = segment.facing
         if facing is None:  # check_segment: a turn has a facing
             raise _segment_error(plan, c, s, "turn which way?")
+        after_gait = bool(jobs) and vocabulary.actions[jobs[-1].segment.action].kind == "locomotion"
+        walks_on = next((k for k in kinds[s + 1 :] if k != "turn"), None) == "locomotion"
+        if on_the_spot and not (after_gait and walks_on):
+            # A turn between two gaits shapes the first one's end; elsewhere the character
+            # stands and turns (a walk's end heading cannot turn it around: "walk to A, then
+            # turn around" asks 180 degrees of its last step).
+            jobs.append(_Job(s, segment))
+            continue
         if not jobs:
             leading.append(s)
             if facing.toward is not None:
@@ -425,13 +444,13 @@ def _jobs(
                 heading += math.radians(float(facing.turn or 0.0))
             continue
         job = jobs[-1]
-        if vocabulary.actions[job.segment.action].kind != "locomotion":
+        if not after_gait:
             raise _segment_error(
                 plan,
                 c,
                 s,
-                "turning on the spot is not built yet: a turn shapes the walk or run before it, "
-                "or the start heading when it comes first",
+                "turning on the spot needs turn_left and turn_right models in the set: a turn "
+                "shapes the walk or run before it, or the start heading when it comes first",
                 models.actions,
             )
         job.turns.append(s)
@@ -443,7 +462,26 @@ def _jobs(
         raise _segment_error(
             plan, c, 0, "nothing to play: turning in place needs a walk or run to turn in", models.actions
         )
+    first = jobs[0].segment
+    behind = first.target is not None and not _ahead(start, heading, _place(first.target, points))
+    # Exactly N steps to a place behind still walk round to it: turning would add its own steps.
+    if (
+        on_the_spot
+        and behind
+        and first.steps is None
+        and vocabulary.actions[first.action].kind == "locomotion"
+    ):
+        toward = Segment("turn", facing=Facing(toward=first.target), span=first.span)
+        jobs.insert(0, _Job(jobs[0].index, toward, implicit=True))
     return jobs, heading
+
+
+def _turn_angle(job: _Job, points: Mapping[str, Point], at: Point, yaw: float) -> float:
+    """Radians a turn job turns by from facing ``yaw`` at ``at`` (positive left)."""
+    facing = job.segment.facing
+    if facing is not None and facing.toward is not None:
+        return math.remainder(_heading_toward(at, _place(facing.toward, points)) - yaw, 2.0 * math.pi)
+    return math.radians(float(facing.turn if facing is not None and facing.turn is not None else 0.0))
 
 
 @dataclass(frozen=True)
@@ -635,6 +673,116 @@ def _play_run_then_walk(
     return ran, steps + SLOWING_STEPS, walked
 
 
+TURN_AIM_ROUNDS = 3
+"""Times a turn toward a place is re-aimed from where its pivots end (they drift up to half a
+metre: aimed from the start, "face B" 2 m away missed by 9 degrees)."""
+
+
+def _turn_toward(
+    job: _Job, models: ModelSet, points: Mapping[str, Point], at: Point, yaw: float, allow_unnatural: bool
+) -> tuple[float, list[TurnPiece]]:
+    """The turn's angle and pivots; a turn toward a place is aimed from where it ends."""
+    angle = _turn_angle(job, points, at, yaw)
+    pieces = turn_on_the_spot(models.models, angle, at, yaw, allow_unnatural=True)
+    facing = job.segment.facing
+    place = facing.toward if facing is not None else None
+    for _ in range(TURN_AIM_ROUNDS if place is not None else 0):
+        if not pieces or place is None:
+            break
+        end, _ = _end_state(pieces[-1].motion, pieces[-1].model)
+        aimed = math.remainder(_heading_toward(end, _place(place, points)) - yaw, 2.0 * math.pi)
+        if abs(aimed - angle) < math.radians(0.2):
+            break
+        angle, pieces = aimed, turn_on_the_spot(models.models, aimed, at, yaw, allow_unnatural=True)
+    if not allow_unnatural:
+        pieces = turn_on_the_spot(models.models, angle, at, yaw, allow_unnatural=False)
+    return angle, pieces
+
+
+def _lead_after_pivots(pieces: Sequence[TurnPiece]) -> str | None:
+    """The foot that did not land last in a turn's pivots (None: no pivot stepped)."""
+    for piece in reversed(pieces):
+        plants = foot_plants(detect_contacts(piece.motion))
+        if plants:
+            return "left" if plants[-1][1] == "right" else "right"
+    return None
+
+
+def _turn_quality(motion: Motion | None, begin: int, pieces: Sequence[TurnPiece]) -> QualityReport | None:
+    """A turn's report: its one pivot's, or for several the frames they play together."""
+    if not pieces or motion is None:
+        return None
+    if len(pieces) == 1:
+        return pieces[0].quality
+    reference = pieces[0].model.quality_reference
+    return quality_report([motion[begin:]], reference) if reference is not None else None
+
+
+def _play_two_steps(
+    plan: Plan,
+    c: int,
+    job: _Job,
+    models: ModelSet,
+    points: Mapping[str, Point],
+    start: Point,
+    heading: float,
+    ends: str,
+    allow_unnatural: bool,
+) -> CharacterMotion:
+    """A whole script of one or two steps to a place, standing to standing (``two_steps``).
+    CommandError where it cannot be (one step, no start model, a facing at the end, a place
+    beyond ``START_CONE_DEG`` of the heading or out of reach): the caller then plays it from
+    and to mid-stride. The step heads straight for the place, so its first frame faces up to
+    ``START_CONE_DEG`` off ``heading``."""
+    from motionmodel.semantics.describe import describe_segment
+
+    segment = job.segment
+    start_model = two_step_models(models.models, segment.action)
+    closing = closing_model(models.models)
+    if (
+        ends != "start"
+        or segment.steps != TWO_STEPS
+        or segment.target is None
+        or job.has_end_heading
+        or start_model is None
+        or closing is None
+        or not _ahead(start, heading, _place(segment.target, points))
+    ):
+        raise _segment_error(
+            plan, c, job.index, "one step, or two without a start model, cannot start and stop"
+        )
+    try:
+        step = first_step_to(start_model, start, _place(segment.target, points))
+    except ModelError as exc:
+        raise _segment_error(plan, c, job.index, str(exc)) from exc
+    at, yaw = _end_state(step, closing)
+    stop = generate(
+        closing, start=at, start_heading_deg=math.degrees(yaw - _first_frame_sway(closing, "right"))
+    )
+    motion = join(step, stop.motions[0], closing)
+    # Judged against the walk takes the start comes from: two steps average 0.35 m/s, and
+    # the nearest in speed of the idle's takes are gestures standing still (9x calmer).
+    reference = start_model.quality_reference
+    step_report = (
+        quality_report([step], start_model.quality_reference) if start_model.quality_reference else None
+    )
+    whole = quality_report([motion], reference) if reference is not None else None
+    half = round(JOIN_WINDOW_SECONDS * motion.fps)
+    frame = step.n_frames - 1
+    window = motion[max(0, frame - half) : min(motion.n_frames, frame + half + 1)]
+    label = describe_segment(segment, default_vocabulary(), "en")
+    joins = (JoinQuality(frame, label, "stand", quality_report([window], reference) if reference else None),)
+    failed = [p for j in joins if j.quality is not None for p in j.quality.problems]
+    failed += step_report.problems if step_report is not None else []
+    if failed and not allow_unnatural:
+        raise _segment_error(
+            plan, c, job.index, "two steps would not move like the takes: " + "; ".join(failed)
+        )
+    entry = TimelineEntry(label, segment.action, 0, motion.n_frames - 1, TWO_STEPS, step_report, segment.span)
+    name = plan.characters[c].name
+    return CharacterMotion(name, motion.with_arrays(name=name or "character"), (entry,), whole, joins)
+
+
 def _play_character(
     plan: Plan,
     c: int,
@@ -650,6 +798,10 @@ def _play_character(
     vocabulary = default_vocabulary()
     segments = plan.characters[c].segments
     jobs, heading = _jobs(plan, c, models, points, start, heading)
+    first = jobs[0].segment
+    short = first.steps is not None and first.steps <= TWO_STEPS
+    if len(jobs) == 1 and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
+        return _play_two_steps(plan, c, jobs[0], models, points, start, heading, ends, allow_unnatural)
     motion: Motion | None = None
     previous: Generated | None = None
     timeline: list[TimelineEntry] = []
@@ -659,12 +811,19 @@ def _play_character(
     kinds = [vocabulary.actions[j.segment.action].kind for j in jobs]
     # ends: "start" opens a first gait with its start model, "stand" with the standing idle,
     # "none" plays gaits from and to mid-stride (``standing_ends``)
-    closes = ends != "none" and kinds[-1] == "locomotion" and closing_model(models.models) is not None
+    can_close = ends != "none" and closing_model(models.models) is not None
+    # A gait closes standing where the character then stands: at the end, or before turning on the spot.
+    closing_at = {
+        i
+        for i, k in enumerate(kinds)
+        if can_close and k == "locomotion" and (i == len(kinds) - 1 or kinds[i + 1] == "turn")
+    }
     already = 0  # steps the opening played of the first segment's
+    single: QualityReport | None = None  # the last segment's own report
     opener = None
     if kinds[0] == "locomotion" and ends != "none":
         first = jobs[0].segment
-        left = first.steps - (CLOSING_STEPS if closes and len(jobs) == 1 else 0) if first.steps else None
+        left = first.steps - (CLOSING_STEPS if 0 in closing_at else 0) if first.steps else None
         straight = first.target is None or _ahead(start, heading, _place(first.target, points))
         opener = opening_model(models.models, first.action, left, ends == "start" and straight)
     if opener is not None:
@@ -685,9 +844,49 @@ def _play_character(
         labels.append(label)
         return begin
 
+    turned_from: int | None = None  # where an implicit turn began: its gait's entry starts there
+    turn_lead: str | None = None  # the foot a gait after a turn swings first
     for i, job in enumerate(jobs):
+        if kinds[i] == "turn":
+            some_turn = next(iter(turn_models(models.models).values()))
+            at, yaw = (start, heading) if motion is None else _end_state(motion, some_turn)
+            try:
+                angle, pieces = _turn_toward(job, models, points, at, yaw, allow_unnatural)
+            except ModelError as exc:  # UnnaturalMotionError too
+                raise _segment_error(plan, c, job.index, str(exc)) from exc
+            begin = 0 if motion is None else motion.n_frames - 1
+            label = describe_segment(job.segment, vocabulary, "en")
+            for piece in pieces:
+                add(
+                    piece.motion, piece.model, f"{label}: turning toward the place" if job.implicit else label
+                )
+            heading, previous = yaw + angle, None
+            turn_lead = _lead_after_pivots(pieces)
+            end = begin if motion is None else motion.n_frames - 1
+            turn_quality = _turn_quality(motion, begin, pieces)
+            single = turn_quality
+            if job.implicit:
+                turned_from = begin
+                continue
+            timeline.append(
+                TimelineEntry(label, job.segment.action, begin, end, None, turn_quality, job.segment.span)
+            )
+            continue
         model = _model_of(plan, c, job, models, vocabulary)
-        lead = _lead_after(previous)
+        after_turn = i == 1 and jobs[0].implicit and motion is not None
+        start_model = models.models.get(job.segment.action + START_SUFFIX)
+        if after_turn and ends == "start" and start_model is not None and job.segment.steps is None:
+            # Facing the place now: start to walk from standing, as a walk straight on does.
+            assert motion is not None
+            at, yaw = _end_state(motion, start_model)
+            sway = _first_frame_sway(start_model, "right")
+            played = generate(
+                start_model, start=at, start_heading_deg=math.degrees(yaw - sway), allow_unnatural=True
+            )
+            add(played.motions[0], start_model, "start to " + job.segment.action)
+            previous, turn_lead = played, None
+        lead = turn_lead if previous is None and turn_lead is not None else _lead_after(previous)
+        turn_lead = None
         if motion is not None:
             start, last_yaw = _end_state(motion, model)
             heading = last_yaw - _first_frame_sway(model, lead)
@@ -704,11 +903,11 @@ def _play_character(
             )
         if slowed is not None and slowing is not None:
             result, steps, slow = slowed
-            steps += CLOSING_STEPS if closes and i == len(jobs) - 1 else 0
+            steps += CLOSING_STEPS if i in closing_at else 0
             begin = add(result.motions[0], model, label)
             add(slow.motions[0], slowing, f"{label}: walking the last steps")
         elif kinds[i] == "locomotion":
-            others = (already if i == 0 else 0) + (CLOSING_STEPS if closes and i == len(jobs) - 1 else 0)
+            others = (already if i == 0 else 0) + (CLOSING_STEPS if i in closing_at else 0)
             result, steps = _play_locomotion(
                 plan, c, job, model, points, lead, start, heading, allow_unnatural, others
             )
@@ -718,8 +917,11 @@ def _play_character(
             begin = add(result.motions[0], model, label)
         if i == 0:
             begin = 0  # the opening belongs to the first segment
+        elif turned_from is not None:
+            begin, turned_from = turned_from, None  # and so does the turn toward its place
+        single = result.quality
         previous = result
-        closing = closing_model(models.models) if closes and i == len(jobs) - 1 else None
+        closing = closing_model(models.models) if i in closing_at else None
         if closing is not None:
             assert motion is not None
             at, yaw = _end_state(motion, closing)
@@ -747,7 +949,7 @@ def _play_character(
     joins: list[JoinQuality] = []
     if len(used) == 1:
         # One segment: the whole output is the segment's, and so is its report.
-        quality = previous.quality if previous is not None else None
+        quality = single
     else:
         reference = combined_reference({m.action: m for m in used}.values())
         quality = quality_report([motion], reference) if reference is not None else None

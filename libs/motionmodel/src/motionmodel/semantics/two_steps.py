@@ -1,0 +1,90 @@
+""" "Walk two steps to A" from standing to standing: the start-to-walk's first step, then the stop.
+
+A gait's cycles are mid-stride, and the start-to-walk model (the walk takes' opening, standing
+to the first left landing) already plays two landings, so two steps leave no room for a gait
+between a start and a stop. Here the start plays only its first step (standing, the right foot
+lands) and the stance after it (``synthesis.SETTLE_SECONDS``), heading for A with its ground
+drift scaled to end there; the standing idle then closes it and the left foot comes up beside
+the right, the second landing. The scale is held within ``REACH_SCALE`` of the take's step (a
+longer step than a person starts with, or a shuffle, is refused with the reachable range);
+the feet are held where the unscaled step plants them (``footplant.pin_feet``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+import numpy as np
+
+from motionmodel.analysis.contacts import detect_contacts
+from motionmodel.analysis.keyframes import foot_plants
+from motionmodel.core import ops
+from motionmodel.core.motion import Motion
+from motionmodel.errors import ModelError
+from motionmodel.model.actions import STAND, START_SUFFIX
+from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.footplant import pin_feet
+from motionmodel.model.generate import generate
+from motionmodel.model.synthesis import SETTLE_SECONDS
+from motionmodel.semantics.turn_in_place import ground_drift_scaled
+
+TWO_STEPS = 2
+REACH_SCALE = (0.75, 1.3)
+"""The first step's pelvis drift may be scaled this much (measured on walk_normal_001's start)."""
+
+
+def two_step_models(models: Mapping[str, DeformableModel], gait: str) -> DeformableModel | None:
+    """The start model a two-step ``gait`` from standing needs (with the standing idle), or None."""
+    start = models.get(gait + START_SUFFIX)
+    return start if start is not None and models.get(STAND) is not None else None
+
+
+def first_step(start_model: DeformableModel) -> Motion:
+    """The start's mean from standing to the stance after its first landing (at the origin)."""
+    motion = generate(start_model, allow_unnatural=True).motions[0]
+    plants = foot_plants(detect_contacts(motion))
+    if not plants:
+        raise ModelError(f"the {start_model.action} model's start never lands a foot")
+    end = min(motion.n_frames - 1, plants[0][0] + max(2, round(SETTLE_SECONDS * motion.fps)))
+    return motion[: end + 1]
+
+
+def two_steps_reach(start_model: DeformableModel) -> tuple[float, float]:
+    """(nearest, farthest) metres the pelvis can end from where it stands after two steps."""
+    step = first_step(start_model)
+    pelvis, _ = ops.pelvis_transforms(step)
+    d = float(np.hypot(*(pelvis[-1, [0, 2]] - pelvis[0, [0, 2]])))
+    return REACH_SCALE[0] * d, REACH_SCALE[1] * d
+
+
+def first_step_to(
+    start_model: DeformableModel, start: tuple[float, float], target: tuple[float, float]
+) -> Motion:
+    """The first step from standing at ``start`` (x, z), heading for ``target`` and ending its
+    stance with the pelvis there (the idle that follows keeps it there).
+
+    Raises
+    ------
+    ModelError
+        ``target`` is nearer or farther than the scaled step reaches (the message gives the range)
+    """
+    step = first_step(start_model)
+    pelvis, _ = ops.pelvis_transforms(step)
+    drift = pelvis[-1, [0, 2]] - pelvis[0, [0, 2]]
+    d = float(np.hypot(*drift))
+    need = math.hypot(target[0] - start[0], target[1] - start[1])
+    lo, hi = REACH_SCALE[0] * d, REACH_SCALE[1] * d
+    if not lo <= need <= hi:
+        raise ModelError(
+            f"two steps from standing end {lo:.2f} to {hi:.2f} m from where they start; "
+            f"{tuple(target)} is {need:.2f} m away"
+        )
+    scaled = ground_drift_scaled(step, need / d)
+    yaw = math.atan2(target[0] - start[0], target[1] - start[1]) - math.atan2(drift[0], drift[1])
+    placed = ops.transform_motion(scaled, yaw, pelvis[0], np.array([start[0], pelvis[0, 1], start[1]]))
+    if start_model.feet is None or start_model.leg_rigs is None:
+        return placed
+    contacts = detect_contacts(step)
+    stance = np.stack([contacts["left"].planted, contacts["right"].planted], axis=1)
+    return pin_feet(placed, start_model.feet.legs, start_model.feet.toes, stance, rig=start_model.leg_rigs[0])

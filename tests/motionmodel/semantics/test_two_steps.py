@@ -1,0 +1,55 @@
+""" "Walk two steps to A" from standing to standing on real models: the start's first step and the stop."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from motionmodel.analysis.measurements import measure
+from motionmodel.analysis.semantic_keyframes import body_tracks, standing_pose
+from motionmodel.core import ops
+from motionmodel.errors import ModelError
+from motionmodel.semantics import parse
+from motionmodel.semantics.planner import ModelSet, PlannedMotion, plan_motion
+from motionmodel.semantics.two_steps import first_step_to, two_steps_reach
+
+
+def play(script: str, models: ModelSet, points: dict[str, tuple[float, float]]) -> PlannedMotion:
+    return plan_motion(parse(script, actions=models.playable, points=points), models, points=points)
+
+
+@pytest.mark.parametrize("a", [(0.0, 0.65), (0.3, 0.45), (-0.3, 0.6), (0.0, 0.5), (0.0, 0.8)])
+def test_two_steps_start_and_end_standing_with_two_strikes_and_end_at_a(
+    a: tuple[float, float], everything: ModelSet
+) -> None:
+    (character,) = play("walk two steps to A", everything, {"A": a}).characters
+    motion = character.motion
+    assert measure(motion).step_count == 2
+    pelvis, _ = ops.pelvis_transforms(motion)
+    assert np.hypot(*(pelvis[-1, [0, 2]] - a)) < 0.02
+    tracks = body_tracks(motion)
+    assert standing_pose(tracks)[0] and standing_pose(tracks)[-1]
+    assert tracks.max_speed[-1] < 0.5
+    (entry,) = character.timeline
+    assert (entry.steps, entry.start_frame, entry.end_frame) == (2, 0, motion.n_frames - 1)
+    assert entry.quality is not None and entry.quality.natural, entry.quality.problems
+    (join,) = character.joins
+    assert (join.before, join.after) == ("walk two steps to A", "stand")
+    assert join.quality is not None and join.quality.natural, join.quality.problems
+    # Not the report's own measure: no frame step slides a foot more than the walk takes do.
+    assert measure(motion).skating_ratio <= 0.02
+
+
+def test_two_steps_in_chinese_give_the_identical_plan_and_motion(everything: ModelSet) -> None:
+    points = {"A": (0.0, 0.65)}
+    en, zh = play("walk two steps to A", everything, points), play("走两步到达点A", everything, points)
+    assert en.plan == zh.plan
+    a, b = en.characters[0].motion, zh.characters[0].motion
+    assert np.array_equal(a.root_pos, b.root_pos) and np.array_equal(a.rotations, b.rotations)
+
+
+def test_the_first_step_refuses_a_place_out_of_its_reach_with_the_range(everything: ModelSet) -> None:
+    lo, hi = two_steps_reach(everything["walk_start"])
+    assert 0.3 < lo < hi < 1.0
+    with pytest.raises(ModelError, match=rf"two steps from standing end {lo:.2f} to {hi:.2f} m"):
+        first_step_to(everything["walk_start"], (0.0, 0.0), (0.0, hi + 0.1))
