@@ -60,12 +60,12 @@ def test_bow_twice_bows_twice_and_stands_between_and_at_both_ends(everything: Mo
 def test_a_duration_chains_and_time_scales_units_and_an_unreachable_one_says_how_long_one_lasts(
     everything: ModelSet,
 ) -> None:
-    (character,) = play("wave for 8 seconds", everything).characters
+    (character,) = play("bow for 8 seconds", everything).characters
     assert abs(character.motion.duration - 8.0) < 0.05
     assert character.quality is not None and character.quality.natural
-    # The right-hand waves last 6.0 to 8.4 s from standing to standing: 3 s is not a wave here.
-    with pytest.raises(CommandError, match=r"one wave_right lasts 6\.\d s here") as info:
-        play("wave for 3 seconds", everything)
+    # One bow lasts 3.7 s from standing to standing here: 1 s is not a bow.
+    with pytest.raises(CommandError, match=r"one bow lasts \d\.\d s here") as info:
+        play("bow for 1 second", everything)
     assert info.value.offset == 0
 
 

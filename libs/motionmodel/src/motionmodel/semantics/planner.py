@@ -55,6 +55,7 @@ from motionmodel.semantics.standing_ends import (
 from motionmodel.semantics.turn_in_place import TurnPiece, turn_models, turn_on_the_spot
 from motionmodel.semantics.two_steps import TWO_STEPS, first_step_to, two_step_models
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
+from motionmodel.semantics.wave_cycles import STROKE_ACTIONS, wave_for
 
 Point = tuple[float, float]
 CHARACTER_SPACING_M = 1.5
@@ -295,8 +296,8 @@ def _lead_after(generated: Generated | None) -> str:
     ends on the right foot's landing, "cycle" and "second" on the left's)."""
     if generated is None:
         return "right"
-    last = [p.span for p in generated.pieces if not p.span.startswith("settle")][-1]
-    return "left" if last == "first" else "right"
+    spans = [p.span for p in generated.pieces if not p.span.startswith("settle")]
+    return "left" if spans and spans[-1] == "first" else "right"
 
 
 def _steps_for(
@@ -598,6 +599,24 @@ def _play_action(
             job.index,
             f"{exc} (one {model.action} lasts {one:.1f} s here; {count} of them {count * one:.1f} s)",
         ) from exc
+
+
+def _waves_for_a_duration(job: _Job, model: DeformableModel) -> bool:
+    """Whether a gesture segment is a wave (or bye) given a duration alone: its strokes cycle."""
+    segment = job.segment
+    gesture = model.info.get("gesture", segment.action)
+    return segment.duration is not None and segment.repetitions is None and gesture in STROKE_ACTIONS
+
+
+def _wave_pieces(
+    plan: Plan, c: int, job: _Job, model: DeformableModel, start: Point, heading: float
+) -> list[Motion]:
+    """A wave of the segment's duration (``wave_cycles``); its refusal at the segment."""
+    assert job.segment.duration is not None
+    try:
+        return wave_for(model, float(job.segment.duration), start, math.degrees(heading))
+    except ModelError as exc:
+        raise _segment_error(plan, c, job.index, str(exc)) from exc
 
 
 START_CONE_DEG = 45.0
@@ -912,6 +931,22 @@ def _play_character(
                 plan, c, job, model, points, lead, start, heading, allow_unnatural, others
             )
             begin = add(result.motions[0], model, label)
+        elif _waves_for_a_duration(job, model):
+            wave_parts = _wave_pieces(plan, c, job, model, start, heading)
+            begin = add(wave_parts[0], model, label)
+            for part in wave_parts[1:]:
+                add(part, model, label)
+            assert motion is not None
+            waved = motion[begin:]
+            report = quality_report([waved], model.quality_reference) if model.quality_reference else None
+            if report is not None and not report.natural and not allow_unnatural:
+                raise _segment_error(
+                    plan,
+                    c,
+                    job.index,
+                    "the wave would not move like the takes: " + "; ".join(report.problems),
+                )
+            result = Generated([waved], [], quality=report)
         else:
             result = _play_action(plan, c, job, model, start, heading, allow_unnatural)
             begin = add(result.motions[0], model, label)
