@@ -15,7 +15,10 @@ Trains on ``walk/bandai2`` and ``run/bandai2`` and writes PNGs:
 - ``command_chain.png``: the chained command "walk to A, then wave with the right hand, then
   run to B, then bow" on the walk, run and action models (gestures, standing, start to walk):
   the pelvis path from above, coloured by segment, with the points and the joins, and a side
-  view of each segment's key pose, with the quality figures at every join.
+  view of each segment's key pose, with the quality figures at every join;
+- ``command_turns.png``: the same for "walk to A, then wave for 3 seconds, then face B, then
+  bow" with A behind the start: turning on the spot toward A, the wave's stroke cycles, the
+  turn toward B; grey arrows show which way the pelvis faces every half second.
 
     python scripts/figures.py [--out benchmarks/results/figures] [--only models|command]
 """
@@ -191,7 +194,11 @@ ACTION_TAKES = {
     "bow": "misc/bow/*.bvh",
     "stand": "misc/[bgcs]*/dataset-1_*.bvh",
     "walk_start": "walk/bandai2/dataset-2_walk_normal_*.bvh",
+    "turn_left": "misc/guide/dataset-1_guide_*.bvh",
+    "turn_right": "misc/guide/dataset-1_guide_*.bvh",
 }
+TURN_SCRIPT = "walk to A, then wave for 3 seconds, then face B, then bow"
+TURN_POINTS = {"A": (0.5, -2.5), "B": (3.0, -2.0)}
 SEGMENT_COLOURS = ("tab:blue", "tab:orange", "tab:red", "tab:green", "tab:purple", "tab:brown")
 
 
@@ -208,8 +215,8 @@ def _key_frame(motion: object, lo: int, hi: int, action: str) -> int:
     return (lo + hi) // 2
 
 
-def command_figure(path: Path) -> None:
-    """The chained command's top view and key poses (see the module docstring)."""
+def command_figure(path: Path, script: str = CHAIN_SCRIPT, points: dict | None = None) -> None:
+    """A chained command's top view and key poses (see the module docstring)."""
     from motionmodel.model.actions import train_action
     from motionmodel.render.figures import SIDE, figure_of
     from motionmodel.semantics import parse
@@ -222,8 +229,9 @@ def command_figure(path: Path) -> None:
     for name, pattern in ACTION_TAKES.items():
         models.append(train_action([read_bvh(f) for f in sorted((DATA / "mocap").glob(pattern))], name))
     model_set = ModelSet.of(models)
-    plan = parse(CHAIN_SCRIPT, actions=model_set.playable, points=CHAIN_POINTS)
-    (character,) = plan_motion(plan, model_set, points=CHAIN_POINTS).characters
+    points = CHAIN_POINTS if points is None else points
+    plan = parse(script, actions=model_set.playable, points=points)
+    (character,) = plan_motion(plan, model_set, points=points).characters
     motion = character.motion
     stick = figure_of(motion)
     root = stick.root
@@ -270,7 +278,24 @@ def command_figure(path: Path) -> None:
                 textcoords="offset points",
                 arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "grey"},
             )
-    for name, (x, z) in CHAIN_POINTS.items():
+    # Which way the pelvis faces, every half second: turns on the spot show as fanned arrows.
+    from motionmodel.core import ops
+    from motionmodel.core.rotations import heading_angles
+
+    _, quat = ops.pelvis_transforms(motion)
+    yaw = heading_angles(quat, model_set["walk"].layout.characters[0].forward_axis)
+    every = max(1, round(0.5 * motion.fps))
+    top.quiver(
+        root[::every, 0],
+        root[::every, 2],
+        np.sin(yaw[::every]),
+        np.cos(yaw[::every]),
+        color="grey",
+        alpha=0.6,
+        width=0.003,
+        scale=25,
+    )
+    for name, (x, z) in points.items():
         top.plot(x, z, "k*", ms=14)
         top.annotate(name, (x, z), fontsize=12, xytext=(8, 4), textcoords="offset points")
     top.plot(root[0, 0], root[0, 2], "ks", ms=8)
@@ -279,7 +304,7 @@ def command_figure(path: Path) -> None:
     top.set_xlabel("x (m)")
     top.set_ylabel("z (m)")
     top.legend(loc="upper left", fontsize=8)
-    top.set_title(f"top view: {CHAIN_SCRIPT!r}; x = joins (join window acceleration p99 / takes')")
+    top.set_title(f"top view: {script!r}; x = joins (join window acceleration p99 / takes'); arrows: facing")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -299,6 +324,8 @@ def main() -> int:
     if args.only in (None, "command"):
         command_figure(out / "command_chain.png")
         print(f"command: wrote {out}/command_chain.png")
+        command_figure(out / "command_turns.png", TURN_SCRIPT, TURN_POINTS)
+        print(f"command: wrote {out}/command_turns.png")
     if args.only == "command":
         return 0
     for action in ("walk", "run"):

@@ -29,7 +29,8 @@ def register(subparsers: Any) -> None:
         "motion: every segment is a constrained synthesis from where the previous one ended, joined "
         "smoothly. The last argument is the script, or a plan as a .json file; the others are model "
         "files (one per action, trained on one skeleton: `motionmodel train --action NAME`). Only "
-        "actions with a model play; turns become the heading a walk or run ends with. With a stand "
+        "actions with a model play; a turn between two gaits becomes the heading the first ends with, "
+        "and with turn_left and turn_right models any other turns on the spot. With a stand "
         "(and walk_start) model, gaits begin and end standing.",
     )
     parser.add_argument(

@@ -38,14 +38,14 @@ def _action(text: str) -> str:
     known = default_vocabulary().actions
     base, side = split_name(text)
     gait_start = text.endswith(START_SUFFIX) and text[: -len(START_SUFFIX)] in _gaits()
-    if text in _gaits() or text == STAND or gait_start:
+    if text in _gaits() or text == STAND or gait_start or (base == "turn" and side in ("left", "right")):
         return text
     if base in known and known[base].kind == "gesture" and (side is None or side in known[base].sides):
         return text
     gestures = sorted(a for a, w in known.items() if w.kind == "gesture")
     raise argparse.ArgumentTypeError(
         f"--action {text!r} is not an action with takes: a gait ({', '.join(_gaits())}), stand, "
-        f"walk_start, or a gesture [_right|_left|_both] ({', '.join(gestures)})"
+        f"walk_start, turn_left, turn_right, or a gesture [_right|_left|_both] ({', '.join(gestures)})"
     )
 
 
@@ -65,7 +65,8 @@ def register(subparsers: Any) -> None:
         default="walk",
         type=_action,
         help="the unit's action (default walk): a gait (" + ", ".join(_gaits()) + "), stand, walk_start, "
-        "run_start, or a gesture with its side where it has one (wave_right, raise_hand_both, bow, "
+        "run_start, turn_left, turn_right (turning on the spot), or a gesture with its side "
+        "where it has one (wave_right, raise_hand_both, bow, "
         "punch_left, ...)",
     )
     parser.add_argument(

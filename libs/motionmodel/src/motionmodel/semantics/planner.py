@@ -9,15 +9,18 @@ position and velocity; every join gets its own quality report (``JoinQuality``).
 
 Gaits play steps to a place; gestures and standing play whole units from standing pose to
 standing pose where the character is (``action_segments``: the side picks the model,
-repetitions chain units, a duration sets their count and tempo). A first or last gait begins
-or ends standing when the set has the models for it (``standing_ends``), and a run followed
-by standing walks its last two steps.
+repetitions chain units, a duration sets their count and tempo; a wave given a duration plays
+its stroke cycles instead, ``wave_cycles``). A first or last gait begins or ends standing when
+the set has the models for it (``standing_ends``; a whole script of two steps to a place,
+``two_steps``), and a run followed by standing walks its last two steps.
 
-Turns ("turn left", "face B") have no model of their own (no turning-in-place model yet): a
-turn before any gait sets the character's start heading; a turn after a gait becomes that
-gait's end heading ("walk to A, then face B" arrives at A facing B); a turn after a gesture is
-refused. Only actions with a model in the `ModelSet` play; the rest are refused with the
-vocabulary of what the set can play.
+Turns ("turn left", "face B"): a turn between two gaits becomes the first one's end heading
+("walk to A, then face B, then run to C"). With ``turn_left`` and ``turn_right`` models in the
+set every other turn turns on the spot (``turn_in_place``; a gait before it stops first), and
+a first gait to a place behind (without a step count) turns toward it, then starts to walk.
+Without them a turn before any gait sets the character's start heading, a turn after a gait
+its end heading, and a turn after a gesture is refused. Only actions with a model in the
+`ModelSet` play; the rest are refused with the vocabulary of what the set can play.
 """
 
 from __future__ import annotations
