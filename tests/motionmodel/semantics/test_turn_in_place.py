@@ -148,3 +148,15 @@ def test_english_and_chinese_turns_give_the_identical_plan_and_motion(
     assert a.plan == b.plan
     ma, mb = a.characters[0].motion, b.characters[0].motion
     assert np.array_equal(ma.root_pos, mb.root_pos) and np.array_equal(ma.rotations, mb.rotations)
+
+
+def test_the_cli_trains_a_turn_model_from_the_guide_takes(mocap_dir: Path, tmp_path: Path) -> None:
+    from motionmodel.cli import main
+    from motionmodel.model.storage import load_model
+
+    out = tmp_path / "turn_right.npz"
+    files = [str(p) for p in sorted((mocap_dir / "misc" / "guide").glob("dataset-1_guide_*.bvh"))]
+    assert main(["train", "--action", "turn_right", *files, "-o", str(out)]) == 0
+    model = load_model(out)
+    assert model.action == "turn_right" and model.info["few_takes"]
+    assert model.info["takes"] == 1  # the guide take's mirror image
