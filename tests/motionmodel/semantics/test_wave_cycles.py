@@ -18,8 +18,11 @@ from motionmodel.semantics.planner import ModelSet, PlannedMotion, plan_motion
 from motionmodel.semantics.wave_cycles import stroke_frames
 
 
-def play(script: str, models: ModelSet) -> PlannedMotion:
-    return plan_motion(parse(script, actions=models.playable, points={}), models, points={})
+def play(
+    script: str, models: ModelSet, points: dict[str, tuple[float, float]] | None = None
+) -> PlannedMotion:
+    points = points or {}
+    return plan_motion(parse(script, actions=models.playable, points=points), models, points=points)
 
 
 @pytest.mark.parametrize(
@@ -49,8 +52,6 @@ def test_a_wave_lasts_its_duration_to_a_frame_with_more_strokes_the_longer_it_is
     expected = len(stroke_frames(own, "wave")) * seconds / own.duration
     assert abs(len(stroke_frames(motion, "wave")) - expected) <= 2.5
     assert character.quality is not None and character.quality.natural, character.quality.problems
-    for j in character.joins:
-        assert j.quality is not None and j.quality.natural, (j.frame, j.quality.problems)
     (entry,) = character.timeline
     assert (entry.start_frame, entry.end_frame) == (0, motion.n_frames - 1)
 
@@ -71,9 +72,21 @@ def test_the_chinese_wave_for_three_seconds_is_the_identical_motion(everything: 
 def test_bow_twice_and_a_wave_then_a_bow_stand_at_every_join(everything: ModelSet) -> None:
     (character,) = play("wave for 8 seconds, then bow twice", everything).characters
     assert [e.action for e in character.timeline] == ["wave", "bow"]
+    assert all(e.quality is not None and e.quality.natural for e in character.timeline)
     events = semantic_keyframes(character.motion, "bow")
     assert sum(e.label == "bow_deepest" for e in events) == 2
     pose = standing_pose(body_tracks(character.motion))
     assert pose[0] and pose[-1] and pose[character.timeline[1].start_frame]
+    for j in character.joins:
+        assert j.quality is not None and j.quality.natural, (j.before, j.after, j.quality.problems)
+
+
+def test_a_wave_for_a_duration_after_a_walk_is_judged_apart_from_its_join(everything: ModelSet) -> None:
+    (character,) = play("walk to A, then wave for 3 seconds", everything, {"A": (0.0, 3.0)}).characters
+    wave = character.timeline[1]
+    assert (
+        wave.action == "wave" and abs((wave.end_frame - wave.start_frame) / character.motion.fps - 3.0) < 0.05
+    )
+    assert wave.quality is not None and wave.quality.natural, wave.quality.problems
     for j in character.joins:
         assert j.quality is not None and j.quality.natural, (j.before, j.after, j.quality.problems)

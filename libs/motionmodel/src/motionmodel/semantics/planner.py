@@ -936,12 +936,13 @@ def _play_character(
             begin = add(result.motions[0], model, label)
         elif _waves_for_a_duration(job, model):
             wave_parts = _wave_pieces(plan, c, job, model, start, heading)
-            begin = add(wave_parts[0], model, label)
+            # Joined at its strokes first and judged alone, as a gesture's own unit is: the
+            # join onto a walk before it is the join's report's.
+            waved = wave_parts[0]
             for part in wave_parts[1:]:
-                add(part, model, label)
-            assert motion is not None
-            waved = motion[begin:]
+                waved = join(waved, part, model)
             report = quality_report([waved], model.quality_reference) if model.quality_reference else None
+            begin = add(waved, model, label)
             if report is not None and not report.natural and not allow_unnatural:
                 raise _segment_error(
                     plan,
