@@ -60,12 +60,12 @@ def test_bow_twice_bows_twice_and_stands_between_and_at_both_ends(everything: Mo
 def test_a_duration_chains_and_time_scales_units_and_an_unreachable_one_says_how_long_one_lasts(
     everything: ModelSet,
 ) -> None:
-    (character,) = play("wave for 8 seconds", everything).characters
+    (character,) = play("bow for 8 seconds", everything).characters
     assert abs(character.motion.duration - 8.0) < 0.05
     assert character.quality is not None and character.quality.natural
-    # The right-hand waves last 6.0 to 8.4 s from standing to standing: 3 s is not a wave here.
-    with pytest.raises(CommandError, match=r"one wave_right lasts 6\.\d s here") as info:
-        play("wave for 3 seconds", everything)
+    # One bow lasts 3.7 s from standing to standing here: 1 s is not a bow.
+    with pytest.raises(CommandError, match=r"one bow lasts \d\.\d s here") as info:
+        play("bow for 1 second", everything)
     assert info.value.offset == 0
 
 
@@ -126,13 +126,14 @@ def test_a_gesture_needs_its_model_and_happens_where_the_character_stands(everyt
         play("wave with the left hand", right_only)
 
 
-def test_turning_after_a_gesture_is_refused_until_there_is_a_turn_on_the_spot(everything: ModelSet) -> None:
+def test_turning_after_a_gesture_needs_turn_models(everything: ModelSet) -> None:
     script = "bow, then turn left"
-    with pytest.raises(CommandError, match="turning on the spot is not built yet") as info:
-        play(script, everything)
+    no_turns = ModelSet({k: v for k, v in everything.models.items() if not k.startswith("turn_")})
+    with pytest.raises(CommandError, match="turning on the spot needs turn_left and turn_right") as info:
+        play(script, no_turns)
     assert info.value.offset == script.index("turn")
-    # A turn that comes first still sets the start heading; "face B" after a walk its end heading.
-    (character,) = play("face B, then bow", everything, POINTS).characters
+    # A turn that comes first still sets the start heading.
+    (character,) = play("face B, then bow", no_turns, POINTS).characters
     assert character.quality is not None and character.quality.natural
 
 

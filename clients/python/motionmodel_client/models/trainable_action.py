@@ -42,6 +42,8 @@ class TrainableAction(StrEnum):
     SLASH_LEFT = "slash_left"
     SLASH_RIGHT = "slash_right"
     STAND = "stand"
+    TURN_LEFT = "turn_left"
+    TURN_RIGHT = "turn_right"
     WALK = "walk"
     WALK_BACKWARD = "walk_backward"
     WALK_BACKWARD_START = "walk_backward_start"

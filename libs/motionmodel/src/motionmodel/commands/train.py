@@ -32,9 +32,10 @@ def _gaits() -> tuple[str, ...]:
 
 
 def _action(text: str) -> str:
+    from motionmodel.model.actions import model_name, split_name
     from motionmodel.semantics.trainable import trainable_actions
 
-    if text in trainable_actions():
+    if model_name(*split_name(text)) in trainable_actions():  # "pickup" is "pick_up"
         return text
     raise argparse.ArgumentTypeError(
         f"--action {text!r} is not an action with takes: one of {', '.join(trainable_actions())}"
@@ -57,7 +58,8 @@ def register(subparsers: Any) -> None:
         default="walk",
         type=_action,
         help="the unit's action (default walk): a gait (" + ", ".join(_gaits()) + "), stand, walk_start, "
-        "run_start, or a gesture with its side where it has one (wave_right, raise_hand_both, bow, "
+        "run_start, turn_left, turn_right (turning on the spot), or a gesture with its side "
+        "where it has one (wave_right, raise_hand_both, bow, "
         "punch_left, ...)",
     )
     parser.add_argument(

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import functools
 
-from motionmodel.model.actions import STAND, START_SUFFIX, model_name
+from motionmodel.model.actions import STAND, START_SUFFIX, TURN, model_name
 from motionmodel.model.units import GAIT_ACTIONS
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 
@@ -19,7 +19,8 @@ from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 @functools.cache
 def trainable_actions(vocabulary: Vocabulary | None = None) -> tuple[str, ...]:
     """Every action name a model is trained for, in this order: each gait (cut into cycles),
-    each gait's start from standing ("walk_start"), the standing idle ("stand"), then each
+    each gait's start from standing ("walk_start"), the standing idle ("stand"), turning on the
+    spot ("turn_left", "turn_right"), then each
     gesture of the vocabulary bare (either hand: "wave") and with every side it takes
     ("wave_right", "wave_left", "wave_both")."""
     vocabulary = vocabulary or default_vocabulary()
@@ -29,7 +30,8 @@ def trainable_actions(vocabulary: Vocabulary | None = None) -> tuple[str, ...]:
         if words.kind == "gesture"
         for side in (None, *words.sides)
     ]
-    return (*GAIT_ACTIONS, *(g + START_SUFFIX for g in GAIT_ACTIONS), STAND, *gestures)
+    turns = (model_name(TURN, "left"), model_name(TURN, "right"))
+    return (*GAIT_ACTIONS, *(g + START_SUFFIX for g in GAIT_ACTIONS), STAND, *turns, *gestures)
 
 
 TRAINABLE_ACTIONS: tuple[str, ...] = trainable_actions()
