@@ -41,6 +41,8 @@ TAKES = {
     "stand": "misc/[bgcs]*/dataset-1_*.bvh",
     "wave_right": "misc/wave/dataset-2_wave-right-hand_*.bvh",
     "bow": "misc/bow/*.bvh",
+    "turn_left": "misc/guide/dataset-1_guide_active_001.bvh",
+    "turn_right": "misc/guide/dataset-1_guide_active_001.bvh",
 }
 """The takes each model is trained from (as the CLI user of README's commands flow would)."""
 COMPARE = {

@@ -274,18 +274,28 @@ def hand_raises(tracks: BodyTracks) -> list[SemanticKeyframe]:
     # do not end a raise.
     gap = round(0.5 * tracks.fps)
     up = {side: clean_mask(_raised(tracks, side), n, gap) for side in SIDES}
+    return _hand_episodes(tracks, up, clean_mask(up["left"] & up["right"], n, gap), "hand_highest", n)
+
+
+def _hand_episodes(
+    tracks: BodyTracks, mask: dict[str, np.ndarray], both: np.ndarray, label: str, n: int
+) -> list[SemanticKeyframe]:
+    """One keyframe per episode of ``mask``: at the hand's highest frame (``hand_highest``) or
+    lowest (``grasp``). Frames in ``both`` are one episode of side "both", at the extreme of
+    the hand nearer the middle (the lower one for a raise, the higher for a grasp); a hand in
+    its mask alone, or still after the other left ("bye-bye": both, then one), is its own side."""
+    highest = label == "hand_highest"
+    pick, pair = (np.argmax, np.minimum) if highest else (np.argmin, np.maximum)
     height = {side: tracks.hands[side][:, 1] for side in SIDES}
     out = []
-    both_mask = clean_mask(up["left"] & up["right"], n, gap)
-    for a, b in _episodes(both_mask, n):
-        low = np.minimum(height["left"][a:b], height["right"][a:b])
-        f = a + int(np.argmax(low))
-        out.append(SemanticKeyframe(f, "hand_highest", "both", a, b, float(low[f - a])))
+    for a, b in _episodes(both, n):
+        inner = pair(height["left"][a:b], height["right"][a:b])
+        f = a + int(pick(inner))
+        out.append(SemanticKeyframe(f, label, "both", a, b, float(inner[f - a])))
     for side in SIDES:
-        # A hand up alone, or still up after the other came down ("bye-bye": both, then one)
-        for a, b in _episodes(up[side] & ~both_mask, n):
-            f = a + int(np.argmax(height[side][a:b]))
-            out.append(SemanticKeyframe(f, "hand_highest", side, a, b, float(height[side][f])))
+        for a, b in _episodes(mask[side] & ~both, n):
+            f = a + int(pick(height[side][a:b]))
+            out.append(SemanticKeyframe(f, label, side, a, b, float(height[side][f])))
     return sorted(out, key=lambda k: k.frame)
 
 
@@ -384,19 +394,9 @@ def grasps(tracks: BodyTracks) -> list[SemanticKeyframe]:
     th = tracks.thresholds
     n = _min_frames(tracks)
     standing = float(np.percentile(tracks.pelvis[:, 1], 90.0))
-    height = {side: tracks.hands[side][:, 1] for side in SIDES}
-    down = {side: clean_mask(height[side] < th.grasp_share * standing, n, n) for side in SIDES}
-    both_mask = down["left"] & down["right"]
-    out = []
-    for a, b in _episodes(both_mask, n):
-        high = np.maximum(height["left"][a:b], height["right"][a:b])
-        f = a + int(np.argmin(high))
-        out.append(SemanticKeyframe(f, "grasp", "both", a, b, float(high[f - a])))
-    for side in SIDES:
-        for a, b in _episodes(down[side] & ~both_mask, n):
-            f = a + int(np.argmin(height[side][a:b]))
-            out.append(SemanticKeyframe(f, "grasp", side, a, b, float(height[side][f])))
-    return sorted(out, key=lambda k: k.frame)
+    low = {side: tracks.hands[side][:, 1] < th.grasp_share * standing for side in SIDES}
+    down = {side: clean_mask(low[side], n, n) for side in SIDES}
+    return _hand_episodes(tracks, down, down["left"] & down["right"], "grasp", n)
 
 
 # ---------------------------------------------------------------- by action
