@@ -11,7 +11,7 @@ from motionmodel.commands.synth import _point, quality_lines
 
 if TYPE_CHECKING:
     from motionmodel.core.motion import Motion, Scene
-    from motionmodel.semantics.planner import CharacterMotion, PlannedMotion
+    from motionmodel.semantics.planner import PlannedMotion
 
 
 def _named_point(text: str) -> tuple[str, tuple[float, float]]:
@@ -165,21 +165,11 @@ def run(args: argparse.Namespace) -> int:
             if j.quality is not None:
                 print("\n".join("    " + line for line in quality_lines(j.quality)))
         if character.quality is not None and len(character.timeline) > 1:
-            if _mixes_kinds(character):
+            if not character.judged_as_whole:
                 # A walk and a bow average to a speed neither moves at: no whole-motion verdict.
-                print("  the whole motion: not judged as one (it mixes gaits and gestures: the segments")
-                print("    and joins above decide)")
+                print("  the whole motion: not judged as one (it mixes gaits with standing or gestures:")
+                print("    the segments and joins above decide)")
             else:
                 print("  the whole motion, joins included (compared with the takes of its mean speed):")
                 print("\n".join("    " + line for line in quality_lines(character.quality)))
     return 0
-
-
-def _mixes_kinds(character: CharacterMotion) -> bool:
-    """Whether a character's timeline mixes gaits with gestures or standing (its whole-motion
-    report compares it with takes of its mean speed, which no stretch of it moves at)."""
-    from motionmodel.semantics.vocabulary import default_vocabulary
-
-    actions = default_vocabulary().actions
-    kinds = {actions[e.action].kind if e.action in actions else e.action for e in character.timeline}
-    return len(kinds - {"turn"}) > 1

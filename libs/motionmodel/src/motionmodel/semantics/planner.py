@@ -216,6 +216,8 @@ class CharacterMotion:
     timeline: tuple[TimelineEntry, ...]
     quality: QualityReport | None
     joins: tuple[JoinQuality, ...] = ()
+    judged_as_whole: bool = True
+    """Whether ``quality`` is a verdict on the whole (``judged_as_whole``), not just figures."""
 
     def to_dict(self) -> dict[str, object]:
         return {
@@ -650,8 +652,13 @@ def _one_kind_unnatural(quality: QualityReport | None, used: Sequence[Deformable
     2.5 m/s and a bow at 0 read as 0.5 m/s), so its jerk is compared with slow takes the run
     is nothing like; there the segments' and the joins' own reports decide.
     """
-    gait = {m.split_frame is not None for m in used}
-    return quality is not None and not quality.natural and len(gait) == 1
+    return quality is not None and not quality.natural and judged_as_whole(used)
+
+
+def judged_as_whole(used: Sequence[DeformableModel]) -> bool:
+    """Whether a chain of these pieces is one kind of action (all gaits, or none), so its whole
+    output's report is a verdict (``_one_kind_unnatural``); otherwise its segments and joins decide."""
+    return len({m.split_frame is not None for m in used}) == 1
 
 
 SLOWING_STEPS = 2
@@ -1031,7 +1038,12 @@ def _play_character(
         raise CommandError(message, path=f"/characters/{c}")
     name = plan.characters[c].name
     return CharacterMotion(
-        name, motion.with_arrays(name=name or "character"), tuple(timeline), quality, tuple(joins)
+        name,
+        motion.with_arrays(name=name or "character"),
+        tuple(timeline),
+        quality,
+        tuple(joins),
+        judged_as_whole=judged_as_whole(used),
     )
 
 
