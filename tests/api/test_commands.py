@@ -137,6 +137,10 @@ def test_two_characters_a_script_and_a_plan_in_one_glb_or_zip(gaits: tuple[Api, 
     assert [c["name"] for c in facts] == ["anna", "ben"]
     assert [s["action"] for s in facts[0]["timeline"]] == ["walk", "walk"]
     assert facts[1]["timeline"][0]["action"] == "run"
+    # Each join's own report reaches the client: anna's walk -> walk at its frame, ben has none.
+    (walk_to_walk,) = facts[0]["joins"]
+    assert walk_to_walk["frame"] == facts[0]["timeline"][1]["start_frame"] and facts[1]["joins"] == []
+    assert walk_to_walk["quality"]["natural"] is True
     end = ops.pelvis_transforms(anna)[0][-1]
     assert math.hypot(end[0] - POINTS["B"][0], end[2] - POINTS["B"][1]) < 0.02
     start = ops.pelvis_transforms(ben)[0][0]
@@ -289,6 +293,8 @@ def test_a_facts_header_too_large_for_http_keeps_each_segments_verdict(gaits: tu
     for character in facts["characters"]:
         assert [e["steps"] for e in character["timeline"]] == [1, 1]
         assert all(set(e["quality"]) == {"natural", "problems"} for e in character["timeline"])
+        (one_join,) = character["joins"]
+        assert set(one_join["quality"]) == {"natural", "problems"}
 
 
 def test_the_document_names_run_command_with_english_and_chinese_examples(api: Api) -> None:

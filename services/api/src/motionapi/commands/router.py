@@ -47,6 +47,7 @@ COMMAND_FACTS_EXAMPLE: dict[str, Any] = {
                 }
             ],
             "quality": {"natural": True, "problems": []},
+            "joins": [],
             "plan": {
                 "version": 1,
                 "script": "walk four steps to A",

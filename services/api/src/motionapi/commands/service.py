@@ -13,7 +13,7 @@ from __future__ import annotations
 import json
 import uuid
 from collections.abc import Collection, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from sqlalchemy.orm import Session
@@ -241,9 +241,7 @@ def play(cast: Cast, *, allow_unnatural: bool) -> list[CharacterMotion]:
         except CommandError as exc:
             raise _command_error(k, field, _in_entry(exc, cast.clauses[i])) from None
         name = cast.names[i]
-        out.append(
-            CharacterMotion(name, played.motion.with_arrays(name=name), played.timeline, played.quality)
-        )
+        out.append(replace(played, name=name, motion=played.motion.with_arrays(name=name)))
     return out
 
 
@@ -262,8 +260,8 @@ from 8 to 16 KiB, and ten characters with chained segments exceed that."""
 
 
 def facts_header(facts: dict[str, Any]) -> str:
-    """``facts`` as the header's JSON; when too large for a header, the timelines keep each
-    segment's verdict (natural, problems) and ``"full": "?format=json"`` says where the rest is."""
+    """``facts`` as the header's JSON; when too large for a header, the timelines and joins keep
+    each one's verdict (natural, problems) and ``"full": "?format=json"`` says where the rest is."""
     text = json.dumps(facts, separators=(",", ":"))
     if len(text) <= MAX_FACTS_HEADER_BYTES:
         return text
@@ -280,6 +278,7 @@ def facts_header(facts: dict[str, Any]) -> str:
                 "fps": c["fps"],
                 "quality": verdict(c["quality"]),
                 "timeline": [{**e, "quality": verdict(e["quality"])} for e in c["timeline"]],
+                "joins": [{**j, "quality": verdict(j["quality"])} for j in c["joins"]],
             }
             for c in facts["characters"]
         ],
