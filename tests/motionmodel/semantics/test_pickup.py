@@ -13,8 +13,9 @@ from motionmodel.analysis.measurements import skating_ratio
 from motionmodel.analysis.semantic_keyframes import body_tracks, grasps, standing_pose
 from motionmodel.cli import main
 from motionmodel.core.kinematics import forward_kinematics
+from motionmodel.core.mirror_same_skeleton import mirrored_same_skeleton
 from motionmodel.core.motion import Motion
-from motionmodel.core.ops import mirror, resample
+from motionmodel.core.ops import resample
 from motionmodel.errors import CommandError
 from motionmodel.io.bvh import read_bvh
 from motionmodel.model.actions import train_action
@@ -51,8 +52,8 @@ def pickup_take(iclone_pickup: Motion, bandai_walk: Motion) -> Motion:
 
 
 @pytest.fixture(scope="module")
-def pickup_models(pickup_take: Motion, bandai_walk: Motion) -> dict[str, DeformableModel]:
-    left = twists_like(retarget(mirror(pickup_take), bandai_walk.skeleton), bandai_walk)
+def pickup_models(pickup_take: Motion) -> dict[str, DeformableModel]:
+    left = mirrored_same_skeleton(pickup_take)
     return {
         "right": train_action([pickup_take], "pickup"),
         "left": train_action([left.with_arrays(name="002_06_bandai_mirrored")], "pickup_left"),

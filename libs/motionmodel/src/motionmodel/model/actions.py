@@ -93,9 +93,9 @@ def train_action(
     "pickup" model is kept as "pick_up". A pick-up's unit opens standing, reaches the grasp
     (its hand lowest) and closes standing; a take that repeats it without standing between
     gives one unit (``repeated_units``). The iClone take scoops with its right hand; a
-    left-hand model learns from it mirrored and retargeted back onto its skeleton
-    (``retarget(mirror(take), take.skeleton)``: a mirror keeps a skeleton's rest pose only
-    when its bones' axes are symmetric in the world, and Bandai's are not).
+    left-hand model learns from its mirror image on the same skeleton
+    (``core.mirror_same_skeleton``: ``ops.mirror`` alone reflects the skeleton too, which keeps
+    a rest pose only when its bones' axes are symmetric in the world, and Bandai's are not).
 
     Raises
     ------
