@@ -6,7 +6,7 @@ from fractions import Fraction
 
 import pytest
 
-from motionmodel.core.framerate import format_fps, nominal_fps
+from motionmodel.core.framerate import format_fps, nominal_fps, same_rate
 from motionmodel.errors import MotionShapeError
 
 
@@ -42,3 +42,10 @@ def test_a_rate_no_small_fraction_explains_comes_back_as_it_is() -> None:
 def test_a_rate_must_be_finite_and_positive(bad: float) -> None:
     with pytest.raises(MotionShapeError, match="finite positive"):
         nominal_fps(bad)
+
+
+def test_rates_that_mean_one_nominal_rate_are_one_rate() -> None:
+    assert same_rate(30.0, 1 / 0.0333333) and same_rate(1 / 0.033333, 30.0)
+    assert same_rate(30000 / 1001, 1 / 0.0333667)
+    assert not same_rate(30.0, 30000 / 1001) and not same_rate(30.0, 60.0)
+    assert same_rate(31.4159265, 31.4159265) and not same_rate(31.4159265, 31.4159)

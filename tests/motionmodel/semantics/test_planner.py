@@ -206,6 +206,9 @@ def test_a_model_set_shares_one_frame_rate_and_one_model_per_action(gaits: Model
         ModelSet.of([gaits["walk"], gaits["walk"]])
     with pytest.raises(ModelError, match="shares one frame rate"):
         ModelSet({"walk": gaits["walk"], "run": dataclasses.replace(gaits["run"], fps=60.0)})
+    # A take retargeted to exactly 30 fps chains with Bandai's 30.00003 (Frame Time 0.0333333).
+    assert gaits.fps != 30.0
+    ModelSet({"walk": gaits["walk"], "run": dataclasses.replace(gaits["run"], fps=30.0)})
 
 
 @pytest.fixture(scope="module")

@@ -53,6 +53,12 @@ def nominal_fps(fps: float, *, rel_tol: float = 1e-6) -> Fraction:
     return Fraction(fps)
 
 
+def same_rate(a: float, b: float) -> bool:
+    """Whether two frame rates are one: the same nominal rate (a take written with
+    ``Frame Time: 0.0333333`` and one resampled to exactly 30 fps chain), or within 1e-9."""
+    return abs(a - b) <= 1e-9 * max(a, b) or nominal_fps(a) == nominal_fps(b)
+
+
 def format_fps(fps: float) -> str:
     """``fps`` as people write it: ``30``, ``29.97``, ``23.976``, ``12.5``."""
     rate = nominal_fps(fps)

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from motionmodel.core.framerate import same_rate
 from motionmodel.core.rotations import make_continuous
 from motionmodel.core.skeleton import Skeleton
 from motionmodel.errors import MotionShapeError
@@ -165,7 +166,7 @@ class Scene:
             raise MotionShapeError("a scene needs at least one character")
         fps, n = self.motions[0].fps, self.motions[0].n_frames
         for k, m in enumerate(self.motions):
-            if abs(m.fps - fps) > 1e-9 * fps:
+            if not same_rate(m.fps, fps):
                 raise MotionShapeError(f"character {k} runs at {m.fps:g} fps, the scene at {fps:g}")
             if m.n_frames != n:
                 raise MotionShapeError(f"character {k} has {m.n_frames} frames, the scene {n}")

@@ -12,6 +12,7 @@ from typing import Literal
 
 import numpy as np
 
+from motionmodel.core.framerate import same_rate
 from motionmodel.core.kinematics import forward_kinematics_full
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import (
@@ -303,7 +304,7 @@ def _check_joinable(a: Motion, b: Motion) -> None:
             f"cannot join {a.name or 'motion a'!r} and {b.name or 'motion b'!r}: different skeletons "
             f"({a.n_joints} and {b.n_joints} joints)"
         )
-    if abs(a.fps - b.fps) > 1e-9 * a.fps:
+    if not same_rate(a.fps, b.fps):
         raise MotionShapeError(f"cannot join motions at {a.fps:g} and {b.fps:g} fps; resample first")
     if set(a.joint_translations) != set(b.joint_translations):
         raise MotionShapeError("cannot join motions whose moving joints differ")

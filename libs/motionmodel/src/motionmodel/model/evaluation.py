@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
+from motionmodel.core.framerate import same_rate
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.motion import Motion
 from motionmodel.errors import ModelError
@@ -48,7 +49,7 @@ def project(model: DeformableModel, unit: MotionUnit) -> Projection:
                 f"clip {m.name!r} has a different skeleton ({m.n_joints} joints) from the model's "
                 f"({c.skeleton.n_joints}: {', '.join(c.skeleton.names[:4])}, ...)"
             )
-        if abs(m.fps - model.fps) > 1e-6 * model.fps:
+        if not same_rate(m.fps, model.fps):
             raise ModelError(
                 f"clip {m.name!r} runs at {m.fps:g} fps, the model at {model.fps:g}; resample it"
             )

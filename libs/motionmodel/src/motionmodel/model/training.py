@@ -13,6 +13,7 @@ from motionmodel.analysis.contacts import detect_contacts, find_feet
 from motionmodel.analysis.keyframes import Keyframe
 from motionmodel.analysis.quality import QualityReference
 from motionmodel.core import ops
+from motionmodel.core.framerate import same_rate
 from motionmodel.core.motion import Motion, Scene
 from motionmodel.errors import ContactError, ModelError
 from motionmodel.model.alignment import Alignment, align_units
@@ -84,7 +85,7 @@ def check_clips(clips: Sequence[Motion | Scene]) -> None:
                     f"({', '.join(b.skeleton.names[:4])}, ...), {a.name!r} has {a.n_joints} "
                     f"({', '.join(a.skeleton.names[:4])}, ...); train one model per skeleton"
                 )
-            if abs(a.fps - b.fps) > 1e-6 * a.fps:
+            if not same_rate(a.fps, b.fps):
                 raise ModelError(
                     f"clip {b.name!r} runs at {b.fps:g} fps, {a.name!r} at {a.fps:g}; resample "
                     "the clips to one frame rate first (core.ops.resample)"

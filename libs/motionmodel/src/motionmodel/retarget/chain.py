@@ -6,6 +6,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from motionmodel.core.framerate import same_rate
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.motion import Motion
 from motionmodel.core.ops import concatenate, resample
@@ -50,7 +51,7 @@ def chain_after(
             f"blend_seconds and release_seconds must be >= 0, got {blend_seconds} and {release_seconds}"
         )
     moved = retarget(action, before.skeleton, joint_map=joint_map)
-    if abs(moved.fps - before.fps) > 1e-6 * before.fps:
+    if not same_rate(moved.fps, before.fps):
         moved = resample(moved, before.fps)
     blend = min(round(blend_seconds * before.fps), before.n_frames, moved.n_frames)
     joined = concatenate(before, moved.with_arrays(fps=before.fps), blend_frames=blend)

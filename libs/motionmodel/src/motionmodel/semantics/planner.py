@@ -41,6 +41,7 @@ from motionmodel.analysis.contacts import detect_contacts
 from motionmodel.analysis.keyframes import foot_plants
 from motionmodel.analysis.quality import QualityReference, QualityReport, TakeFigures, quality_report
 from motionmodel.core import ops
+from motionmodel.core.framerate import same_rate
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import heading_angles
 from motionmodel.errors import CommandError, ModelError, UnnaturalMotionError
@@ -90,7 +91,7 @@ class ModelSet:
                     f"the {name!r} model plays {model.n_characters} characters; "
                     "commands need one-character models"
                 )
-            if model.fps != first.fps:
+            if not same_rate(model.fps, first.fps):
                 raise ModelError(
                     f"the {name!r} model runs at {model.fps:g} fps and {first_name!r} at {first.fps:g}: "
                     "a model set shares one frame rate"
