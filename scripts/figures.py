@@ -215,6 +215,10 @@ def _key_frame(motion: object, lo: int, hi: int, action: str) -> int:
     return (lo + hi) // 2
 
 
+FACING_ARROW_M = 0.35
+"""Facing arrows' length on the top view, metres (a short stride)."""
+
+
 def command_figure(path: Path, script: str = CHAIN_SCRIPT, points: dict | None = None) -> None:
     """A chained command's top view and key poses (see the module docstring)."""
     from motionmodel.model.actions import train_action
@@ -265,19 +269,28 @@ def command_figure(path: Path, script: str = CHAIN_SCRIPT, points: dict | None =
         ax.set_ylim(-0.05, 1.9)
         ax.set_title(f"{k + 1}. {entry.label}\nframe {key} (of {lo}-{hi}), side view (z, y)", fontsize=9)
         ax.set_xlabel("z (m)")
+    # Joins are numbered on the path and described in one box, so labels of joins at one place
+    # (before and after a wave) neither stack nor run into the legend.
+    join_lines = []
     for i, j in enumerate(character.joins):
         q = j.quality
         top.plot(root[j.frame, 0], root[j.frame, 2], "kx", ms=9)
+        top.annotate(
+            f"J{i + 1}",
+            (root[j.frame, 0], root[j.frame, 2]),
+            fontsize=8,
+            xytext=(5, 5 + 9 * (i % 2)),
+            textcoords="offset points",
+        )
         if q is not None:
-            top.annotate(
-                f"{i + 1}. {j.before} -> {j.after}: pelvis {q.pelvis_accel_ratio:.2f}x, "
-                f"joints {q.joint_accel_ratio:.2f}x, skating {q.skating:.1%}",
-                (root[j.frame, 0], root[j.frame, 2]),
-                fontsize=7,
-                xytext=(14, -12 * i),  # joins at one place (before and after the wave) stack
-                textcoords="offset points",
-                arrowprops={"arrowstyle": "-", "lw": 0.5, "color": "grey"},
+            join_lines.append(
+                f"J{i + 1}. {j.before} -> {j.after}: pelvis {q.pelvis_accel_ratio:.2f}x, "
+                f"joints {q.joint_accel_ratio:.2f}x, skating {q.skating:.1%}"
             )
+    if join_lines:  # beside the view, under the legend: never over the path
+        top.text(
+            1.02, 0.0, "\n".join(join_lines), transform=top.transAxes, ha="left", va="bottom", fontsize=7
+        )
     # Which way the pelvis faces, every half second: turns on the spot show as fanned arrows.
     from motionmodel.core import ops
     from motionmodel.core.rotations import heading_angles
@@ -292,8 +305,10 @@ def command_figure(path: Path, script: str = CHAIN_SCRIPT, points: dict | None =
         np.cos(yaw[::every]),
         color="grey",
         alpha=0.6,
+        angles="xy",
+        scale_units="xy",
+        scale=1 / FACING_ARROW_M,
         width=0.003,
-        scale=25,
     )
     for name, (x, z) in points.items():
         top.plot(x, z, "k*", ms=14)
@@ -303,7 +318,7 @@ def command_figure(path: Path, script: str = CHAIN_SCRIPT, points: dict | None =
     top.set_aspect("equal")
     top.set_xlabel("x (m)")
     top.set_ylabel("z (m)")
-    top.legend(loc="upper left", fontsize=8)
+    top.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8)
     top.set_title(f"top view: {script!r}; x = joins (join window acceleration p99 / takes'); arrows: facing")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
