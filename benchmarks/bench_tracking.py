@@ -9,7 +9,8 @@ OcSort (motion only). Without ``.venv-peers`` the benchmark runs ours alone and 
 Every tracker of a row gets the same detections: those of one motionmodel detector run (background
 subtraction, or background subtraction with HOG on ambiguous blobs), or the sequence's public
 ``det.txt``. A file whose scores lie in [0, 1] is given as it is; TUD-Campus' scores (0.1 to 133)
-are mapped to (0, 1) by ``s / (s + median)`` for every tracker alike.
+are given twice, as two rows, to every tracker alike: as percentiles within the file, and as
+``s / (s + median)`` (see :func:`public_detections`).
 
 Scored with py-motmetrics at IoU 0.5 (MOTA, IDF1, ID switches, false positives, misses; the IoU
 matrices computed here, because motmetrics 1.4 calls ``np.asfarray``, which numpy 2 removed) and
@@ -21,7 +22,8 @@ Speed, one core (OpenCV and BLAS pinned to one thread): frames per second of eac
 the same detections, and of the whole pipeline from decoding to finished paths at 480x360 beside a
 floor measured in the same run, alternating (decode + MOG2 alone).
 
-    python benchmarks/bench_tracking.py [--quick] [--accuracy-only] [--no-ground]
+    python benchmarks/bench_tracking.py [--quick] [--accuracy-only]
+        [--sequence NAME ...] [--detections SOURCE] [--tuned-only]
 """
 
 from __future__ import annotations
@@ -51,7 +53,7 @@ from trackeval_reference import PEERS_PYTHON, payload, trackeval_hota  # noqa: E
 
 from motionmodel.io.trajectories import MOTTable, Trajectory, mot_from_trajectories, read_mot  # noqa: E402
 from motionmodel.tracking.appearance import appearance_features  # noqa: E402
-from motionmodel.tracking.boxes import Detections, iou_matrix  # noqa: E402
+from motionmodel.tracking.boxes import Detections, iou_matrix, scores_as_percentiles  # noqa: E402
 from motionmodel.tracking.detectors.factory import make_detector  # noqa: E402
 from motionmodel.tracking.ground import (  # noqa: E402
     Homography,
@@ -162,6 +164,7 @@ HELD_OUT = {
 # MOT17 classes whose boxes are neither scored nor counted as false positives when hit.
 MOT17_DISTRACTORS = (2, 7, 8, 12)  # person on vehicle, static person, distractor, reflection
 PUBLIC = "public det.txt"
+PUBLIC_SQUASHED = "public det.txt, s/(s+median)"
 OURS = "motionmodel"
 OURS_ONLINE = "motionmodel (online only)"
 _NO_PAIR = 1e6
@@ -290,24 +293,33 @@ def detect_video(seq: Sequence, detector: str) -> tuple[Steps, dict[str, float]]
     return steps, timings
 
 
-def public_detections(seq: Sequence, n_frames: int) -> Steps:
-    """The sequence's ``det.txt`` as steps, with appearance features from its frames.
+def public_detections(seq: Sequence, n_frames: int) -> list[tuple[str, Steps]]:
+    """The sequence's ``det.txt`` as steps, with appearance features from its frames, per score scale.
 
-    Scores already in [0, 1] are kept; others (TUD-Campus: 0.1 to 133) become ``s / (s + median)``,
-    which puts the file's median detection at 0.5 and uses no ground truth.
+    Scores already in [0, 1] are kept (one source, ``PUBLIC``). Others (TUD-Campus: 0.1 to 133) are
+    given two ways, each to every tracker alike: as percentiles within the file
+    (:func:`scores_as_percentiles`, ``PUBLIC``), so a peer's default thresholds (trackers 2.6.1
+    starts tracks at 0.7) keep the share of detections they are meant to; and as
+    ``s / (s + median)`` (``PUBLIC_SQUASHED``), the mapping of earlier runs, which puts the median
+    at 0.5 but no detection above 0.75 (trackers 2.6.1 ByteTrack and BoT-SORT started almost no
+    track on it). Neither uses ground truth.
     """
     assert seq.det is not None
     det = _subsample(read_mot(seq.det), seq.stride)
-    scores = np.clip(det.scores, 0, None)
-    if not np.all(scores <= 1):
-        scores = scores / (scores + float(np.median(scores)))
+    raw = np.clip(det.scores, 0, None)
+    scales = {PUBLIC: scores_as_percentiles(raw)}
+    if not np.all(raw <= 1):
+        scales[PUBLIC_SQUASHED] = raw / (raw + float(np.median(raw)))
     frames = sequence_frames(seq)
-    steps: Steps = []
-    for f in range(1, n_frames + 1):
-        sel = det.frames == f
-        d = Detections(det.boxes[sel], scores[sel])
-        steps.append((f - 1, d, appearance_features(frames[f - 1], d.boxes)))
-    return steps
+    out = []
+    for label, scores in scales.items():
+        steps: Steps = []
+        for f in range(1, n_frames + 1):
+            sel = det.frames == f
+            d = Detections(det.boxes[sel], scores[sel])
+            steps.append((f - 1, d, appearance_features(frames[f - 1], d.boxes)))
+        out.append((label, steps))
+    return out
 
 
 def sequence_frames(seq: Sequence) -> dict[int, np.ndarray]:
@@ -371,24 +383,33 @@ def run_peers(cases: list[dict[str, Any]]) -> dict[str, Any] | None:
 # ---------------------------------------------------------------- accuracy
 
 
-def sources(name: str, seq: Sequence) -> list[tuple[str, Steps, GroundTruth]]:
+def sources(name: str, seq: Sequence, only: str | None = None) -> list[tuple[str, Steps, GroundTruth]]:
+    """Each detection source of the sequence (``only``: that one alone), its steps and ground truth."""
     truth = load_ground_truth(seq)
     out = []
     for detector in seq.detectors:
-        steps, _ = detect_video(seq, detector)
-        out.append((detector, steps[: truth.n_frames], truth))
-    if seq.det is not None:
-        out.append((PUBLIC, public_detections(seq, truth.n_frames), truth))
+        if only is None or only == detector:
+            steps, _ = detect_video(seq, detector)
+            out.append((detector, steps[: truth.n_frames], truth))
+    if seq.det is not None and (only is None or only.startswith(PUBLIC)):
+        out += [
+            (label, steps, truth)
+            for label, steps in public_detections(seq, truth.n_frames)
+            if only is None or only == label
+        ]
     return out
 
 
-def evaluate(sequences: dict[str, Sequence], group: str) -> tuple[list[dict[str, Any]], list[Any]]:
-    """Accuracy and tracking-loop speed of ours and every peer on each sequence's detections."""
+def evaluate(
+    sequences: dict[str, Sequence], group: str, detections: str | None = None
+) -> tuple[list[dict[str, Any]], list[Any]]:
+    """Accuracy and tracking-loop speed of ours and every peer on each sequence's detections
+    (``detections``: that source alone)."""
     scored: list[tuple[dict[str, Any], GroundTruth, MOTTable]] = []
     peer_inputs: list[tuple[dict[str, Any], GroundTruth]] = []
     cases = []
     for name, seq in sequences.items():
-        for source, steps, truth in sources(name, seq):
+        for source, steps, truth in sources(name, seq, detections):
             base = {
                 "group": group,
                 "sequence": name,
@@ -403,7 +424,7 @@ def evaluate(sequences: dict[str, Sequence], group: str) -> tuple[list[dict[str,
             key = f"{name} / {source}"
             cases.append(peer_case(key, seq, steps))
             peer_inputs.append(({**base, "key": key}, truth))
-    peers = run_peers(cases)
+    peers = run_peers(cases) if cases else None
     if peers is not None:
         for base, truth in peer_inputs:
             for peer, res in peers["results"][base["key"]].items():
@@ -582,13 +603,28 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="one pipeline run of each instead of five")
     parser.add_argument("--accuracy-only", action="store_true", help="no pipeline speed, no ground plane")
+    parser.add_argument(
+        "--sequence",
+        action="append",
+        metavar="NAME",
+        help="only sequences whose name contains NAME (repeatable; e.g. 'TUD', 'every 2nd')",
+    )
+    parser.add_argument("--detections", help="only this source: bgsub, combined, 'public det.txt', ...")
+    parser.add_argument("--tuned-only", action="store_true", help="no held-out row (while tuning)")
     args = parser.parse_args(argv)
+
+    def chosen(group: dict[str, Sequence]) -> dict[str, Sequence]:
+        return {n: s for n, s in group.items() if not args.sequence or any(w in n for w in args.sequence)}
+
     machine = (
         f"{platform.machine()}, Python {platform.python_version()}, numpy {np.__version__}, "
         f"OpenCV {cv2.__version__}, 1 thread"
     )
-    tuned, versions = evaluate(TUNED, "tuned")
-    held, _ = evaluate(HELD_OUT, "held out")
+    tuned, versions = evaluate(chosen(TUNED), "tuned", args.detections)
+    held, held_versions = (
+        ([], []) if args.tuned_only else evaluate(chosen(HELD_OUT), "held out", args.detections)
+    )
+    versions = versions or held_versions
     report: dict[str, Any] = {"machine": machine, "peer_versions": versions, "accuracy": tuned + held}
     if not args.accuracy_only:
         repeat = 1 if args.quick else 5

@@ -46,10 +46,12 @@ def main(argv: list[str] | None = None) -> int:
 
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("sequence", choices=sorted({**TUNED, **HELD_OUT}))
-    parser.add_argument("detections", help="bgsub, combined or 'public det.txt'")
+    parser.add_argument(
+        "detections", help="bgsub, combined, 'public det.txt' or 'public det.txt, s/(s+median)'"
+    )
     args = parser.parse_args(argv)
     seq = {**TUNED, **HELD_OUT}[args.sequence]
-    rows = [s for s in sources(args.sequence, seq) if s[0] == args.detections]
+    rows = sources(args.sequence, seq, args.detections)
     if not rows:
         parser.error(f"{args.sequence} has no {args.detections!r} detections")
     _, steps, truth = rows[0]

@@ -9,18 +9,16 @@ import pytest
 
 from motionmodel.io.trajectories import MOTTable, mot_from_trajectories, read_mot
 from motionmodel.tracking.appearance import appearance_features
-from motionmodel.tracking.boxes import Detections
+from motionmodel.tracking.boxes import Detections, scores_as_percentiles
 from motionmodel.tracking.metrics import TrackingScores, score_tracks
 from motionmodel.tracking.pipeline import track_detections, track_video
 from motionmodel.tracking.video import VideoReader
 
 
 def _public_steps(video: Path, det: Path, fps: float) -> list[tuple[int, Detections, np.ndarray]]:
-    """A ``det.txt`` with appearance from the video's frames; scores beyond [0, 1] become s / (s + median)."""
+    """A ``det.txt`` with appearance from the video's frames; scores beyond [0, 1] become percentiles."""
     table = read_mot(det)
-    scores = np.clip(table.scores, 0, None)
-    if not np.all(scores <= 1):
-        scores = scores / (scores + float(np.median(scores)))
+    scores = scores_as_percentiles(table.scores)
     steps = []
     for k, frame in VideoReader(video, fps=fps):
         sel = table.frames == k + 1

@@ -7,8 +7,8 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from motionmodel.errors import TrackingError
-from motionmodel.tracking.boxes import Detections, iou_matrix, non_max_suppression
+from motionmodel.errors import MotionShapeError, TrackingError
+from motionmodel.tracking.boxes import Detections, iou_matrix, non_max_suppression, scores_as_percentiles
 from motionmodel.tracking.extension import ExtensionConfig, FreeDetections, extend_track
 from motionmodel.tracking.offline import OfflineConfig, refine_tracks
 from motionmodel.tracking.pipeline import track_detections
@@ -20,6 +20,15 @@ def test_iou_matrix_exact() -> None:
     b = np.array([[5.0, 0.0, 10.0, 10.0], [20.0, 20.0, 5.0, 5.0], [0.0, 0.0, 10.0, 10.0]])
     np.testing.assert_allclose(iou_matrix(a, b), [[50.0 / 150.0, 0.0, 1.0]])
     assert iou_matrix(np.zeros((0, 4)), b).shape == (0, 3)
+
+
+def test_scores_beyond_the_unit_range_become_percentiles() -> None:
+    unit = np.array([0.2, 0.9, 0.0, 1.0])
+    np.testing.assert_array_equal(scores_as_percentiles(unit), unit)  # already confidences: kept
+    margins = np.array([44.0, 0.1, 133.0, 13.0, 44.0])  # a DPM det.txt's raw margins
+    np.testing.assert_allclose(scores_as_percentiles(margins), [0.7, 0.2, 1.0, 0.4, 0.7])
+    with pytest.raises(MotionShapeError, match="finite"):
+        scores_as_percentiles(np.array([1.0, np.nan, 3.0]))
 
 
 def test_non_max_suppression_keeps_the_best_of_overlaps() -> None:

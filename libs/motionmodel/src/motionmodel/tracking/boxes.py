@@ -114,3 +114,21 @@ def clip_boxes(boxes: np.ndarray, width: int, height: int) -> np.ndarray:
     x2 = np.clip(boxes[:, 0] + boxes[:, 2], 0, width)
     y2 = np.clip(boxes[:, 1] + boxes[:, 3], 0, height)
     return np.stack([x1, y1, x2 - x1, y2 - y1], axis=1)
+
+
+def scores_as_percentiles(scores: np.ndarray) -> np.ndarray:
+    """Detection scores on any scale (a ``det.txt``'s raw detector margins) as (0, 1] confidences.
+
+    Scores already in [0, 1] are returned as they are. Others become their percentile rank within
+    the given scores (ties share their mean rank): the file's detections spread evenly over (0, 1],
+    the median lands at 0.5, and a tracker's threshold t keeps the top 1 - t of them, whatever the
+    detector's scale. No ground truth is used.
+    """
+    s = np.asarray(scores, dtype=np.float64).reshape(-1)
+    if not np.all(np.isfinite(s)):
+        raise MotionShapeError(f"detection scores must be finite, got {s[~np.isfinite(s)][:3].tolist()}")
+    if s.size == 0 or (s.min() >= 0 and s.max() <= 1):
+        return s
+    from scipy.stats import rankdata
+
+    return np.asarray(rankdata(s, method="average") / s.size, dtype=np.float64)
