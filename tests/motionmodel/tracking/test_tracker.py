@@ -135,15 +135,19 @@ def test_offline_pass_keeps_people_seen_throughout_a_clip_shorter_than_min_lengt
 
 
 def test_a_track_born_near_the_end_is_kept_unconfirmed_and_takes_weak_boxes() -> None:
-    # Four frames (a MOT17-mini-like clip): a person seen confidently twice, then fading. The
-    # track is two hits old when the weak boxes come, so pass two extends it although it is not
-    # confirmed yet, and at the end of the clip it is kept although it never reached n_init.
+    # Four frames (a MOT17-mini-like clip): a person seen confidently twice, then fading. Pass
+    # two extends the track although it is not confirmed yet, and at the end of the clip it is
+    # kept although it never reached n_init.
     a = _walk((0.0, 100.0), (3.0, 0.0), 4)
     scores = [np.array([1.0, 0.93, 0.48, 0.29])]
     (track,) = track_detections(_steps([a], scores))
     assert track.frames.tolist() == [0, 1, 2, 3]
-    # A track seen once then only weakly does not survive (one confident box is not enough).
-    assert track_detections(_steps([a], [np.array([1.0, 0.4, 0.4, 0.4])])) == []
+    # Seen confidently once, then only weakly where it goes: the weak boxes confirm it...
+    (weak,) = track_detections(_steps([a], [np.array([1.0, 0.4, 0.4, 0.4])]), offline=False)
+    assert weak.frames.tolist() == [0, 1, 2, 3]
+    # ...but weak boxes elsewhere do not, and one confident box alone is no track.
+    elsewhere = np.concatenate([a[:1], a[1:] + [200.0, 0.0, 0.0, 0.0]])
+    assert track_detections(_steps([elsewhere], [np.array([1.0, 0.4, 0.4, 0.4])])) == []
     # The tracker alone reports only confirmed tracks: none yet after two confident frames.
     tracker = OnlineTracker()
     for f, d, _ in _steps([a[:2]]):

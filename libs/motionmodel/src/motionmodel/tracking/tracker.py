@@ -1,7 +1,7 @@
 """Online multi-object tracking: Kalman prediction, Hungarian assignment in two passes, birth and death.
 
 Pass one matches the confident detections to every live track on overlap and appearance; pass
-two gives the remaining confirmed tracks a chance at the low-confidence detections (fragments,
+two gives the remaining tracks a chance at the low-confidence detections (fragments,
 half-occluded people) on overlap alone, so a person walking behind a pole keeps their track
 without fragments ever starting tracks of their own (the idea of ByteTrack).
 """
@@ -250,13 +250,14 @@ class OnlineTracker:
         cost[iou[np.ix_(all_tracks, high)] < cfg.min_iou] = _INFEASIBLE
         matches1, t_left, d_left = _assign(cost, all_tracks, high)
 
-        # Pass two: confirmed tracks still unmatched, low-confidence detections, overlap only.
-        confirmed_left = np.array(
-            [t for t in t_left if self._tracks[t].confirmed or self._hits[t] >= 2], dtype=np.int64
-        )
-        cost2 = 1.0 - iou[np.ix_(confirmed_left, low)]
-        cost2[iou[np.ix_(confirmed_left, low)] < cfg.min_iou_low] = _INFEASIBLE
-        matches2, _, _ = _assign(cost2, confirmed_left, low)
+        # Pass two: every track still unmatched, low-confidence detections, overlap only. A
+        # tentative track is live only while matched in every frame since its confident birth, so
+        # a person detected weakly after one confident frame is confirmed on weak boxes that
+        # follow it (TUD-Campus' people in groups score under the median for frames on end)
+        # instead of dying and leaving those boxes to nobody.
+        cost2 = 1.0 - iou[np.ix_(t_left, low)]
+        cost2[iou[np.ix_(t_left, low)] < cfg.min_iou_low] = _INFEASIBLE
+        matches2, _, _ = _assign(cost2, t_left, low)
 
         matches = matches1 + matches2
         matched_tracks = np.array([t for t, _ in matches], dtype=np.int64)
