@@ -146,7 +146,8 @@ def test_a_track_born_near_the_end_is_kept_unconfirmed_and_takes_weak_boxes() ->
     (weak,) = track_detections(_steps([a], [np.array([1.0, 0.4, 0.4, 0.4])]), offline=False)
     assert weak.frames.tolist() == [0, 1, 2, 3]
     # ...but weak boxes elsewhere do not, and one confident box alone is no track.
-    elsewhere = np.concatenate([a[:1], a[1:] + [200.0, 0.0, 0.0, 0.0]])
+    elsewhere = a.copy()
+    elsewhere[1:, 0] += 200.0
     assert track_detections(_steps([elsewhere], [np.array([1.0, 0.4, 0.4, 0.4])])) == []
     # The tracker alone reports only confirmed tracks: none yet after two confident frames.
     tracker = OnlineTracker()
