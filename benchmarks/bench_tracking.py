@@ -459,19 +459,22 @@ def mog2_floor_fps(video: Path, n: int) -> float:
 def whole_pipeline_speed(detector: str, repeat: int) -> dict[str, Any]:
     """``track_video`` on PETS09-S2L1 (480x360), decoding to finished paths, alternating with the floor.
 
-    Returns medians of ``repeat`` runs of each and their ratio per pair.
+    Returns medians of ``repeat`` runs of each and their ratio per pair, and the pipeline's frames
+    per CPU-second of this process (``time.process_time``: what one core costs, whoever else runs).
     """
-    pipe, floor = [], []
+    pipe, floor, cpu = [], [], []
     result = None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         result = track_video(PETS_S2L1_VIDEO, detector=detector, fps=7.0)
         pipe.append(result.frames_processed / (time.perf_counter() - t0))
+        cpu.append(result.frames_processed / (time.process_time() - c0))
         floor.append(mog2_floor_fps(PETS_S2L1_VIDEO, result.frames_processed))
     assert result is not None
     return {
         "detector": detector,
         "fps": float(np.median(pipe)),
+        "cpu_fps": float(np.median(cpu)),
         "floor_fps": float(np.median(floor)),
         "ratio": float(np.median(np.asarray(pipe) / np.asarray(floor))),
         "frames": result.frames_processed,
@@ -586,7 +589,8 @@ def markdown(report: dict[str, Any]) -> str:
         lines.append("")
     for p in report.get("pipeline", []):
         lines.append(
-            f"- whole pipeline ({p['detector']}), PETS09-S2L1 480x360, one core: {p['fps']:.1f} frames/s, "
+            f"- whole pipeline ({p['detector']}), PETS09-S2L1 480x360, one core: {p['fps']:.1f} frames/s "
+            f"(wall), {p['cpu_fps']:.1f} frames per CPU-second, "
             f"floor (decode + MOG2) {p['floor_fps']:.1f} frames/s in the same run, pipeline/floor "
             f"{p['ratio']:.2f} (medians of alternating runs); stages {p['stages_s']}"
         )

@@ -57,7 +57,9 @@ def test_tud_campus_public_detections_keep_their_scores(crowd_dir: Path) -> None
     d = crowd_dir / "video/TUD-Campus"
     steps = _public_steps(d / "TUD-Campus.mp4", d / "det/det.txt", 25.0)
     s = _score(read_mot(d / "gt/gt.txt"), track_detections(iter(steps), fps=25.0))
-    assert s.clear.mota >= 0.62 and s.clear.idf1 >= 0.64 and s.hota.hota >= 0.47
+    # 0.660 / 0.656 / 0.490 while a track born on one confident box could not take weak ones;
+    # 0.666 / 0.677 / 0.505 since (best peer on these detections: 0.552 MOTA, 0.559 IDF1, 0.376 HOTA).
+    assert s.clear.mota >= 0.66 and s.clear.idf1 >= 0.67 and s.hota.hota >= 0.50
 
 
 @pytest.mark.slow
