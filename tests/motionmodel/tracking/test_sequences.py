@@ -9,18 +9,16 @@ import pytest
 
 from motionmodel.io.trajectories import MOTTable, mot_from_trajectories, read_mot
 from motionmodel.tracking.appearance import appearance_features
-from motionmodel.tracking.boxes import Detections
+from motionmodel.tracking.boxes import Detections, scores_as_percentiles
 from motionmodel.tracking.metrics import TrackingScores, score_tracks
 from motionmodel.tracking.pipeline import track_detections, track_video
 from motionmodel.tracking.video import VideoReader
 
 
 def _public_steps(video: Path, det: Path, fps: float) -> list[tuple[int, Detections, np.ndarray]]:
-    """A ``det.txt`` with appearance from the video's frames; scores beyond [0, 1] become s / (s + median)."""
+    """A ``det.txt`` with appearance from the video's frames; scores beyond [0, 1] become percentiles."""
     table = read_mot(det)
-    scores = np.clip(table.scores, 0, None)
-    if not np.all(scores <= 1):
-        scores = scores / (scores + float(np.median(scores)))
+    scores = scores_as_percentiles(table.scores)
     steps = []
     for k, frame in VideoReader(video, fps=fps):
         sel = table.frames == k + 1
@@ -59,7 +57,9 @@ def test_tud_campus_public_detections_keep_their_scores(crowd_dir: Path) -> None
     d = crowd_dir / "video/TUD-Campus"
     steps = _public_steps(d / "TUD-Campus.mp4", d / "det/det.txt", 25.0)
     s = _score(read_mot(d / "gt/gt.txt"), track_detections(iter(steps), fps=25.0))
-    assert s.clear.mota >= 0.62 and s.clear.idf1 >= 0.64 and s.hota.hota >= 0.47
+    # 0.660 / 0.656 / 0.490 while a track born on one confident box could not take weak ones;
+    # 0.666 / 0.677 / 0.505 since (best peer on these detections: 0.552 MOTA, 0.559 IDF1, 0.376 HOTA).
+    assert s.clear.mota >= 0.66 and s.clear.idf1 >= 0.67 and s.hota.hota >= 0.50
 
 
 @pytest.mark.slow

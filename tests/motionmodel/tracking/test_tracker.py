@@ -7,8 +7,8 @@ from collections.abc import Iterator
 import numpy as np
 import pytest
 
-from motionmodel.errors import TrackingError
-from motionmodel.tracking.boxes import Detections, iou_matrix, non_max_suppression
+from motionmodel.errors import MotionShapeError, TrackingError
+from motionmodel.tracking.boxes import Detections, iou_matrix, non_max_suppression, scores_as_percentiles
 from motionmodel.tracking.extension import ExtensionConfig, FreeDetections, extend_track
 from motionmodel.tracking.offline import OfflineConfig, refine_tracks
 from motionmodel.tracking.pipeline import track_detections
@@ -20,6 +20,15 @@ def test_iou_matrix_exact() -> None:
     b = np.array([[5.0, 0.0, 10.0, 10.0], [20.0, 20.0, 5.0, 5.0], [0.0, 0.0, 10.0, 10.0]])
     np.testing.assert_allclose(iou_matrix(a, b), [[50.0 / 150.0, 0.0, 1.0]])
     assert iou_matrix(np.zeros((0, 4)), b).shape == (0, 3)
+
+
+def test_scores_beyond_the_unit_range_become_percentiles() -> None:
+    unit = np.array([0.2, 0.9, 0.0, 1.0])
+    np.testing.assert_array_equal(scores_as_percentiles(unit), unit)  # already confidences: kept
+    margins = np.array([44.0, 0.1, 133.0, 13.0, 44.0])  # a DPM det.txt's raw margins
+    np.testing.assert_allclose(scores_as_percentiles(margins), [0.7, 0.2, 1.0, 0.4, 0.7])
+    with pytest.raises(MotionShapeError, match="finite"):
+        scores_as_percentiles(np.array([1.0, np.nan, 3.0]))
 
 
 def test_non_max_suppression_keeps_the_best_of_overlaps() -> None:
@@ -126,15 +135,20 @@ def test_offline_pass_keeps_people_seen_throughout_a_clip_shorter_than_min_lengt
 
 
 def test_a_track_born_near_the_end_is_kept_unconfirmed_and_takes_weak_boxes() -> None:
-    # Four frames (a MOT17-mini-like clip): a person seen confidently twice, then fading. The
-    # track is two hits old when the weak boxes come, so pass two extends it although it is not
-    # confirmed yet, and at the end of the clip it is kept although it never reached n_init.
+    # Four frames (a MOT17-mini-like clip): a person seen confidently twice, then fading. Pass
+    # two extends the track although it is not confirmed yet, and at the end of the clip it is
+    # kept although it never reached n_init.
     a = _walk((0.0, 100.0), (3.0, 0.0), 4)
     scores = [np.array([1.0, 0.93, 0.48, 0.29])]
     (track,) = track_detections(_steps([a], scores))
     assert track.frames.tolist() == [0, 1, 2, 3]
-    # A track seen once then only weakly does not survive (one confident box is not enough).
-    assert track_detections(_steps([a], [np.array([1.0, 0.4, 0.4, 0.4])])) == []
+    # Seen confidently once, then only weakly where it goes: the weak boxes confirm it...
+    (weak,) = track_detections(_steps([a], [np.array([1.0, 0.4, 0.4, 0.4])]), offline=False)
+    assert weak.frames.tolist() == [0, 1, 2, 3]
+    # ...but weak boxes elsewhere do not, and one confident box alone is no track.
+    elsewhere = a.copy()
+    elsewhere[1:, 0] += 200.0
+    assert track_detections(_steps([elsewhere], [np.array([1.0, 0.4, 0.4, 0.4])])) == []
     # The tracker alone reports only confirmed tracks: none yet after two confident frames.
     tracker = OnlineTracker()
     for f, d, _ in _steps([a[:2]]):
