@@ -339,6 +339,32 @@ def sequence_frames(seq: Sequence) -> dict[int, np.ndarray]:
 # ---------------------------------------------------------------- trackers
 
 
+CEILING = "detections' ceiling"
+"""A tracker that knows the truth: every detection the per-frame Hungarian match (IoU >= 0.5)
+pairs with a scored box, labelled with that box's id, and nothing else. A tracker that reports
+the boxes it is given where they are can score no more MOTA or IDF1. One that fills gaps can,
+where a person's detections skip a frame (``fillable`` counts those boxes), and one that moves
+boxes (smoothing) can lift a box over IoU 0.5 or improve HOTA's localisation."""
+
+
+def detections_ceiling(steps: Steps, truth: GroundTruth) -> tuple[MOTTable, int]:
+    """The ceiling's boxes, and how many scored boxes lie in a gap inside one id's matched frames."""
+    rows: list[list[float]] = []
+    frames_of: dict[int, list[int]] = {}
+    for k, dets, _ in steps:
+        g = truth.scored.in_frame(k + 1)
+        if len(g.ids) == 0 or len(dets.boxes) == 0:
+            continue
+        iou = iou_matrix(g.boxes, dets.boxes)
+        r, c = linear_sum_assignment(np.where(iou >= 0.5, 1.0 - iou, _NO_PAIR))
+        for i, j in zip(r, c, strict=True):
+            if iou[i, j] >= 0.5:
+                rows.append([k, float(g.ids[i]), *dets.boxes[j]])
+                frames_of.setdefault(int(g.ids[i]), []).append(k)
+    fillable = sum(max(f) - min(f) + 1 - len(f) for f in frames_of.values())
+    return mot_from_rows(rows), fillable
+
+
 def ours(steps: Steps, fps: float, *, offline: bool = True) -> tuple[MOTTable, float]:
     """Our tracks (0-based frames become MOT's 1-based) and the seconds of the online loop."""
     timings: dict[str, float] = {}
@@ -421,6 +447,20 @@ def evaluate(
                 hyp, seconds = ours(steps, seq.rate, offline=offline)
                 row = {**base, "tracker": label, **score(truth, hyp), "track_fps": len(steps) / seconds}
                 scored.append((row, truth, hyp))
+            ceiling, fillable = detections_ceiling(steps, truth)
+            scored.append(
+                (
+                    {
+                        **base,
+                        "tracker": CEILING,
+                        **score(truth, ceiling),
+                        "track_fps": 0.0,
+                        "fillable": fillable,
+                    },
+                    truth,
+                    ceiling,
+                )
+            )
             key = f"{name} / {source}"
             cases.append(peer_case(key, seq, steps))
             peer_inputs.append(({**base, "key": key}, truth))
@@ -541,7 +581,8 @@ def verdicts(rows: list[dict[str, Any]]) -> list[str]:
     for group, seq, source in keys:
         same = [r for r in rows if (r["group"], r["sequence"], r["detections"]) == (group, seq, source)]
         mine = next(r for r in same if r["tracker"] == OURS)
-        peers = [r for r in same if not r["tracker"].startswith(OURS)]
+        ceiling = next((r for r in same if r["tracker"] == CEILING), None)
+        peers = [r for r in same if not r["tracker"].startswith(OURS) and r["tracker"] != CEILING]
         if not peers:
             continue
         parts = []
@@ -550,6 +591,9 @@ def verdicts(rows: list[dict[str, Any]]) -> list[str]:
             mark = (
                 "ahead" if mine[m] > best[m] + 1e-9 else ("equal" if mine[m] >= best[m] - 1e-9 else "BEHIND")
             )
+            at_ceiling = ceiling is not None and ceiling["fillable"] == 0 and mine[m] >= ceiling[m] - 1e-9
+            if m != "hota" and at_ceiling:
+                mark += ", at the detections' ceiling"
             parts.append(f"{m.upper()} {mine[m]:.3f} vs {best[m]:.3f} ({best['tracker']}): {mark}")
         out.append(f"- {group} / {seq} / {source}: " + "; ".join(parts))
     return out
