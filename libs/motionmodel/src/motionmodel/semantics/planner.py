@@ -39,7 +39,7 @@ import numpy as np
 
 from motionmodel.analysis.contacts import detect_contacts
 from motionmodel.analysis.keyframes import foot_plants
-from motionmodel.analysis.quality import QualityReference, QualityReport, TakeFigures, quality_report
+from motionmodel.analysis.quality import QualityReference, QualityReport, quality_report
 from motionmodel.core import ops
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import heading_angles
@@ -50,6 +50,7 @@ from motionmodel.model.footplant import pin_feet
 from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import BLEND_SECONDS, inertialisation, span_range
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
+from motionmodel.semantics.chain_reference import chain_reference
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
 from motionmodel.semantics.standing_ends import (
     CLOSING_STEPS,
@@ -60,6 +61,7 @@ from motionmodel.semantics.standing_ends import (
     standing_ends_apply,
     start_strikes,
 )
+from motionmodel.semantics.steps_behind import split_steps, turn_landings
 from motionmodel.semantics.turn_in_place import TurnPiece, turn_models, turn_on_the_spot
 from motionmodel.semantics.two_steps import TWO_STEPS, first_step_to, two_step_models
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
@@ -396,15 +398,10 @@ def _concatenated(first: Motion, second: Motion) -> Motion:
 
 
 def combined_reference(models: Iterable[DeformableModel]) -> QualityReference | None:
-    """The training takes of every model given (a chained output is compared with all of them,
-    each stretch with the takes nearest its speed), or None when one has no reference."""
-    takes: list[TakeFigures] = []
-    for model in models:
-        ref = model.quality_reference
-        if ref is None:
-            return None
-        takes.extend(ref.takes)
-    return QualityReference(tuple(takes)) if takes else None
+    """The training takes of every model given, or None when one has no reference: a chained
+    output is compared with all of them, each stretch with the takes nearest its speed, and
+    with each gesture's own takes (``chain_reference``)."""
+    return chain_reference(models)
 
 
 def _check(
@@ -478,13 +475,8 @@ def _jobs(
         )
     first = jobs[0].segment
     behind = first.target is not None and not _ahead(start, heading, _place(first.target, points))
-    # Exactly N steps to a place behind still walk round to it: turning would add its own steps.
-    if (
-        on_the_spot
-        and behind
-        and first.steps is None
-        and vocabulary.actions[first.action].kind == "locomotion"
-    ):
+    # Exactly N steps to a place behind turn within them (``steps_behind``).
+    if on_the_spot and behind and vocabulary.actions[first.action].kind == "locomotion":
         toward = Segment("turn", facing=Facing(toward=first.target), span=first.span)
         jobs.insert(0, _Job(jobs[0].index, toward, implicit=True))
     return jobs, heading
@@ -882,6 +874,7 @@ def _play_character(
         return begin
 
     turned_from: int | None = None  # where an implicit turn began: its gait's entry starts there
+    turned_steps = 0  # the implicit turn's landings, among its gait's steps (``steps_behind``)
     turn_lead: str | None = None  # the foot a gait after a turn swings first
     for i, job in enumerate(jobs):
         if kinds[i] == "turn":
@@ -903,7 +896,7 @@ def _play_character(
             turn_quality = _turn_quality(motion, begin, pieces)
             single = turn_quality
             if job.implicit:
-                turned_from = begin
+                turned_from, turned_steps = begin, turn_landings(motion, begin) if motion is not None else 0
                 continue
             timeline.append(
                 TimelineEntry(label, job.segment.action, begin, end, None, turn_quality, job.segment.span)
@@ -912,7 +905,15 @@ def _play_character(
         model = _model_of(plan, c, job, models, vocabulary)
         after_turn = i == 1 and jobs[0].implicit and motion is not None
         start_model = models.models.get(job.segment.action + START_SUFFIX)
-        if after_turn and ends == "start" and start_model is not None and job.segment.steps is None:
+        split = None
+        if after_turn and job.segment.steps is not None:
+            strikes = start_strikes(start_model) if start_model is not None and ends == "start" else None
+            closes = CLOSING_STEPS if i in closing_at else 0
+            try:
+                split = split_steps(job.segment.steps, turned_steps, strikes, closes)
+            except ModelError as exc:
+                raise _segment_error(plan, c, job.index, str(exc)) from exc
+        if after_turn and ends == "start" and start_model is not None and (split is None or split.started):
             # Facing the place now: start to walk from standing, as a walk straight on does.
             assert motion is not None
             at, yaw = _end_state(motion, start_model)
@@ -950,9 +951,16 @@ def _play_character(
             add(slow.motions[0], slowing, f"{label}: walking the last steps")
         elif kinds[i] == "locomotion":
             others = (already if i == 0 else 0) + (CLOSING_STEPS if i in closing_at else 0)
-            result, steps = _play_locomotion(
-                plan, c, job, model, points, lead, start, heading, allow_unnatural, others
-            )
+            others += split.turned + split.started if split is not None else 0
+            try:
+                result, steps = _play_locomotion(
+                    plan, c, job, model, points, lead, start, heading, allow_unnatural, others
+                )
+            except CommandError as exc:
+                if split is None:
+                    raise
+                closes = CLOSING_STEPS if i in closing_at else 0
+                raise _segment_error(plan, c, job.index, split.explained(closes, exc.message)) from exc
             begin = add(result.motions[0], model, label)
         elif _waves_for_a_duration(job, model):
             wave_parts = _wave_pieces(plan, c, job, model, start, heading)
