@@ -10,6 +10,7 @@ take of either action it joins). Steps are counted as feet coming down at a new 
 
     python benchmarks/command_naturalness.py [--out benchmarks/results/command_naturalness.md]
                                              [--plot benchmarks/results/figures/command_speed.png]
+                                             [--models DIR] [--no-sweep]
 """
 
 from __future__ import annotations
@@ -49,14 +50,21 @@ COMPARE = {
     "walk": "walk/bandai2/dataset-2_walk_normal_00*.bvh",
     "run": "run/bandai2/dataset-2_run_normal_*.bvh",
 }
-COMPARE |= {"wave": TAKES["wave_right"], "bow": TAKES["bow"]}
+COMPARE |= {"wave": TAKES["wave_right"], "bow": TAKES["bow"], "turn": TAKES["turn_left"]}
 """The real takes each segment's action is compared with."""
 
-SCRIPTS = (
+SCRIPTS: tuple[tuple[str, str, dict[str, str]], ...] = (
     ("chain", "walk to A, then wave with the right hand, then run to B, then bow", {"A": "3,4", "B": "-2,8"}),
     ("four steps", "walk four steps to A", {"A": "1,2.2"}),
     ("four steps behind", "walk four steps to A", {"A": "-0.6,-2.0"}),
     ("十步", "走十步到达点A", {"A": "4,4.5"}),
+    ("eight steps behind", "walk eight steps to A", {"A": "-0.6,-2.0"}),
+    ("八步 behind", "走八步到达点A", {"A": "-0.6,-2.0"}),
+    ("ten steps behind", "walk ten steps to A", {"A": "0.5,-5"}),
+    ("six steps to the left", "walk six steps to A", {"A": "-3,0.5"}),
+    ("two steps behind", "walk two steps to A", {"A": "-0.2,-0.6"}),
+    ("turn around", "turn around", {}),
+    ("wave 3 s then bow", "wave for 3 seconds, then bow", {}),
 )
 
 
@@ -235,13 +243,18 @@ def main() -> int:
     here = Path(__file__).parent / "results"
     parser.add_argument("--out", default=str(here / "command_naturalness.md"))
     parser.add_argument("--plot", default=str(here / "figures" / "command_speed.png"))
+    parser.add_argument(
+        "--models",
+        help="a folder of model files named as TAKES' keys (an earlier training), not retrained",
+    )
+    parser.add_argument("--no-sweep", action="store_true", help="only SCRIPTS, not the N = 1..10 sweep")
     args = parser.parse_args()
     mocap = DATA / "mocap"
     real = {a: [Body.read(Path(p)) for p in sorted(glob.glob(str(mocap / g)))] for a, g in COMPARE.items()}
     lines = ["# Chained commands beside the real takes (bvhio, finite differences; m/s2)", ""]
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
-        models = train(work)
+        models = [str(Path(args.models) / f"{a}.npz") for a in TAKES] if args.models else train(work)
         for key, script, points in SCRIPTS:
             out, report = work / f"{len(lines)}.bvh", work / f"{len(lines)}.json"
             point_args = [a for n, xz in points.items() for a in ("--point", f"{n}={xz}")]
@@ -253,14 +266,24 @@ def main() -> int:
             body = Body.read(out)
             timeline = json.loads(report.read_text())["characters"][0]["timeline"]
             acc = body.accel()
-            goal = np.array([float(v) for v in list(points.values())[-1].split(",")])
-            arrive = max(s["end_frame"] for s in timeline if s["action"] in ("walk", "run"))
-            reach = [np.linalg.norm(body.pos[f, body.pelvis][[0, 2]] - goal) for f in (arrive, -1)]
+            ground = body.pos[:, body.pelvis][:, [0, 2]]
+            if points:
+                goal = np.array([float(v) for v in list(points.values())[-1].split(",")])
+                arrive = max(s["end_frame"] for s in timeline if s["action"] in ("walk", "run"))
+                reach = [np.linalg.norm(ground[f] - goal) for f in (arrive, -1)]
+                where = (
+                    f"pelvis {100 * reach[0]:.1f} cm from {list(points)[-1]} when it arrives (frame "
+                    f"{arrive}), {100 * reach[1]:.1f} cm at the end"
+                )
+            else:
+                drift = np.linalg.norm(ground - ground[0], axis=1)
+                where = (
+                    f"pelvis ends {100 * drift[-1]:.1f} cm from its start (at most {100 * drift.max():.1f})"
+                )
             lines += [
-                f"- {len(body.pos)} frames; feet coming down: {len(body.strikes())}; pelvis "
-                f"{100 * reach[0]:.1f} cm from {list(points)[-1]} when it arrives (frame {arrive}), "
-                f"{100 * reach[1]:.1f} cm at the end; fastest joint over the "
-                "first / last 0.3 s: {:.2f} / {:.2f} m/s".format(*body.still_at_ends()),
+                f"- {len(body.pos)} frames; feet coming down: {len(body.strikes())}; {where}; fastest "
+                "joint over the first / last 0.3 s: {:.2f} / {:.2f} m/s".format(*body.still_at_ends()),
+                f"- fastest pelvis ground speed (0.1 s mean): {float(body.smoothed_speed().max()):.2f} m/s",
                 "",
                 "| segment (away from joins) | frames | pelvis p99 | takes | joints p99 | takes |",
                 "|---|---|---|---|---|---|",
@@ -306,7 +329,7 @@ def main() -> int:
                 )
         # CMU units: 1 = 1/0.45 inch (mocap/SOURCES.md).
         stop = Body.read(mocap / "walk/cmu_3dsmax/131_01.bvh", 0.0254 / 0.45, ("LeftToe", "RightToe"))
-        lines += step_sweep(models, work, real["walk"], stop)
+        lines += [] if args.no_sweep else step_sweep(models, work, real["walk"], stop)
     text = "\n".join(lines) + "\n"
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(text, encoding="utf-8")

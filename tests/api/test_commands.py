@@ -323,3 +323,16 @@ def test_a_command_on_a_rig_is_performed_by_that_rig(gaits: tuple[Api, dict]) ->
     assert performed.n_frames == source.n_frames
     unknown = api.client.post("/v1/commands?rig=builtin:nobody", headers=api.auth(), json=payload)
     assert unknown.status_code == 404 and unknown.json()["type"] == "/problems/not-found"
+
+
+def test_a_scene_point_may_carry_a_height_and_a_gait_walks_to_its_ground_point(
+    gaits: tuple[Api, dict],
+) -> None:
+    api, _ = gaits
+    flat = _command(api, "walk to B", fmt="json", scene={"B": [1.0, 3.0]})
+    high = _command(api, "walk to B", fmt="json", scene={"B": [1.0, 0.8, 3.0]})
+    assert flat.status_code == high.status_code == 200, high.text
+    timelines = [[c["timeline"] for c in r.json()["characters"]] for r in (flat, high)]
+    assert timelines[0] == timelines[1]
+    r = _command(api, "walk to B", scene={"B": [1.0, 0.8, 3.0, 2.0]})
+    assert r.status_code == 422, r.text

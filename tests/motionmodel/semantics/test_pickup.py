@@ -280,3 +280,39 @@ def test_the_cli_retargets_the_take_at_the_rigs_rate_and_twists_and_it_trains(
     np.testing.assert_allclose(forward_kinematics(written), forward_kinematics(pickup_take), atol=1e-3)
     model_path = tmp_path / "pick_up.npz"
     assert main(["train", "--action", "pickup", str(out), "-o", str(model_path)]) == 0
+
+
+# -- an object at a height (x, y, z) ------------------------------------------------------------
+
+
+def test_an_object_at_a_height_is_reached_there_and_a_ground_point_still_plays(models: ModelSet) -> None:
+    grasp = grasp_of(models["pick_up"])
+    for where, height in (((1.0, 2.0), 0.0), ((1.0, 0.3, 2.0), 0.3)):
+        (character,) = play("pick up the object at B", models, {"B": where}).characters  # type: ignore[dict-item]
+        begin = character.timeline[-1].start_frame
+        hand = character.motion.skeleton.index("Hand_R")
+        path = forward_kinematics(character.motion[begin:])[:, hand]
+        target = pickup.object_point(grasp, (1.0, 2.0), height)
+        assert np.linalg.norm(path - target, axis=1).min() < REACH_M, where
+        assert target[1] == pytest.approx(float(grasp.reach[1]) + height)
+        for j in character.joins:
+            assert j.quality is not None and j.quality.natural, (where, j.before, j.after, j.quality.problems)
+
+
+def test_an_object_out_of_reach_above_the_crouch_is_refused_with_the_heights_reached(
+    models: ModelSet,
+) -> None:
+    with pytest.raises(
+        CommandError, match=r"1\.00 m above the ground: .* reaches objects 0\.00-0\.\d\d m"
+    ) as info:
+        play("pick up the object at B", models, {"B": (1.0, 1.0, 2.0)})  # type: ignore[dict-item]
+    assert info.value.offset == 0
+    with pytest.raises(CommandError, match=r"three \(x, y, z\) for an object"):
+        play("pick up the object at B", models, {"B": (1.0, 1.0, 2.0, 3.0)})  # type: ignore[dict-item]
+
+
+def test_the_cli_reads_a_point_with_a_height() -> None:
+    from motionmodel.commands.do import _named_point
+
+    assert _named_point("B=1,0.3,2") == ("B", (1.0, 0.3, 2.0))
+    assert _named_point("A=3,4") == ("A", (3.0, 4.0))

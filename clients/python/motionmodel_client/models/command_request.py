@@ -24,7 +24,8 @@ class CommandRequest:
 
         Attributes:
             characters (list[CharacterCommand]):
-            scene (CommandRequestScene | Unset): named ground points, e.g. {"A": [3.0, 4.0]}
+            scene (CommandRequestScene | Unset): named points, metres: on the ground [x, z], e.g. {"A": [3.0, 4.0]}, or an
+                object above it [x, y, z] (y its height, for "pick up the object at B"), e.g. {"B": [1.0, 0.8, 2.0]}
             model_set (None | str | Unset): a model set's id or name (the newest of that name)
             models (CommandRequestModelsType0 | None | Unset): action -> model id, instead of a set
             allow_unnatural (bool | Unset): return the motion even when a quality report fails (by default a 422) Default:

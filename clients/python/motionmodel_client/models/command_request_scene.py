@@ -11,7 +11,10 @@ T = TypeVar("T", bound="CommandRequestScene")
 
 @_attrs_define
 class CommandRequestScene:
-    """named ground points, e.g. {"A": [3.0, 4.0]}"""
+    """named points, metres: on the ground [x, z], e.g. {"A": [3.0, 4.0]}, or an object above it [x, y, z] (y its height,
+    for "pick up the object at B"), e.g. {"B": [1.0, 0.8, 2.0]}
+
+    """
 
     additional_properties: dict[str, list[float]] = _attrs_field(init=False, factory=dict)
 
@@ -19,11 +22,12 @@ class CommandRequestScene:
 
         field_dict: dict[str, Any] = {}
         for prop_name, prop in self.additional_properties.items():
-            field_dict[prop_name] = []
-            for additional_property_item_data in prop:
-                additional_property_item: float
-                additional_property_item = additional_property_item_data
-                field_dict[prop_name].append(additional_property_item)
+            if isinstance(prop, list):
+                field_dict[prop_name] = []
+                for additional_property_type_0_item_data in prop:
+                    additional_property_type_0_item: float
+                    additional_property_type_0_item = additional_property_type_0_item_data
+                    field_dict[prop_name].append(additional_property_type_0_item)
 
         return field_dict
 
@@ -34,16 +38,26 @@ class CommandRequestScene:
 
         additional_properties = {}
         for prop_name, prop_dict in d.items():
-            additional_property = []
-            _additional_property = prop_dict
-            for additional_property_item_data in _additional_property:
 
-                def _parse_additional_property_item(data: object) -> float:
-                    return cast(float, data)
+            def _parse_additional_property(data: object) -> list[float]:
+                if not isinstance(data, list):
+                    raise TypeError()
+                additional_property_type_0 = []
+                _additional_property_type_0 = data
+                for additional_property_type_0_item_data in _additional_property_type_0:
 
-                additional_property_item = _parse_additional_property_item(additional_property_item_data)
+                    def _parse_additional_property_type_0_item(data: object) -> float:
+                        return cast(float, data)
 
-                additional_property.append(additional_property_item)
+                    additional_property_type_0_item = _parse_additional_property_type_0_item(
+                        additional_property_type_0_item_data
+                    )
+
+                    additional_property_type_0.append(additional_property_type_0_item)
+
+                return additional_property_type_0
+
+            additional_property = _parse_additional_property(prop_dict)
 
             additional_properties[prop_name] = additional_property
 

@@ -7,17 +7,23 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from motionmodel.commands.synth import _point, quality_lines
+from motionmodel.commands.synth import _numbers, _point, quality_lines
 
 if TYPE_CHECKING:
     from motionmodel.core.motion import Motion, Scene
     from motionmodel.semantics.planner import PlannedMotion
 
 
-def _named_point(text: str) -> tuple[str, tuple[float, float]]:
+def _named_point(text: str) -> tuple[str, tuple[float, ...]]:
+    """NAME=X,Z, or NAME=X,Y,Z for an object Y metres above the ground (to pick up)."""
     name, sep, where = text.partition("=")
     if not sep or not name.strip():
-        raise argparse.ArgumentTypeError(f"--point must look like NAME=X,Z (e.g. A=3,4), got {text!r}")
+        raise argparse.ArgumentTypeError(
+            f"--point must look like NAME=X,Z or NAME=X,Y,Z (e.g. A=3,4 or B=1,0.8,2), got {text!r}"
+        )
+    values = _numbers(where)
+    if len(values) == 3:
+        return name.strip(), (values[0], values[1], values[2])
     return name.strip(), _point(where)
 
 
@@ -145,7 +151,8 @@ def run(args: argparse.Namespace) -> int:
     if args.preview:
         from motionmodel.render.preview import write_preview_png
 
-        write_preview_png(_shown(result), args.preview, points=points)
+        ground = {name: (p[0], p[-1]) for name, p in points.items()}
+        write_preview_png(_shown(result), args.preview, points=ground)
     if args.report:
         Path(args.report).write_text(
             json.dumps(result.to_dict(), indent=2, ensure_ascii=False) + "\n", "utf-8"

@@ -96,9 +96,10 @@ def grasp_of(model: DeformableModel, side: str | None = None) -> Grasp:
 
 
 def object_point(grasp: Grasp, place: Point, height: float | None = None) -> np.ndarray:
-    """The world point (3,) the hand goes to: ``place`` (x, z) at ``height``, or at the take's
-    grasp height for an object on the ground."""
-    y = float(grasp.reach[1]) if height is None else float(height)
+    """The world point (3,) the hand goes to for an object at ``place`` (x, z) ``height``
+    metres above the ground (None: on it): as high above the object as the take's hand is
+    above the floor at its grasp."""
+    y = float(grasp.reach[1]) + (0.0 if height is None else float(height))
     return np.array([place[0], y, place[1]])
 
 
@@ -206,6 +207,36 @@ def reach_object(motion: Motion, grasp: Grasp, frame: int, lo: int, hi: int, tar
         orientations,
     )
     return motion.with_arrays(rotations=solved)
+
+
+HEIGHT_STEP_M = 0.05
+"""Heights are probed this far apart (``reachable_heights``)."""
+
+
+def reachable_heights(
+    motion: Motion, grasp: Grasp, frame: int, begin: int, place: Point, tolerance: float
+) -> tuple[float, float]:
+    """(lowest, highest) metres above the ground at which an object at ``place`` (x, z) is
+    reached within ``tolerance`` by ``reach_object`` on ``motion`` (its pick-up from frame
+    ``begin``, grasp at ``frame``; ``object_point``), probed every ``HEIGHT_STEP_M`` from the
+    ground up to where the hand would be above the reaching shoulder at the grasp: the take
+    crouches to the floor, and a hand put above its crouching shoulder reaches up out of a
+    squat (seen in the preview of an object at 1.0 m), as no one picking a thing off a table
+    does. The first run of reachable heights from the ground; (1, 0) when none is."""
+    positions, _ = forward_kinematics_full(motion[frame : frame + 1])
+    top = float(positions[0, grasp.shoulder, 1]) - float(grasp.reach[1])
+    heights = np.arange(0.0, top + 1e-9, HEIGHT_STEP_M)
+    ok = []
+    for y in heights:
+        target = object_point(grasp, place, float(y))
+        out = reach_object(motion, grasp, frame, begin, motion.n_frames - 1, target)
+        ok.append(float(np.linalg.norm(hand_at(out, grasp, frame) - target)) <= tolerance)
+    reached = np.flatnonzero(ok)
+    if not reached.size:
+        return 1.0, 0.0
+    # The run of reachable heights from the lowest (the ground, where the take grasps).
+    runs = np.split(reached, np.flatnonzero(np.diff(reached) > 1) + 1)
+    return float(heights[runs[0][0]]), float(heights[runs[0][-1]])
 
 
 def hand_at(motion: Motion, grasp: Grasp, frame: int) -> np.ndarray:

@@ -14,7 +14,8 @@ its stroke cycles instead, ``wave_cycles``). A first or last gait begins or ends
 the set has the models for it (``standing_ends``; a whole script of two steps to a place,
 ``two_steps``), and a run followed by standing walks its last two steps.
 
-"pick up the object at B" walks to where the take's hand lands on B (``semantics.pickup``:
+"pick up the object at B" (B on the ground, or (x, y, z) for an object y metres above it)
+walks to where the take's hand lands on B (``semantics.pickup``:
 the stance from the hand's offset at the grasp), plays the pick-up there, joined as any gesture
 after a walk, and puts the hand on B at the grasp by IK on the arm (``approach_job``, ``place_approach``,
 ``reach_for_object`` at the end of this module).
@@ -22,7 +23,8 @@ after a walk, and puts the hand on B at the grasp by IK on the arm (``approach_j
 Turns ("turn left", "face B"): a turn between two gaits becomes the first one's end heading
 ("walk to A, then face B, then run to C"). With ``turn_left`` and ``turn_right`` models in the
 set every other turn turns on the spot (``turn_in_place``; a gait before it stops first), and
-a first gait to a place behind (without a step count) turns toward it, then starts to walk.
+a first gait to a place behind turns toward it, then starts to walk; given exactly N steps, the
+turn's landings count among them (``steps_behind``).
 Without them a turn before any gait sets the character's start heading, a turn after a gait
 its end heading, and a turn after a gesture is refused. Only actions with a model in the
 `ModelSet` play; the rest are refused with the vocabulary of what the set can play.
@@ -420,7 +422,7 @@ def _jobs(
     """The character's segments to play, with the turns after a gait folded in as its end
     heading, and its start heading. With turn models in the set (``turn_in_place``) only a
     turn between two gaits is folded; every other turns on the spot, and a first gait to a
-    place behind (without a step count) turns toward it first. Without them, turns before
+    place behind turns toward it first. Without them, turns before
     the first gait set the start heading and a turn after a gesture is refused."""
     vocabulary = default_vocabulary()
     on_the_spot = bool(turn_models(models.models))
@@ -821,6 +823,7 @@ def _play_character(
     heading: float,
     allow_unnatural: bool,
     ends: str = "start",
+    heights: Mapping[str, float] | None = None,
 ) -> CharacterMotion:
     from motionmodel.semantics.describe import describe_segment
 
@@ -984,7 +987,7 @@ def _play_character(
             begin = add(result.motions[0], model, label)
             if vocabulary.actions[job.segment.action].takes_object and job.segment.target is not None:
                 assert motion is not None
-                motion = reach_for_object(plan, c, job, model, motion, begin, points)
+                motion = reach_for_object(plan, c, job, model, motion, begin, points, heights)
         if i == 0:
             begin = 0  # the opening belongs to the first segment
         elif turned_from is not None:
@@ -1070,7 +1073,8 @@ def plan_motion(
     ----------
     plan : from `parse` or `Plan.from_json`
     models : the actions that can play
-    points : the scene's named points, name -> (x, z) metres
+    points : the scene's named points, name -> (x, z) metres, or (x, y, z) for an object y
+        above the ground (a pick-up reaches it at that height; a gait goes to its (x, z))
     start : (x, z) metres where the pelvis starts: one point (the first character's; others
         stand ``CHARACTER_SPACING_M`` apart along +X), or character name -> point
     heading : degrees the character first faces (0 faces +Z, 90 faces +X), one or per name
@@ -1084,11 +1088,17 @@ def plan_motion(
         (or its JSON path for a plan without spans)
     """
     scene: dict[str, Point] = {}
+    heights: dict[str, float] = {}  # an object's height above the ground, where a point gives one
     for name, p in (points or {}).items():
         values = [float(v) for v in p]
-        if len(values) != 2 or not all(math.isfinite(v) for v in values):
-            raise CommandError(f"point {name!r} must be two finite numbers (x, z) in metres, got {p!r}")
-        scene[name] = (values[0], values[1])
+        if len(values) not in (2, 3) or not all(math.isfinite(v) for v in values):
+            raise CommandError(
+                f"point {name!r} must be two finite numbers (x, z) in metres, or three (x, y, z) for an "
+                f"object y above the ground, got {p!r}"
+            )
+        scene[name] = (values[0], values[-1])
+        if len(values) == 3:
+            heights[name] = values[1]
     out = []
     for c, character in enumerate(plan.characters):
         if isinstance(start, Mapping):
@@ -1102,7 +1112,7 @@ def plan_motion(
         tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
         for k, ends in enumerate(tries):
             try:
-                played = _play_character(plan, c, models, scene, point, h, allow_unnatural, ends)
+                played = _play_character(plan, c, models, scene, point, h, allow_unnatural, ends, heights)
                 break
             except CommandError:
                 # A start walks two steps straight on, a closing takes one step and moves no
@@ -1171,19 +1181,35 @@ def reach_for_object(
     motion: Motion,
     begin: int,
     points: Mapping[str, Point],
+    heights: Mapping[str, float] | None = None,
 ) -> Motion:
     """``motion`` (ending with the pick-up that begins at frame ``begin``) with the reaching
-    hand on the object at the pick-up's grasp; a CommandError when the arm cannot reach it."""
+    hand on the object at the pick-up's grasp: at the point's height (``heights``, metres
+    above the ground), else at the take's grasp height; a CommandError when the arm cannot
+    reach it (for an object at a height, with the heights the hand reaches from there)."""
     from motionmodel.analysis.semantic_keyframes import body_tracks, grasps
     from motionmodel.semantics import pickup
 
     grasp = pickup.grasp_of(model)
     assert job.segment.target is not None
-    target = pickup.object_point(grasp, _place(job.segment.target, points))
+    height = (heights or {}).get(str(job.segment.target.point)) if job.segment.target.point else None
+    place = _place(job.segment.target, points)
+    target = pickup.object_point(grasp, place, height)
     found = [g for g in grasps(body_tracks(motion[begin:])) if g.side in (grasp.side, "both")]
     if not found:
         raise _segment_error(plan, c, job.index, f"the {model.action} played shows no grasp to place")
     frame = begin + min(found, key=lambda g: g.value).frame
+    if height is not None:
+        lo, hi = pickup.reachable_heights(motion, grasp, frame, begin, place, REACH_TOLERANCE_M)
+        if not lo <= height <= hi:
+            reach = f"objects {lo:.2f}-{hi:.2f} m above the ground" if lo <= hi else "no height"
+            raise _segment_error(
+                plan,
+                c,
+                job.index,
+                f"the object is {height:.2f} m above the ground: from where the walk ends the "
+                f"{model.action} reaches {reach} (its hand no higher than its crouching shoulder)",
+            )
     out = pickup.reach_object(motion, grasp, frame, begin, motion.n_frames - 1, target)
     miss = float(np.linalg.norm(pickup.hand_at(out, grasp, frame) - target))
     if miss > REACH_TOLERANCE_M:

@@ -29,7 +29,7 @@ class RunCommandParams(BaseModel):
     """Checked plans per character, the scene's named points and the model id per action."""
 
     characters: list[CharacterCommand] = Field(min_length=1)
-    points: dict[str, tuple[float, float]] = Field(default_factory=dict)
+    points: dict[str, tuple[float, float] | tuple[float, float, float]] = Field(default_factory=dict)
     models: dict[str, uuid.UUID] = Field(min_length=1)
     allow_unnatural: bool = False
 

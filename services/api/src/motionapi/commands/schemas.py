@@ -11,6 +11,8 @@ from motionapi.motion_models.schemas import Degrees, Metres
 from motionmodel.semantics import PLAN_SCHEMA
 
 Point = tuple[Metres, Metres]
+ScenePoint = tuple[Metres, Metres] | tuple[Metres, Metres, Metres]
+"""(x, z) on the ground, or (x, y, z) for an object y metres above it (to pick up)."""
 Name = Annotated[str, Field(min_length=1, max_length=100)]
 MAX_SCRIPT_CHARS = 2000
 
@@ -109,8 +111,11 @@ class CommandRequest(BaseModel):
     """What to play: the scene's named points, the characters (see `CharacterCommand`: one
     script may play several), and the models (a set, or one model per action)."""
 
-    scene: dict[Name, Point] = Field(
-        default_factory=dict, max_length=100, description='named ground points, e.g. {"A": [3.0, 4.0]}'
+    scene: dict[Name, ScenePoint] = Field(
+        default_factory=dict,
+        max_length=100,
+        description='named points, metres: on the ground [x, z], e.g. {"A": [3.0, 4.0]}, or an object '
+        'above it [x, y, z] (y its height, for "pick up the object at B"), e.g. {"B": [1.0, 0.8, 2.0]}',
     )
     characters: list[CharacterCommand] = Field(min_length=1, max_length=10)
     model_set: Name | None = Field(None, description="a model set's id or name (the newest of that name)")

@@ -49,7 +49,8 @@ class Cast:
     plans: tuple[Plan, ...]
     starts: tuple[tuple[float, float], ...]
     headings: tuple[float, ...]
-    points: dict[str, tuple[float, float]]
+    points: dict[str, tuple[float, ...]]
+    """The scene: (x, z), or (x, y, z) for an object at a height."""
     model_ids: dict[str, uuid.UUID]
     models: ModelSet
     entries: tuple[int, ...]
@@ -57,7 +58,8 @@ class Cast:
     """Which character of its entry's plan each is (a plan's errors name it in their path)."""
 
     def steps(self) -> int:
-        return sum(estimated_steps(p, self.points, s) for p, s in zip(self.plans, self.starts, strict=True))
+        ground = {name: (p[0], p[-1]) for name, p in self.points.items()}
+        return sum(estimated_steps(p, ground, s) for p, s in zip(self.plans, self.starts, strict=True))
 
 
 def _command_error(k: int, field: str, exc: CommandError) -> InvalidCommand:
@@ -165,7 +167,7 @@ def checked_cast(*, session: Session, cache: ModelCache, tenant: Tenant, request
         raise twice
     ids = _model_ids(session, tenant, request)
     models = _model_set(session, cache, tenant, ids)
-    points = {name: (float(p[0]), float(p[1])) for name, p in request.scene.items()}
+    points = {name: tuple(float(v) for v in p) for name, p in request.scene.items()}
     declared = {c.name: c for c in entries if c.declared and c.name is not None}
     names: list[str] = []
     plans: list[Plan] = []
