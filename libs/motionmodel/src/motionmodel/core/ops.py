@@ -271,9 +271,12 @@ def resample(motion: Motion, fps: float) -> Motion:
 # -- placing and joining motions ------------------------------------------------------------------
 
 
-def transform_motion(motion: Motion, yaw: float, pivot: np.ndarray, target: np.ndarray) -> Motion:
-    """The whole motion turned by ``yaw`` (radians about +Y) around the world point ``pivot``
-    (3,), then moved so the pivot lands on ``target`` (3,): x -> R (x - pivot) + target.
+def transform_motion(
+    motion: Motion, yaw: float | np.ndarray, pivot: np.ndarray, target: np.ndarray
+) -> Motion:
+    """The whole motion turned by ``yaw`` (radians about +Y; one, or one per frame (T,))
+    around the world point ``pivot`` (3,), then moved so the pivot lands on ``target`` (3,):
+    x -> R (x - pivot) + target.
 
     The change goes into the pelvis (the moving root), not the file root: a Bandai clip keeps
     its ``joint_Root`` at the origin, so two clips stay blendable joint by joint.

@@ -763,8 +763,8 @@ def _play_two_steps(
     """A whole script of one or two steps to a place, standing to standing (``two_steps``).
     CommandError where it cannot be (one step, no start model, a facing at the end, a place
     beyond ``START_CONE_DEG`` of the heading or out of reach): the caller then plays it from
-    and to mid-stride. The step heads straight for the place, so its first frame faces up to
-    ``START_CONE_DEG`` off ``heading``."""
+    and to mid-stride. The step starts facing ``heading`` and turns toward the place through
+    the step (``first_step_to``)."""
     from motionmodel.semantics.describe import describe_segment
 
     segment = job.segment
@@ -783,7 +783,7 @@ def _play_two_steps(
             plan, c, job.index, "one step, or two without a start model, cannot start and stop"
         )
     try:
-        step = first_step_to(start_model, start, _place(segment.target, points))
+        step = first_step_to(start_model, start, _place(segment.target, points), heading)
     except ModelError as exc:
         raise _segment_error(plan, c, job.index, str(exc)) from exc
     at, yaw = _end_state(step, closing)

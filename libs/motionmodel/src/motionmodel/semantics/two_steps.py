@@ -21,6 +21,7 @@ from motionmodel.analysis.contacts import detect_contacts
 from motionmodel.analysis.keyframes import foot_plants
 from motionmodel.core import ops
 from motionmodel.core.motion import Motion
+from motionmodel.core.rotations import heading_angles
 from motionmodel.errors import ModelError
 from motionmodel.model.actions import STAND, START_SUFFIX
 from motionmodel.model.deformable import DeformableModel
@@ -59,10 +60,18 @@ def two_steps_reach(start_model: DeformableModel) -> tuple[float, float]:
 
 
 def first_step_to(
-    start_model: DeformableModel, start: tuple[float, float], target: tuple[float, float]
+    start_model: DeformableModel,
+    start: tuple[float, float],
+    target: tuple[float, float],
+    heading: float | None = None,
 ) -> Motion:
     """The first step from standing at ``start`` (x, z), heading for ``target`` and ending its
     stance with the pelvis there (the idle that follows keeps it there).
+
+    With ``heading`` (radians, the standing pelvis's) the step first faces that way and turns
+    toward ``target`` through the step, reaching the target's heading at its landing (a
+    smoothstep in time, the whole body turned about the pelvis's first position), rather than
+    facing the target from its first frame (a snap of up to the planner's ``START_CONE_DEG``).
 
     Raises
     ------
@@ -82,7 +91,15 @@ def first_step_to(
         )
     scaled = ground_drift_scaled(step, need / d)
     yaw = math.atan2(target[0] - start[0], target[1] - start[1]) - math.atan2(drift[0], drift[1])
-    placed = ops.transform_motion(scaled, yaw, pelvis[0], np.array([start[0], pelvis[0, 1], start[1]]))
+    turn: float | np.ndarray = yaw
+    if heading is not None:
+        _, quat = ops.pelvis_transforms(step[:1])
+        first = heading - float(heading_angles(quat, start_model.layout.characters[0].forward_axis)[0])
+        first = yaw + math.remainder(first - yaw, 2.0 * math.pi)
+        plants = foot_plants(detect_contacts(step))
+        u = np.clip(np.arange(step.n_frames) / max(plants[0][0], 1), 0.0, 1.0)
+        turn = first + (yaw - first) * u * u * (3.0 - 2.0 * u)
+    placed = ops.transform_motion(scaled, turn, pelvis[0], np.array([start[0], pelvis[0, 1], start[1]]))
     if start_model.feet is None or start_model.leg_rigs is None:
         return placed
     contacts = detect_contacts(step)
