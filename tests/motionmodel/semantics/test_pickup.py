@@ -316,3 +316,22 @@ def test_the_cli_reads_a_point_with_a_height() -> None:
 
     assert _named_point("B=1,0.3,2") == ("B", (1.0, 0.3, 2.0))
     assert _named_point("A=3,4") == ("A", (3.0, 4.0))
+
+
+def test_a_plan_carries_an_object_height_as_x_y_z_and_a_walk_to_a_height_is_refused(models: ModelSet) -> None:
+    from motionmodel.semantics import Plan
+
+    plan = {"characters": [{"segments": [{"action": "pick_up", "target": {"position": [1.0, 0.3, 2.0]}}]}]}
+    read = Plan.from_dict(plan, actions=models.playable)
+    (segment,) = read.characters[0].segments
+    assert segment.target is not None and (segment.target.position, segment.target.height) == (
+        (1.0, 2.0),
+        0.3,
+    )
+    assert Plan.from_dict(read.to_dict(), actions=models.playable) == read
+    inline = plan_motion(read, models).characters[0].motion
+    named = play("pick up the object at B", models, {"B": (1.0, 0.3, 2.0)}).characters[0].motion  # type: ignore[dict-item]
+    np.testing.assert_allclose(forward_kinematics(inline), forward_kinematics(named), atol=1e-9)
+    walk = {"characters": [{"segments": [{"action": "walk", "target": {"position": [1.0, 0.3, 2.0]}}]}]}
+    with pytest.raises(CommandError, match=r"a height \[x, y, z\] is an object's"):
+        Plan.from_dict(walk, actions=models.playable)

@@ -68,8 +68,7 @@ def _place_en(t: Target) -> str:
         _check_name(t.point, "the point")
         # "to the door" for a common noun, "to A" for a letter
         return f"the {t.point}" if t.point.islower() and t.point.isalpha() else t.point
-    x, z = t.position or (0.0, 0.0)
-    return f"({_num(x)}, {_num(z)})"
+    return _position(t)
 
 
 def _place_zh(t: Target, before: str = "", after: str = "") -> str:
@@ -79,8 +78,15 @@ def _place_zh(t: Target, before: str = "", after: str = "") -> str:
         _check_name(t.point, "the point")
         tail = after or (" " if _IDENTIFIER.fullmatch(t.point) else "")
         return f"{before}{t.point}{tail}"
+    return f"{before}{_position(t)}{after}"
+
+
+def _position(t: Target) -> str:
+    """(x, z), or (x, y, z) for an object at a height."""
     x, z = t.position or (0.0, 0.0)
-    return f"{before}({_num(x)}, {_num(z)}){after}"
+    if t.height is None:
+        return f"({_num(x)}, {_num(z)})"
+    return f"({_num(x)}, {_num(t.height)}, {_num(z)})"
 
 
 def _manner_words(

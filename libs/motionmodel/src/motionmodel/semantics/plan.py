@@ -26,10 +26,12 @@ MAX_COORDINATE_M = 1e4
 
 @dataclass(frozen=True)
 class Target:
-    """A place: a named point of the request's scene, or a world (x, z) position in metres."""
+    """A place: a named point of the request's scene, or a world (x, z) position in metres;
+    ``height``: an object's height above the ground at the position (to pick up), metres."""
 
     point: str | None = None
     position: tuple[float, float] | None = None
+    height: float | None = None
 
 
 @dataclass(frozen=True)
@@ -139,6 +141,11 @@ def check_target(target: Target, points: Collection[str] | None, field_name: str
         math.isfinite(v) and abs(v) <= MAX_COORDINATE_M for v in target.position
     ):
         raise SegmentProblem(field_name, f"a position must be finite metres within {MAX_COORDINATE_M:g} m")
+    height = target.height
+    if height is not None and (target.position is None or not 0.0 <= height <= MAX_COORDINATE_M):
+        raise SegmentProblem(
+            field_name, "a height is finite metres above the ground (0 or more) at a position"
+        )
 
 
 def check_segment(
@@ -182,12 +189,18 @@ def check_segment(
         if kind in ("turn", "stand"):
             raise SegmentProblem("target", f"{shown!r} happens where the character is; walk there first")
         check_target(segment.target, points, "target")
+        if segment.target.height is not None and not words.takes_object:
+            raise SegmentProblem(
+                "target", f"{shown!r} goes to a place on the ground [x, z]: a height [x, y, z] is an object's"
+            )
     facing = segment.facing
     if facing is not None:
         if (facing.toward is None) == (facing.turn is None):
             raise SegmentProblem("facing", "a facing is either toward a place or a turn, not both or neither")
         if facing.toward is not None:
             check_target(facing.toward, points, "facing")
+            if facing.toward.height is not None:
+                raise SegmentProblem("facing", "a facing is toward a place on the ground, [x, z]")
         if facing.turn is not None:
             if kind != "turn":
                 raise SegmentProblem("facing", f"{shown!r} cannot turn by an angle; add 'then turn ...'")
@@ -217,7 +230,10 @@ def check_segment(
 
 
 def _target_to_dict(t: Target) -> dict[str, Any]:
-    return {"point": t.point} if t.point is not None else {"position": list(t.position or ())}
+    if t.point is not None:
+        return {"point": t.point}
+    x, z = t.position or (0.0, 0.0)
+    return {"position": [x, z] if t.height is None else [x, t.height, z]}
 
 
 def _segment_to_dict(s: Segment) -> dict[str, Any]:
@@ -303,9 +319,11 @@ def _target_from(r: _Reader, value: Any, path: str) -> Target:
     if "point" in d:
         return Target(point=r.string(d["point"], path + "/point"))
     pos = d["position"]
-    if not isinstance(pos, list) or len(pos) != 2:
-        raise r.fail("a position is [x, z] in metres", path + "/position")
-    return Target(position=(r.number(pos[0], path + "/position/0"), r.number(pos[1], path + "/position/1")))
+    if not isinstance(pos, list) or len(pos) not in (2, 3):
+        raise r.fail("a position is [x, z] metres, or [x, y, z] for an object y above it", path + "/position")
+    values = [r.number(v, f"{path}/position/{i}") for i, v in enumerate(pos)]
+    height = values[1] if len(values) == 3 else None
+    return Target(position=(values[0], values[-1]), height=height)
 
 
 _SEGMENT_FIELDS = ("action", "steps", "target", "facing", "knobs", "duration", "repetitions", "side", "span")

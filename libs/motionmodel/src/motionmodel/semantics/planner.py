@@ -1192,7 +1192,9 @@ def reach_for_object(
 
     grasp = pickup.grasp_of(model)
     assert job.segment.target is not None
-    height = (heights or {}).get(str(job.segment.target.point)) if job.segment.target.point else None
+    height = job.segment.target.height
+    if job.segment.target.point is not None:
+        height = (heights or {}).get(job.segment.target.point)
     place = _place(job.segment.target, points)
     target = pickup.object_point(grasp, place, height)
     found = [g for g in grasps(body_tracks(motion[begin:])) if g.side in (grasp.side, "both")]

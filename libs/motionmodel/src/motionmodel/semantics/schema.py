@@ -20,7 +20,8 @@ from motionmodel.semantics.plan import (
 from motionmodel.semantics.vocabulary import SIDES
 
 _PLACE: dict[str, Any] = {
-    "description": "a named point of the request's scene, or a world (x, z) position in metres",
+    "description": "a named point of the request's scene, or a world position in metres: [x, z] on the "
+    "ground, or [x, y, z] for an object y above it (to pick up)",
     "oneOf": [
         {
             "type": "object",
@@ -35,7 +36,7 @@ _PLACE: dict[str, Any] = {
                     "type": "array",
                     "items": {"type": "number", "minimum": -MAX_COORDINATE_M, "maximum": MAX_COORDINATE_M},
                     "minItems": 2,
-                    "maxItems": 2,
+                    "maxItems": 3,
                 }
             },
             "required": ["position"],
