@@ -13,6 +13,15 @@ and the planted one does not slide.
 The pelvis drifts as the take's does (27 cm toward where the guide points; "turn around" ends
 0.46 m from where it began). Keeping a third of it was tried: the pivots then slide their feet
 at the joins (8.3% of frame steps against the takes' 5.8%) and the bow -> turn join jerks 2.2x.
+Also tried (session 6, not kept): (a) the whole body moved back by the net drift as fast as the
+take makes it, feet pinned: "turn around" ends 0.0 cm from its start, but the stepping foot
+still lands 24-28 cm ahead (the pelvis 14 cm behind the feet's midpoint) and the next pivot's
+join slides the feet on 8.3% of frame steps ("turn left", 2 pivots); (b) as (a), with the
+stepping foot put by leg IK where the standing stance turned with the body has it: the foot
+then moves 14 cm in the take's 6-frame swing, under the contact detector's 1.2 m/s release, so
+it reads as a planted foot sliding (a pivot of "turn around" 5.9% against 5.8%) and no step.
+The guide take's pivot is a fast shuffle forward (the toe rises 2 cm); a pivot in place needs a
+take of one.
 """
 
 from __future__ import annotations
