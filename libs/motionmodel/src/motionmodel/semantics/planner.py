@@ -14,7 +14,8 @@ its stroke cycles instead, ``wave_cycles``). A first or last gait begins or ends
 the set has the models for it (``standing_ends``; a whole script of two steps to a place,
 ``two_steps``), and a run followed by standing walks its last two steps.
 
-"pick up the object at B" walks to where the take's hand lands on B (``semantics.pickup``:
+"pick up the object at B" (B on the ground, or (x, y, z) for an object y metres above it)
+walks to where the take's hand lands on B (``semantics.pickup``:
 the stance from the hand's offset at the grasp), plays the pick-up there, joined as any gesture
 after a walk, and puts the hand on B at the grasp by IK on the arm (``approach_job``, ``place_approach``,
 ``reach_for_object`` at the end of this module).
@@ -22,7 +23,8 @@ after a walk, and puts the hand on B at the grasp by IK on the arm (``approach_j
 Turns ("turn left", "face B"): a turn between two gaits becomes the first one's end heading
 ("walk to A, then face B, then run to C"). With ``turn_left`` and ``turn_right`` models in the
 set every other turn turns on the spot (``turn_in_place``; a gait before it stops first), and
-a first gait to a place behind (without a step count) turns toward it, then starts to walk.
+a first gait to a place behind turns toward it, then starts to walk; given exactly N steps, the
+turn's landings count among them (``steps_behind``).
 Without them a turn before any gait sets the character's start heading, a turn after a gait
 its end heading, and a turn after a gesture is refused. Only actions with a model in the
 `ModelSet` play; the rest are refused with the vocabulary of what the set can play.
@@ -39,7 +41,7 @@ import numpy as np
 
 from motionmodel.analysis.contacts import detect_contacts
 from motionmodel.analysis.keyframes import foot_plants
-from motionmodel.analysis.quality import QualityReference, QualityReport, TakeFigures, quality_report
+from motionmodel.analysis.quality import QualityReference, QualityReport, quality_report
 from motionmodel.core import ops
 from motionmodel.core.framerate import same_rate
 from motionmodel.core.motion import Motion
@@ -51,6 +53,7 @@ from motionmodel.model.footplant import pin_feet
 from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import BLEND_SECONDS, inertialisation, span_range
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
+from motionmodel.semantics.chain_reference import chain_reference
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
 from motionmodel.semantics.standing_ends import (
     CLOSING_STEPS,
@@ -61,6 +64,7 @@ from motionmodel.semantics.standing_ends import (
     standing_ends_apply,
     start_strikes,
 )
+from motionmodel.semantics.steps_behind import split_steps, turn_landings
 from motionmodel.semantics.turn_in_place import TurnPiece, turn_models, turn_on_the_spot
 from motionmodel.semantics.two_steps import TWO_STEPS, first_step_to, two_step_models
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
@@ -397,15 +401,10 @@ def _concatenated(first: Motion, second: Motion) -> Motion:
 
 
 def combined_reference(models: Iterable[DeformableModel]) -> QualityReference | None:
-    """The training takes of every model given (a chained output is compared with all of them,
-    each stretch with the takes nearest its speed), or None when one has no reference."""
-    takes: list[TakeFigures] = []
-    for model in models:
-        ref = model.quality_reference
-        if ref is None:
-            return None
-        takes.extend(ref.takes)
-    return QualityReference(tuple(takes)) if takes else None
+    """The training takes of every model given, or None when one has no reference: a chained
+    output is compared with all of them, each stretch with the takes nearest its speed, and
+    with each gesture's own takes (``chain_reference``)."""
+    return chain_reference(models)
 
 
 def _check(
@@ -424,7 +423,7 @@ def _jobs(
     """The character's segments to play, with the turns after a gait folded in as its end
     heading, and its start heading. With turn models in the set (``turn_in_place``) only a
     turn between two gaits is folded; every other turns on the spot, and a first gait to a
-    place behind (without a step count) turns toward it first. Without them, turns before
+    place behind turns toward it first. Without them, turns before
     the first gait set the start heading and a turn after a gesture is refused."""
     vocabulary = default_vocabulary()
     on_the_spot = bool(turn_models(models.models))
@@ -479,13 +478,8 @@ def _jobs(
         )
     first = jobs[0].segment
     behind = first.target is not None and not _ahead(start, heading, _place(first.target, points))
-    # Exactly N steps to a place behind still walk round to it: turning would add its own steps.
-    if (
-        on_the_spot
-        and behind
-        and first.steps is None
-        and vocabulary.actions[first.action].kind == "locomotion"
-    ):
+    # Exactly N steps to a place behind turn within them (``steps_behind``).
+    if on_the_spot and behind and vocabulary.actions[first.action].kind == "locomotion":
         toward = Segment("turn", facing=Facing(toward=first.target), span=first.span)
         jobs.insert(0, _Job(jobs[0].index, toward, implicit=True))
     return jobs, heading
@@ -770,8 +764,8 @@ def _play_two_steps(
     """A whole script of one or two steps to a place, standing to standing (``two_steps``).
     CommandError where it cannot be (one step, no start model, a facing at the end, a place
     beyond ``START_CONE_DEG`` of the heading or out of reach): the caller then plays it from
-    and to mid-stride. The step heads straight for the place, so its first frame faces up to
-    ``START_CONE_DEG`` off ``heading``."""
+    and to mid-stride. The step starts facing ``heading`` and turns toward the place through
+    the step (``first_step_to``)."""
     from motionmodel.semantics.describe import describe_segment
 
     segment = job.segment
@@ -790,7 +784,7 @@ def _play_two_steps(
             plan, c, job.index, "one step, or two without a start model, cannot start and stop"
         )
     try:
-        step = first_step_to(start_model, start, _place(segment.target, points))
+        step = first_step_to(start_model, start, _place(segment.target, points), heading)
     except ModelError as exc:
         raise _segment_error(plan, c, job.index, str(exc)) from exc
     at, yaw = _end_state(step, closing)
@@ -830,6 +824,7 @@ def _play_character(
     heading: float,
     allow_unnatural: bool,
     ends: str = "start",
+    heights: Mapping[str, float] | None = None,
 ) -> CharacterMotion:
     from motionmodel.semantics.describe import describe_segment
 
@@ -883,6 +878,7 @@ def _play_character(
         return begin
 
     turned_from: int | None = None  # where an implicit turn began: its gait's entry starts there
+    turned_steps = 0  # the implicit turn's landings, among its gait's steps (``steps_behind``)
     turn_lead: str | None = None  # the foot a gait after a turn swings first
     for i, job in enumerate(jobs):
         if kinds[i] == "turn":
@@ -904,7 +900,7 @@ def _play_character(
             turn_quality = _turn_quality(motion, begin, pieces)
             single = turn_quality
             if job.implicit:
-                turned_from = begin
+                turned_from, turned_steps = begin, turn_landings(motion, begin) if motion is not None else 0
                 continue
             timeline.append(
                 TimelineEntry(label, job.segment.action, begin, end, None, turn_quality, job.segment.span)
@@ -913,7 +909,15 @@ def _play_character(
         model = _model_of(plan, c, job, models, vocabulary)
         after_turn = i == 1 and jobs[0].implicit and motion is not None
         start_model = models.models.get(job.segment.action + START_SUFFIX)
-        if after_turn and ends == "start" and start_model is not None and job.segment.steps is None:
+        split = None
+        if after_turn and job.segment.steps is not None:
+            strikes = start_strikes(start_model) if start_model is not None and ends == "start" else None
+            closes = CLOSING_STEPS if i in closing_at else 0
+            try:
+                split = split_steps(job.segment.steps, turned_steps, strikes, closes)
+            except ModelError as exc:
+                raise _segment_error(plan, c, job.index, str(exc)) from exc
+        if after_turn and ends == "start" and start_model is not None and (split is None or split.started):
             # Facing the place now: start to walk from standing, as a walk straight on does.
             assert motion is not None
             at, yaw = _end_state(motion, start_model)
@@ -951,9 +955,16 @@ def _play_character(
             add(slow.motions[0], slowing, f"{label}: walking the last steps")
         elif kinds[i] == "locomotion":
             others = (already if i == 0 else 0) + (CLOSING_STEPS if i in closing_at else 0)
-            result, steps = _play_locomotion(
-                plan, c, job, model, points, lead, start, heading, allow_unnatural, others
-            )
+            others += split.turned + split.started if split is not None else 0
+            try:
+                result, steps = _play_locomotion(
+                    plan, c, job, model, points, lead, start, heading, allow_unnatural, others
+                )
+            except CommandError as exc:
+                if split is None:
+                    raise
+                closes = CLOSING_STEPS if i in closing_at else 0
+                raise _segment_error(plan, c, job.index, split.explained(closes, exc.message)) from exc
             begin = add(result.motions[0], model, label)
         elif _waves_for_a_duration(job, model):
             wave_parts = _wave_pieces(plan, c, job, model, start, heading)
@@ -977,7 +988,7 @@ def _play_character(
             begin = add(result.motions[0], model, label)
             if vocabulary.actions[job.segment.action].takes_object and job.segment.target is not None:
                 assert motion is not None
-                motion = reach_for_object(plan, c, job, model, motion, begin, points)
+                motion = reach_for_object(plan, c, job, model, motion, begin, points, heights)
         if i == 0:
             begin = 0  # the opening belongs to the first segment
         elif turned_from is not None:
@@ -1063,7 +1074,8 @@ def plan_motion(
     ----------
     plan : from `parse` or `Plan.from_json`
     models : the actions that can play
-    points : the scene's named points, name -> (x, z) metres
+    points : the scene's named points, name -> (x, z) metres, or (x, y, z) for an object y
+        above the ground (a pick-up reaches it at that height; a gait goes to its (x, z))
     start : (x, z) metres where the pelvis starts: one point (the first character's; others
         stand ``CHARACTER_SPACING_M`` apart along +X), or character name -> point
     heading : degrees the character first faces (0 faces +Z, 90 faces +X), one or per name
@@ -1077,11 +1089,17 @@ def plan_motion(
         (or its JSON path for a plan without spans)
     """
     scene: dict[str, Point] = {}
+    heights: dict[str, float] = {}  # an object's height above the ground, where a point gives one
     for name, p in (points or {}).items():
         values = [float(v) for v in p]
-        if len(values) != 2 or not all(math.isfinite(v) for v in values):
-            raise CommandError(f"point {name!r} must be two finite numbers (x, z) in metres, got {p!r}")
-        scene[name] = (values[0], values[1])
+        if len(values) not in (2, 3) or not all(math.isfinite(v) for v in values):
+            raise CommandError(
+                f"point {name!r} must be two finite numbers (x, z) in metres, or three (x, y, z) for an "
+                f"object y above the ground, got {p!r}"
+            )
+        scene[name] = (values[0], values[-1])
+        if len(values) == 3:
+            heights[name] = values[1]
     out = []
     for c, character in enumerate(plan.characters):
         if isinstance(start, Mapping):
@@ -1095,7 +1113,7 @@ def plan_motion(
         tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
         for k, ends in enumerate(tries):
             try:
-                played = _play_character(plan, c, models, scene, point, h, allow_unnatural, ends)
+                played = _play_character(plan, c, models, scene, point, h, allow_unnatural, ends, heights)
                 break
             except CommandError:
                 # A start walks two steps straight on, a closing takes one step and moves no
@@ -1164,19 +1182,37 @@ def reach_for_object(
     motion: Motion,
     begin: int,
     points: Mapping[str, Point],
+    heights: Mapping[str, float] | None = None,
 ) -> Motion:
     """``motion`` (ending with the pick-up that begins at frame ``begin``) with the reaching
-    hand on the object at the pick-up's grasp; a CommandError when the arm cannot reach it."""
+    hand on the object at the pick-up's grasp: at the point's height (``heights``, metres
+    above the ground), else at the take's grasp height; a CommandError when the arm cannot
+    reach it (for an object at a height, with the heights the hand reaches from there)."""
     from motionmodel.analysis.semantic_keyframes import body_tracks, grasps
     from motionmodel.semantics import pickup
 
     grasp = pickup.grasp_of(model)
     assert job.segment.target is not None
-    target = pickup.object_point(grasp, _place(job.segment.target, points))
+    height = job.segment.target.height
+    if job.segment.target.point is not None:
+        height = (heights or {}).get(job.segment.target.point)
+    place = _place(job.segment.target, points)
+    target = pickup.object_point(grasp, place, height)
     found = [g for g in grasps(body_tracks(motion[begin:])) if g.side in (grasp.side, "both")]
     if not found:
         raise _segment_error(plan, c, job.index, f"the {model.action} played shows no grasp to place")
     frame = begin + min(found, key=lambda g: g.value).frame
+    if height is not None:
+        lo, hi = pickup.reachable_heights(motion, grasp, frame, begin, place, REACH_TOLERANCE_M)
+        if not lo <= height <= hi:
+            reach = f"objects {lo:.2f}-{hi:.2f} m above the ground" if lo <= hi else "no height"
+            raise _segment_error(
+                plan,
+                c,
+                job.index,
+                f"the object is {height:.2f} m above the ground: from where the walk ends the "
+                f"{model.action} reaches {reach} (its hand no higher than its crouching shoulder)",
+            )
     out = pickup.reach_object(motion, grasp, frame, begin, motion.n_frames - 1, target)
     miss = float(np.linalg.norm(pickup.hand_at(out, grasp, frame) - target))
     if miss > REACH_TOLERANCE_M:
