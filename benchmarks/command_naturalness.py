@@ -10,6 +10,10 @@ take of either action it joins). Steps are counted as feet coming down at a new 
 
     python benchmarks/command_naturalness.py [--out benchmarks/results/command_naturalness.md]
                                              [--plot benchmarks/results/figures/command_speed.png]
+                                             [--only steps] [--models DIR]
+
+``--only steps`` runs the "walk N steps to A" sweep alone (and plots it); ``--models DIR``
+keeps the trained models there and reuses them on the next run (train once while iterating).
 """
 
 from __future__ import annotations
@@ -21,6 +25,7 @@ import json
 import subprocess
 import sys
 import tempfile
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -87,23 +92,51 @@ class Body:
         ground = self.pos[:, self.pelvis][:, [0, 2]]
         return np.linalg.norm(np.diff(ground, axis=0), axis=1) * self.fps
 
+    def plants(self, joint: int) -> list[tuple[int, int]]:
+        """Spans [a, b) where a toe is planted: within 4 cm of its floor height (its 5th
+        percentile) and slower than 0.4 m/s."""
+        p = self.pos[:, joint]
+        floor = np.percentile(p[:, 1], 5)
+        speed = np.r_[np.inf, np.linalg.norm(np.diff(p, axis=0), axis=1) * self.fps]
+        planted = (p[:, 1] < floor + FLOOR_TOLERANCE_M) & (speed < PLANT_SPEED_MPS)
+        edges = np.flatnonzero(np.diff(np.r_[0, planted.astype(int), 0]))
+        return [(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2], strict=True)]
+
     def strikes(self) -> list[int]:
-        """Frames where a foot comes down at a new place: a plant (the toe within 4 cm of its floor
-        height and slower than 0.4 m/s) at least 10 cm from where that foot was last planted."""
+        """Frames where a foot comes down at a new place: a plant (``plants``) at least 10 cm
+        from where that foot was last planted."""
         out = []
         for j in self.feet:
-            p = self.pos[:, j]
-            floor = np.percentile(p[:, 1], 5)
-            speed = np.r_[np.inf, np.linalg.norm(np.diff(p, axis=0), axis=1) * self.fps]
-            planted = (p[:, 1] < floor + FLOOR_TOLERANCE_M) & (speed < PLANT_SPEED_MPS)
-            edges = np.flatnonzero(np.diff(np.r_[0, planted.astype(int), 0]))
             last = None
-            for a, b in zip(edges[::2], edges[1::2], strict=True):
-                where = p[a:b][:, [0, 2]].mean(axis=0)
+            for a, b in self.plants(j):
+                where = self.pos[a:b, j][:, [0, 2]].mean(axis=0)
                 if last is not None and np.linalg.norm(where - last) > NEW_PLACE_M:
-                    out.append(int(a))
+                    out.append(a)
                 last = where
         return sorted(out)
+
+    def foot_slide(self) -> float:
+        """The farthest a toe moves over the ground while planted (``plants``), from where that
+        plant began, in metres: a planted foot that skates."""
+        worst = 0.0
+        for j in self.feet:
+            p = self.pos[:, j, :]
+            for a, b in self.plants(j):
+                worst = max(worst, float(np.linalg.norm(p[a:b, [0, 2]] - p[a, [0, 2]], axis=1).max()))
+        return worst
+
+    def first_lift(self) -> tuple[float, float]:
+        """The first step's toe: its highest above the floor and its ground distance moved, metres."""
+        s = self.strikes()
+        if not s:
+            return 0.0, 0.0
+        lift = 0.0
+        moved = 0.0
+        for j in self.feet:
+            p = self.pos[: s[0] + 1, j]
+            lift = max(lift, float(p[:, 1].max() - np.percentile(self.pos[:, j, 1], 5)))
+            moved = max(moved, float(np.linalg.norm(p[-1, [0, 2]] - p[0, [0, 2]])))
+        return lift, moved
 
     def smoothed_speed(self) -> np.ndarray:
         """Pelvis ground speed averaged over 0.1 s (a lurch survives it; frame noise does not)."""
@@ -146,22 +179,49 @@ def window_p99(body: Body, length: int) -> tuple[float, float]:
 STEP_SWEEP = tuple(range(1, 11))
 """``walk N steps to A`` with A straight ahead at N x 0.62 m (a normal step of these takes) and
 45 degrees to the right at the same distance."""
+STEP_M = 0.62
+DISTANCES = {
+    "n": lambda n: STEP_M * n,
+    # Standing to standing, the feet together at both ends, the pelvis moves one step length
+    # less than the steps: the last foot closes beside the other (one step: a split stance,
+    # the pelvis over the front foot).
+    "natural": lambda n: STEP_M * max(1, n - 1),
+}
 
 
-def step_sweep(models: list[str], work: Path, real_walks: list[Body], real_stop: Body) -> list[str]:
+def step_sweep(
+    models: list[str],
+    work: Path,
+    real_walks: list[Body],
+    real_stop: Body,
+    plot: Path | None = None,
+    distance: str = "n",
+) -> list[str]:
     peak = max(float(b.smoothed_speed().max()) for b in real_walks)
     lines = [
         "## walk N steps to A",
         "",
+        f"A at {'N' if distance == 'n' else 'max(1, N - 1)'} x {STEP_M} m, ahead and 45 degrees right.",
+        "",
         f"Real: the normal walk takes' fastest pelvis ground speed (0.1 s average) is {peak:.2f} m/s; "
         f"CMU 131_01 (a walk that ends standing) stops in {real_stop.stop_seconds():.2f} s.",
         "",
-        "| N | A | feet down | cm from A | fastest / real | stop (s) | still at start / end (m/s) |",
-        "|---|---|---|---|---|---|---|",
+        f"Real walks: farthest planted toe slide {100 * max(b.foot_slide() for b in real_walks):.1f} cm, "
+        "first step of walk_normal_001 (the start take) toe {:.0f} cm up, {:.0f} cm on; pelvis p99 "
+        "{:.1f}-{:.1f} m/s2.".format(
+            *(100 * v for v in real_walks[0].first_lift()),
+            min(p99(b.accel()[:, b.pelvis]) for b in real_walks),
+            max(p99(b.accel()[:, b.pelvis]) for b in real_walks),
+        ),
+        "",
+        "| N | A | feet down | cm from A | fastest / real | stop (s) | still at start / end (m/s) "
+        "| toe slide (cm) | first step up / on (cm) | pelvis p99 |",
+        "|---|---|---|---|---|---|---|---|---|---|",
     ]
+    plotted: dict[str, Body] = {}
     for n in STEP_SWEEP:
         for angle in (0.0, 45.0):
-            d = 0.62 * n
+            d = DISTANCES[distance](n)
             goal = np.array([d * np.sin(np.radians(angle)), d * np.cos(np.radians(angle))])
             out = work / f"steps_{n}_{angle:g}.bvh"
             run = cli(
@@ -183,36 +243,77 @@ def step_sweep(models: list[str], work: Path, real_walks: list[Body], real_stop:
             end = np.linalg.norm(body.pos[-1, body.pelvis][[0, 2]] - goal)
             fastest = float(body.smoothed_speed().max())
             still = "{:.2f} / {:.2f}".format(*body.still_at_ends())
+            lift = "{:.0f} / {:.0f}".format(*(100 * v for v in body.first_lift()))
             lines.append(
                 f"| {n} | {where} | {len(body.strikes())} | {100 * end:.1f} | {fastest:.2f} / "
-                f"{fastest / peak:.2f}x | {body.stop_seconds():.2f} | {still} |"
+                f"{fastest / peak:.2f}x | {body.stop_seconds():.2f} | {still} | "
+                f"{100 * body.foot_slide():.1f} | {lift} | {p99(body.accel()[:, body.pelvis]):.1f} |"
             )
+            if (n, angle) in PLOTTED_STEPS:
+                plotted[f"walk {n} steps to A at {angle:g} deg"] = body
+    if plot is not None:
+        plot_steps(plot, plotted, {"walk_normal_001": real_walks[0], "CMU 131_01 (stops)": real_stop})
     return [*lines, ""]
+
+
+def _speed_plot():
+    """A figure and axes for pelvis speed over time (matplotlib without a display)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt.subplots(figsize=(11, 4))
+
+
+def _save_speed_plot(fig, ax, path: Path, top: float) -> None:
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("pelvis ground speed (m/s)")
+    ax.set_ylim(0, top)
+    ax.legend(fontsize=7, loc="upper right")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+
+
+PLOTTED_STEPS = ((1, 0.0), (4, 0.0), (4, 45.0), (9, 0.0), (9, 45.0))
+
+
+def plot_steps(path: Path, outputs: dict[str, Body], takes: dict[str, Body]) -> None:
+    """Pelvis ground speed (0.1 s average) of some sweep outputs beside real takes."""
+    fig, ax = _speed_plot()
+    for name, body in outputs.items():
+        ax.plot(np.arange(len(body.pos) - 1) / body.fps, body.smoothed_speed(), lw=1.4, label=name)
+    for name, take in takes.items():
+        t = np.arange(len(take.pos) - 1) / take.fps
+        ax.plot(t, take.smoothed_speed(), lw=0.9, ls="--", color="grey", alpha=0.8, label=f"real: {name}")
+    _save_speed_plot(fig, ax, path, 2.4)
 
 
 def cli(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([str(BIN / "motionmodel"), *args], capture_output=True, text=True, check=False)
 
 
-def train(work: Path) -> list[str]:
+def train(work: Path, without: Sequence[str] = ()) -> list[str]:
+    """Every model of ``TAKES`` but ``without`` trained by the CLI into ``work`` (a model already
+    there is kept)."""
     mocap = DATA / "mocap"
     models = []
     for action, pattern in TAKES.items():
+        if action in without:
+            continue
         out = work / f"{action}.npz"
+        models.append(str(out))
+        if out.exists():
+            continue
         run = cli("train", "--action", action, *sorted(glob.glob(str(mocap / pattern))), "-o", str(out))
         if run.returncode != 0:
             raise SystemExit(f"motionmodel train --action {action}: {run.stderr or run.stdout}")
-        models.append(str(out))
     return models
 
 
 def plot_speed(path: Path, body: Body, timeline: list[dict], takes: dict[str, Body]) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(11, 4))
+    fig, ax = _speed_plot()
     t = np.arange(len(body.pos) - 1) / body.fps
     ax.plot(t, body.ground_speed(), color="k", lw=1.4, label="command: " + SCRIPTS[0][1])
     for name, take in takes.items():
@@ -221,13 +322,7 @@ def plot_speed(path: Path, body: Body, timeline: list[dict], takes: dict[str, Bo
     for seg in timeline:
         ax.axvline(seg["start_frame"] / body.fps, color="grey", ls=":", lw=0.8)
         ax.text(seg["start_frame"] / body.fps + 0.05, 2.9, seg["label"], fontsize=7, rotation=0)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("pelvis ground speed (m/s)")
-    ax.set_ylim(0, 3.2)
-    ax.legend(fontsize=7, loc="upper right")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
+    _save_speed_plot(fig, ax, path, 3.2)
 
 
 def main() -> int:
@@ -235,14 +330,28 @@ def main() -> int:
     here = Path(__file__).parent / "results"
     parser.add_argument("--out", default=str(here / "command_naturalness.md"))
     parser.add_argument("--plot", default=str(here / "figures" / "command_speed.png"))
+    parser.add_argument("--steps-plot", default=str(here / "figures" / "command_steps_speed.png"))
+    parser.add_argument("--only", choices=("steps",), help="run only the walk N steps to A sweep")
+    parser.add_argument(
+        "--distance",
+        choices=tuple(DISTANCES),
+        default="n",
+        help="how far A is for N steps: N x 0.62 m, or natural: max(1, N - 1) x 0.62 m",
+    )
+    parser.add_argument("--models", help="train the models into this directory, or reuse those there")
+    parser.add_argument(
+        "--without", action="append", default=[], help="leave this model out of the set (e.g. walk_start)"
+    )
     args = parser.parse_args()
     mocap = DATA / "mocap"
     real = {a: [Body.read(Path(p)) for p in sorted(glob.glob(str(mocap / g)))] for a, g in COMPARE.items()}
     lines = ["# Chained commands beside the real takes (bvhio, finite differences; m/s2)", ""]
     with tempfile.TemporaryDirectory() as tmp:
         work = Path(tmp)
-        models = train(work)
-        for key, script, points in SCRIPTS:
+        kept = Path(args.models) if args.models else work
+        kept.mkdir(parents=True, exist_ok=True)
+        models = train(kept, args.without)
+        for key, script, points in SCRIPTS if args.only is None else ():
             out, report = work / f"{len(lines)}.bvh", work / f"{len(lines)}.json"
             point_args = [a for n, xz in points.items() for a in ("--point", f"{n}={xz}")]
             lines += [f'## {key}: "{script}" ({", ".join(f"{n}=({xz})" for n, xz in points.items())})', ""]
@@ -306,7 +415,7 @@ def main() -> int:
                 )
         # CMU units: 1 = 1/0.45 inch (mocap/SOURCES.md).
         stop = Body.read(mocap / "walk/cmu_3dsmax/131_01.bvh", 0.0254 / 0.45, ("LeftToe", "RightToe"))
-        lines += step_sweep(models, work, real["walk"], stop)
+        lines += step_sweep(models, work, real["walk"], stop, Path(args.steps_plot), args.distance)
     text = "\n".join(lines) + "\n"
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(text, encoding="utf-8")

@@ -40,9 +40,18 @@ def test_two_steps_start_and_end_standing_with_two_strikes_and_end_at_a(
     assert measure(motion).skating_ratio <= 0.02
 
 
-def test_two_steps_in_chinese_give_the_identical_plan_and_motion(everything: ModelSet) -> None:
-    points = {"A": (0.0, 0.65)}
-    en, zh = play("walk two steps to A", everything, points), play("走两步到达点A", everything, points)
+@pytest.mark.parametrize(
+    ("english", "chinese", "a"),
+    [
+        ("walk two steps to A", "走两步到达点A", (0.0, 0.65)),
+        ("walk one step to A", "走一步到达点A", (0.0, 0.62)),
+    ],
+)
+def test_two_steps_in_chinese_give_the_identical_plan_and_motion(
+    english: str, chinese: str, a: tuple[float, float], everything: ModelSet
+) -> None:
+    points = {"A": a}
+    en, zh = play(english, everything, points), play(chinese, everything, points)
     assert en.plan == zh.plan
     a, b = en.characters[0].motion, zh.characters[0].motion
     assert np.array_equal(a.root_pos, b.root_pos) and np.array_equal(a.rotations, b.rotations)

@@ -245,6 +245,17 @@ def _interpolate(motion: Motion, u: np.ndarray) -> Motion:
     )
 
 
+def sampled_at(motion: Motion, frames: np.ndarray) -> Motion:
+    """The motion at fractional source frame positions ``frames`` (N,), each in [0, T-1]
+    (rotations slerped, translations linear), at the same frame rate: a time warp."""
+    frames = np.asarray(frames, dtype=np.float64)
+    if frames.ndim != 1 or not np.all(np.isfinite(frames)) or frames.min(initial=0.0) < 0.0:
+        raise MotionShapeError(f"frames must be finite positions >= 0, shape (N,), got shape {frames.shape}")
+    if frames.size and frames.max() > motion.n_frames - 1:
+        raise MotionShapeError(f"frame {frames.max():g} is past the last ({motion.n_frames - 1})")
+    return _interpolate(motion, frames)
+
+
 def resample(motion: Motion, fps: float) -> Motion:
     """The motion at another frame rate: rotations slerped, translations linear.
 
@@ -271,9 +282,12 @@ def resample(motion: Motion, fps: float) -> Motion:
 # -- placing and joining motions ------------------------------------------------------------------
 
 
-def transform_motion(motion: Motion, yaw: float, pivot: np.ndarray, target: np.ndarray) -> Motion:
-    """The whole motion turned by ``yaw`` (radians about +Y) around the world point ``pivot``
-    (3,), then moved so the pivot lands on ``target`` (3,): x -> R (x - pivot) + target.
+def transform_motion(
+    motion: Motion, yaw: float | np.ndarray, pivot: np.ndarray, target: np.ndarray
+) -> Motion:
+    """The whole motion turned by ``yaw`` (radians about +Y, or (T,): one per frame) around the
+    world point ``pivot`` (3,), then moved so the pivot lands on ``target`` (3,):
+    x -> R (x - pivot) + target.
 
     The change goes into the pelvis (the moving root), not the file root: a Bandai clip keeps
     its ``joint_Root`` at the origin, so two clips stay blendable joint by joint.

@@ -4,7 +4,8 @@ Gaits (walk, run, dash, walking backwards, sidesteps, turning walks) are cut int
 left foot landings (``training.select_gait_units``). Gestures become one unit per take,
 standing pose to standing pose (``action_units``), standing idle is the takes' standing-still
 spans, starting to walk is a take's opening from its standing pose to its first left
-landing, and turning on the spot ("turn_left", "turn_right") is every standing pivot of the
+landing, stopping ("walk_stop") a take's last left landing to standing at rest
+(``stop_units``), and turning on the spot ("turn_left", "turn_right") is every standing pivot of the
 takes and of their mirror images (``turn_units``). A non-cyclic action with fewer than
 ``training.MIN_UNITS`` takes still gets a model: its PCA has no or one geometry direction,
 and a uniform-tempo timing direction (``training.with_tempo``) lets it play its take faster
@@ -23,6 +24,7 @@ from motionmodel.core.motion import Motion
 from motionmodel.errors import ModelError
 from motionmodel.model.action_units import UNIT_START, action_units, reference_takes, standing_units
 from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.stop_units import STOP_SUFFIX, stop_units
 from motionmodel.model.training import MIN_UNITS, Progress, check_clips, train_model, train_units
 from motionmodel.model.turn_units import turn_units, unit_sources
 from motionmodel.model.units import CYCLE_START, GAIT_ACTIONS, MotionUnit, foot_events
@@ -86,7 +88,7 @@ def train_action(
     variance: float = 0.95,
     progress: Progress | None = None,
 ) -> DeformableModel:
-    """A model of the action ``name`` (a gait, "stand", "walk_start", or a gesture with an
+    """A model of the action ``name`` (a gait, "stand", "walk_start", "walk_stop", or a gesture with an
     optional side: "wave_right", "bow") from its takes.
 
     An action is named as the vocabulary does or by another spelling (``SPELLINGS``): a
@@ -121,6 +123,11 @@ def train_action(
         units = start_units(clips, name[: -len(START_SUFFIX)])
         if not units:
             raise ModelError(f"none of the {len(clips)} takes starts from standing ({name} needs one)")
+    elif name.endswith(STOP_SUFFIX) and name[: -len(STOP_SUFFIX)] in GAIT_ACTIONS:
+        units, refused = stop_units(clips, name[: -len(STOP_SUFFIX)])
+        if not units:
+            why = f": {'; '.join(refused)}" if refused else " (the Bandai walks here end mid-stride)"
+            raise ModelError(f"none of the {len(clips)} takes walks to a stop and stands at rest{why}")
     else:
         units = action_units(clips, action, side=side)
     few = len(units) < MIN_UNITS
@@ -128,7 +135,7 @@ def train_action(
     takes = None if name == STAND else [m for m in clips if m.name in used]
     if takes and units[0].labels.count("grasp"):
         takes = reference_takes(takes, action, side=side)
-    if action == TURN:
+    if action == TURN or name.endswith(STOP_SUFFIX):
         takes = unit_sources(units, clips)  # a right turn may come from a left one's mirror image
     model = train_units(
         units,

@@ -48,7 +48,8 @@ from motionmodel.model.actions import START_SUFFIX
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.footplant import pin_feet
 from motionmodel.model.generate import Generated, generate
-from motionmodel.model.synthesis import BLEND_SECONDS, inertialisation, span_range
+from motionmodel.model.synthesis import BLEND_SECONDS, SETTLE_SECONDS, inertialisation, span_range
+from motionmodel.semantics import short_walks, start_bend
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
 from motionmodel.semantics.standing_ends import (
@@ -61,7 +62,7 @@ from motionmodel.semantics.standing_ends import (
     start_strikes,
 )
 from motionmodel.semantics.turn_in_place import TurnPiece, turn_models, turn_on_the_spot
-from motionmodel.semantics.two_steps import TWO_STEPS, first_step_to, two_step_models
+from motionmodel.semantics.two_steps import first_step_to, two_step_models
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 from motionmodel.semantics.wave_cycles import STROKE_ACTIONS, wave_for
 
@@ -766,11 +767,11 @@ def _play_two_steps(
     ends: str,
     allow_unnatural: bool,
 ) -> CharacterMotion:
-    """A whole script of one or two steps to a place, standing to standing (``two_steps``).
-    CommandError where it cannot be (one step, no start model, a facing at the end, a place
-    beyond ``START_CONE_DEG`` of the heading or out of reach): the caller then plays it from
-    and to mid-stride. The step heads straight for the place, so its first frame faces up to
-    ``START_CONE_DEG`` off ``heading``."""
+    """A whole script of one or two steps to a place, standing to standing (``short_walks``,
+    ``two_steps``). CommandError where it cannot be (no start model, a facing at the end, a
+    place beyond ``START_CONE_DEG`` of the heading or out of reach): the caller then plays it
+    another way (``standing_ends.ENDS``). The steps head straight for the place, so the first
+    frame faces up to ``START_CONE_DEG`` off ``heading``."""
     from motionmodel.semantics.describe import describe_segment
 
     segment = job.segment
@@ -778,7 +779,7 @@ def _play_two_steps(
     closing = closing_model(models.models)
     if (
         ends != "start"
-        or segment.steps != TWO_STEPS
+        or segment.steps not in short_walks.STEPS
         or segment.target is None
         or job.has_end_heading
         or start_model is None
@@ -786,17 +787,22 @@ def _play_two_steps(
         or not _ahead(start, heading, _place(segment.target, points))
     ):
         raise _segment_error(
-            plan, c, job.index, "one step, or two without a start model, cannot start and stop"
+            plan, c, job.index, f"{segment.steps} step(s) without a start model cannot start and stop"
         )
     try:
-        step = first_step_to(start_model, start, _place(segment.target, points))
+        settle = short_walks.settle_for(segment.steps, SETTLE_SECONDS)
+        what = "one step" if segment.steps == 1 else "two steps"
+        step = first_step_to(start_model, start, _place(segment.target, points), settle, what)
     except ModelError as exc:
         raise _segment_error(plan, c, job.index, str(exc)) from exc
     at, yaw = _end_state(step, closing)
     stop = generate(
         closing, start=at, start_heading_deg=math.degrees(yaw - _first_frame_sway(closing, "right"))
-    )
-    motion = join(step, stop.motions[0], closing)
+    ).motions[0]
+    # The steps come to rest before the idle takes over (``short_walks.eased_out``); one step
+    # stands in its split stance: a close would land the other foot too.
+    step = short_walks.eased_out(step)
+    motion = join(step, stop if short_walks.closes(segment.steps) else short_walks.held(step), closing)
     # Judged against the walk takes the start comes from: two steps average 0.35 m/s, and
     # the nearest in speed of the idle's takes are gestures standing still (9x calmer).
     reference = start_model.quality_reference
@@ -813,9 +819,11 @@ def _play_two_steps(
     failed += step_report.problems if step_report is not None else []
     if failed and not allow_unnatural:
         raise _segment_error(
-            plan, c, job.index, "two steps would not move like the takes: " + "; ".join(failed)
+            plan, c, job.index, f"{segment.steps} step(s) would not move like the takes: " + "; ".join(failed)
         )
-    entry = TimelineEntry(label, segment.action, 0, motion.n_frames - 1, TWO_STEPS, step_report, segment.span)
+    entry = TimelineEntry(
+        label, segment.action, 0, motion.n_frames - 1, segment.steps, step_report, segment.span
+    )
     name = plan.characters[c].name
     return CharacterMotion(name, motion.with_arrays(name=name or "character"), (entry,), whole, joins)
 
@@ -836,7 +844,7 @@ def _play_character(
     segments = plan.characters[c].segments
     jobs, heading = _jobs(plan, c, models, points, start, heading)
     first = jobs[0].segment
-    short = first.steps is not None and first.steps <= TWO_STEPS
+    short = first.steps in short_walks.STEPS  # played from the start model alone
     if len(jobs) == 1 and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
         return _play_two_steps(plan, c, jobs[0], models, points, start, heading, ends, allow_unnatural)
     motion: Motion | None = None
@@ -861,11 +869,17 @@ def _play_character(
     if kinds[0] == "locomotion" and ends != "none":
         first = jobs[0].segment
         left = first.steps - (CLOSING_STEPS if 0 in closing_at else 0) if first.steps else None
-        straight = first.target is None or _ahead(start, heading, _place(first.target, points))
+        straight = first.target is None or start_bend.bends_toward(
+            start, heading, _place(first.target, points)
+        )
         opener = opening_model(models.models, first.action, left, ends == "start" and straight)
     if opener is not None:
         played = generate(opener, start=start, start_heading_deg=math.degrees(heading), allow_unnatural=True)
         motion, previous = played.motions[0], played
+        if is_start(opener) and jobs[0].segment.target is not None:
+            # Heading for the place from the first step (``start_bend``), not turning after it.
+            angle = start_bend.bend_angle(start, heading, _place(jobs[0].segment.target, points))
+            motion = start_bend.bent_start(motion, opener, angle)
         used.append(opener)
         labels.append("start to " + jobs[0].segment.action if is_start(opener) else "stand")
         already = start_strikes(opener) if is_start(opener) else 0

@@ -40,13 +40,14 @@ def two_step_models(models: Mapping[str, DeformableModel], gait: str) -> Deforma
     return start if start is not None and models.get(STAND) is not None else None
 
 
-def first_step(start_model: DeformableModel) -> Motion:
-    """The start's mean from standing to the stance after its first landing (at the origin)."""
+def first_step(start_model: DeformableModel, settle: float = SETTLE_SECONDS) -> Motion:
+    """The start's mean from standing to ``settle`` seconds into the stance after its first
+    landing (at the origin)."""
     motion = generate(start_model, allow_unnatural=True).motions[0]
     plants = foot_plants(detect_contacts(motion))
     if not plants:
         raise ModelError(f"the {start_model.action} model's start never lands a foot")
-    end = min(motion.n_frames - 1, plants[0][0] + max(2, round(SETTLE_SECONDS * motion.fps)))
+    end = min(motion.n_frames - 1, plants[0][0] + max(1, round(settle * motion.fps)))
     return motion[: end + 1]
 
 
@@ -59,17 +60,22 @@ def two_steps_reach(start_model: DeformableModel) -> tuple[float, float]:
 
 
 def first_step_to(
-    start_model: DeformableModel, start: tuple[float, float], target: tuple[float, float]
+    start_model: DeformableModel,
+    start: tuple[float, float],
+    target: tuple[float, float],
+    settle: float = SETTLE_SECONDS,
+    what: str = "two steps",
 ) -> Motion:
     """The first step from standing at ``start`` (x, z), heading for ``target`` and ending its
-    stance with the pelvis there (the idle that follows keeps it there).
+    stance (``settle`` seconds after it lands, ``first_step``) with the pelvis there (the idle
+    that follows keeps it there). ``what`` names the steps in the error.
 
     Raises
     ------
     ModelError
         ``target`` is nearer or farther than the scaled step reaches (the message gives the range)
     """
-    step = first_step(start_model)
+    step = first_step(start_model, settle)
     pelvis, _ = ops.pelvis_transforms(step)
     drift = pelvis[-1, [0, 2]] - pelvis[0, [0, 2]]
     d = float(np.hypot(*drift))
@@ -77,7 +83,7 @@ def first_step_to(
     lo, hi = REACH_SCALE[0] * d, REACH_SCALE[1] * d
     if not lo <= need <= hi:
         raise ModelError(
-            f"two steps from standing end {lo:.2f} to {hi:.2f} m from where they start; "
+            f"{what} from standing end {lo:.2f} to {hi:.2f} m from where they start; "
             f"{tuple(target)} is {need:.2f} m away"
         )
     scaled = ground_drift_scaled(step, need / d)
