@@ -71,6 +71,22 @@ def test_resample_rejects_bad_rates(fps: float) -> None:
         ops.resample(synthetic_rig(np.random.default_rng(2), 5), fps)
 
 
+def test_sampled_at_whole_frames_is_those_frames_and_halfway_is_between() -> None:
+    m = clip(BANDAI_WALK)
+    frames = np.array([0.0, 3.0, 3.0, 7.0])
+    warped = ops.sampled_at(m, frames)
+    assert warped.n_frames == 4 and warped.fps == m.fps
+    np.testing.assert_array_equal(warped.rotations, m.rotations[[0, 3, 3, 7]])
+    half = ops.sampled_at(m, np.array([2.5]))
+    np.testing.assert_allclose(half.root_pos[0], 0.5 * (m.root_pos[2] + m.root_pos[3]), atol=1e-12)
+
+
+@pytest.mark.parametrize("frames", [[-1.0], [float("nan")], [1e9]])
+def test_sampled_at_rejects_frames_outside_the_motion(frames: list[float]) -> None:
+    with pytest.raises(MotionShapeError, match="frame"):
+        ops.sampled_at(clip(BANDAI_WALK), np.array(frames))
+
+
 # -- slice ------------------------------------------------------------------------------------------
 
 
