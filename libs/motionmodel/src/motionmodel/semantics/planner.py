@@ -11,8 +11,9 @@ Gaits play steps to a place; gestures and standing play whole units from standin
 standing pose where the character is (``action_segments``: the side picks the model,
 repetitions chain units, a duration sets their count and tempo; a wave given a duration plays
 its stroke cycles instead, ``wave_cycles``). A first or last gait begins or ends standing when
-the set has the models for it (``standing_ends``; a whole script of two steps to a place,
-``two_steps``), and a run followed by standing walks its last two steps.
+the set has the models for it (``standing_ends``; a start toward a place up to 45 degrees off
+bends toward it, ``start_bend``; a whole script of one or two steps to a place, ``short_walks``),
+and a run followed by standing walks its last two steps.
 
 "pick up the object at B" walks to where the take's hand lands on B (``semantics.pickup``:
 the stance from the hand's offset at the grasp), plays the pick-up there, joined as any gesture
