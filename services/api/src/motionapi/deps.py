@@ -12,6 +12,7 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.dependencies.utils import field_annotation_is_sequence
 from fastapi.exceptions import RequestValidationError
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
+from sqlalchemy import Engine
 from sqlalchemy.orm import Session
 
 from motionapi.exports import FBXPool
@@ -72,6 +73,14 @@ async def get_session(runtime: RuntimeDep) -> AsyncIterator[Session]:
 
 
 SessionDep = Annotated[Session, Depends(get_session)]
+
+
+async def get_reads(runtime: RuntimeDep) -> Engine:
+    """The autocommit engine: a route connects in its own thread, for its one-statement read."""
+    return runtime.reads
+
+
+ReadsDep = Annotated[Engine, Depends(get_reads)]
 
 
 async def get_settings(runtime: RuntimeDep) -> ApiSettings:

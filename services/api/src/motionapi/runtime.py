@@ -16,7 +16,7 @@ from motionapi.rigs.cache import RigCache
 from motionapi.settings import ApiSettings
 from motionstore.base import TaskQueue
 from motionstore.blobs import BlobStore, blob_store_from_url
-from motionstore.db import make_engine, make_sessionmaker
+from motionstore.db import make_engine, make_reader, make_sessionmaker
 
 
 @dataclass
@@ -27,6 +27,7 @@ class Runtime:
     settings: ApiSettings
     engine: Engine
     sessions: sessionmaker[Session]
+    reads: Engine  # the engine's pool in autocommit: one-statement reads (GET a motion) pay no transaction
     blobs: BlobStore
     queue: TaskQueue
     models: ModelCache
@@ -41,6 +42,7 @@ class Runtime:
             settings=settings,
             engine=engine,
             sessions=make_sessionmaker(engine),
+            reads=make_reader(engine),
             blobs=blob_store_from_url(settings.blob_store, engine=engine),
             queue=queue or CeleryQueue(settings.broker_url),
             models=ModelCache(settings.model_cache_size),

@@ -9,7 +9,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import bindparam, func, select
+from sqlalchemy import Connection, bindparam, func, select
 from sqlalchemy.orm import Session
 
 from motionstore.base import Page
@@ -42,26 +42,41 @@ class MotionRecord:
     updated_at: dt.datetime
 
 
+_motions, _labels = Motion.__table__.c, MotionLabel.__table__.c
 _RECORD_COLUMNS = (
-    Motion.id,
-    Motion.name,
-    Motion.skeleton,
-    Motion.source_format,
-    Motion.blob_key,
-    Motion.n_joints,
-    Motion.n_frames,
-    Motion.fps,
-    Motion.summary,
-    Motion.created_at,
-    Motion.updated_at,
+    _motions.id,
+    _motions.name,
+    _motions.skeleton,
+    _motions.source_format,
+    _motions.blob_key,
+    _motions.n_joints,
+    _motions.n_frames,
+    _motions.fps,
+    _motions.summary,
+    _motions.created_at,
+    _motions.updated_at,
 )
-# Built once: composing the statement cost as much as running it (the cache key still is).
+_RECORD_KEYS = tuple(c.key for c in _RECORD_COLUMNS)
+# Built once, of the tables' columns (Core, not the ORM's attributes): composing the statement
+# cost as much as running it, and an ORM-enabled select pays the ORM's compile and row setup.
 _RECORD_QUERY = (
-    select(*_RECORD_COLUMNS, MotionLabel.label)
-    .outerjoin(MotionLabel, MotionLabel.motion_id == Motion.id)
-    .where(Motion.id == bindparam("motion_id"), Motion.tenant_id == bindparam("tenant_id"))
-    .order_by(MotionLabel.label)
+    select(*_RECORD_COLUMNS, _labels.label)
+    .outerjoin(MotionLabel.__table__, _labels.motion_id == _motions.id)
+    .where(_motions.id == bindparam("motion_id"), _motions.tenant_id == bindparam("tenant_id"))
+    .order_by(_labels.label)
 )
+
+
+def read_record(connection: Connection, *, tenant_id: uuid.UUID, motion_id: uuid.UUID) -> MotionRecord:
+    """The tenant's motion with its labels in one query and no ORM objects (NotFound for another
+    tenant's): a warm GET's whole read. ``connection`` may be autocommit, the query is one
+    statement (the ORM load plus its selectin of labels cost 3x this one join)."""
+    rows = connection.execute(_RECORD_QUERY, {"motion_id": motion_id, "tenant_id": tenant_id}).all()
+    if not rows:
+        raise NotFound(f"no motion {motion_id}")
+    first = rows[0]
+    labels = [row[-1] for row in rows if row[-1] is not None]
+    return MotionRecord(**dict(zip(_RECORD_KEYS, first, strict=False)), labels=labels)
 
 
 class MotionRepository:
@@ -78,17 +93,8 @@ class MotionRepository:
         return motion
 
     def record(self, motion_id: uuid.UUID) -> MotionRecord:
-        """The motion with its labels in one query and no ORM objects: a warm GET's read (the
-        ORM load plus its selectin of labels cost 3x this one join)."""
-        rows = self.session.execute(
-            _RECORD_QUERY, {"motion_id": motion_id, "tenant_id": self.tenant_id}
-        ).all()
-        if not rows:
-            raise NotFound(f"no motion {motion_id}")
-        first = rows[0]._mapping
-        columns = {c.key: first[c.key] for c in _RECORD_COLUMNS}
-        labels = [row.label for row in rows if row.label is not None]
-        return MotionRecord(**columns, labels=labels)
+        """The motion with its labels, read by ``read_record`` in the session's transaction."""
+        return read_record(self.session.connection(), tenant_id=self.tenant_id, motion_id=motion_id)
 
     def with_content(self, sha256: str) -> Motion | None:
         """The tenant's oldest motion whose stored BVH has this SHA-256 (a re-upload), or None."""

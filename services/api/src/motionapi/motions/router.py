@@ -12,6 +12,7 @@ from motionapi.deps import (
     BlobsDep,
     FBXDep,
     QueueDep,
+    ReadsDep,
     SessionDep,
     SettingsDep,
     TenantDep,
@@ -201,9 +202,9 @@ def list_motions(
     summary="Get a motion",
     responses={**example(200, "the motion", MOTION_EXAMPLE), **problems(401, 404)},
 )
-def get_motion(motion_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Response:
+def get_motion(motion_id: uuid.UUID, reads: ReadsDep, tenant: TenantDep) -> Response:
     """One motion with its summary. Another tenant's id is a 404."""
-    motion = MotionOut.of(service.get_motion(session=session, tenant=tenant, motion_id=motion_id))
+    motion = MotionOut.of(service.get_motion(reads=reads, tenant=tenant, motion_id=motion_id))
     # Serialised here: returned as a model, FastAPI would validate it again against
     # response_model (which stays, for the documented schema) before serialising it.
     return Response(motion.model_dump_json(), media_type="application/json")

@@ -6,6 +6,7 @@ import uuid
 from collections.abc import Sequence
 from typing import Any
 
+from sqlalchemy import Engine
 from sqlalchemy.orm import Session
 
 import motionmodel
@@ -24,7 +25,7 @@ from motionstore.callbacks import AllowList
 from motionstore.errors import FileProblem, InvalidInput
 from motionstore.jobs.tables import Job
 from motionstore.motions import ingest
-from motionstore.motions.repository import KeyframeRepository, MotionRecord, MotionRepository
+from motionstore.motions.repository import KeyframeRepository, MotionRecord, MotionRepository, read_record
 from motionstore.motions.tables import Motion
 from motionstore.motions.tasks import IMPORT_MOTIONS, ImportMotionsParams
 from motionstore.tenants.tables import Tenant
@@ -85,10 +86,10 @@ def upload_motion(
     return motion, True
 
 
-def get_motion(*, session: Session, tenant: Tenant, motion_id: uuid.UUID) -> MotionRecord:
-    motion = MotionRepository(session, tenant.id).record(motion_id)
-    session.commit()  # end the read here, in the route's thread, not in a second hand-off
-    return motion
+def get_motion(*, reads: Engine, tenant: Tenant, motion_id: uuid.UUID) -> MotionRecord:
+    """The motion, read in one autocommit statement (no session, no transaction)."""
+    with reads.connect() as connection:
+        return read_record(connection, tenant_id=tenant.id, motion_id=motion_id)
 
 
 def motion_bvh(
