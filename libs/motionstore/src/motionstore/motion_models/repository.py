@@ -4,12 +4,25 @@ from __future__ import annotations
 
 import uuid
 
-from sqlalchemy import func, select
+from sqlalchemy import Connection, bindparam, func, select
 from sqlalchemy.orm import Session, undefer
 
 from motionstore.base import Page
 from motionstore.errors import NotFound
 from motionstore.motion_models.tables import MotionModelRow
+
+_models = MotionModelRow.__table__.c
+# Built once, of the table's columns: a synthesis asks this before every use of a cached model.
+_EXISTS_QUERY = select(_models.id).where(
+    _models.id == bindparam("model_id"), _models.tenant_id == bindparam("tenant_id")
+)
+
+
+def model_exists(connection: Connection, *, tenant_id: uuid.UUID, model_id: uuid.UUID) -> bool:
+    """Whether the tenant has this model: one statement (``connection`` may be autocommit)."""
+    return (
+        connection.execute(_EXISTS_QUERY, {"model_id": model_id, "tenant_id": tenant_id}).first() is not None
+    )
 
 
 class MotionModelRepository:
@@ -31,14 +44,7 @@ class MotionModelRepository:
         return row
 
     def exists(self, model_id: uuid.UUID) -> bool:
-        return (
-            self.session.scalar(
-                select(func.count())
-                .select_from(MotionModelRow)
-                .where(MotionModelRow.id == model_id, MotionModelRow.tenant_id == self.tenant_id)
-            )
-            or 0
-        ) > 0
+        return model_exists(self.session.connection(), tenant_id=self.tenant_id, model_id=model_id)
 
     def add(self, row: MotionModelRow) -> MotionModelRow:
         row.tenant_id = self.tenant_id

@@ -10,7 +10,7 @@ from fastapi import APIRouter, Header, Query, Response, status
 from fastapi.responses import JSONResponse
 
 from motionapi import idempotency
-from motionapi.deps import FBXDep, ModelsDep, QueueDep, SessionDep, SettingsDep, TenantDep
+from motionapi.deps import FBXDep, ModelsDep, QueueDep, ReadsDep, SessionDep, SettingsDep, TenantDep
 from motionapi.exports import encode_output
 from motionapi.formats import FORMATS, negotiate, wants_json
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
@@ -175,6 +175,7 @@ def synthesize(
     model_id: uuid.UUID,
     body: SynthesizeRequest,
     session: SessionDep,
+    reads: ReadsDep,
     models: ModelsDep,
     tenant: TenantDep,
     rig: TargetRigDep,
@@ -212,7 +213,7 @@ def synthesize(
     as_json = requested == "json" or (requested is None and wants_json(accept))
     fmt = None if as_json else negotiate(requested, accept, SYNTH_FORMATS, "bvh")
     motions, facts = service.synthesize_motions(
-        session=session, cache=models, tenant=tenant, model_id=model_id, request=body
+        session=session, reads=reads, cache=models, tenant=tenant, model_id=model_id, request=body
     )
     if fmt is None:
         src = f"/v1/models/{model_id}/synthesize" + (f"?rig={rig.id}" if rig is not None else "")

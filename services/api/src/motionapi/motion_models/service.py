@@ -8,6 +8,7 @@ import uuid
 from typing import Any
 
 import numpy as np
+from sqlalchemy import Engine
 from sqlalchemy.orm import Session
 
 from motionapi.jobs.service import checked_callback, start_job
@@ -22,9 +23,9 @@ from motionmodel.model.generate import generate
 from motionmodel.model.storage import model_from_bytes
 from motionstore.base import Page, TaskQueue
 from motionstore.callbacks import AllowList
-from motionstore.errors import FileProblem, InvalidInput, UnnaturalOutput
+from motionstore.errors import FileProblem, InvalidInput, NotFound, UnnaturalOutput
 from motionstore.jobs.tables import Job
-from motionstore.motion_models.repository import MotionModelRepository
+from motionstore.motion_models.repository import MotionModelRepository, model_exists
 from motionstore.motion_models.tables import MotionModelRow
 from motionstore.motion_models.tasks import TRAIN_MODEL, TrainModelParams
 from motionstore.motions.repository import MotionRepository
@@ -82,27 +83,49 @@ def get_model(*, session: Session, tenant: Tenant, model_id: uuid.UUID) -> Motio
 
 
 def loaded_model(
-    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID, owned: bool = False
+    *,
+    session: Session,
+    cache: ModelCache,
+    tenant: Tenant,
+    model_id: uuid.UUID,
+    owned: bool = False,
+    reads: Engine | None = None,
 ) -> DeformableModel:
-    """The model, from the cache or (once per process) from its stored arrays. ``owned``: the
-    caller already read it as the tenant's (a member of the tenant's set), so the cache is
-    asked without a query first."""
-    repo = MotionModelRepository(session, tenant.id)
-    if not owned and not repo.exists(model_id):
-        repo.get(model_id)  # raises NotFound with the usual message
-    model = cache.get(
-        model_id, lambda: model_from_bytes(repo.get(model_id, with_data=True).data, source=str(model_id))
-    )
-    # End the read transaction: the connection goes back to the pool before synthesis runs.
-    session.commit()
+    """The model, from the cache or (once per process) from its stored arrays. Unless ``owned``
+    (the caller already read it as the tenant's, a member of the tenant's set), first asks
+    whether the tenant has it, in one autocommit statement on ``reads`` when given: a cached
+    model then costs no session transaction at all."""
+    if not owned:
+        if reads is None:
+            exists = MotionModelRepository(session, tenant.id).exists(model_id)
+        else:
+            with reads.connect() as connection:
+                exists = model_exists(connection, tenant_id=tenant.id, model_id=model_id)
+        if not exists:
+            raise NotFound(f"no model {model_id}")
+
+    def load() -> DeformableModel:
+        row = MotionModelRepository(session, tenant.id).get(model_id, with_data=True)
+        return model_from_bytes(row.data, source=str(model_id))
+
+    model = cache.get(model_id, load)
+    # End the read transaction (if any): the connection goes back to the pool before synthesis runs.
+    if session.in_transaction():
+        session.commit()
     return model
 
 
 def synthesize_motions(
-    *, session: Session, cache: ModelCache, tenant: Tenant, model_id: uuid.UUID, request: SynthesizeRequest
+    *,
+    session: Session,
+    reads: Engine,
+    cache: ModelCache,
+    tenant: Tenant,
+    model_id: uuid.UUID,
+    request: SynthesizeRequest,
 ) -> tuple[list[MotionClip], dict[str, Any]]:
     """Every synthesised character (one per character of the model) and facts about them."""
-    model = loaded_model(session=session, cache=cache, tenant=tenant, model_id=model_id)
+    model = loaded_model(session=session, reads=reads, cache=cache, tenant=tenant, model_id=model_id)
     try:
         result = generate(
             model,
