@@ -95,3 +95,64 @@ def test_slerp_endpoints_and_midpoint() -> None:
 def test_heading_of_yaw_rotations() -> None:
     angles = np.linspace(-3.0, 3.0, 13)
     np.testing.assert_allclose(rot.heading_angles(rot.quats_about_y(angles)), angles, atol=1e-12)
+
+
+def _scipy_euler(quats: np.ndarray, order: str) -> np.ndarray:
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # gimbal lock
+        flat = Rotation.from_quat(quats.reshape(-1, 4)).as_euler(order, degrees=True)
+    return flat.reshape(*quats.shape[:-1], 3)
+
+
+@pytest.mark.parametrize("order", [*ORDERS, "ZXZ", "XYX", "YZY"])
+def test_euler_from_quats_equals_scipy(order: str) -> None:
+    """Random rotations, unnormalised, and the singular ones (second angle 0, +-90 or 180, a
+    first angle of exactly 180), where scipy zeroes the third angle: within 1e-9 degrees."""
+    rng = np.random.default_rng(4)
+    quats = rng.normal(size=(300, 5, 4))
+    singular = [[10, 90, 0], [20, -90, 5], [0, 0, 0], [180, 0, 0], [30, 180, 40], [-180, 45, 180]]
+    quats[0, :] = Rotation.from_euler(order, singular[:5], degrees=True).as_quat()
+    quats[1, :] = Rotation.from_euler(order, singular[1:], degrees=True).as_quat()
+    np.testing.assert_allclose(
+        rot.euler_from_quats(quats, order), _scipy_euler(quats, order), rtol=0, atol=1e-9
+    )
+    np.testing.assert_allclose(
+        rot.euler_from_quats(quats[7, 2], order), _scipy_euler(quats[7, 2], order), atol=1e-9
+    )
+    assert rot.euler_from_quats(np.zeros((0, 3, 4)), order).shape == (0, 3, 3)
+
+
+def _continuous_euler_arrays(quats: np.ndarray, order: str) -> np.ndarray:
+    """The BVH writer's branch choice as it was written with array operations (before the
+    compiled pass): the reference the kernel must agree with."""
+
+    def wrap(angles: np.ndarray) -> np.ndarray:
+        return (angles + 180.0) % 360.0 - 180.0
+
+    e = _scipy_euler(quats, order)
+    if len(e) < 2:
+        return e
+    alt = wrap(np.stack([e[..., 0] + 180.0, 180.0 - e[..., 1], e[..., 2] + 180.0], axis=-1))
+    stay = np.abs(wrap(e[1:] - e[:-1])).sum(axis=-1)
+    cross = np.abs(wrap(alt[1:] - e[:-1])).sum(axis=-1)
+    switches = np.logical_xor.accumulate(cross + 1e-9 < stay, axis=0)
+    branch = np.concatenate([np.zeros_like(switches[:1]), switches], axis=0)
+    return np.where(branch[..., None], alt, e)
+
+
+@pytest.mark.parametrize("order", ORDERS)
+def test_continuous_euler_chooses_the_branches_the_array_version_chose(order: str) -> None:
+    """A smooth path through gimbal lock and past +-180 (where the branch switches), and a
+    random walk: the same angles, float for float."""
+    rng = np.random.default_rng(5)
+    t = np.linspace(0, 1, 400)[:, None]
+    path = np.concatenate([200 * t - 100, 190 * t - 95, 400 * t], axis=1)
+    smooth = Rotation.from_euler(order, path, degrees=True).as_quat()[:, None]
+    walk = Rotation.from_rotvec(np.cumsum(rng.normal(scale=0.3, size=(400, 4, 3)), axis=0).reshape(-1, 3))
+    quats = np.concatenate([smooth, walk.as_quat().reshape(400, 4, 4)], axis=1)
+    ours = rot.euler_from_quats(quats, order, continuous=True)
+    reference = _continuous_euler_arrays(quats, order)
+    np.testing.assert_array_equal(ours, reference)
+    assert not np.array_equal(ours, _scipy_euler(quats, order))  # some frames took the other branch

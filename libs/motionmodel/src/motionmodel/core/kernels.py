@@ -129,6 +129,104 @@ def forward_kinematics(
             world[j, 3] = aw * qw - ax * qx - ay * qy - az * qz
 
 
+@njit(cache=True, inline="always")
+def _wrapped_radians(x: float) -> float:  # pragma: no cover - compiled
+    """``x`` in (-3 pi, 3 pi) to [-pi, pi], as scipy's as_euler wraps (pi stays pi)."""
+    if x < -np.pi:
+        return x + 2.0 * np.pi
+    if x > np.pi:
+        return x - 2.0 * np.pi
+    return x
+
+
+@njit(cache=True, inline="always")
+def _wrapped_degrees(x: float) -> float:  # pragma: no cover - compiled
+    """``(x + 180) % 360 - 180`` for x in [-540, 540), the same float as numpy's, without fmod."""
+    y = x + 180.0
+    if y < 0.0:
+        y += 360.0
+    elif y >= 360.0:
+        y -= 360.0
+    return y - 180.0
+
+
+@njit(cache=True)
+def euler_from_quats(
+    quats: np.ndarray, axes: np.ndarray, symmetric: bool, sign: float, continuous: bool, out: np.ndarray
+) -> None:  # pragma: no cover - compiled; exercised through rotations.euler_from_quats and bvh
+    """Intrinsic Euler angles in degrees of quaternions (T, B, 4) into ``out`` (T, B, 3):
+    scipy's ``as_euler`` (Bernardes & Viollet's direct method) written as one pass.
+
+    ``axes`` are the elementary axes in extrinsic order (the intrinsic order reversed), the
+    third replaced by the remaining one when the sequence is symmetric; ``sign`` is the
+    parity of the permutation. At gimbal lock the third angle is zero, as scipy sets it.
+
+    With ``continuous``, each (a, b, c) along the first axis is replaced by its other solution
+    (a + 180, 180 - b, c + 180), wrapped, wherever that switches branch: the rule and the
+    arithmetic of the array version this replaced (tests/motionmodel/test_rotations.py keeps
+    it), a switch where the other solution is nearer the previous frame's first solution.
+    """
+    i, j, k = axes[0], axes[1], axes[2]
+    eps = 1e-7
+    degrees = 180.0 / np.pi
+    n_frames, n_rot = quats.shape[0], quats.shape[1]
+    previous = np.empty((n_rot, 3))
+    flipped = np.zeros(n_rot, dtype=np.bool_)
+    q = np.empty(4)
+    for t in range(n_frames):
+        for r in range(n_rot):
+            norm = np.sqrt(
+                quats[t, r, 0] * quats[t, r, 0]
+                + quats[t, r, 1] * quats[t, r, 1]
+                + quats[t, r, 2] * quats[t, r, 2]
+                + quats[t, r, 3] * quats[t, r, 3]
+            )
+            for c in range(4):
+                q[c] = quats[t, r, c] / norm
+            if symmetric:
+                a, b, c_, d = q[3], q[i], q[j], q[k] * sign
+            else:
+                a, b, c_, d = q[3] - q[j], q[i] + q[k] * sign, q[j] + q[3], q[k] * sign - q[i]
+            half_sum = np.arctan2(b, a)
+            half_diff = np.arctan2(d, c_)
+            second = 2.0 * np.arctan2(np.hypot(c_, d), np.hypot(a, b))
+            if abs(second) <= eps:
+                first, third = 0.0, 2.0 * half_sum
+            elif abs(second - np.pi) <= eps:
+                first, third = 0.0, 2.0 * half_diff
+            else:
+                first, third = half_sum - half_diff, half_sum + half_diff
+            if not symmetric:
+                third *= sign
+                second -= 0.5 * np.pi
+            # Intrinsic: the extrinsic sequence's angles in reverse.
+            e0 = _wrapped_radians(third) * degrees
+            e1 = _wrapped_radians(second) * degrees
+            e2 = _wrapped_radians(first) * degrees
+            if continuous:
+                if t > 0:
+                    p0, p1, p2 = previous[r, 0], previous[r, 1], previous[r, 2]
+                    alt0 = _wrapped_degrees(e0 + 180.0)
+                    alt1 = _wrapped_degrees(180.0 - e1)
+                    alt2 = _wrapped_degrees(e2 + 180.0)
+                    stay = (
+                        abs(_wrapped_degrees(e0 - p0))
+                        + abs(_wrapped_degrees(e1 - p1))
+                        + abs(_wrapped_degrees(e2 - p2))
+                    )
+                    cross = (
+                        abs(_wrapped_degrees(alt0 - p0))
+                        + abs(_wrapped_degrees(alt1 - p1))
+                        + abs(_wrapped_degrees(alt2 - p2))
+                    )
+                    if cross + 1e-9 < stay:
+                        flipped[r] = not flipped[r]
+                previous[r, 0], previous[r, 1], previous[r, 2] = e0, e1, e2
+                if flipped[r]:
+                    e0, e1, e2 = alt0, alt1, alt2
+            out[t, r, 0], out[t, r, 1], out[t, r, 2] = e0, e1, e2
+
+
 def warm_up() -> None:
     """Compile (or load from the disk cache) the kernels for the array layouts the library
     passes, so that the first real call does not pay for it."""
@@ -140,3 +238,6 @@ def warm_up() -> None:
     rest, translations, positions = np.zeros((2, 3)), np.zeros((1, 2, 3)), np.empty((2, 2, 3))
     for orientations in (np.empty((1, 2, 4)), np.empty((2, 2, 4))):
         forward_kinematics(parents, rest, moving, translations, quats, positions, orientations)
+    quats[..., 3] = 1.0
+    for symmetric, continuous in ((False, False), (False, True)):
+        euler_from_quats(quats, np.array([0, 1, 2], dtype=np.int64), symmetric, 1.0, continuous, half)

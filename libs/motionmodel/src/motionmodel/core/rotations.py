@@ -7,7 +7,7 @@ costs ten times more (see MEASURED.md), and they are tested against it.
 
 from __future__ import annotations
 
-import warnings
+import math
 
 import numpy as np
 
@@ -115,16 +115,34 @@ def quats_from_euler(
 _BLOCK_ROTATIONS = 8192
 
 
-def euler_from_quats(quats: np.ndarray, order: str, *, degrees: bool = True) -> np.ndarray:
-    """Quaternions to intrinsic Euler angles in ``order`` (scipy's convention and ranges)."""
-    from scipy.spatial.transform import Rotation
+def euler_from_quats(
+    quats: np.ndarray, order: str, *, degrees: bool = True, continuous: bool = False
+) -> np.ndarray:
+    """Quaternions (T, ..., 4) to intrinsic Euler angles (T, ..., 3) in ``order``: scipy's
+    convention and ranges ([-180, 180), the third angle zero at gimbal lock), equal to
+    ``Rotation.as_euler`` to 1e-9 degrees, in one compiled pass (a third of scipy's time
+    with its argument checks, for a synthesised clip's 3,000 rotations).
 
-    flat = quats.reshape(-1, 4)
-    with warnings.catch_warnings():
-        # At gimbal lock scipy sets the third angle to zero and warns; either answer is exact.
-        warnings.simplefilter("ignore", UserWarning)
-        e = Rotation.from_quat(flat).as_euler(order.upper(), degrees=degrees)
-    return e.reshape(*quats.shape[:-1], 3)
+    ``continuous``: each rotation's other solution (a + 180, 180 - b, c + 180), wrapped,
+    wherever it is nearer the previous frame along the first axis: the branch a BVH writer
+    wants (see ``bvh._continuous_euler``).
+    """
+    from motionmodel.core import kernels  # numba's import costs a second: only callers pay it
+
+    upper = order.upper()
+    if len(upper) != 3 or any(c not in "XYZ" for c in upper) or upper[0] == upper[1] or upper[1] == upper[2]:
+        raise ValueError(f"order must be three of X, Y, Z without an axis twice in a row, got {order!r}")
+    i, j, k = ("XYZ".index(c) for c in reversed(upper))  # intrinsic = extrinsic reversed
+    symmetric = i == k
+    if symmetric:
+        k = 3 - i - j
+    sign = float((i - j) * (j - k) * (k - i) // 2)
+    lead = quats.shape[:-1] if quats.ndim > 1 else (1,)
+    flat = np.ascontiguousarray(quats, dtype=np.float64).reshape(lead[0], math.prod(lead[1:]), 4)
+    out = np.empty((*flat.shape[:2], 3))
+    kernels.euler_from_quats(flat, np.array([i, j, k], dtype=np.int64), symmetric, sign, continuous, out)
+    e = out.reshape(*quats.shape[:-1], 3)
+    return e if degrees else np.deg2rad(e)
 
 
 def make_continuous(quats: np.ndarray, axis: int = 0, *, inplace: bool = False) -> np.ndarray:

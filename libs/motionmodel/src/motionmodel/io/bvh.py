@@ -762,11 +762,6 @@ def _rotations(values: np.ndarray, layout: ChannelLayout, n_joints: int) -> tupl
 
 
 # --------------------------------------------------------------------------- writing
-def _wrap(angles: np.ndarray) -> np.ndarray:
-    """Angles in degrees wrapped to [-180, 180)."""
-    return (angles + 180.0) % 360.0 - 180.0
-
-
 def _continuous_euler(quats: np.ndarray, order: str) -> np.ndarray:
     """Euler angles (T, ..., 3), degrees in [-180, 180), on a branch that changes smoothly in T.
 
@@ -774,18 +769,10 @@ def _continuous_euler(quats: np.ndarray, order: str) -> np.ndarray:
     c + 180). Taking, frame by frame, the one nearer the previous frame's angles is what
     capture software does; the map e -> alt preserves the wrapped distance, so that greedy
     choice is exactly "switch branch wherever alt[t] is nearer e[t-1] than e[t] is", and the
-    branch at each frame is the parity of those switches: one vectorised pass, for any number
-    of joints at once (the axes after the first).
+    branch at each frame is the parity of those switches: one compiled pass with the
+    conversion (core/kernels.py), for any number of joints at once (the axes after the first).
     """
-    e = euler_from_quats(quats, order)
-    if len(e) < 2:
-        return e
-    alt = _wrap(np.stack([e[..., 0] + 180.0, 180.0 - e[..., 1], e[..., 2] + 180.0], axis=-1))
-    stay = np.abs(_wrap(e[1:] - e[:-1])).sum(axis=-1)
-    cross = np.abs(_wrap(alt[1:] - e[:-1])).sum(axis=-1)
-    switches = np.logical_xor.accumulate(cross + 1e-9 < stay, axis=0)
-    branch = np.concatenate([np.zeros_like(switches[:1]), switches], axis=0)
-    return np.where(branch[..., None], alt, e)
+    return euler_from_quats(quats, order, continuous=True)
 
 
 def _prefer_source_angles(source: np.ndarray, quats: np.ndarray, order: str) -> np.ndarray:
