@@ -99,7 +99,7 @@ async def get_models(runtime: RuntimeDep) -> ModelCache:
     return runtime.models
 
 
-def get_fbx(runtime: RuntimeDep) -> FBXPool:
+async def get_fbx(runtime: RuntimeDep) -> FBXPool:
     return runtime.fbx
 
 

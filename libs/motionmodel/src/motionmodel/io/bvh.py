@@ -810,27 +810,25 @@ def _channel_values(
             order = _full_order(rot)
             from_source = motion.source_euler is not None and chans == sk.channels[j] and len(rot) == 3
             groups.setdefault((order, from_source), []).append(j)
-    euler: dict[int, np.ndarray] = {}
+    euler = np.zeros((motion.n_frames, sk.n_joints, 3))
     for (order, from_source), joints in groups.items():
         if from_source:
             assert motion.source_euler is not None
             angles = _prefer_source_angles(motion.source_euler[:, joints], motion.rotations[:, joints], order)
         else:
             angles = _continuous_euler(motion.rotations[:, joints], order)
-        euler.update((j, angles[:, g]) for g, j in enumerate(joints))
-    columns: list[np.ndarray] = []
+        euler[:, joints] = angles
+    translations = local - offsets if sk.position_mode == "add" else local
+    # Each channel is one column of a joint's [x y z | its rotation channels' angles]: the
+    # values are one gather (a column at a time, with a stack, cost as much as the conversion).
+    per_joint = np.concatenate([translations, euler], axis=2).reshape(motion.n_frames, 6 * sk.n_joints)
+    columns: list[int] = []
     for j, chans in enumerate(layout):
         rot = [c for c in chans if c in ROTATION_CHANNELS]
-        for c in chans:
-            axis = "XYZ".index(c[0])
-            if c in POSITION_CHANNELS:
-                value = local[:, j, axis]
-                if sk.position_mode == "add":
-                    value = value - offsets[j, axis]
-                columns.append(value)
-            else:
-                columns.append(euler[j][:, rot.index(c)])
-    values = np.stack(columns, axis=1) if columns else np.zeros((motion.n_frames, 0))
+        columns += (
+            6 * j + ("XYZ".index(c[0]) if c in POSITION_CHANNELS else 3 + rot.index(c)) for c in chans
+        )
+    values = per_joint[:, np.array(columns, dtype=np.intp)]
     return tuple(layout), values
 
 
