@@ -762,11 +762,6 @@ def _rotations(values: np.ndarray, layout: ChannelLayout, n_joints: int) -> tupl
 
 
 # --------------------------------------------------------------------------- writing
-def _wrap(angles: np.ndarray) -> np.ndarray:
-    """Angles in degrees wrapped to [-180, 180)."""
-    return (angles + 180.0) % 360.0 - 180.0
-
-
 def _continuous_euler(quats: np.ndarray, order: str) -> np.ndarray:
     """Euler angles (T, ..., 3), degrees in [-180, 180), on a branch that changes smoothly in T.
 
@@ -774,18 +769,10 @@ def _continuous_euler(quats: np.ndarray, order: str) -> np.ndarray:
     c + 180). Taking, frame by frame, the one nearer the previous frame's angles is what
     capture software does; the map e -> alt preserves the wrapped distance, so that greedy
     choice is exactly "switch branch wherever alt[t] is nearer e[t-1] than e[t] is", and the
-    branch at each frame is the parity of those switches: one vectorised pass, for any number
-    of joints at once (the axes after the first).
+    branch at each frame is the parity of those switches: one compiled pass with the
+    conversion (core/kernels.py), for any number of joints at once (the axes after the first).
     """
-    e = euler_from_quats(quats, order)
-    if len(e) < 2:
-        return e
-    alt = _wrap(np.stack([e[..., 0] + 180.0, 180.0 - e[..., 1], e[..., 2] + 180.0], axis=-1))
-    stay = np.abs(_wrap(e[1:] - e[:-1])).sum(axis=-1)
-    cross = np.abs(_wrap(alt[1:] - e[:-1])).sum(axis=-1)
-    switches = np.logical_xor.accumulate(cross + 1e-9 < stay, axis=0)
-    branch = np.concatenate([np.zeros_like(switches[:1]), switches], axis=0)
-    return np.where(branch[..., None], alt, e)
+    return euler_from_quats(quats, order, continuous=True)
 
 
 def _prefer_source_angles(source: np.ndarray, quats: np.ndarray, order: str) -> np.ndarray:
@@ -823,27 +810,25 @@ def _channel_values(
             order = _full_order(rot)
             from_source = motion.source_euler is not None and chans == sk.channels[j] and len(rot) == 3
             groups.setdefault((order, from_source), []).append(j)
-    euler: dict[int, np.ndarray] = {}
+    euler = np.zeros((motion.n_frames, sk.n_joints, 3))
     for (order, from_source), joints in groups.items():
         if from_source:
             assert motion.source_euler is not None
             angles = _prefer_source_angles(motion.source_euler[:, joints], motion.rotations[:, joints], order)
         else:
             angles = _continuous_euler(motion.rotations[:, joints], order)
-        euler.update((j, angles[:, g]) for g, j in enumerate(joints))
-    columns: list[np.ndarray] = []
+        euler[:, joints] = angles
+    translations = local - offsets if sk.position_mode == "add" else local
+    # Each channel is one column of a joint's [x y z | its rotation channels' angles]: the
+    # values are one gather (a column at a time, with a stack, cost as much as the conversion).
+    per_joint = np.concatenate([translations, euler], axis=2).reshape(motion.n_frames, 6 * sk.n_joints)
+    columns: list[int] = []
     for j, chans in enumerate(layout):
         rot = [c for c in chans if c in ROTATION_CHANNELS]
-        for c in chans:
-            axis = "XYZ".index(c[0])
-            if c in POSITION_CHANNELS:
-                value = local[:, j, axis]
-                if sk.position_mode == "add":
-                    value = value - offsets[j, axis]
-                columns.append(value)
-            else:
-                columns.append(euler[j][:, rot.index(c)])
-    values = np.stack(columns, axis=1) if columns else np.zeros((motion.n_frames, 0))
+        columns += (
+            6 * j + ("XYZ".index(c[0]) if c in POSITION_CHANNELS else 3 + rot.index(c)) for c in chans
+        )
+    values = per_joint[:, np.array(columns, dtype=np.intp)]
     return tuple(layout), values
 
 
