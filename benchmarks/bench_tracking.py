@@ -569,7 +569,7 @@ def table(rows: list[dict[str, Any]]) -> list[str]:
     return HEADER + [
         f"| {r['sequence']} | {r['detections']} | {r['tracker']} | {r['mota']:.3f} | {r['idf1']:.3f} | "
         f"{r['hota']:.3f} | {r['num_switches']:.0f} | {r['num_false_positives']:.0f} | "
-        f"{r['num_misses']:.0f} | {r['track_fps']:.0f} |"
+        f"{r['num_misses']:.0f} | {'-' if r['tracker'] == CEILING else format(r['track_fps'], '.0f')} |"
         for r in rows
     ]
 
@@ -614,8 +614,9 @@ def markdown(report: dict[str, Any]) -> str:
         "",
         "## Held out (no parameter was chosen on these; three faults were diagnosed on them: the",
         "offline pass's frozen-box false alarm on PETS09-S3MF1's public detections, the weak",
-        "boxes a two-hit tentative track could not take on MOT17-09, and ground lit differently",
-        "reported as people by bgsub on PETS09-S3MF1, whose texture threshold was set on PETS09-S2L1)",
+        "boxes a two-hit tentative track could not take on MOT17-09 (that guard is gone since), and",
+        "ground lit differently reported as people by bgsub on PETS09-S3MF1, whose texture threshold",
+        "was set on PETS09-S2L1)",
         "",
         *table([r for r in rows if r["group"] == "held out"]),
         "",
