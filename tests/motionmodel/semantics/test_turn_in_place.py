@@ -12,13 +12,12 @@ from motionmodel.analysis.semantic_keyframes import body_tracks, standing_pose
 from motionmodel.core import ops
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.mirror_same_skeleton import mirrored_same_skeleton
-from motionmodel.core.motion import Motion
 from motionmodel.io.bvh import read_bvh
-from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.turn_units import pelvis_headings_deg, turn_spans
 from motionmodel.semantics import parse
 from motionmodel.semantics.planner import ModelSet, PlannedMotion, plan_motion
 from motionmodel.semantics.turn_in_place import pivot_plan
+from tests.motionmodel.semantics.turning import peak_yaw_rate, yaw_deg
 
 GUIDE = "misc/guide/dataset-1_guide_active_001.bvh"
 
@@ -28,21 +27,6 @@ def play(
 ) -> PlannedMotion:
     points = points or {}
     return plan_motion(parse(script, actions=models.playable, points=points), models, points=points)
-
-
-def yaw_deg(motion: Motion, model: DeformableModel) -> np.ndarray:
-    from motionmodel.core.rotations import heading_angles
-
-    _, quat = ops.pelvis_transforms(motion)
-    return np.degrees(np.unwrap(heading_angles(quat, model.layout.characters[0].forward_axis)))
-
-
-def peak_yaw_rate(motion: Motion, model: DeformableModel) -> float:
-    """Degrees per second, the fastest the pelvis turns over a 0.2 s window (not the quality
-    report's measure: it looks at accelerations and sliding feet, not at turning)."""
-    yaw = yaw_deg(motion, model)
-    w = max(1, round(0.2 * motion.fps))
-    return float(np.abs(yaw[w:] - yaw[:-w]).max() / (w / motion.fps))
 
 
 def test_the_mirror_on_the_same_skeleton_is_the_mirror_image_and_undoes_itself(mocap_dir: Path) -> None:

@@ -10,14 +10,12 @@ import pytest
 from motionmodel.analysis.measurements import measure
 from motionmodel.analysis.semantic_keyframes import body_tracks, standing_pose
 from motionmodel.core import ops
-from motionmodel.core.motion import Motion
-from motionmodel.core.rotations import heading_angles
 from motionmodel.errors import ModelError
 from motionmodel.io.bvh import read_bvh
-from motionmodel.model.deformable import DeformableModel
 from motionmodel.semantics import parse
 from motionmodel.semantics.planner import ModelSet, PlannedMotion, plan_motion
 from motionmodel.semantics.two_steps import first_step_to, two_steps_reach
+from tests.motionmodel.semantics.turning import peak_yaw_rate, yaw_deg
 
 
 def play(script: str, models: ModelSet, points: dict[str, tuple[float, float]]) -> PlannedMotion:
@@ -75,22 +73,10 @@ def test_two_steps_off_the_heading_turn_through_the_step_not_at_its_first_frame(
     a: tuple[float, float], everything: ModelSet, mocap_dir: Path
 ) -> None:
     (character,) = play("walk two steps to A", everything, {"A": a}).characters
-    yaw = heading_deg(character.motion, everything["walk"])
+    yaw = yaw_deg(character.motion, everything["walk"])
     assert abs(yaw[0]) < 1.0  # faces the way it stood (0 degrees), not 45 degrees off
     assert abs(yaw[-1] - np.degrees(np.arctan2(*a))) < 10.0
     # No faster than the turning walks turn (walk/bandai2_turns, 59-314 degrees/s here).
     turns = [read_bvh(p) for p in sorted((mocap_dir / "walk" / "bandai2_turns").glob("*.bvh"))]
     fastest = max(peak_yaw_rate(t, everything["walk"]) for t in turns)
     assert 0.0 < peak_yaw_rate(character.motion, everything["walk"]) <= fastest
-
-
-def heading_deg(motion: Motion, model: DeformableModel) -> np.ndarray:
-    _, quat = ops.pelvis_transforms(motion)
-    return np.degrees(np.unwrap(heading_angles(quat, model.layout.characters[0].forward_axis)))
-
-
-def peak_yaw_rate(motion: Motion, model: DeformableModel) -> float:
-    """Degrees per second, the fastest the pelvis turns over a 0.2 s window."""
-    yaw = heading_deg(motion, model)
-    w = max(1, round(0.2 * motion.fps))
-    return float(np.abs(yaw[w:] - yaw[:-w]).max() / (w / motion.fps))
