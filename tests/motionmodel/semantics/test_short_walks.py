@@ -70,3 +70,11 @@ def test_easing_out_keeps_the_poses_and_comes_to_rest_in_the_last(everything: Mo
     before = np.linalg.norm(source[-1, [0, 2]] - source[-2, [0, 2]]) * step.fps
     assert speed[-1] < 0.1 * before  # the source still moves at its last frame; the eased one does not
     assert held(eased, 0.5).n_frames == round(0.5 * eased.fps)
+
+
+def test_each_character_says_how_its_walk_begins_and_ends(everything: ModelSet) -> None:
+    (one,) = play("walk one step to A", everything, {"A": (0.0, 0.62)}).characters
+    assert one.ends == "start" and one.to_dict()["ends"] == "start"
+    # Three steps 1.86 m on reach that only from and to mid-stride, and say so.
+    (three,) = play("walk three steps to A", everything, {"A": (0.0, 1.86)}).characters
+    assert three.ends == "none"

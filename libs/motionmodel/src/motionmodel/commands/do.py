@@ -162,6 +162,8 @@ def run(args: argparse.Namespace) -> int:
         motion = character.motion
         who = f" ({character.name})" if character.name else ""
         print(f"{path}{who}: {motion.n_frames} frames at {motion.fps:g} fps")
+        if character.ends == "none":
+            print("  begins and ends mid-stride: standing ends could not reach the place this way")
         for entry in character.timeline:
             steps = f", {entry.steps} steps" if entry.steps is not None else ""
             print(f"  {entry.start_frame:5d}-{entry.end_frame:<5d} {entry.label}{steps}")

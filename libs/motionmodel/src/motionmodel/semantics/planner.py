@@ -225,12 +225,17 @@ class CharacterMotion:
     joins: tuple[JoinQuality, ...] = ()
     judged_as_whole: bool = True
     """Whether ``quality`` is a verdict on the whole (``judged_as_whole``), not just figures."""
+    ends: str = "start"
+    """How its gaits begin and end (``standing_ends.ENDS``): "start" (the start model and the
+    standing idle), "stand" (the idle alone) or "none" (from and to mid-stride: the planner's
+    last resort when standing ends cannot reach the place)."""
 
     def to_dict(self) -> dict[str, object]:
         return {
             "name": self.name,
             "frames": self.motion.n_frames,
             "fps": self.motion.fps,
+            "ends": self.ends,
             "timeline": [e.to_dict() for e in self.timeline],
             "quality": self.quality.to_dict() if self.quality is not None else None,
             "joins": [j.to_dict() for j in self.joins],
@@ -1127,17 +1132,21 @@ def plan_motion(
         h = math.radians(float(h0))
         segments = plan.characters[c].segments
         tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
-        for k, ends in enumerate(tries):
+        refusal: CommandError | None = None
+        for ends in tries:
             try:
                 played = _play_character(plan, c, models, scene, point, h, allow_unnatural, ends, heights)
                 break
-            except CommandError:
+            except CommandError as exc:
                 # A start walks two steps straight on, a closing takes one step and moves no
                 # further: a target behind, or one step or two to A, may be reachable only with
-                # less of them (``standing_ends``).
-                if k == len(tries) - 1:
-                    raise
-        out.append(played)
+                # less of them (``standing_ends``). When none plays, the preferred way's reason
+                # is the one to give (the last resort's is about playing mid-stride).
+                refusal = refusal or exc
+        else:
+            assert refusal is not None
+            raise refusal
+        out.append(replace(played, ends=ends))
     return PlannedMotion(plan, tuple(out))
 
 

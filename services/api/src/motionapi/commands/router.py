@@ -35,6 +35,7 @@ COMMAND_FACTS_EXAMPLE: dict[str, Any] = {
             "name": "character_1",
             "frames": 97,
             "fps": 30.0,
+            "ends": "start",
             "timeline": [
                 {
                     "label": "walk 4 steps to A",

@@ -278,6 +278,7 @@ def facts_header(facts: dict[str, Any]) -> str:
                 "name": c["name"],
                 "frames": c["frames"],
                 "fps": c["fps"],
+                "ends": c["ends"],
                 "quality": verdict(c["quality"]),
                 "timeline": [{**e, "quality": verdict(e["quality"])} for e in c["timeline"]],
                 "joins": [{**j, "quality": verdict(j["quality"])} for j in c["joins"]],
