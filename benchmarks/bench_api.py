@@ -7,9 +7,6 @@ requests/s, latency p50/p95/p99, errors (non-2xx and socket errors) and the API'
 the same way (same uvicorn, same worker count, a fixed JSON body of a motion's size): the floor of
 FastAPI + uvicorn + HTTP on this machine, run before and after the operations to show drift.
 Uploads are also driven by one connection, the single-client rate the loaded rate is compared to.
-Synthesis is also offered at a steady 150 req/s (``OFFERED_RATE``) by 128 clients that pause
-between requests: its latency is the service's at that rate, where the closed-loop rows' latency
-is the queue their clients keep full.
 
 Backends: the embedded default (SQLite, blobs on disk, as ``make run``) and Postgres + Redis with
 blobs in the database (as docker compose), each with its own fresh database and a Celery worker
@@ -78,7 +75,7 @@ function setup(thread)
   thread:set("thread_id", #threads)
   table.insert(threads, thread)
 end
-%(think)sfunction request()
+function request()
   counter = counter + 1
   local path = paths[(counter %% #paths) + 1]
   local body = nil
@@ -122,23 +119,6 @@ class Run:
     cpu_ms_per_request: float
     rss_start_mib: float
     rss_end_mib: float
-
-
-# A client that thinks between requests: exponential pauses of mean ``mean_ms`` (wrk's delay()),
-# so many such clients offer requests at a steady rate, as a game server's players do.
-THINK = """
-function init(args)
-  math.randomseed(os.time() * 1000 + thread_id)
-end
-function delay()
-  return -math.log(1 - math.random()) * %(mean_ms)f
-end
-"""
-OFFERED_CLIENTS = 128
-OFFERED_RATE = 150.0
-"""Synthesis is also offered at issue 11's target rate by ``OFFERED_CLIENTS`` thinking clients:
-closed-loop clients without pauses measure capacity, and their latency is Little's law
-(128 clients / 150 req/s is 853 ms whatever the server), not the latency at that rate."""
 
 
 def lua_string(s: str) -> str:
@@ -212,11 +192,9 @@ def wrk(
     headers: dict[str, str] | None = None,
     bodies: list[str] | None = None,
     template: tuple[str, str] | None = None,
-    think_ms: float = 0.0,
     scripts: Path,
 ) -> dict[str, Any]:
     lua = LUA % {
-        "think": THINK % {"mean_ms": think_ms} if think_ms > 0 else "",
         "paths": ", ".join(lua_string(p) for p in paths),
         "bodies": ", ".join(lua_string(b) for b in bodies or []),
         "headers": ", ".join(f"[ {lua_string(k)} ] = {lua_string(v)}" for k, v in (headers or {}).items()),
@@ -411,27 +389,7 @@ def measure_backend(name: str, env: dict[str, str], tmp: Path, args: argparse.Na
                 r = wrk(base, seconds=args.seconds, connections=c, scripts=tmp, **plan[op])
                 runs.append(summarise(name, op, c, r, before, tree_usage(api.pid)))
                 print(format_run(runs[-1]), flush=True)
-            if op == "synthesize":
-                runs.append(offered(name, base, plan[op], api.pid, args, tmp))
-                print(format_run(runs[-1]), flush=True)
     return runs
-
-
-def offered(
-    backend: str, base: str, plan: dict[str, Any], pid: int, args: argparse.Namespace, tmp: Path
-) -> Run:
-    """Synthesis offered at ``OFFERED_RATE`` by ``OFFERED_CLIENTS`` clients that think between
-    requests: two 10 s pilots measure the latency, and the pause is what is left of each client's
-    share of the rate (clients / rate - latency), so the rate offered is the target's."""
-    c, rate = OFFERED_CLIENTS, OFFERED_RATE
-    think = 1e3 * c / rate
-    for _ in range(2):  # the second pilot runs near the rate, where the latency is the target's
-        pilot = wrk(base, seconds=10, connections=c, think_ms=think, scripts=tmp, **plan)
-        latency_ms = 1e3 * c * pilot["seconds"] / max(pilot["requests"], 1) - think
-        think = max(1.0, 1e3 * c / rate - latency_ms)
-    before = tree_usage(pid)
-    r = wrk(base, seconds=args.seconds, connections=c, think_ms=think, scripts=tmp, **plan)
-    return summarise(backend, f"synth @{rate:g}/s", c, r, before, tree_usage(pid))
 
 
 def summarise(
