@@ -55,9 +55,4 @@ def eased_out(motion: Motion, seconds: float = EASE_SECONDS) -> Motion:
 def held(motion: Motion, seconds: float = HOLD_SECONDS) -> Motion:
     """``motion``'s last pose held still for ``seconds`` (to join on after it)."""
     n = max(3, round(seconds * motion.fps))
-    last = motion[motion.n_frames - 1 :]
-    return last.with_arrays(
-        root_pos=np.repeat(last.root_pos, n, axis=0),
-        rotations=np.repeat(last.rotations, n, axis=0),
-        joint_translations={j: np.repeat(v, n, axis=0) for j, v in last.joint_translations.items()},
-    )
+    return motion[motion.n_frames - 1 :].map_frames(lambda a: np.repeat(a, n, axis=0))
