@@ -12,16 +12,27 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from motionmodel.analysis.contacts import SIDES, ContactThresholds, lower_envelope, point_floors, point_speeds
+from motionmodel.analysis.contacts import (
+    SIDES,
+    ContactThresholds,
+    detect_contacts,
+    lower_envelope,
+    point_floors,
+    point_speeds,
+)
 from motionmodel.core.kinematics import chain_transforms
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import matrices_from_quats, quat_multiply
 from motionmodel.core.skeleton import Skeleton
 from motionmodel.errors import ModelError
 from motionmodel.model.small_arrays import clamp, cross, dot, norm
+
+if TYPE_CHECKING:
+    from motionmodel.model.deformable import DeformableModel
 
 _EPS = 1e-9
 CLEARANCE = 0.045
@@ -424,3 +435,14 @@ def pin_feet(
     rotations = motion.rotations.copy()
     rotations[:, rig.legs] = np.where(moved[..., None, None], solved.reshape(n, 2, 3, 4), local)
     return motion.with_arrays(rotations=rotations)
+
+
+def pinned_where_planted(moved: Motion, planted_in: Motion, model: DeformableModel) -> Motion:
+    """``moved`` with each foot held still where ``planted_in`` (the same frames before they were
+    moved: turned, bent, blended) has it planted by the project's contact detector; ``moved``
+    itself for a model that knows no feet."""
+    if model.feet is None or model.leg_rigs is None:
+        return moved
+    contacts = detect_contacts(planted_in)
+    stance = np.stack([contacts["left"].planted, contacts["right"].planted], axis=1)
+    return pin_feet(moved, model.feet.legs, model.feet.toes, stance, rig=model.leg_rigs[0])

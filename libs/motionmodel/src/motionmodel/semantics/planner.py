@@ -50,7 +50,7 @@ from motionmodel.core.rotations import heading_angles
 from motionmodel.errors import CommandError, ModelError, UnnaturalMotionError
 from motionmodel.model.actions import START_SUFFIX
 from motionmodel.model.deformable import DeformableModel
-from motionmodel.model.footplant import pin_feet
+from motionmodel.model.footplant import pinned_where_planted
 from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import BLEND_SECONDS, SETTLE_SECONDS, inertialisation, span_range
 from motionmodel.semantics import short_walks, start_bend
@@ -390,9 +390,7 @@ def join(previous: Motion, following: Motion, model: DeformableModel) -> Motion:
     # The blend moves the feet the segments had pinned: pin them again where the unblended
     # segments have them planted (the project's contact detector), from a second before the join.
     lo = max(0, previous.n_frames - 1 - round(model.fps))
-    contacts = detect_contacts(_concatenated(previous, following[1:])[lo:])
-    stance = np.stack([contacts["left"].planted, contacts["right"].planted], axis=1)
-    repinned = pin_feet(joined[lo:], model.feet.legs, model.feet.toes, stance, rig=model.leg_rigs[0])
+    repinned = pinned_where_planted(joined[lo:], _concatenated(previous, following[1:])[lo:], model)
     return _concatenated(joined[:lo], repinned) if lo > 0 else repinned
 
 

@@ -16,11 +16,10 @@ import math
 
 import numpy as np
 
-from motionmodel.analysis.contacts import detect_contacts
 from motionmodel.core import ops
 from motionmodel.core.motion import Motion
 from motionmodel.model.deformable import DeformableModel
-from motionmodel.model.footplant import pin_feet
+from motionmodel.model.footplant import pinned_where_planted
 
 MAX_BEND_DEG = 45.0
 """The most a start is bent (22 degrees a step, as the turning walks turn)."""
@@ -58,9 +57,4 @@ def bent_start(motion: Motion, model: DeformableModel, angle: float) -> Motion:
     t = np.linspace(0.0, 1.0, motion.n_frames)
     yaw = angle * t * t * (3.0 - 2.0 * t)
     pelvis, _ = ops.pelvis_transforms(motion[:1])
-    bent = ops.transform_motion(motion, yaw, pelvis[0], pelvis[0])
-    if model.feet is None or model.leg_rigs is None:
-        return bent
-    contacts = detect_contacts(motion)
-    stance = np.stack([contacts["left"].planted, contacts["right"].planted], axis=1)
-    return pin_feet(bent, model.feet.legs, model.feet.toes, stance, rig=model.leg_rigs[0])
+    return pinned_where_planted(ops.transform_motion(motion, yaw, pelvis[0], pelvis[0]), motion, model)

@@ -32,14 +32,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from motionmodel.analysis.contacts import detect_contacts
 from motionmodel.analysis.quality import QualityReport, quality_report
 from motionmodel.core import ops
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import heading_angles, quat_conjugate, quat_multiply, quat_rotate
 from motionmodel.errors import ModelError, UnnaturalMotionError
 from motionmodel.model.deformable import DeformableModel
-from motionmodel.model.footplant import pin_feet
+from motionmodel.model.footplant import pinned_where_planted
 from motionmodel.model.generate import generate
 from motionmodel.semantics.action_segments import model_for
 
@@ -82,12 +81,7 @@ def scaled_pivot(unit: Motion, model: DeformableModel, scale: float) -> Motion:
     extra = (scale - 1.0) * (yaw - yaw[0])
     pelvis, _ = ops.pelvis_transforms(unit[:1])
     turned = ops.transform_motion(unit, extra, pelvis[0], pelvis[0])
-    turned = ground_drift_scaled(turned, min(1.0, scale))
-    if model.feet is None or model.leg_rigs is None:
-        return turned
-    contacts = detect_contacts(unit)
-    stance = np.stack([contacts["left"].planted, contacts["right"].planted], axis=1)
-    return pin_feet(turned, model.feet.legs, model.feet.toes, stance, rig=model.leg_rigs[0])
+    return pinned_where_planted(ground_drift_scaled(turned, min(1.0, scale)), unit, model)
 
 
 def ground_drift_scaled(motion: Motion, factor: float) -> Motion:

@@ -25,7 +25,7 @@ from motionmodel.core.rotations import heading_angles
 from motionmodel.errors import ModelError
 from motionmodel.model.actions import STAND, START_SUFFIX
 from motionmodel.model.deformable import DeformableModel
-from motionmodel.model.footplant import pin_feet
+from motionmodel.model.footplant import pinned_where_planted
 from motionmodel.model.generate import generate
 from motionmodel.model.synthesis import SETTLE_SECONDS
 from motionmodel.semantics.turn_in_place import ground_drift_scaled
@@ -104,8 +104,4 @@ def first_step_to(
         u = np.clip(np.arange(step.n_frames) / max(plants[0][0], 1), 0.0, 1.0)
         turn = first + (yaw - first) * u * u * (3.0 - 2.0 * u)
     placed = ops.transform_motion(scaled, turn, pelvis[0], np.array([start[0], pelvis[0, 1], start[1]]))
-    if start_model.feet is None or start_model.leg_rigs is None:
-        return placed
-    contacts = detect_contacts(step)
-    stance = np.stack([contacts["left"].planted, contacts["right"].planted], axis=1)
-    return pin_feet(placed, start_model.feet.legs, start_model.feet.toes, stance, rig=start_model.leg_rigs[0])
+    return pinned_where_planted(placed, step, start_model)
