@@ -42,7 +42,7 @@ import numpy as np
 
 from motionmodel.analysis.contacts import detect_contacts
 from motionmodel.analysis.keyframes import foot_plants
-from motionmodel.analysis.quality import QualityReference, QualityReport, quality_report
+from motionmodel.analysis.quality import QualityReport, quality_report
 from motionmodel.core import ops
 from motionmodel.core.framerate import same_rate
 from motionmodel.core.motion import Motion
@@ -403,13 +403,6 @@ def _concatenated(first: Motion, second: Motion) -> Motion:
             j: np.concatenate([v, second.joint_translations[j]]) for j, v in first.joint_translations.items()
         },
     )
-
-
-def combined_reference(models: Iterable[DeformableModel]) -> QualityReference | None:
-    """The training takes of every model given, or None when one has no reference: a chained
-    output is compared with all of them, each stretch with the takes nearest its speed, and
-    with each gesture's own takes (``chain_reference``)."""
-    return chain_reference(models)
 
 
 def _check(
@@ -1044,12 +1037,12 @@ def _play_character(
         # One segment: the whole output is the segment's, and so is its report.
         quality = single
     else:
-        reference = combined_reference({m.action: m for m in used}.values())
+        reference = chain_reference({m.action: m for m in used}.values())
         quality = quality_report([motion], reference) if reference is not None else None
         half = round(JOIN_WINDOW_SECONDS * motion.fps)
         for frame, k in join_frames:
             window = motion[max(0, frame - half) : min(motion.n_frames, frame + half + 1)]
-            local = combined_reference({m.action: m for m in used[k - 1 : k + 1]}.values())
+            local = chain_reference({m.action: m for m in used[k - 1 : k + 1]}.values())
             report = quality_report([window], local) if local is not None else None
             joins.append(JoinQuality(frame, labels[k - 1], labels[k], report))
     failed = [(j, j.quality) for j in joins if j.quality is not None and not j.quality.natural]
