@@ -10,10 +10,10 @@ take of either action it joins). Steps are counted as feet coming down at a new 
 
     python benchmarks/command_naturalness.py [--out benchmarks/results/command_naturalness.md]
                                              [--plot benchmarks/results/figures/command_speed.png]
-                                             [--only steps] [--models DIR] [--no-sweep]
+                                             [--only steps|behind] [--models DIR] [--no-sweep]
 
-``--only steps`` runs the "walk N steps to A" sweep alone (and plots it), ``--no-sweep`` the
-scripts alone; ``--models DIR``
+``--only steps`` runs the "walk N steps to A" sweep alone (and plots it), ``--only behind`` the
+sweep of places behind (``behind_sweep``), ``--no-sweep`` the scripts alone; ``--models DIR``
 keeps the trained models there and reuses them on the next run (train once while iterating).
 """
 
@@ -264,6 +264,82 @@ def step_sweep(
     return [*lines, ""]
 
 
+BEHIND_STEPS = (2, 3, 4, 5, 6, 8, 10)
+BEHIND_ANGLES = (90.0, 135.0, 180.0, -135.0)
+"""Degrees off the heading (positive toward +X, the character's left), 180 straight behind."""
+BEHIND_DISTANCES = (0.5, 1.0, 1.5, 2.5)
+BEHIND_STEP_REACH_M = 0.7
+"""A place behind is swept out to N x this (farther, N steps cannot reach it walking)."""
+
+
+def _real_turning_line() -> str:
+    """The real turning walks' and the guide pivot's toe slide and pelvis p99, for the sweep's rows."""
+    mocap = DATA / "mocap"
+    turns = [Body.read(Path(p)) for p in sorted(glob.glob(str(mocap / "walk/bandai2_turns/*normal*.bvh")))]
+    guide = Body.read(mocap / TAKES["turn_left"])
+    slide = [100 * b.foot_slide() for b in turns]
+    pelvis = [p99(b.accel()[:, b.pelvis]) for b in turns]
+    return (
+        "Real: the normal-style turning walks (walk/bandai2_turns) toe slide "
+        f"{min(slide):.1f}-{max(slide):.1f} cm, "
+        f"pelvis p99 {min(pelvis):.1f}-{max(pelvis):.1f} m/s2; the guide take's pivot toe slide "
+        f"{100 * guide.foot_slide():.1f} cm."
+    )
+
+
+def behind_sweep(models: list[str], work: Path) -> list[str]:
+    """``walk N steps to A`` with A behind: N x angle x distance, each played (with the
+    independent measures and the project's own verdict from ``--report``) or refused (with
+    the stated reason)."""
+    lines = [
+        "## walk N steps to A, A behind",
+        "",
+        f"A at {', '.join(f'{d:g}' for d in BEHIND_DISTANCES)} m (up to N x {BEHIND_STEP_REACH_M} m) and "
+        f"{', '.join(f'{a:g}' for a in BEHIND_ANGLES)} degrees off the heading (+Z; positive toward +X). "
+        "`feet down`, `cm from A`, `still`, `toe slide` and `pelvis p99` are this script's (bvhio); "
+        "`ends` and `natural` are the project's report (whole output and every join).",
+        "",
+        _real_turning_line(),
+        "",
+        "| N | degrees | m | A | feet down | cm from A | ends | natural | still at start / end (m/s) "
+        "| toe slide (cm) | pelvis p99 |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for n in BEHIND_STEPS:
+        for angle in BEHIND_ANGLES:
+            for d in (d for d in BEHIND_DISTANCES if d <= n * BEHIND_STEP_REACH_M):
+                goal = np.array([d * np.sin(np.radians(angle)), d * np.cos(np.radians(angle))])
+                out, report = work / f"behind_{n}_{angle:g}_{d:g}.bvh", work / "behind.json"
+                point = f"A={goal[0]:.3f},{goal[1]:.3f}"
+                run = cli(
+                    "do",
+                    *models,
+                    f"walk {n} steps to A",
+                    "--point",
+                    point,
+                    "-o",
+                    str(out),
+                    "--report",
+                    str(report),
+                )
+                row = f"| {n} | {angle:g} | {d:g} | ({goal[0]:.2f}, {goal[1]:.2f}) |"
+                if run.returncode != 0:
+                    lines.append(f"{row} refused: {(run.stderr or run.stdout).strip().splitlines()[-1]} |")
+                    continue
+                character = json.loads(report.read_text())["characters"][0]
+                reports = [character["quality"], *(j["quality"] for j in character["joins"])]
+                natural = all(r is None or r["natural"] for r in reports)
+                body = Body.read(out)
+                end = np.linalg.norm(body.pos[-1, body.pelvis][[0, 2]] - goal)
+                still = "{:.2f} / {:.2f}".format(*body.still_at_ends())
+                lines.append(
+                    f"{row} {len(body.strikes())} | {100 * end:.1f} | {character['ends']} | "
+                    f"{'yes' if natural else 'no'} | {still} | {100 * body.foot_slide():.1f} | "
+                    f"{p99(body.accel()[:, body.pelvis]):.1f} |"
+                )
+    return [*lines, ""]
+
+
 def _speed_plot():
     """A figure and axes for pelvis speed over time (matplotlib without a display)."""
     import matplotlib
@@ -339,7 +415,9 @@ def main() -> int:
     parser.add_argument("--out", default=str(here / "command_naturalness.md"))
     parser.add_argument("--plot", default=str(here / "figures" / "command_speed.png"))
     parser.add_argument("--steps-plot", default=str(here / "figures" / "command_steps_speed.png"))
-    parser.add_argument("--only", choices=("steps",), help="run only the walk N steps to A sweep")
+    parser.add_argument(
+        "--only", choices=("steps", "behind"), help="run only the walk N steps to A sweep, or the one behind"
+    )
     parser.add_argument("--no-sweep", action="store_true", help="only SCRIPTS, not the N = 1..10 sweep")
     parser.add_argument(
         "--distance",
@@ -360,6 +438,8 @@ def main() -> int:
         kept = Path(args.models) if args.models else work
         kept.mkdir(parents=True, exist_ok=True)
         models = train(kept, args.without)
+        if args.only == "behind":
+            lines += behind_sweep(models, work)
         for key, script, points in SCRIPTS if args.only is None else ():
             out, report = work / f"{len(lines)}.bvh", work / f"{len(lines)}.json"
             point_args = [a for n, xz in points.items() for a in ("--point", f"{n}={xz}")]
@@ -434,7 +514,7 @@ def main() -> int:
                 )
         # CMU units: 1 = 1/0.45 inch (mocap/SOURCES.md).
         stop = Body.read(mocap / "walk/cmu_3dsmax/131_01.bvh", 0.0254 / 0.45, ("LeftToe", "RightToe"))
-        if not args.no_sweep:
+        if not args.no_sweep and args.only != "behind":
             lines += step_sweep(models, work, real["walk"], stop, Path(args.steps_plot), args.distance)
     text = "\n".join(lines) + "\n"
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)

@@ -110,12 +110,13 @@ def test_face_b_after_a_bow_turns_toward_b_and_every_join_is_natural(everything:
         assert j.quality is not None and j.quality.natural, (j.before, j.after, j.quality.problems)
 
 
-def test_walk_to_a_behind_turns_on_the_spot_first_and_ends_at_a(everything: ModelSet) -> None:
+def test_walk_to_a_behind_turns_toward_it_as_it_starts_and_ends_at_a(everything: ModelSet) -> None:
     a = (0.0, -3.0)
     (character,) = play("walk to A", everything, {"A": a}).characters
     (entry,) = character.timeline
     assert (entry.start_frame, entry.end_frame) == (0, character.motion.n_frames - 1)
-    assert character.joins[0].before == "turn toward A: turning toward the place"
+    # The start turns toward A as it steps off (``turning_start``), not a turn on the spot first.
+    assert character.joins[0].before == "start to walk"
     pelvis, _ = ops.pelvis_transforms(character.motion)
     assert np.hypot(*(pelvis[-1, [0, 2]] - a)) < 0.02
     pose = standing_pose(body_tracks(character.motion))

@@ -24,8 +24,9 @@ after a walk, and puts the hand on B at the grasp by IK on the arm (``approach_j
 Turns ("turn left", "face B"): a turn between two gaits becomes the first one's end heading
 ("walk to A, then face B, then run to C"). With ``turn_left`` and ``turn_right`` models in the
 set every other turn turns on the spot (``turn_in_place``; a gait before it stops first), and
-a first gait to a place behind turns toward it, then starts to walk; given exactly N steps, the
-turn's landings count among them (``steps_behind``).
+a first gait to a place behind starts to walk turning toward it (``turning_start``), or where
+that does not play, turns toward it on the spot, then starts; given exactly N steps, the turn's
+landings count among them (``steps_behind``).
 Without them a turn before any gait sets the character's start heading, a turn after a gait
 its end heading, and a turn after a gesture is refused. Only actions with a model in the
 `ModelSet` play; the rest are refused with the vocabulary of what the set can play.
@@ -68,6 +69,7 @@ from motionmodel.semantics.standing_ends import (
 )
 from motionmodel.semantics.steps_behind import split_steps, turn_landings
 from motionmodel.semantics.turn_in_place import TurnPiece, turn_models, turn_on_the_spot
+from motionmodel.semantics.turning_start import start_toward, steps_walkable
 from motionmodel.semantics.two_steps import first_step_to, two_step_models
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 from motionmodel.semantics.wave_cycles import STROKE_ACTIONS, wave_for
@@ -831,6 +833,8 @@ def _play_character(
     allow_unnatural: bool,
     ends: str = "start",
     heights: Mapping[str, float] | None = None,
+    *,
+    turning_start: bool = True,
 ) -> CharacterMotion:
     from motionmodel.semantics.describe import describe_segment
 
@@ -892,7 +896,17 @@ def _play_character(
     turned_from: int | None = None  # where an implicit turn began: its gait's entry starts there
     turned_steps = 0  # the implicit turn's landings, among its gait's steps (``steps_behind``)
     turn_lead: str | None = None  # the foot a gait after a turn swings first
+    # The start turns toward a place behind as it steps off, not on the spot (``steps_behind``).
+    start_turns = bool(
+        turning_start
+        and jobs[0].implicit
+        and ends == "start"
+        and models.models.get(jobs[1].segment.action + START_SUFFIX)
+    )
     for i, job in enumerate(jobs):
+        if kinds[i] == "turn" and job.implicit and start_turns:
+            turned_from = 0  # the turning start opens its gait's entry
+            continue
         if kinds[i] == "turn":
             some_turn = next(iter(turn_models(models.models).values()))
             at, yaw = (start, heading) if motion is None else _end_state(motion, some_turn)
@@ -919,25 +933,34 @@ def _play_character(
             )
             continue
         model = _model_of(plan, c, job, models, vocabulary)
-        after_turn = i == 1 and jobs[0].implicit and motion is not None
+        after_turn = i == 1 and jobs[0].implicit and (motion is not None or start_turns)
         start_model = models.models.get(job.segment.action + START_SUFFIX)
         split = None
         if after_turn and job.segment.steps is not None:
             strikes = start_strikes(start_model) if start_model is not None and ends == "start" else None
             closes = CLOSING_STEPS if i in closing_at else 0
             try:
-                split = split_steps(job.segment.steps, turned_steps, strikes, closes)
+                split = split_steps(job.segment.steps, turned_steps, strikes, closes, start_turns=start_turns)
             except ModelError as exc:
                 raise _segment_error(plan, c, job.index, str(exc)) from exc
         if after_turn and ends == "start" and start_model is not None and (split is None or split.started):
-            # Facing the place now: start to walk from standing, as a walk straight on does.
-            assert motion is not None
-            at, yaw = _end_state(motion, start_model)
-            sway = _first_frame_sway(start_model, "right")
+            # Facing the place now (or turning the rest of the way toward it as it starts, when
+            # ``start_turns``): start to walk from standing, as a walk straight on does.
+            if motion is None:
+                at, yaw, sway = start, heading, 0.0
+            else:
+                at, yaw = _end_state(motion, start_model)
+                sway = _first_frame_sway(start_model, "right")
             played = generate(
                 start_model, start=at, start_heading_deg=math.degrees(yaw - sway), allow_unnatural=True
             )
-            add(played.motions[0], start_model, "start to " + job.segment.action)
+            first_steps = played.motions[0]
+            if start_turns and job.segment.target is not None and split is not None:
+                # The start reaches as far as leaves the gait's own steps what they can walk.
+                place = _place(job.segment.target, points)
+                rest = steps_walkable(model, split.counted - (CLOSING_STEPS if i in closing_at else 0))
+                first_steps = start_toward(first_steps, start_model, yaw, place, rest)
+            add(first_steps, start_model, "start to " + job.segment.action)
             previous, turn_lead = played, None
         lead = turn_lead if previous is None and turn_lead is not None else _lead_after(previous)
         turn_lead = None
@@ -1032,6 +1055,12 @@ def _play_character(
                 )
             )
     assert motion is not None
+    asked = jobs[1].segment.steps if jobs[0].implicit else None
+    if asked is not None and (landed := len(foot_plants(detect_contacts(motion)))) != asked:
+        # A turn toward a place behind (as the walk starts, or on the spot, whose joins add or
+        # merge landings) moves where the feet land: count them as the whole output's steps.
+        way = "turning as it starts" if start_turns else "turning on the spot first"
+        raise _segment_error(plan, c, jobs[1].index, f"{way}, the walk lands {landed} steps, not {asked}")
     joins: list[JoinQuality] = []
     if len(used) == 1:
         # One segment: the whole output is the segment's, and so is its report.
@@ -1046,7 +1075,13 @@ def _play_character(
             report = quality_report([window], local) if local is not None else None
             joins.append(JoinQuality(frame, labels[k - 1], labels[k], report))
     failed = [(j, j.quality) for j in joins if j.quality is not None and not j.quality.natural]
-    if not allow_unnatural and len(used) > 1 and (failed or _one_kind_unnatural(quality, used)):
+    # A turning start is judged over the whole output as well: its pivot is where feet may slide.
+    turned_badly = start_turns and quality is not None and not quality.natural
+    if (
+        not allow_unnatural
+        and len(used) > 1
+        and (failed or turned_badly or _one_kind_unnatural(quality, used))
+    ):
         # Every segment passed on its own, so the joins are at fault: point at the whole chain.
         opening, last = segments[jobs[0].index], segments[-1]
         problems = [
@@ -1069,6 +1104,17 @@ def _play_character(
         tuple(joins),
         judged_as_whole=judged_as_whole(used),
     )
+
+
+def _turns_toward_a_place_behind(
+    plan: Plan, c: int, models: ModelSet, points: Mapping[str, Point], start: Point, heading: float
+) -> bool:
+    """Whether the character's first gait turns toward a place behind first (``_jobs``)."""
+    try:
+        jobs, _ = _jobs(plan, c, models, points, start, heading)
+    except CommandError:
+        return False  # every way of playing it refuses the same
+    return jobs[0].implicit
 
 
 def plan_motion(
@@ -1123,10 +1169,17 @@ def plan_motion(
         h = math.radians(float(h0))
         segments = plan.characters[c].segments
         tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
+        # A place behind: the start turning as it steps off, else the turn on the spot before it.
+        behind = _turns_toward_a_place_behind(plan, c, models, scene, point, h)
+        attempts = [
+            (e, turning) for e in tries for turning in ((True, False) if e == "start" and behind else (True,))
+        ]
         refusal: CommandError | None = None
-        for ends in tries:
+        for ends, turning in attempts:
             try:
-                played = _play_character(plan, c, models, scene, point, h, allow_unnatural, ends, heights)
+                played = _play_character(
+                    plan, c, models, scene, point, h, allow_unnatural, ends, heights, turning_start=turning
+                )
                 break
             except CommandError as exc:
                 # A start walks two steps straight on, a closing takes one step and moves no
