@@ -91,3 +91,17 @@ def test_n_steps_behind_in_chinese_give_the_identical_plan_and_motion(everything
     assert a.plan == b.plan
     ma, mb = a.characters[0].motion, b.characters[0].motion
     assert np.array_equal(ma.root_pos, mb.root_pos) and np.array_equal(ma.rotations, mb.rotations)
+
+
+def test_n_steps_behind_then_a_gesture_count_the_walks_own_steps(everything: ModelSet) -> None:
+    (character,) = play(
+        "walk four steps to A, then wave with the right hand", everything, {"A": BEHIND}
+    ).characters
+    walk, wave = character.timeline
+    assert wave.label == "wave with the right hand"
+    assert walk.steps == 4 and walk.start_frame == 0
+    assert len(foot_plants(detect_contacts(character.motion[: walk.end_frame + 1]))) == 4
+    pelvis, _ = ops.pelvis_transforms(character.motion)
+    assert np.hypot(*(pelvis[walk.end_frame, [0, 2]] - BEHIND)) < 0.02
+    for j in character.joins:
+        assert j.quality is not None and j.quality.natural, (j.before, j.after, j.quality.problems)

@@ -1040,6 +1040,12 @@ def _play_character(
             add(stop.motions[0], closing, "stand")
         assert motion is not None
         entry_frames = (begin, motion.n_frames - 1)
+        asked = job.segment.steps if i == 1 and jobs[0].implicit else None
+        if asked is not None and (landed := turn_landings(motion[: entry_frames[1] + 1], 0)) != asked:
+            # A turn toward a place behind (as the walk starts, or on the spot, whose joins add
+            # or merge landings) moves where the feet land: count them as the output's steps are.
+            way = "turning as it starts" if start_turns else "turning on the spot first"
+            raise _segment_error(plan, c, job.index, f"{way}, the walk lands {landed} steps, not {asked}")
         for s in sorted([job.index, *job.turns]):
             segment = job.segment if job.approach is not None and s == job.index else segments[s]
             is_turn = s != job.index
@@ -1055,12 +1061,6 @@ def _play_character(
                 )
             )
     assert motion is not None
-    asked = jobs[1].segment.steps if jobs[0].implicit else None
-    if asked is not None and (landed := len(foot_plants(detect_contacts(motion)))) != asked:
-        # A turn toward a place behind (as the walk starts, or on the spot, whose joins add or
-        # merge landings) moves where the feet land: count them as the whole output's steps.
-        way = "turning as it starts" if start_turns else "turning on the spot first"
-        raise _segment_error(plan, c, jobs[1].index, f"{way}, the walk lands {landed} steps, not {asked}")
     joins: list[JoinQuality] = []
     if len(used) == 1:
         # One segment: the whole output is the segment's, and so is its report.
