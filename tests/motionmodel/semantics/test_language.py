@@ -59,12 +59,17 @@ def test_the_papers_example():
     assert parse("walk four steps to A, then pick up the object at B").characters[0].segments == segments
 
 
+_OBJECT_AT_HEIGHT = Target(position=(1.0, 2.0), height=0.3)
+
+
 @pytest.mark.parametrize(
     ("script", "expected"),
     [
         ("go to the door", Segment("walk", target=Target(point="door"))),
         ("stroll to (3, -4.5)", Segment("walk", target=Target(position=(3.0, -4.5)))),
         ("走到（3，4）", Segment("walk", target=Target(position=(3.0, 4.0)))),
+        ("pick up the object at (1, 0.3, 2)", Segment("pick_up", target=_OBJECT_AT_HEIGHT)),
+        ("在（1，0.3，2）捡起物体", Segment("pick_up", target=_OBJECT_AT_HEIGHT)),
         ("jog to B", Segment("run", target=Target(point="B"))),
         ("跑到B", Segment("run", target=Target(point="B"))),
         ("turn left", Segment("turn", facing=Facing(turn=90.0))),
@@ -213,6 +218,8 @@ def test_scene_points_allow_multi_word_and_chinese_names():
         ("walk to A B waves", "B", "separate characters"),
         ("walk (3, 4)", "(3, 4)", "needs 'to' or 'at'"),
         ("walk to (3, 4", "(", "(x, z)"),
+        ("walk to (1, 2, 3, 4)", "(", "(x, y, z)"),
+        ("walk to (1, 0.3, 2)", "walk to (1, 0.3, 2)", "a height [x, y, z] is an object's"),
         ("walk # A", "#", "unexpected character"),
         ("A: walk; A: run", "A", "two scripts"),
         ("A: walk; run", "run", "each needs a name"),

@@ -128,7 +128,11 @@ _TOKEN = re.compile(
     r"|(?P<paren>[(（])"
     r"|(?P<punct>[,，、.。!！;；\n:：=])"
 )
-_COORD = re.compile(r"[(（]\s*(?P<x>-?\d+(?:\.\d+)?)\s*[,，]\s*(?P<z>-?\d+(?:\.\d+)?)\s*[)）]")
+_NUM = r"-?\d+(?:\.\d+)?"
+_COORD = re.compile(
+    rf"[(（]\s*(?P<x>{_NUM})\s*[,，]\s*(?P<second>{_NUM})\s*(?:[,，]\s*(?P<z>{_NUM})\s*)?[)）]"
+)
+"""(x, z) on the ground, or (x, y, z) for an object y metres above it (as a scene point is)."""
 
 
 @dataclass(frozen=True)
@@ -279,11 +283,12 @@ def lex(text: str, lexicon: Lexicon, vocabulary: Vocabulary) -> list[Lexeme]:
             c = _COORD.match(text, pos)
             if c is None:
                 raise CommandError(
-                    "a position is written (x, z), two numbers in metres",
+                    "a position is written (x, z), two numbers in metres, "
+                    "or (x, y, z) for an object y above it",
                     offset=pos,
                     end=pos + 1,
                     word=text[pos],
-                    expected=("(3, 4)", "(-2.5, 1)"),
+                    expected=("(3, 4)", "(-2.5, 1)", "(3, 0.4, 4)"),
                 )
             raw.append(("coord", pos, c.end()))
             pos = c.end()
@@ -298,7 +303,8 @@ def lex(text: str, lexicon: Lexicon, vocabulary: Vocabulary) -> list[Lexeme]:
         if group == "coord":
             c = _COORD.match(text, start)
             assert c is not None  # matched above
-            out.append(Lexeme(COORD, (float(c["x"]), float(c["z"])), text[start:end], start, end))
+            numbers = tuple(float(v) for v in (c["x"], c["second"], c["z"]) if v is not None)
+            out.append(Lexeme(COORD, numbers, text[start:end], start, end))
         elif group == "number":
             out.append(Lexeme(NUM, float(text[start:end]), text[start:end], start, end))
         elif group == "punct":

@@ -131,7 +131,9 @@ class _Parser:
         if nxt is not None and nxt.kind == lx_.NAME:
             target = Target(point=str(nxt.value))
         elif nxt is not None and nxt.kind == lx_.COORD:
-            target = Target(position=nxt.value)
+            numbers = nxt.value  # (x, z) or (x, y, z)
+            height = numbers[1] if len(numbers) == 3 else None
+            target = Target(position=(numbers[0], numbers[-1]), height=height)
         elif nxt is not None and _IDENTIFIER.fullmatch(nxt.text) and nxt.kind not in _NOT_NAMES:
             target = Target(point=nxt.text)  # a name that is also a word ("to S", "to One")
             while j + 1 < len(group) and group[j + 1].start == nxt.start:
