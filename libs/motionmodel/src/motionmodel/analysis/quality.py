@@ -242,6 +242,11 @@ def _feet_figures_numpy(motion: Motion, feet: Mapping[str, FootJoints], position
     )
 
 
+def output_speed(motion: Motion) -> float:
+    """The ground speed (m/s) at which `quality_report` matches ``motion`` with the takes."""
+    return _feet_figures(motion, forward_kinematics(motion)).speed
+
+
 def _cycle_speeds(path: np.ndarray, fps: float, landings: list[tuple[int, str]]) -> tuple[float, ...]:
     """Ground speed of every whole cycle (one foot's landing to its next), m/s."""
     out: list[float] = []

@@ -55,7 +55,7 @@ from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import BLEND_SECONDS, SETTLE_SECONDS, inertialisation, span_range
 from motionmodel.semantics import short_walks, start_bend
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
-from motionmodel.semantics.chain_reference import chain_reference
+from motionmodel.semantics.chain_reference import chain_reference, join_reference
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
 from motionmodel.semantics.standing_ends import (
     CLOSING_STEPS,
@@ -1041,8 +1041,9 @@ def _play_character(
         quality = quality_report([motion], reference) if reference is not None else None
         half = round(JOIN_WINDOW_SECONDS * motion.fps)
         for frame, k in join_frames:
-            window = motion[max(0, frame - half) : min(motion.n_frames, frame + half + 1)]
-            local = chain_reference({m.action: m for m in used[k - 1 : k + 1]}.values())
+            lo = max(0, frame - half)
+            window = motion[lo : min(motion.n_frames, frame + half + 1)]
+            local = join_reference(used[k - 1], used[k], window, frame - lo)
             report = quality_report([window], local) if local is not None else None
             joins.append(JoinQuality(frame, labels[k - 1], labels[k], report))
     failed = [(j, j.quality) for j in joins if j.quality is not None and not j.quality.natural]
