@@ -58,8 +58,9 @@ def test_tud_campus_public_detections_keep_their_scores(crowd_dir: Path) -> None
     steps = _public_steps(d / "TUD-Campus.mp4", d / "det/det.txt", 25.0)
     s = _score(read_mot(d / "gt/gt.txt"), track_detections(iter(steps), fps=25.0))
     # 0.660 / 0.656 / 0.490 while a track born on one confident box could not take weak ones;
-    # 0.666 / 0.677 / 0.505 since (best peer on these detections: 0.552 MOTA, 0.559 IDF1, 0.376 HOTA).
-    assert s.clear.mota >= 0.66 and s.clear.idf1 >= 0.67 and s.hota.hota >= 0.50
+    # 0.666 / 0.677 / 0.505 since (best peer on these detections: 0.552 MOTA, 0.559 IDF1, 0.376 HOTA);
+    # 0.744 / 0.709 / 0.540 with boxes smoothed by local line fits over 0.2 heights of walk.
+    assert s.clear.mota >= 0.73 and s.clear.idf1 >= 0.70 and s.hota.hota >= 0.53
 
 
 @pytest.mark.slow
@@ -67,7 +68,8 @@ def test_pets_s2l1_whole_video_no_loss(pets_dir: Path, pets_video: Path) -> None
     # Issue 12's floor on the sequence the tracker was tuned on: MOTA >= 0.79, IDF1 >= 0.77.
     gt = read_mot(pets_dir / "gt/gt.txt")
     full = _score(gt, track_video(pets_video, detector="combined", fps=7.0).tracks)
-    assert full.clear.mota >= 0.79 and full.clear.idf1 >= 0.77 and full.hota.hota >= 0.57
+    # 0.795 / 0.771 / 0.582 before the boxes were smoothed by local line fits (0.848 / 0.797 / 0.602).
+    assert full.clear.mota >= 0.83 and full.clear.idf1 >= 0.79 and full.hota.hota >= 0.59
     # Every second frame (3.5 frames/s): people move twice as far per frame, and the tracker
     # adapts its motion model to it (benchmarks/bench_tracking.py: 0.653 / 0.718 MOTA / IDF1 before).
     # The background model also follows the light half as fast per second: patches of ground lit
@@ -75,4 +77,4 @@ def test_pets_s2l1_whole_video_no_loss(pets_dir: Path, pets_video: Path) -> None
     result = track_video(pets_video, detector="combined", fps=7.0, stride=2)
     keep = (gt.frames - 1) % 2 == 0
     half = _score(gt.select(keep), result.tracks)
-    assert half.clear.mota >= 0.80 and half.clear.idf1 >= 0.81
+    assert half.clear.mota >= 0.82 and half.clear.idf1 >= 0.81

@@ -10,14 +10,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.ndimage import gaussian_filter1d
 from scipy.optimize import linear_sum_assignment
 
+from motionmodel.errors import TrackingError
 from motionmodel.io.trajectories import Trajectory
 from motionmodel.tracking.appearance import appearance_distance
 from motionmodel.tracking.boxes import Detections, feet_points
 from motionmodel.tracking.extension import ExtensionConfig, FreeDetections, extend_track
-from motionmodel.tracking.tracker import Tracklet
+from motionmodel.tracking.smoothing import smooth_boxes
+from motionmodel.tracking.tracker import Tracklet, prior_step
 
 _INFEASIBLE = 1e6
 _LOOK_FRAMES = 10  # frames at a tracklet's end whose mean appearance stands for that end
@@ -36,8 +37,11 @@ class OfflineConfig:
     max_appearance : appearance distance above which two tracklets are never linked.
     min_length : tracks with fewer detected frames than this are dropped.
     min_mean_score : tracks whose mean detection score is below this are dropped.
-    smooth_sigma : Gaussian smoothing of box centres, frames (0 = none).
-    size_sigma : Gaussian smoothing of box width and height, frames.
+    smooth_travel : smoothing of box centres (:func:`smooth_boxes`), as the distance people walk
+        within one standard deviation of its weights, in heights: at ``step`` heights per frame,
+        ``smooth_travel / step`` frames. Detector jitter is averaged over a stretch of walk, not a
+        count of frames, so one value holds at any frame rate (0 = none).
+    size_travel : the same for box width and height, which change more slowly than position.
     velocity_frames : frames at each end used to estimate the heading for linking.
     frozen_jitter : a track whose detected boxes (centre and size) never stray further than this
         fraction of its height from their medians, over at least ``frozen_frames`` detections, is
@@ -54,12 +58,18 @@ class OfflineConfig:
     max_appearance: float = 0.25
     min_length: int = 5
     min_mean_score: float = 0.3
-    smooth_sigma: float = 1.0
-    size_sigma: float = 3.0
+    smooth_travel: float = 0.2
+    size_travel: float = 0.5
     velocity_frames: int = 8
     frozen_jitter: float = 0.02
     frozen_frames: int = 10
     extension: ExtensionConfig | None = field(default_factory=ExtensionConfig)
+
+    def __post_init__(self) -> None:
+        if not (self.smooth_travel >= 0 and self.size_travel >= 0):
+            raise TrackingError(
+                f"smooth_travel and size_travel must be >= 0, got {self.smooth_travel}, {self.size_travel}"
+            )
 
 
 @dataclass
@@ -177,23 +187,6 @@ def _interpolate(
     )
 
 
-def _smooth(frames: np.ndarray, boxes: np.ndarray, sigma: float, size_sigma: float) -> np.ndarray:
-    """Gaussian smoothing of centres and sizes within each run of consecutive frames."""
-    if sigma <= 0 and size_sigma <= 0:
-        return boxes
-    centres = boxes[:, :2] + boxes[:, 2:] / 2.0
-    sizes = boxes[:, 2:].copy()
-    breaks = np.flatnonzero(np.diff(frames) > 1) + 1
-    for run in np.split(np.arange(len(frames)), breaks):
-        if len(run) < 3:
-            continue
-        if sigma > 0:
-            centres[run] = gaussian_filter1d(centres[run], sigma, axis=0, mode="nearest")
-        if size_sigma > 0:
-            sizes[run] = gaussian_filter1d(sizes[run], size_sigma, axis=0, mode="nearest")
-    return np.concatenate([centres - sizes / 2.0, sizes], axis=1)
-
-
 def _frozen(boxes: np.ndarray, cfg: OfflineConfig) -> bool:
     """Whether (n, 4) detected boxes stay put to within ``cfg.frozen_jitter`` of their height."""
     if cfg.frozen_jitter <= 0 or len(boxes) < cfg.frozen_frames:
@@ -210,6 +203,8 @@ def refine_tracks(
     *,
     n_frames: int | None = None,
     free: dict[int, tuple[Detections, np.ndarray]] | None = None,
+    step: float | None = None,
+    fps: float | None = None,
 ) -> list[Trajectory]:
     """Link, fill, smooth and filter tracklets into final tracks with ids 1..K by first appearance.
 
@@ -222,6 +217,11 @@ def refine_tracks(
     free : per frame index, the detections none of ``tracklets`` took and their appearance
         (:meth:`OnlineTracker.free_detections`); with ``config.extension``, the kept tracks'
         starts grow back over them (:func:`extend_track`), longest tracks first.
+    step : how far people move per frame, in heights (the online tracker's measured ``step``);
+        sets the smoothing's width in frames.
+    fps : the frames' rate, if known. The smoothing's step is at least the reference people's
+        at that rate (:func:`prior_step`): where everyone stands, the measured step nears zero,
+        and the smoothing spans no more time than at walking pace (0.57 s at the defaults).
 
     Returns
     -------
@@ -229,6 +229,9 @@ def refine_tracks(
     ``scores`` (NaN on filled frames) and ``interpolated``.
     """
     cfg = config or OfflineConfig()
+    if step is not None and not (np.isfinite(step) and step >= 0):
+        raise TrackingError(f"step must be a number of heights per frame >= 0, got {step}")
+    smooth_step = max(step or 0.0, prior_step(fps))
     min_length = cfg.min_length if n_frames is None else min(cfg.min_length, max(n_frames, 1))
     chains = link_tracklets(tracklets, cfg)
     kept: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
@@ -264,7 +267,7 @@ def refine_tracks(
     merged = []
     for frames, boxes, scores in kept:
         frames, boxes, scores, interp = _interpolate(frames, boxes, scores, cfg.max_gap)
-        boxes = _smooth(frames, boxes, cfg.smooth_sigma, cfg.size_sigma)
+        boxes = smooth_boxes(frames, boxes, cfg.smooth_travel / smooth_step, cfg.size_travel / smooth_step)
         merged.append((frames, boxes, scores, interp))
     merged.sort(key=lambda m: int(m[0][0]))
     return [

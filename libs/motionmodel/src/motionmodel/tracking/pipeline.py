@@ -100,17 +100,31 @@ def track_detections(
         tracker.update(frame_index, dets, feats)
         n_steps += 1
     t1 = time.perf_counter()
-    tracklets = tracker.tracklets(at_end=offline)
     tracks = (
-        refine_tracks(tracklets, offline_config, n_frames=n_steps, free=tracker.free_detections(tracklets))
+        refined_tracks(tracker, offline_config, n_frames=n_steps, fps=fps)
         if offline
-        else tracks_from_tracklets(tracklets)
+        else tracks_from_tracklets(tracker.tracklets())
     )
     t2 = time.perf_counter()
     if timings is not None:
         timings["track"] = timings.get("track", 0.0) + (t1 - t0)
         timings["offline"] = timings.get("offline", 0.0) + (t2 - t1)
     return tracks
+
+
+def refined_tracks(
+    tracker: OnlineTracker, config: OfflineConfig | None, *, n_frames: int, fps: float | None
+) -> list[Trajectory]:
+    """The offline pass (:func:`refine_tracks`) over everything ``tracker`` saw in ``n_frames`` frames."""
+    tracklets = tracker.tracklets(at_end=True)
+    return refine_tracks(
+        tracklets,
+        config,
+        n_frames=n_frames,
+        free=tracker.free_detections(tracklets),
+        step=tracker.step,
+        fps=fps,
+    )
 
 
 def tracks_from_tracklets(tracklets: list[Tracklet]) -> list[Trajectory]:
@@ -195,8 +209,7 @@ def track_video(
     if step == 0:
         raise VideoError(f"{path}: no frame in the requested range")
     t0 = time.perf_counter()
-    tracklets = tracker.tracklets(at_end=True)
-    tracks = refine_tracks(tracklets, offline_config, n_frames=step, free=tracker.free_detections(tracklets))
+    tracks = refined_tracks(tracker, offline_config, n_frames=step, fps=rate)
     tracks = [_to_video_frames(t, start, stride) for t in tracks]
     t1 = time.perf_counter()
     timings["offline"] += t1 - t0
