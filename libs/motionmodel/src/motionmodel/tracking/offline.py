@@ -36,7 +36,11 @@ class OfflineConfig:
     appearance_weight : weight of the appearance distance in the link cost.
     max_appearance : appearance distance above which two tracklets are never linked.
     min_length : tracks with fewer detected frames than this are dropped.
-    min_mean_score : tracks whose mean detection score is below this are dropped.
+    min_mean_score : tracks whose mean detection score is below this are dropped. Weak detections
+        alone never make a track: on the tuned rows (issue 12), of 19 chains of three or more
+        consecutive weak detections (scores 0.1 to 0.5) that no track took, 17 lay on nobody and 2
+        on a person already tracked. Made tracklets and linked, they raised TUD-Campus' IDF1 by
+        0.045 but cost MOTA 0.002 on PETS09-S2L1 and 0.03 / 0.09 on TUD-Campus' two score scales.
     smooth_travel : smoothing of box centres (:func:`smooth_boxes`), as the distance people walk
         within one standard deviation of its weights, in heights: at ``step`` heights per frame,
         ``smooth_travel / step`` frames. Detector jitter is averaged over a stretch of walk, not a
