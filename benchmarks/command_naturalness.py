@@ -12,8 +12,9 @@ take of either action it joins). Steps are counted as feet coming down at a new 
                                              [--plot benchmarks/results/figures/command_speed.png]
                                              [--only steps] [--models DIR] [--no-sweep]
 
-``--only steps`` runs the "walk N steps to A" sweep alone (and plots it), ``--no-sweep`` the
-scripts alone; ``--models DIR``
+``--only steps`` runs the "walk N steps to A" sweep alone (and plots it), ``--only grid`` its grid
+of every N, distance and direction (``steps_reach_grid``), ``--no-sweep`` the scripts alone;
+``--models DIR``
 keeps the trained models there and reuses them on the next run (train once while iterating).
 """
 
@@ -339,7 +340,12 @@ def main() -> int:
     parser.add_argument("--out", default=str(here / "command_naturalness.md"))
     parser.add_argument("--plot", default=str(here / "figures" / "command_speed.png"))
     parser.add_argument("--steps-plot", default=str(here / "figures" / "command_steps_speed.png"))
-    parser.add_argument("--only", choices=("steps",), help="run only the walk N steps to A sweep")
+    parser.add_argument(
+        "--only",
+        choices=("steps", "grid"),
+        help="run only the walk N steps to A sweep, or only its grid (steps_reach_grid: every N, "
+        "distance and direction played and passing, or refused with its reach)",
+    )
     parser.add_argument("--no-sweep", action="store_true", help="only SCRIPTS, not the N = 1..10 sweep")
     parser.add_argument(
         "--distance",
@@ -360,6 +366,10 @@ def main() -> int:
         kept = Path(args.models) if args.models else work
         kept.mkdir(parents=True, exist_ok=True)
         models = train(kept, args.without)
+        if args.only == "grid":
+            from steps_reach_grid import sweep as grid_sweep
+
+            lines += grid_sweep(models, work, real["walk"])
         for key, script, points in SCRIPTS if args.only is None else ():
             out, report = work / f"{len(lines)}.bvh", work / f"{len(lines)}.json"
             point_args = [a for n, xz in points.items() for a in ("--point", f"{n}={xz}")]
@@ -434,7 +444,7 @@ def main() -> int:
                 )
         # CMU units: 1 = 1/0.45 inch (mocap/SOURCES.md).
         stop = Body.read(mocap / "walk/cmu_3dsmax/131_01.bvh", 0.0254 / 0.45, ("LeftToe", "RightToe"))
-        if not args.no_sweep:
+        if not args.no_sweep and args.only != "grid":
             lines += step_sweep(models, work, real["walk"], stop, Path(args.steps_plot), args.distance)
     text = "\n".join(lines) + "\n"
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)

@@ -9,6 +9,7 @@ import io
 import itertools
 import json
 import math
+import re
 import zipfile
 from collections.abc import Iterator
 from pathlib import Path
@@ -290,3 +291,26 @@ def test_a_long_script_of_two_characters_is_one_job_storing_a_motion_each(greete
     motion = read_bvh(api.client.get(walker["bvh"], headers=api.auth()).content)
     assert measure(motion).step_count == 26
     assert _stored_motions(api) == before + 2
+
+
+def test_n_steps_out_of_their_reach_are_a_422_stating_the_reach_in_english_and_chinese(
+    greeter: tuple[Api, dict],
+) -> None:
+    api, _ = greeter
+    before, jobs = _stored_motions(api), len(api.queue.sent)
+    details = []
+    for script in ("walk four steps to A", "走四步到达点A"):
+        body = {"scene": {"A": [0.0, 5.0]}, "characters": [{"script": script}], "model_set": "greeter"}
+        r = api.client.post("/v1/commands", headers=api.auth(), json=body)
+        assert r.status_code == 422, r.text
+        problem = r.json()
+        assert problem["type"] == "/problems/invalid-command"
+        assert (problem["offset"], problem["word"]) == (0, script)
+        assert re.search(
+            r"4 steps reach \d\.\d\d-\d\.\d\d m from where the character stands "
+            r"\(this place is 5\.00 m away\)",
+            problem["detail"],
+        ), problem["detail"]
+        details.append(problem["detail"].split("): ", 1)[1])  # after the word it points at
+    assert details[0] == details[1]
+    assert _stored_motions(api) == before and len(api.queue.sent) == jobs

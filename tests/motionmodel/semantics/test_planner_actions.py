@@ -140,8 +140,8 @@ def test_turning_after_a_gesture_needs_turn_models(everything: ModelSet) -> None
 @pytest.mark.parametrize(
     ("script", "point", "steps", "opening"),
     [
-        ("walk three steps to A", (0.0, 1.8), 3, "stand"),
-        ("walk four steps to A", (1.7, 1.7), 4, "stand"),
+        ("walk three steps to A", (0.0, 1.0), 3, "stand"),
+        ("walk four steps to A", (1.0, 1.0), 4, "stand"),
         ("walk six steps to A", (0.0, 3.6), 6, "start to walk"),
         ("walk to A", (2.0, 4.0), None, "start to walk"),
         ("run to A", (4.0, 9.0), None, "stand"),
@@ -166,11 +166,10 @@ def test_a_gait_begins_and_ends_standing_with_its_steps_and_end_point_kept(
         assert j.quality is not None and j.quality.natural, (j.before, j.after, j.quality.problems)
 
 
-def test_one_or_two_steps_leave_no_room_for_standing_ends_and_play_as_before(everything: ModelSet) -> None:
-    # Two steps to 1.2 m: a closing step moves the pelvis no further, and one step reaches 1.17 m.
-    (character,) = play("walk two steps to A", everything, {"A": (0.0, 1.2)}).characters
-    assert measure(character.motion).step_count == 2
-    assert character.joins == ()
+def test_two_steps_beyond_the_starts_reach_are_refused_not_played_mid_stride(everything: ModelSet) -> None:
+    # Two steps to 1.2 m: from and to mid-stride they got there, but never standing (steps_reach).
+    with pytest.raises(CommandError, match=r"2 steps reach 0\.\d\d-0\.\d\d m .*this place is 1\.20 m away"):
+        play("walk two steps to A", everything, {"A": (0.0, 1.2)})
 
 
 def test_the_cli_acts_out_the_chain_from_model_files_and_reports_every_join(

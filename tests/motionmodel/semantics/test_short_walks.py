@@ -75,6 +75,7 @@ def test_easing_out_keeps_the_poses_and_comes_to_rest_in_the_last(everything: Mo
 def test_each_character_says_how_its_walk_begins_and_ends(everything: ModelSet) -> None:
     (one,) = play("walk one step to A", everything, {"A": (0.0, 0.62)}).characters
     assert one.ends == "start" and one.to_dict()["ends"] == "start"
-    # Three steps 1.86 m on reach that only from and to mid-stride, and say so.
-    (three,) = play("walk three steps to A", everything, {"A": (0.0, 1.86)}).characters
+    # A set that can neither start nor stop plays from and to mid-stride, and says so.
+    gaits_only = ModelSet({k: v for k, v in everything.models.items() if k not in ("walk_start", "stand")})
+    (three,) = play("walk three steps to A", gaits_only, {"A": (0.0, 1.86)}).characters
     assert three.ends == "none"

@@ -50,7 +50,7 @@ def test_a_bent_start_turns_its_end_and_keeps_its_planted_feet(everything: Model
 
 
 def test_five_steps_at_45_degrees_open_with_the_start_and_end_at_a(everything: ModelSet) -> None:
-    a = (2.192, 2.192)
+    a = (2.0, 2.0)  # 2.83 m: within five steps' reach (steps_reach; 3.10 m is beyond it)
     plan = parse("walk five steps to A", actions=everything.playable, points={"A": a})
     (character,) = plan_motion(plan, everything, points={"A": a}).characters
     motion = character.motion

@@ -63,6 +63,21 @@ def gait_range(model: DeformableModel) -> GaitRange | None:
     return GaitRange(widened("stride"), widened("speed"), widened("cadence"))
 
 
+SETTLE_SHARE = 0.2
+"""The settle after the last landing moves the pelvis on by at most this share of a step."""
+
+
+def covered_range(model: DeformableModel, steps: float) -> tuple[float, float] | None:
+    """(nearest, farthest) metres ``steps`` steps can cover by ``check_reach`` (None: a model
+    without gait knobs, which it does not check)."""
+    ranges = gait_range(model)
+    if ranges is None:
+        return None
+    lo, hi = ranges.step_m
+    slack = SETTLE_SHARE * hi
+    return (steps * lo - slack if steps > 1 else 0.0), steps * hi + slack
+
+
 def check_reach(
     model: DeformableModel,
     spans: Sequence[Span],
@@ -82,8 +97,7 @@ def check_reach(
         return
     steps = 2.0 * sum(cycle_share(model, s) for s in spans)
     lo, hi = ranges.step_m
-    # The settle after the last landing moves the pelvis on by at most a fifth of a step.
-    slack = 0.2 * hi
+    slack = SETTLE_SHARE * hi
     distance = float(np.hypot(target[0] - start[0], target[1] - start[1]))
     count = steps if unit == "steps" else steps / 2.0
     per = 1.0 if unit == "steps" else 2.0

@@ -53,7 +53,7 @@ from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.footplant import pinned_where_planted
 from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import BLEND_SECONDS, SETTLE_SECONDS, inertialisation, span_range
-from motionmodel.semantics import short_walks, start_bend
+from motionmodel.semantics import short_walks, start_bend, steps_reach
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
 from motionmodel.semantics.chain_reference import chain_reference
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
@@ -392,6 +392,13 @@ def join(previous: Motion, following: Motion, model: DeformableModel) -> Motion:
     lo = max(0, previous.n_frames - 1 - round(model.fps))
     repinned = pinned_where_planted(joined[lo:], _concatenated(previous, following[1:])[lo:], model)
     return _concatenated(joined[:lo], repinned) if lo > 0 else repinned
+
+
+def standing_after(motion: Motion, closing: DeformableModel) -> Motion:
+    """The ``closing`` model (the standing idle) placed where ``motion`` ends, to join on."""
+    at, yaw = _end_state(motion, closing)
+    heading = math.degrees(yaw - _first_frame_sway(closing, "right"))
+    return generate(closing, start=at, start_heading_deg=heading).motions[0]
 
 
 def _concatenated(first: Motion, second: Motion) -> Motion:
@@ -788,10 +795,7 @@ def _play_two_steps(
         step = first_step_to(start_model, start, place, heading, settle=settle, what=what)
     except ModelError as exc:
         raise _segment_error(plan, c, job.index, str(exc)) from exc
-    at, yaw = _end_state(step, closing)
-    stop = generate(
-        closing, start=at, start_heading_deg=math.degrees(yaw - _first_frame_sway(closing, "right"))
-    ).motions[0]
+    stop = standing_after(step, closing)
     # The steps come to rest before the idle takes over (``short_walks.eased_out``); one step
     # stands in its split stance: a close would land the other foot too.
     step = short_walks.eased_out(step)
@@ -837,6 +841,12 @@ def _play_character(
     vocabulary = default_vocabulary()
     segments = plan.characters[c].segments
     jobs, heading = _jobs(plan, c, models, points, start, heading)
+    target = jobs[-1].segment.target
+    facing_off = (  # how far off the first heading the last place lies (``_reach_after_turn``)
+        math.remainder(_heading_toward(start, _place(target, points)) - heading, 2.0 * math.pi)
+        if target is not None
+        else 0.0
+    )
     first = jobs[0].segment
     short = first.steps in short_walks.STEPS  # played from the start model alone
     if len(jobs) == 1 and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
@@ -929,6 +939,9 @@ def _play_character(
                 split = split_steps(job.segment.steps, turned_steps, strikes, closes)
             except ModelError as exc:
                 raise _segment_error(plan, c, job.index, str(exc)) from exc
+            assert motion is not None
+            turned_at, _ = _end_state(motion, model)
+            _reach_after_turn(plan, c, job, models, points, turned_at, turned_steps, ends, facing_off)
         if after_turn and ends == "start" and start_model is not None and (split is None or split.started):
             # Facing the place now: start to walk from standing, as a walk straight on does.
             assert motion is not None
@@ -1010,11 +1023,7 @@ def _play_character(
         closing = closing_model(models.models) if i in closing_at else None
         if closing is not None:
             assert motion is not None
-            at, yaw = _end_state(motion, closing)
-            stop = generate(
-                closing, start=at, start_heading_deg=math.degrees(yaw - _first_frame_sway(closing, "right"))
-            )
-            add(stop.motions[0], closing, "stand")
+            add(standing_after(motion, closing), closing, "stand")
         assert motion is not None
         entry_frames = (begin, motion.n_frames - 1)
         for s in sorted([job.index, *job.turns]):
@@ -1123,6 +1132,21 @@ def plan_motion(
         h = math.radians(float(h0))
         segments = plan.characters[c].segments
         tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
+        plain = _plain_steps_to(plan, c, models, scene)
+        if plain is not None and steps_reach.standing_reach(models.models, plain.action, 1) is not None:
+            # N steps to a place start and end standing, or are refused with their reach: from
+            # and to mid-stride is no answer to "walk N steps" (``steps_reach``).
+            tries = [e for e in tries if e != "none"]
+            place = _place(plain.target, scene)  # type: ignore[arg-type]
+            reach = steps_reach.standing_reach(models.models, plain.action, int(plain.steps or 0))
+            if reach is not None and _ahead(point, h, place):
+                far = steps_reach.distance(point, place)
+                if not reach.covers(far):
+                    raise _segment_error(plan, c, 0, reach.refusal(far))
+                # Each way plays its own band: the idle's steps start from rest, so it never
+                # walks as far as the start does (``StepsReach.ends_for``).
+                way = reach.ends_for(far)
+                tries = [e for e in tries if way is None or e == way] or tries
         refusal: CommandError | None = None
         for ends in tries:
             try:
@@ -1139,6 +1163,66 @@ def plan_motion(
             raise refusal
         out.append(replace(played, ends=ends))
     return PlannedMotion(plan, tuple(out))
+
+
+def _plain_steps_to(plan: Plan, c: int, models: ModelSet, points: Mapping[str, Point]) -> Segment | None:
+    """The character's one segment when its script is a plain "walk N steps to A" (no manner,
+    duration or facing) of a gait in the set to a known place, else None: the scripts whose
+    steps from standing to standing have a reach (``steps_reach``)."""
+    segments = plan.characters[c].segments
+    if len(segments) != 1:
+        return None
+    segment = segments[0]
+    words = default_vocabulary().actions.get(segment.action)
+    plain = not segment.knobs and segment.duration is None and segment.facing is None
+    if words is None or words.kind != "locomotion" or segment.steps is None or not plain:
+        return None
+    if segment.action not in models.models or segment.target is None:
+        return None  # the plan check's to refuse, with what the set plays
+    if segment.target.point is not None and segment.target.point not in points:
+        return None
+    return segment
+
+
+SIDE_DEG = 90.5
+"""How far off the heading a place to the side may lie (90 degrees, and a point written to the
+millimetre there)."""
+
+
+def _reach_after_turn(
+    plan: Plan,
+    c: int,
+    job: _Job,
+    models: ModelSet,
+    points: Mapping[str, Point],
+    at: Point,
+    turned: int,
+    ends: str,
+    off: float,
+) -> None:
+    """For a plain "walk N steps to A" that turned toward A on the spot first (``turned`` of its
+    steps), a CommandError when the steps left cannot reach A from where the turn ends (with
+    their reach), or reach it only the other way than ``ends`` (the caller then tries that).
+    Only for a place to the side (``off``, radians from the heading the character first faced,
+    at most ``SIDE_DEG``): behind is ``steps_behind``'s."""
+    if _plain_steps_to(plan, c, models, points) is None or job.segment.steps is None:
+        return
+    if abs(math.degrees(off)) > SIDE_DEG:
+        return
+    left = int(job.segment.steps) - turned
+    reach = steps_reach.standing_reach(models.models, job.segment.action, left) if left >= 1 else None
+    if reach is None:
+        return  # too few left: ``split_steps`` says how many the turn took
+    far = steps_reach.distance(at, _place(job.segment.target, points))  # type: ignore[arg-type]
+    turning = f"turning toward the place on the spot takes {turned} of the {job.segment.steps} steps; "
+    if not reach.covers(far):
+        raise _segment_error(
+            plan, c, job.index, turning + reach.refusal(far).replace("the character stands", "the turn ends")
+        )
+    way = reach.ends_for(far)
+    if way is not None and way != ends:
+        opening = "the start-to-walk" if way == "start" else "the standing idle"
+        raise _segment_error(plan, c, job.index, f"{turning}the {left} left walk {far:.2f} m from {opening}")
 
 
 # -- picking up an object at a place (the geometry and the reach: ``semantics.pickup``) --------

@@ -28,6 +28,7 @@ from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.footplant import pinned_where_planted
 from motionmodel.model.generate import generate
 from motionmodel.model.synthesis import SETTLE_SECONDS
+from motionmodel.model.units import foot_events
 from motionmodel.semantics.turn_in_place import ground_drift_scaled
 
 TWO_STEPS = 2
@@ -52,12 +53,28 @@ def first_step(start_model: DeformableModel, settle: float = SETTLE_SECONDS) -> 
     return motion[: end + 1]
 
 
-def two_steps_reach(start_model: DeformableModel) -> tuple[float, float]:
-    """(nearest, farthest) metres the pelvis can end from where it stands after two steps."""
-    step = first_step(start_model)
+def first_step_reach(start_model: DeformableModel, settle: float = SETTLE_SECONDS) -> tuple[float, float]:
+    """(nearest, farthest) metres the pelvis can end from where it stands after the first
+    step and ``settle`` seconds of its stance (``first_step_to``'s range)."""
+    step = first_step(start_model, settle)
     pelvis, _ = ops.pelvis_transforms(step)
     d = float(np.hypot(*(pelvis[-1, [0, 2]] - pelvis[0, [0, 2]])))
     return REACH_SCALE[0] * d, REACH_SCALE[1] * d
+
+
+def two_steps_reach(start_model: DeformableModel) -> tuple[float, float]:
+    """(nearest, farthest) metres the pelvis can end from where it stands after two steps."""
+    return first_step_reach(start_model)
+
+
+def turn_weights(motion: Motion, end: int) -> np.ndarray:
+    """Per frame of a first step, the share of its turn done: none while it still stands (up
+    to the first foot's lift-off by the contact detector: a standing body that turns is not
+    standing still), then a smoothstep to all of it at frame ``end``."""
+    lifts = [k.frame for k in foot_events(detect_contacts(motion)) if k.label.endswith("_foot_off")]
+    lift = min(lifts[0], end - 1) if lifts else 0
+    u = np.clip((np.arange(motion.n_frames) - lift) / max(end - lift, 1), 0.0, 1.0)
+    return u * u * (3.0 - 2.0 * u)
 
 
 def first_step_to(
@@ -74,7 +91,8 @@ def first_step_to(
 
     With ``heading`` (radians, the standing pelvis's) the step first faces that way and turns
     toward ``target`` through the step, reaching the target's heading at its landing (a
-    smoothstep in time, the whole body turned about the pelvis's first position), rather than
+    smoothstep in time from the foot's lift-off, ``turn_weights``, the whole body turned about
+    the pelvis's first position), rather than
     facing the target from its first frame (a snap of up to the planner's ``START_CONE_DEG``).
 
     Raises
@@ -101,7 +119,6 @@ def first_step_to(
         first = heading - float(heading_angles(quat, start_model.layout.characters[0].forward_axis)[0])
         first = yaw + math.remainder(first - yaw, 2.0 * math.pi)
         plants = foot_plants(detect_contacts(step))
-        u = np.clip(np.arange(step.n_frames) / max(plants[0][0], 1), 0.0, 1.0)
-        turn = first + (yaw - first) * u * u * (3.0 - 2.0 * u)
+        turn = first + (yaw - first) * turn_weights(step, plants[0][0])
     placed = ops.transform_motion(scaled, turn, pelvis[0], np.array([start[0], pelvis[0, 1], start[1]]))
     return pinned_where_planted(placed, step, start_model)
