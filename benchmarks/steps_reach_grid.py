@@ -114,6 +114,7 @@ def sweep(model_files: list[str], work: Path, real_walks: list[Body]) -> list[st
     models = ModelSet.load(model_files)
     standing = [Body.read(Path(p)) for p in sorted(glob.glob(str(DATA / "mocap" / TAKES["stand"])))]
     real = Real.of(real_walks, standing, round(1.0 * real_walks[0].fps))
+    first_up, first_on = real_walks[0].first_lift()
     lines = [
         "## walk N steps to A: the grid",
         "",
@@ -121,11 +122,14 @@ def sweep(model_files: list[str], work: Path, real_walks: list[Body]) -> list[st
         f"{real.joint_speed:.2f} m/s, pelvis / joints acceleration p99 {real.pelvis_acc:.1f} / "
         f"{real.joint_acc:.1f} m/s2, jerkiest 1 s window {real.join_window[0]:.1f} / "
         f"{real.join_window[1]:.0f}; "
-        f"standing: fastest joint {real.still_start:.2f} m/s over walk_normal_001's first 0.3 s.",
+        f"standing: fastest joint {real.still_start:.2f} m/s over walk_normal_001's first 0.3 s. The first "
+        f"step's toe height and travel are shown, not judged (walk_normal_001's: {100 * first_up:.0f} cm up, "
+        f"{100 * first_on:.0f} cm on).",
         "",
-        "| N | direction | m | answer | feet | cm from A | still at start / end (m/s) | pelvis speed "
-        "| joint speed | pelvis / joints p99 | joins (pelvis / joints p99, worst) | verdict |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "| N | direction | m | answer | feet | cm from A | still at start / end (m/s) "
+        "| first step up / on (cm) | pelvis speed | joint speed | pelvis / joints p99 "
+        "| joins (pelvis / joints p99, worst) | verdict |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     played = passed = refused = bad_refusals = 0
     reaches: dict[int, tuple[float, float]] = {}
@@ -157,7 +161,7 @@ def sweep(model_files: list[str], work: Path, real_walks: list[Body]) -> list[st
                     cells.append((n, angle, d, "refused"))
                     bad_refusals += not ok
                     verdict = "refused" if ok else "FAIL: refused without its reach, or not as in Chinese"
-                    lines.append(f"{row} refused: {exc.message} | | | | | | | | {verdict} |")
+                    lines.append(f"{row} refused: {exc.message} | | | | | | | | | {verdict} |")
                     continue
                 character = result.characters[0]
                 out = work / f"grid_{n}_{angle:g}_{d:g}.bvh"
@@ -182,10 +186,10 @@ def sweep(model_files: list[str], work: Path, real_walks: list[Body]) -> list[st
                     joints_worst = max(p99(w) for w in windows)
                     worst = f"{pelvis_worst:.1f} / {joints_worst:.0f}"
                 end = float(np.linalg.norm(body.pos[-1, body.pelvis][[0, 2]] - goal))
-                still = body.still_at_ends()
+                still, lift = body.still_at_ends(), body.first_lift()
                 lines.append(
                     f"{row} played ({character.ends}) | {len(body.strikes())} | {100 * end:.1f} | "
-                    f"{still[0]:.2f} / {still[1]:.2f} | "
+                    f"{still[0]:.2f} / {still[1]:.2f} | {100 * lift[0]:.0f} / {100 * lift[1]:.0f} | "
                     f"{float(body.smoothed_speed().max()) / real.peak_speed:.2f}x | "
                     f"{p99(speed) / real.joint_speed:.2f}x | "
                     f"{p99(acc[:, body.pelvis]):.1f} / {p99(acc):.0f} | "
