@@ -65,12 +65,12 @@ class CharacterCommand(BaseModel):
 
 
 EXAMPLE_EN: dict[str, Any] = {
-    "scene": {"A": [0.8, 2.2]},
+    "scene": {"A": [0.6, 1.8]},
     "characters": [{"script": "walk four steps to A"}],
     "model_set": "gaits",
 }
 EXAMPLE_ZH: dict[str, Any] = {
-    "scene": {"A": [0.8, 2.2]},
+    "scene": {"A": [0.6, 1.8]},
     "characters": [{"script": "走四步到达点A"}],
     "model_set": "gaits",
 }
