@@ -54,9 +54,9 @@ from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.footplant import pinned_where_planted
 from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import BLEND_SECONDS, SETTLE_SECONDS, inertialisation, span_range
-from motionmodel.semantics import short_walks, start_bend
+from motionmodel.semantics import short_walks, start_bend, steps_reach
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
-from motionmodel.semantics.chain_reference import chain_reference
+from motionmodel.semantics.chain_reference import chain_reference, join_reference
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
 from motionmodel.semantics.standing_ends import (
     CLOSING_STEPS,
@@ -394,6 +394,13 @@ def join(previous: Motion, following: Motion, model: DeformableModel) -> Motion:
     lo = max(0, previous.n_frames - 1 - round(model.fps))
     repinned = pinned_where_planted(joined[lo:], _concatenated(previous, following[1:])[lo:], model)
     return _concatenated(joined[:lo], repinned) if lo > 0 else repinned
+
+
+def standing_after(motion: Motion, closing: DeformableModel) -> Motion:
+    """The ``closing`` model (the standing idle) placed where ``motion`` ends, to join on."""
+    at, yaw = _end_state(motion, closing)
+    heading = math.degrees(yaw - _first_frame_sway(closing, "right"))
+    return generate(closing, start=at, start_heading_deg=heading).motions[0]
 
 
 def _concatenated(first: Motion, second: Motion) -> Motion:
@@ -790,10 +797,7 @@ def _play_two_steps(
         step = first_step_to(start_model, start, place, heading, settle=settle, what=what)
     except ModelError as exc:
         raise _segment_error(plan, c, job.index, str(exc)) from exc
-    at, yaw = _end_state(step, closing)
-    stop = generate(
-        closing, start=at, start_heading_deg=math.degrees(yaw - _first_frame_sway(closing, "right"))
-    ).motions[0]
+    stop = standing_after(step, closing)
     # The steps come to rest before the idle takes over (``short_walks.eased_out``); one step
     # stands in its split stance: a close would land the other foot too.
     step = short_walks.eased_out(step)
@@ -841,6 +845,12 @@ def _play_character(
     vocabulary = default_vocabulary()
     segments = plan.characters[c].segments
     jobs, heading = _jobs(plan, c, models, points, start, heading)
+    target = jobs[-1].segment.target
+    facing_off = (  # how far off the first heading the last place lies (``_reach_after_turn``)
+        math.remainder(_heading_toward(start, _place(target, points)) - heading, 2.0 * math.pi)
+        if target is not None
+        else 0.0
+    )
     first = jobs[0].segment
     short = first.steps in short_walks.STEPS  # played from the start model alone
     if len(jobs) == 1 and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
@@ -943,6 +953,9 @@ def _play_character(
                 split = split_steps(job.segment.steps, turned_steps, strikes, closes, start_turns=start_turns)
             except ModelError as exc:
                 raise _segment_error(plan, c, job.index, str(exc)) from exc
+            if motion is not None:  # turned on the spot (a turning start reaches as it walks off)
+                turned_at, _ = _end_state(motion, model)
+                _reach_after_turn(plan, c, job, models, points, turned_at, turned_steps, ends, facing_off)
         if after_turn and ends == "start" and start_model is not None and (split is None or split.started):
             # Facing the place now (or turning the rest of the way toward it as it starts, when
             # ``start_turns``): start to walk from standing, as a walk straight on does.
@@ -1033,11 +1046,7 @@ def _play_character(
         closing = closing_model(models.models) if i in closing_at else None
         if closing is not None:
             assert motion is not None
-            at, yaw = _end_state(motion, closing)
-            stop = generate(
-                closing, start=at, start_heading_deg=math.degrees(yaw - _first_frame_sway(closing, "right"))
-            )
-            add(stop.motions[0], closing, "stand")
+            add(standing_after(motion, closing), closing, "stand")
         assert motion is not None
         entry_frames = (begin, motion.n_frames - 1)
         asked = job.segment.steps if i == 1 and jobs[0].implicit else None
@@ -1070,8 +1079,9 @@ def _play_character(
         quality = quality_report([motion], reference) if reference is not None else None
         half = round(JOIN_WINDOW_SECONDS * motion.fps)
         for frame, k in join_frames:
-            window = motion[max(0, frame - half) : min(motion.n_frames, frame + half + 1)]
-            local = chain_reference({m.action: m for m in used[k - 1 : k + 1]}.values())
+            lo = max(0, frame - half)
+            window = motion[lo : min(motion.n_frames, frame + half + 1)]
+            local = join_reference(used[k - 1], used[k], window, frame - lo)
             report = quality_report([window], local) if local is not None else None
             joins.append(JoinQuality(frame, labels[k - 1], labels[k], report))
     failed = [(j, j.quality) for j in joins if j.quality is not None and not j.quality.natural]
@@ -1106,15 +1116,19 @@ def _play_character(
     )
 
 
-def _turns_toward_a_place_behind(
+def _turn_toward_first_place(
     plan: Plan, c: int, models: ModelSet, points: Mapping[str, Point], start: Point, heading: float
-) -> bool:
-    """Whether the character's first gait turns toward a place behind first (``_jobs``)."""
+) -> float | None:
+    """Radians off ``heading`` of the place the character's first gait turns toward first
+    (beyond ``START_CONE_DEG``: ``_jobs``), or None when it turns toward none."""
     try:
-        jobs, _ = _jobs(plan, c, models, points, start, heading)
+        jobs, heading = _jobs(plan, c, models, points, start, heading)
     except CommandError:
-        return False  # every way of playing it refuses the same
-    return jobs[0].implicit
+        return None  # every way of playing it refuses the same
+    target = jobs[1].segment.target if jobs[0].implicit else None
+    if target is None:
+        return None
+    return math.remainder(_heading_toward(start, _place(target, points)) - heading, 2.0 * math.pi)
 
 
 def plan_motion(
@@ -1169,8 +1183,24 @@ def plan_motion(
         h = math.radians(float(h0))
         segments = plan.characters[c].segments
         tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
+        plain = _plain_steps_to(plan, c, models, scene)
+        if plain is not None and steps_reach.standing_reach(models.models, plain.action, 1) is not None:
+            # N steps to a place start and end standing, or are refused with their reach: from
+            # and to mid-stride is no answer to "walk N steps" (``steps_reach``).
+            tries = [e for e in tries if e != "none"]
+            place = _place(plain.target, scene)  # type: ignore[arg-type]
+            reach = steps_reach.standing_reach(models.models, plain.action, int(plain.steps or 0))
+            if reach is not None and _ahead(point, h, place):
+                far = steps_reach.distance(point, place)
+                if not reach.covers(far):
+                    raise _segment_error(plan, c, 0, reach.refusal(far))
+                # Each way plays its own band: the idle's steps start from rest, so it never
+                # walks as far as the start does (``StepsReach.ends_for``).
+                way = reach.ends_for(far)
+                tries = [e for e in tries if way is None or e == way] or tries
         # A place behind: the start turning as it steps off, else the turn on the spot before it.
-        behind = _turns_toward_a_place_behind(plan, c, models, scene, point, h)
+        off = _turn_toward_first_place(plan, c, models, scene, point, h)
+        behind = off is not None
         attempts = [
             (e, turning) for e in tries for turning in ((True, False) if e == "start" and behind else (True,))
         ]
@@ -1185,13 +1215,75 @@ def plan_motion(
                 # A start walks two steps straight on, a closing takes one step and moves no
                 # further: a target behind, or one step or two to A, may be reachable only with
                 # less of them (``standing_ends``). When none plays, the preferred way's reason
-                # is the one to give (the last resort's is about playing mid-stride).
-                refusal = refusal or exc
+                # is the one to give (the last resort's is about playing mid-stride); for a place
+                # to the side the turn on the spot's (the reach from where it ends, ``_reach_after_turn``).
+                side = off is not None and abs(math.degrees(off)) <= SIDE_DEG
+                refusal = exc if side and ends == "start" and not turning else (refusal or exc)
         else:
             assert refusal is not None
             raise refusal
         out.append(replace(played, ends=ends))
     return PlannedMotion(plan, tuple(out))
+
+
+def _plain_steps_to(plan: Plan, c: int, models: ModelSet, points: Mapping[str, Point]) -> Segment | None:
+    """The character's one segment when its script is a plain "walk N steps to A" (no manner,
+    duration or facing) of a gait in the set to a known place, else None: the scripts whose
+    steps from standing to standing have a reach (``steps_reach``)."""
+    segments = plan.characters[c].segments
+    if len(segments) != 1:
+        return None
+    segment = segments[0]
+    words = default_vocabulary().actions.get(segment.action)
+    plain = not segment.knobs and segment.duration is None and segment.facing is None
+    if words is None or words.kind != "locomotion" or segment.steps is None or not plain:
+        return None
+    if segment.action not in models.models or segment.target is None:
+        return None  # the plan check's to refuse, with what the set plays
+    if segment.target.point is not None and segment.target.point not in points:
+        return None
+    return segment
+
+
+SIDE_DEG = 90.5
+"""How far off the heading a place to the side may lie (90 degrees, and a point written to the
+millimetre there)."""
+
+
+def _reach_after_turn(
+    plan: Plan,
+    c: int,
+    job: _Job,
+    models: ModelSet,
+    points: Mapping[str, Point],
+    at: Point,
+    turned: int,
+    ends: str,
+    off: float,
+) -> None:
+    """For a plain "walk N steps to A" that turned toward A on the spot first (``turned`` of its
+    steps), a CommandError when the steps left cannot reach A from where the turn ends (with
+    their reach), or reach it only the other way than ``ends`` (the caller then tries that).
+    Only for a place to the side (``off``, radians from the heading the character first faced,
+    at most ``SIDE_DEG``): behind is ``steps_behind``'s."""
+    if _plain_steps_to(plan, c, models, points) is None or job.segment.steps is None:
+        return
+    if abs(math.degrees(off)) > SIDE_DEG:
+        return
+    left = int(job.segment.steps) - turned
+    reach = steps_reach.standing_reach(models.models, job.segment.action, left) if left >= 1 else None
+    if reach is None:
+        return  # too few left: ``split_steps`` says how many the turn took
+    far = steps_reach.distance(at, _place(job.segment.target, points))  # type: ignore[arg-type]
+    turning = f"turning toward the place on the spot takes {turned} of the {job.segment.steps} steps; "
+    if not reach.covers(far):
+        raise _segment_error(
+            plan, c, job.index, turning + reach.refusal(far).replace("the character stands", "the turn ends")
+        )
+    way = reach.ends_for(far)
+    if way is not None and way != ends:
+        opening = "the start-to-walk" if way == "start" else "the standing idle"
+        raise _segment_error(plan, c, job.index, f"{turning}the {left} left walk {far:.2f} m from {opening}")
 
 
 # -- picking up an object at a place (the geometry and the reach: ``semantics.pickup``) --------
