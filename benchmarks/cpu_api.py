@@ -10,7 +10,8 @@ cProfile sees it, and the CPU figures printed include the profiler). Projected t
 2 cores is ``2 / (CPU s per request)``, a projection, not a measurement: neither the HTTP
 floor nor Postgres's own CPU is in it.
 
-    python benchmarks/cpu_api.py [--backends embedded,postgres] [--requests 400] [--profile /tmp/prof]
+    python benchmarks/cpu_api.py [--backends embedded,postgres] [--requests 400] [--rounds 1]
+        [--profile /tmp/prof]
 """
 
 from __future__ import annotations
@@ -21,11 +22,13 @@ import cProfile
 import json
 import os
 import secrets
+import statistics
 import sys
 import tempfile
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager, nullcontext
+from collections.abc import AsyncIterator, Iterator
+from contextlib import asynccontextmanager, contextmanager, nullcontext
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -168,12 +171,24 @@ async def drive(app: Any, key: str, requests: list[tuple[str, str, Any]], concur
     await asyncio.gather(*(one_lane() for _ in range(concurrency)))
 
 
-async def measure(backend: str, args: argparse.Namespace) -> list[str]:
+@dataclass
+class Seeded:
+    """An app over ASGI with a key, a client holding it, the walk takes, their model and nine speeds."""
+
+    app: Any
+    key: str
+    client: httpx.AsyncClient
+    ids: list[str]
+    model_id: str
+    speeds: list[float]
+
+
+@asynccontextmanager
+async def seeded(backend: str) -> AsyncIterator[Seeded]:
     with tempfile.TemporaryDirectory(prefix="cpu-api-") as tmp, app_on(backend, Path(tmp)) as (app, queue):
         with app.state.runtime.sessions() as session:
             key = tenants.create_key(session=session, tenant_name=f"bench-{secrets.token_hex(3)}")
         transport = httpx.ASGITransport(app=app)
-        lines = []
         async with (
             app.router.lifespan_context(app),
             httpx.AsyncClient(
@@ -181,40 +196,56 @@ async def measure(backend: str, args: argparse.Namespace) -> list[str]:
             ) as client,
         ):
             ids, model_id, speeds = await seed(client, app, queue)
-            plans: dict[str, list[tuple[str, str, Any]]] = {
-                "get": [("GET", f"/v1/motions/{i}", None) for i in ids],
-                "synthesize": [
-                    (
-                        "POST",
-                        f"/v1/models/{model_id}/synthesize?format=bvh",
-                        {"cycles": 4, "knobs": {"speed": s}},
-                    )
-                    for s in speeds
-                ],
-            }
-            for op in args.operations:
-                plan = plans[op]
-                n = args.requests if op == "get" else max(args.requests // 8, 20)
-                batch = [plan[i % len(plan)] for i in range(n)]
-                await drive(app, key, batch[: max(n // 4, 10)], args.concurrency)  # warm-up
-                profile = cProfile.Profile() if args.profile else None
-                if profile is not None:
-                    profile.enable()
-                    to_thread.run_sync = inline_run_sync  # type: ignore[assignment]
+            yield Seeded(app, key, client, ids, model_id, speeds)
+
+
+async def measure(backend: str, args: argparse.Namespace) -> list[str]:
+    lines = []
+    async with seeded(backend) as s:
+        app, key = s.app, s.key
+        plans: dict[str, list[tuple[str, str, Any]]] = {
+            "get": [("GET", f"/v1/motions/{i}", None) for i in s.ids],
+            "synthesize": [
+                (
+                    "POST",
+                    f"/v1/models/{s.model_id}/synthesize?format=bvh",
+                    {"cycles": 4, "knobs": {"speed": speed}},
+                )
+                for speed in s.speeds
+            ],
+        }
+        for op in args.operations:
+            plan = plans[op]
+            n = args.requests if op == "get" else max(args.requests // 8, 20)
+            batch = [plan[i % len(plan)] for i in range(n)]
+            await drive(app, key, batch[: max(n // 4, 10)], args.concurrency)  # warm-up
+            profile = cProfile.Profile() if args.profile else None
+            if profile is not None:
+                profile.enable()
+                to_thread.run_sync = inline_run_sync  # type: ignore[assignment]
+            rounds = []
+            for k in range(args.rounds):
+                if args.paced:
+                    print(f"TURN {backend} {op} {k}", flush=True)
+                    sys.stdin.readline()  # nothing else runs meanwhile: blocking the loop is fine
                 cpu0 = time.process_time()
                 await drive(app, key, batch, args.concurrency)
-                cpu_ms = 1e3 * (time.process_time() - cpu0) / n
-                if profile is not None:
-                    profile.disable()
-                    to_thread.run_sync = threaded_run_sync
-                    Path(args.profile).mkdir(parents=True, exist_ok=True)
-                    profile.dump_stats(Path(args.profile) / f"{backend}-{op}.prof")
-                lines.append(
-                    f"{backend:<9} {op:<11} {n:5d} requests  CPU {cpu_ms:6.2f} ms/req  "
-                    f"projected {2e3 / cpu_ms:7.0f} req/s on 2 cores"
-                )
-                print(lines[-1], flush=True)
-        return lines
+                rounds.append(1e3 * (time.process_time() - cpu0) / n)
+                if args.paced:
+                    print(f"ROUND {backend} {op} {rounds[-1]:.4f}", flush=True)
+            if profile is not None:
+                profile.disable()
+                to_thread.run_sync = threaded_run_sync
+                Path(args.profile).mkdir(parents=True, exist_ok=True)
+                profile.dump_stats(Path(args.profile) / f"{backend}-{op}.prof")
+            cpu_ms = statistics.median(rounds)
+            spread = f" (rounds {min(rounds):.2f}-{max(rounds):.2f})" if len(rounds) > 1 else ""
+            lines.append(
+                f"{backend:<9} {op:<11} {n:5d} requests  CPU {cpu_ms:6.2f} ms/req{spread}  "
+                f"projected {2e3 / cpu_ms:7.0f} req/s on 2 cores"
+            )
+            print(lines[-1], flush=True)
+    return lines
 
 
 def main() -> int:
@@ -223,6 +254,14 @@ def main() -> int:
     parser.add_argument("--operations", default="get,synthesize")
     parser.add_argument("--requests", type=int, default=400, help="GETs measured (synthesis: an eighth)")
     parser.add_argument("--concurrency", type=int, default=8, help="requests in flight")
+    parser.add_argument(
+        "--rounds", type=int, default=1, help="measure the requests this many times; the median is printed"
+    )
+    parser.add_argument(
+        "--paced",
+        action="store_true",
+        help="before each round print TURN and wait for a line on stdin (cpu_api_ab.py alternates two)",
+    )
     parser.add_argument("--profile", default=None, help="a folder for one cProfile per operation")
     args = parser.parse_args()
     args.operations = args.operations.split(",")
