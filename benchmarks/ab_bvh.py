@@ -79,7 +79,9 @@ def write_calls(old: Any, path: Path) -> dict[str, Callable[[], Any]]:
     for order in (None, "XYZ"):
         if old.format_bvh(motion, rotation_order=order) != current.format_bvh(motion, rotation_order=order):
             raise SystemExit(f"{path.name}: the two versions write different text (rotation_order={order})")
-    values = current._channel_values(motion, None)[1]
+    values = current._channel_values(
+        motion, current._write_plan(motion.skeleton, None, motion.source_euler is not None)
+    )
     row = " ".join(["%.6f"] * values.shape[1]) + "\n"
 
     def floor() -> str:

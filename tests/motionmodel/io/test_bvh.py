@@ -227,6 +227,27 @@ def test_rotation_order_and_fps_on_write(mocap_dir: Path) -> None:
     np.testing.assert_allclose(forward_kinematics(again), forward_kinematics(motion), atol=1e-6)
 
 
+def test_the_writing_plan_kept_per_skeleton_gives_what_a_fresh_one_writes(mocap_dir: Path) -> None:
+    """format_bvh keeps a skeleton's header and channel plan per rotation order and per whether
+    the motion has source angles; each combination, written from a kept plan after the others,
+    equals the text written from a plan built for it alone."""
+    from motionmodel.io import bvh
+
+    read = mm.read_bvh(mocap_dir / "walk/cmu_cgspeed/02_01.bvh")
+    turned = read.with_arrays(rotations=read.rotations[::-1].copy())
+    moved = mm.Motion(read.skeleton, read.fps, read.root_pos, turned.rotations, read.joint_translations)
+    cases = [(m, order) for m in (read, turned, moved) for order in (None, "XYZ", "zxy")]
+    fresh = []
+    for motion, order in cases:
+        bvh._PLANS.clear()
+        fresh.append(mm.format_bvh(motion, rotation_order=order))
+    kept = [mm.format_bvh(motion, rotation_order=order) for motion, order in reversed(cases)][::-1]
+    assert kept == fresh
+    # The orders differ (a plan kept for the wrong order would show); a plan taking source angles
+    # used for a motion without them would raise.
+    assert len(set(fresh[:3])) == 3 and len(set(fresh)) > 3
+
+
 # --------------------------------------------------------------------------- edge cases
 SMALL = """HIERARCHY
 ROOT Hips

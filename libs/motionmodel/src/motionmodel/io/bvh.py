@@ -14,6 +14,7 @@ import io
 import math
 import os
 import re
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -787,13 +788,37 @@ def _prefer_source_angles(source: np.ndarray, quats: np.ndarray, order: str) -> 
     return out
 
 
-def _channel_values(
-    motion: Motion, rotation_order: str | None
-) -> tuple[tuple[tuple[str, ...], ...], np.ndarray]:
-    sk = motion.skeleton
-    scale = sk.metres_per_unit
-    local = motion.local_translations() / scale
-    offsets = (sk.offsets if sk.file_offsets is None else sk.file_offsets) / scale
+@dataclass(frozen=True, eq=False)
+class _WritePlan:
+    """What writing a skeleton's motion as BVH takes that no frame changes: the text up to the
+    MOTION block, the Euler conversions by joint group, and which column of each joint's
+    [x y z | angles] every channel reads. Built once per skeleton, rotation order and whether
+    the motion keeps its source angles (building it cost a 4-cycle synthesis a third of its
+    BVH time)."""
+
+    hierarchy: str
+    groups: tuple[tuple[str, bool, np.ndarray], ...]  # (Euler order, from the source angles, joints)
+    file_offsets: np.ndarray  # (J, 3), file units
+    columns: np.ndarray  # (channels,), int, into the (T, 6 J) per-joint values
+
+
+# Skeletons are immutable (their arrays are read-only), so a plan stays valid while one lives.
+_PLANS: weakref.WeakKeyDictionary[Skeleton, dict[tuple[str | None, bool], _WritePlan]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _write_plan(sk: Skeleton, rotation_order: str | None, has_source: bool) -> _WritePlan:
+    plans = _PLANS.get(sk)
+    if plans is None:
+        plans = _PLANS.setdefault(sk, {})
+    plan = plans.get((rotation_order, has_source))
+    if plan is None:
+        plan = plans[(rotation_order, has_source)] = _build_write_plan(sk, rotation_order, has_source)
+    return plan
+
+
+def _build_write_plan(sk: Skeleton, rotation_order: str | None, has_source: bool) -> _WritePlan:
     layout: list[tuple[str, ...]] = []
     # Joints by (Euler order, keeps its source angles): each group converted in one call.
     groups: dict[tuple[str, bool], list[int]] = {}
@@ -808,28 +833,43 @@ def _channel_values(
         rot = [c for c in chans if c in ROTATION_CHANNELS]
         if rot:
             order = _full_order(rot)
-            from_source = motion.source_euler is not None and chans == sk.channels[j] and len(rot) == 3
+            from_source = has_source and chans == sk.channels[j] and len(rot) == 3
             groups.setdefault((order, from_source), []).append(j)
-    euler = np.zeros((motion.n_frames, sk.n_joints, 3))
-    for (order, from_source), joints in groups.items():
-        if from_source:
-            assert motion.source_euler is not None
-            angles = _prefer_source_angles(motion.source_euler[:, joints], motion.rotations[:, joints], order)
-        else:
-            angles = _continuous_euler(motion.rotations[:, joints], order)
-        euler[:, joints] = angles
-    translations = local - offsets if sk.position_mode == "add" else local
     # Each channel is one column of a joint's [x y z | its rotation channels' angles]: the
     # values are one gather (a column at a time, with a stack, cost as much as the conversion).
-    per_joint = np.concatenate([translations, euler], axis=2).reshape(motion.n_frames, 6 * sk.n_joints)
     columns: list[int] = []
     for j, chans in enumerate(layout):
         rot = [c for c in chans if c in ROTATION_CHANNELS]
         columns += (
             6 * j + ("XYZ".index(c[0]) if c in POSITION_CHANNELS else 3 + rot.index(c)) for c in chans
         )
-    values = per_joint[:, np.array(columns, dtype=np.intp)]
-    return tuple(layout), values
+    scale = sk.metres_per_unit
+    return _WritePlan(
+        hierarchy=_hierarchy_text(sk, layout),
+        groups=tuple(
+            (order, from_source, np.array(joints, dtype=np.intp))
+            for (order, from_source), joints in groups.items()
+        ),
+        file_offsets=(sk.offsets if sk.file_offsets is None else sk.file_offsets) / scale,
+        columns=np.array(columns, dtype=np.intp),
+    )
+
+
+def _channel_values(motion: Motion, plan: _WritePlan) -> np.ndarray:
+    """The MOTION block's values (T, channels), in file units and degrees."""
+    sk = motion.skeleton
+    local = motion.local_translations() / sk.metres_per_unit
+    euler = np.zeros((motion.n_frames, sk.n_joints, 3))
+    for order, from_source, joints in plan.groups:
+        if from_source:
+            assert motion.source_euler is not None
+            angles = _prefer_source_angles(motion.source_euler[:, joints], motion.rotations[:, joints], order)
+        else:
+            angles = _continuous_euler(motion.rotations[:, joints], order)
+        euler[:, joints] = angles
+    translations = local - plan.file_offsets if sk.position_mode == "add" else local
+    per_joint = np.concatenate([translations, euler], axis=2).reshape(motion.n_frames, 6 * sk.n_joints)
+    return per_joint[:, plan.columns]
 
 
 def _full_order(rotation_channels: list[str]) -> str:
@@ -843,25 +883,8 @@ def _fmt(x: float) -> str:
     return "0" if text == "-0" else text
 
 
-def format_bvh(motion: Motion, *, rotation_order: str | None = None, fps: float | None = None) -> str:
-    """The motion as BVH text, in its skeleton's units, channel layout and position convention.
-
-    Parameters
-    ----------
-    rotation_order : write every joint's rotations in this Euler order ("ZXY", ...) instead of
-        the order each joint was read with
-    fps : resample to this frame rate first
-    """
-    if rotation_order is not None:
-        rotation_order = rotation_order.upper()
-        if sorted(rotation_order) != ["X", "Y", "Z"]:
-            raise ValueError(f"rotation_order must be a permutation of XYZ, got {rotation_order!r}")
-    if fps is not None and abs(fps - motion.fps) > 1e-9:
-        from motionmodel.core.ops import resample
-
-        motion = resample(motion, fps)
-    sk = motion.skeleton
-    layout, values = _channel_values(motion, rotation_order)
+def _hierarchy_text(sk: Skeleton, layout: list[tuple[str, ...]]) -> str:
+    """The HIERARCHY section: joints, offsets in file units, ``layout``'s channels, end sites."""
     out = io.StringIO()
     write = out.write
     write("HIERARCHY\n")
@@ -894,13 +917,35 @@ def format_bvh(motion: Motion, *, rotation_order: str | None = None, fps: float 
             write(f"{pad}\tCHANNELS {len(layout[j])} {' '.join(layout[j])}\n")
         stack.append((False, j, depth))
         stack.extend((True, c, depth + 1) for c in reversed(children[j]))
-    write(f"MOTION\nFrames: {motion.n_frames}\nFrame Time: {1.0 / motion.fps:.8g}\n")
+    return out.getvalue()
+
+
+def format_bvh(motion: Motion, *, rotation_order: str | None = None, fps: float | None = None) -> str:
+    """The motion as BVH text, in its skeleton's units, channel layout and position convention.
+
+    Parameters
+    ----------
+    rotation_order : write every joint's rotations in this Euler order ("ZXY", ...) instead of
+        the order each joint was read with
+    fps : resample to this frame rate first
+    """
+    if rotation_order is not None:
+        rotation_order = rotation_order.upper()
+        if sorted(rotation_order) != ["X", "Y", "Z"]:
+            raise ValueError(f"rotation_order must be a permutation of XYZ, got {rotation_order!r}")
+    if fps is not None and abs(fps - motion.fps) > 1e-9:
+        from motionmodel.core.ops import resample
+
+        motion = resample(motion, fps)
+    plan = _write_plan(motion.skeleton, rotation_order, motion.source_euler is not None)
+    values = _channel_values(motion, plan)
+    parts = [plan.hierarchy, f"MOTION\nFrames: {motion.n_frames}\nFrame Time: {1.0 / motion.fps:.8g}\n"]
     if values.size:
         # "%.6f" of each value, compiled; imported here so that reading BVH never loads numba.
         from motionmodel.io.decimal_text import format_rows
 
-        write(format_rows(values))
-    return out.getvalue()
+        parts.append(format_rows(values))
+    return "".join(parts)
 
 
 def write_bvh(
