@@ -123,12 +123,11 @@ async def get_tenant(
     if credentials is None:
         raise Unauthorized("missing API key: send 'Authorization: Bearer <key>'")
     plaintext = credentials.credentials
-    tenant = runtime.keys.get(plaintext)
+    tenant = await runtime.keys.authenticate(
+        plaintext, lambda: run_in_threadpool(_authenticate, runtime, plaintext)
+    )
     if tenant is None:
-        tenant = await run_in_threadpool(_authenticate, runtime, plaintext)
-        if tenant is None:
-            raise Unauthorized("the API key is not valid")
-        runtime.keys.put(plaintext, tenant)
+        raise Unauthorized("the API key is not valid")
     return tenant
 
 
@@ -161,19 +160,35 @@ async def reject_unknown_query(request: Request) -> None:
     dependant = getattr(route, "dependant", None)
     if dependant is None:
         return
-    params = {param.alias: param for param in _query_params(dependant)}
     given = request.query_params
+    if not given:
+        return
+    params = _params_by_alias(dependant)
     errors = [
         {"loc": ("query", name), "msg": "not a parameter of this operation", "type": "extra_forbidden"}
         for name in sorted(set(given) - set(params))
     ]
     errors += [
         {"loc": ("query", name), "msg": "given more than once; it takes one value", "type": "too_long"}
-        for name, param in sorted(params.items())
-        if len(given.getlist(name)) > 1 and not field_annotation_is_sequence(param.field_info.annotation)
+        for name in sorted(set(given) & set(params))
+        if len(given.getlist(name)) > 1
+        and not field_annotation_is_sequence(params[name].field_info.annotation)
     ]
     if errors:
         raise RequestValidationError(errors)
+
+
+# An operation's query parameters by alias, found once per operation rather than by walking its
+# dependency tree on every request (keyed by id, the dependant kept to tell a reused id apart).
+_PARAMS_BY_ALIAS: dict[int, tuple[Any, dict[str, Any]]] = {}
+
+
+def _params_by_alias(dependant: Any) -> dict[str, Any]:
+    known = _PARAMS_BY_ALIAS.get(id(dependant))
+    if known is None or known[0] is not dependant:
+        known = (dependant, {param.alias: param for param in _query_params(dependant)})
+        _PARAMS_BY_ALIAS[id(dependant)] = known
+    return known[1]
 
 
 def _query_params(dependant: Any) -> list[Any]:

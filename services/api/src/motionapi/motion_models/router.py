@@ -10,7 +10,7 @@ from fastapi import APIRouter, Header, Query, Response, status
 from fastapi.responses import JSONResponse
 
 from motionapi import idempotency
-from motionapi.deps import FBXDep, ModelsDep, QueueDep, ReadsDep, SessionDep, SettingsDep, TenantDep
+from motionapi.deps import QueueDep, RuntimeDep, SessionDep, SettingsDep, TenantDep
 from motionapi.exports import encode_output
 from motionapi.formats import FORMATS, negotiate, wants_json
 from motionapi.jobs.schemas import JOB_EXAMPLE, JobOut
@@ -174,12 +174,11 @@ def get_model(model_id: uuid.UUID, session: SessionDep, tenant: TenantDep) -> Mo
 def synthesize(
     model_id: uuid.UUID,
     body: SynthesizeRequest,
-    session: SessionDep,
-    reads: ReadsDep,
-    models: ModelsDep,
+    # The runtime rather than a session, the reader, the cache and the FBX pool as dependencies
+    # of their own: solving those nodes cost each synthesis about as much as writing its BVH header.
+    runtime: RuntimeDep,
     tenant: TenantDep,
     rig: TargetRigDep,
-    fbx: FBXDep,
     requested: Annotated[
         str | None,
         Query(
@@ -213,14 +212,19 @@ def synthesize(
     as_json = requested == "json" or (requested is None and wants_json(accept))
     fmt = None if as_json else negotiate(requested, accept, SYNTH_FORMATS, "bvh")
     motions, facts = service.synthesize_motions(
-        session=session, reads=reads, cache=models, tenant=tenant, model_id=model_id, request=body
+        sessions=runtime.sessions,
+        reads=runtime.reads,
+        cache=runtime.models,
+        tenant=tenant,
+        model_id=model_id,
+        request=body,
     )
     if fmt is None:
         src = f"/v1/models/{model_id}/synthesize" + (f"?rig={rig.id}" if rig is not None else "")
         links = {"viewer": viewer_url(src, body.model_dump_json(exclude_defaults=True))}
         return JSONResponse({**facts, "links": links})
     return Response(
-        content=encode_output(on_rig(motions, rig), fmt, fbx=fbx),
+        content=encode_output(on_rig(motions, rig), fmt, fbx=runtime.fbx),
         media_type=fmt.media_type,
         headers={"X-MotionModel-Synthesis": json.dumps(facts, separators=(",", ":"))},
     )

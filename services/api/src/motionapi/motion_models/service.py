@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import uuid
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -117,15 +118,18 @@ def loaded_model(
 
 def synthesize_motions(
     *,
-    session: Session,
+    sessions: Callable[[], Session],
     reads: Engine,
     cache: ModelCache,
     tenant: Tenant,
     model_id: uuid.UUID,
     request: SynthesizeRequest,
 ) -> tuple[list[MotionClip], dict[str, Any]]:
-    """Every synthesised character (one per character of the model) and facts about them."""
-    model = loaded_model(session=session, reads=reads, cache=cache, tenant=tenant, model_id=model_id)
+    """Every synthesised character (one per character of the model) and facts about them. A
+    session is made from ``sessions`` for the model's check; it touches the database only when
+    the model is not in ``cache`` (making one does no I/O)."""
+    with sessions() as session:
+        model = loaded_model(session=session, reads=reads, cache=cache, tenant=tenant, model_id=model_id)
     try:
         result = generate(
             model,
