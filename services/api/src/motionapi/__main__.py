@@ -4,11 +4,14 @@ from __future__ import annotations
 
 import logging
 import os
+import tempfile
+from pathlib import Path
 
 import uvicorn
 from fastapi import FastAPI
 
 from motionapi.app import create_app
+from motionapi.balance import create_board
 from motionapi.settings import load_settings
 
 
@@ -29,14 +32,19 @@ def main() -> None:
 
         upgrade_head(settings.database_url)
         os.environ["MOTIONMODEL_AUTO_MIGRATE"] = "false"
-    uvicorn.run(
-        "motionapi.__main__:app_from_environment",
-        factory=True,
-        workers=settings.api_workers,
-        host=settings.host,
-        port=settings.port,
-        log_level=settings.log_level,
-    )
+    with tempfile.TemporaryDirectory(prefix="motionapi-") as tmp:
+        if settings.api_balance_margin > 0:
+            board = Path(tmp) / "load"
+            create_board(board, settings.api_workers)
+            os.environ["MOTIONMODEL_LOAD_BOARD"] = str(board)
+        uvicorn.run(
+            "motionapi.__main__:app_from_environment",
+            factory=True,
+            workers=settings.api_workers,
+            host=settings.host,
+            port=settings.port,
+            log_level=settings.log_level,
+        )
 
 
 def app_from_environment() -> FastAPI:

@@ -10,6 +10,7 @@ from anyio import to_thread
 from fastapi import Depends, FastAPI
 
 from motionapi import docs, openapi, problems, viewer
+from motionapi.balance import BalanceMiddleware, LoadBoard
 from motionapi.deps import reject_unknown_query
 from motionapi.limits import BodyLimitMiddleware
 from motionapi.metrics import Metrics, MetricsMiddleware
@@ -59,6 +60,9 @@ def _limits(settings: ApiSettings) -> Callable[[str], int]:
 def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> FastAPI:
     """The app for ``settings``; ``queue`` replaces the Celery producer (tests)."""
     runtime = Runtime.from_settings(settings, queue=queue)
+    # Several processes of `python -m motionapi`: each says its load on the board they share.
+    balancing = settings.load_board is not None and settings.api_balance_margin > 0
+    board = LoadBoard(settings.load_board) if settings.load_board is not None and balancing else None
 
     @asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
@@ -72,6 +76,8 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
         # work holds the GIL, so threads beyond a few only queue for it, and each switch costs.
         to_thread.current_default_thread_limiter().total_tokens = settings.api_threads
         yield
+        if board is not None:
+            board.close()  # this process's slot freed (a killed process's is freed by the next to look)
         runtime.close()
 
     if settings.auto_migrate:
@@ -109,4 +115,6 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
     viewer.install(app)
     app.add_middleware(BodyLimitMiddleware, limit_for=_limits(settings))
     app.add_middleware(MetricsMiddleware, metrics=app.state.metrics)
+    if board is not None:
+        app.add_middleware(BalanceMiddleware, board=board, margin=settings.api_balance_margin)
     return app

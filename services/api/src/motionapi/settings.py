@@ -25,6 +25,18 @@ class ApiSettings(StoreSettings):
         le=1000,
         description="threads each API process runs sync routes on (their database work and synthesis)",
     )
+    api_balance_margin: int = Field(
+        default=2,
+        ge=0,
+        le=1000,
+        description="with several processes, one with more than this many requests in flight above the "
+        "least loaded answers with Connection: close, so that its client reconnects (0: off)",
+    )
+    load_board: Path | None = Field(
+        default=None,
+        description="set by `python -m motionapi` for its processes: the file where each writes its "
+        "requests in flight (api_balance_margin)",
+    )
     max_upload_bytes: int = Field(default=32 * MIB, gt=0, description="largest single-clip upload")
     max_batch_bytes: int = Field(default=512 * MIB, gt=0, description="largest zip upload")
     max_batch_files: int = Field(default=5000, gt=0, description="most entries in one zip")

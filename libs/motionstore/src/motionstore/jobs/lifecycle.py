@@ -222,7 +222,8 @@ def requeue(session: Session, job_id: uuid.UUID, *, worker: str) -> bool:
     )
 
 
-def _pid_alive(pid: int) -> bool:
+def pid_alive(pid: int) -> bool:
+    """Whether a process ``pid`` exists on this host (one we may not signal exists too)."""
     try:
         os.kill(pid, 0)
     except ProcessLookupError:
@@ -243,7 +244,7 @@ def is_abandoned(job: Job, *, now: dt.datetime, stale_after: dt.timedelta, host:
     host = host or socket.gethostname()
     owner_host, _, pid = job.worker.rpartition(":")
     if owner_host == host and pid.isdigit():
-        return not _pid_alive(int(pid))
+        return not pid_alive(int(pid))
     beat = job.heartbeat_at or job.updated_at
     return now - beat > stale_after
 
