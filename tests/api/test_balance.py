@@ -148,3 +148,16 @@ def test_an_app_given_a_board_counts_its_requests_there_and_frees_its_slot_at_sh
     )
     with TestClient(off):
         assert other.least_other() is None  # margin 0: balancing off, no slot taken
+
+
+def test_the_further_above_the_margin_the_sooner_the_next_close(tmp_path: Path) -> None:
+    clock = FakeClock()
+    busy_board, _idle = boards(tmp_path, clock)
+    for _ in range(41):  # 40 above the margin of 1
+        busy_board.enter()
+    clock.now += 10 * TAU_S
+    busy = BalanceMiddleware(_ok_app, board=busy_board, margin=1, clock=clock)
+    assert CLOSE in respond(busy)
+    clock.now += CLOSE_EVERY_S / 30  # after a thirtieth of the period: 40 above allows it
+    assert CLOSE in respond(busy)
+    assert busy.closed == 2

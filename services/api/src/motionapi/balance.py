@@ -14,8 +14,9 @@ is more than ``margin`` above the least loaded live process's carries ``Connecti
 most one every ``CLOSE_EVERY_S``. Its client reconnects at once, and the closing process, awake
 and holding its GIL, mostly accepts it again (about 5 closes in 6 came back: with one close per
 ``TAU_S``, 2/30 took 28 s to reach 11/21); at one per ``CLOSE_EVERY_S`` 7/25 reached 16/16 in
-3 s. Within the margin only the averages' noise closes any (54-59 reconnects in 20 s of 4,300-4,500
-requests).
+3 s. Further off it closes sooner (the period divided by how far above the margin it is): at a
+fixed period, 128 clients were still 28/100 to 31/97 after 5 s. Within the margin only the
+averages' noise closes any (54-59 reconnects in 20 s of 4,300-4,500 requests).
 """
 
 from __future__ import annotations
@@ -119,7 +120,8 @@ def _averaged(count: int, mean: float, elapsed: float) -> float:
 
 class BalanceMiddleware:
     """Counts this process's requests in flight on the board; a response that leaves it more
-    than ``margin`` above the least loaded process says ``Connection: close`` (one per ``CLOSE_EVERY_S``)."""
+    than ``margin`` above the least loaded process says ``Connection: close`` (at most one per
+    ``CLOSE_EVERY_S``, divided by how many requests it is above the margin)."""
 
     def __init__(
         self, app: Any, board: LoadBoard, margin: int, clock: Callable[[], float] = time.monotonic
@@ -136,9 +138,12 @@ class BalanceMiddleware:
         if now < self._quiet_until:
             return False
         least = self.board.least_other()
-        if least is None or self.board.mean() - least <= self.margin:
+        excess = 0.0 if least is None else self.board.mean() - least - self.margin
+        if excess <= 0:
             return False
-        self._quiet_until = now + CLOSE_EVERY_S
+        # The further off, the sooner the next close (128 clients split 31/97 stayed far off
+        # for seconds at a fixed period); near the margin, one close per CLOSE_EVERY_S.
+        self._quiet_until = now + CLOSE_EVERY_S / max(excess, 1.0)
         self.closed += 1
         return True
 
