@@ -2,8 +2,9 @@
 
 Each operation is driven by ``wrk`` (a C load generator, ``apt-get install wrk``) from a second
 process over loopback, with 32 and 128 keep-alive connections for ``--seconds`` each, and reports
-requests/s, latency p50/p95/p99, errors (non-2xx and socket errors) and the API's resident memory
-(all its processes) before and after. Beside it, in the same run: a trivial FastAPI route served
+requests/s, latency p50/p95/p99, errors (non-2xx and socket errors), the API's resident memory
+(all its processes) before and after, and how the connections split over its processes (``ss``
+every 0.5 s: the share of samples of each split). Beside it, in the same run: a trivial FastAPI route served
 the same way (same uvicorn, same worker count, a fixed JSON body of a motion's size): the floor of
 FastAPI + uvicorn + HTTP on this machine, run before and after the operations to show drift.
 Uploads are also driven by one connection, the single-client rate the loaded rate is compared to.
@@ -29,7 +30,9 @@ import socket
 import subprocess
 import sys
 import tempfile
+import threading
 import time
+from collections import Counter
 from collections.abc import Iterator
 from contextlib import contextmanager, nullcontext
 from dataclasses import asdict, dataclass
@@ -119,6 +122,7 @@ class Run:
     cpu_ms_per_request: float
     rss_start_mib: float
     rss_end_mib: float
+    split: str = ""  # connections per API process, sampled during the run (most seen first)
 
 
 def lua_string(s: str) -> str:
@@ -236,6 +240,42 @@ def wrk(
         "socket_errors": int(socket_errors),
         "non2xx": int(non2xx),
     }
+
+
+@contextmanager
+def connection_split(port: int) -> Iterator[list[str]]:
+    """While the block runs, the established connections to ``port`` per process, every 0.5 s
+    (``ss``); afterwards the list holds one summary, e.g. ``16/16 80%, 15/17 20%``. The processes
+    of one uvicorn share its socket and keep the connections they accepted, so this says how
+    evenly the clients were served. Empty without ``ss``."""
+    summary: list[str] = []
+    if shutil.which("ss") is None:
+        yield summary
+        return
+    stop, seen = threading.Event(), Counter[str]()
+
+    def sample() -> None:
+        while not stop.wait(0.5):
+            out = subprocess.run(
+                ["ss", "-tnpH", "state", "established", f"( sport = :{port} )"],
+                capture_output=True,
+                text=True,
+            ).stdout
+            counts = sorted(Counter(re.findall(r"pid=(\d+)", out)).values())
+            if len(counts) > 1:
+                seen["/".join(map(str, counts))] += 1
+
+    sampler = threading.Thread(target=sample, daemon=True)
+    sampler.start()
+    try:
+        yield summary
+    finally:
+        stop.set()
+        sampler.join()
+        total = sum(seen.values())
+        summary.append(
+            ", ".join(f"{k} {100 * n / total:.0f}%" for k, n in seen.most_common(4)) if total else ""
+        )
 
 
 def upload_template(clip: Path) -> tuple[str, str, str]:
@@ -386,14 +426,21 @@ def measure_backend(name: str, env: dict[str, str], tmp: Path, args: argparse.Na
                     # re-upload of a stored take is a cheaper request, answered 200).
                     plan[op]["template"] = (head + str(run + 1), tail)
                 before = tree_usage(api.pid)
-                r = wrk(base, seconds=args.seconds, connections=c, scripts=tmp, **plan[op])
-                runs.append(summarise(name, op, c, r, before, tree_usage(api.pid)))
+                with connection_split(port) as split:
+                    r = wrk(base, seconds=args.seconds, connections=c, scripts=tmp, **plan[op])
+                runs.append(summarise(name, op, c, r, before, tree_usage(api.pid), split=split[0]))
                 print(format_run(runs[-1]), flush=True)
     return runs
 
 
 def summarise(
-    backend: str, op: str, c: int, r: dict[str, Any], before: tuple[float, float], after: tuple[float, float]
+    backend: str,
+    op: str,
+    c: int,
+    r: dict[str, Any],
+    before: tuple[float, float],
+    after: tuple[float, float],
+    split: str = "",
 ) -> Run:
     return Run(
         backend=backend,
@@ -409,6 +456,7 @@ def summarise(
         cpu_ms_per_request=1e3 * (after[1] - before[1]) / max(r["requests"], 1),
         rss_start_mib=before[0],
         rss_end_mib=after[0],
+        split=split,
     )
 
 
@@ -451,7 +499,7 @@ def format_run(r: Run) -> str:
         f"{r.backend:<16} {r.operation:<14} c={r.connections:<4} {r.rps:8.1f} req/s  p50 {r.p50_ms:7.1f}  "
         f"p95 {r.p95_ms:7.1f}  p99 {r.p99_ms:7.1f} ms  errors {r.errors:<4} "
         f"CPU {r.cpu_ms_per_request:5.2f} ms/req  "
-        f"RSS {r.rss_start_mib:6.0f} -> {r.rss_end_mib:6.0f} MiB"
+        f"RSS {r.rss_start_mib:6.0f} -> {r.rss_end_mib:6.0f} MiB" + (f"  split {r.split}" if r.split else "")
     )
 
 
