@@ -13,8 +13,9 @@ def test_a_retried_upload_with_its_key_creates_one_motion(api: Api, bandai2_clip
     data = bandai2_clips[0].read_bytes()
     headers = {**api.auth(), "Idempotency-Key": "upload-1"}
     first = api.client.post("/v1/motions", headers=headers, files={"file": ("a.bvh", data)})
-    # A retry of the same request (say the first answer was lost): the stored answer comes back.
-    retry = api.client.post("/v1/motions", headers=headers, files={"file": ("a.bvh", data + b"\n")})
+    # A retry of the same request (say the first answer was lost; the client's multipart
+    # boundary is new): the stored answer comes back.
+    retry = api.client.post("/v1/motions", headers=headers, files={"file": ("a.bvh", data)})
     assert first.status_code == retry.status_code == 201
     assert retry.headers["Idempotent-Replayed"] == "true" and "Idempotent-Replayed" not in first.headers
     assert retry.json() == first.json() and retry.headers["Location"] == first.headers["Location"]
@@ -28,6 +29,34 @@ def test_a_retried_upload_with_its_key_creates_one_motion(api: Api, bandai2_clip
         files={"file": ("a.bvh", data)},
     )
     assert theirs.status_code == 201 and theirs.json()["id"] != first.json()["id"]
+
+
+def test_a_key_reused_for_another_request_is_a_conflict_not_the_first_answer(
+    api: Api, bandai2_clips: list[Path]
+) -> None:
+    # Found by schemathesis: an invalid upload under a key a valid one had used got its 202.
+    data = bandai2_clips[0].read_bytes()
+    headers = {**api.auth(), "Idempotency-Key": "reused"}
+    first = api.client.post("/v1/motions", headers=headers, files={"file": ("a.bvh", data)})
+    assert first.status_code == 201
+    for files, form in [
+        ({"file": ("a.bvh", data + b"\n")}, {}),  # other bytes
+        ({"file": ("b.bvh", data)}, {}),  # another file name
+        ({"file": ("a.bvh", data)}, {"labels": "walk"}),  # another field
+    ]:
+        other = api.client.post("/v1/motions", headers=headers, files=files, data=form)
+        assert other.status_code == 409, other.text
+        assert "different POST /v1/motions request" in other.json()["detail"]
+    assert api.client.get("/v1/motions", headers=api.auth()).json()["total"] == 1
+    # JSON bodies compare as JSON: the same request with its keys in another order is a retry.
+    model = {**api.auth(), "Idempotency-Key": "model-1"}
+    ids = [first.json()["id"]]
+    trained = api.client.post("/v1/models", headers=model, json={"motion_ids": ids, "variance": 0.9})
+    again = api.client.post("/v1/models", headers=model, json={"variance": 0.9, "motion_ids": ids})
+    assert trained.status_code == again.status_code == 202, trained.text
+    assert again.json() == trained.json() and again.headers["Idempotent-Replayed"] == "true"
+    other = api.client.post("/v1/models", headers=model, json={"motion_ids": ids, "variance": 0.8})
+    assert other.status_code == 409 and len(api.queue.sent) == 1
 
 
 def test_a_failed_request_releases_its_key(api: Api, bandai2_clips: list[Path]) -> None:

@@ -19,12 +19,17 @@ class IdempotencyRepository:
         self.session = session
         self.tenant_id = tenant_id
 
-    def claim(self, key: str, operation: str) -> IdempotencyKey | None:
+    def claim(self, key: str, operation: str, fingerprint: str | None = None) -> IdempotencyKey | None:
         """Record that ``key`` starts ``operation`` (committed) and return None; or, if the key
         was seen before, the finished row to replay. :class:`Conflict` if it names another
-        operation or its first request is still running."""
+        operation, another request (its ``fingerprint`` differs), or its first request is still
+        running."""
         try:
-            self.session.add(IdempotencyKey(tenant_id=self.tenant_id, key=key, operation=operation))
+            self.session.add(
+                IdempotencyKey(
+                    tenant_id=self.tenant_id, key=key, operation=operation, fingerprint=fingerprint
+                )
+            )
             self.session.commit()
             return None
         except IntegrityError:
@@ -34,6 +39,11 @@ class IdempotencyRepository:
             raise Conflict(f"Idempotency-Key {key!r} is being released; retry")
         if row.operation != operation:
             raise Conflict(f"Idempotency-Key {key!r} was used for {row.operation}, not {operation}")
+        if fingerprint is not None and row.fingerprint is not None and row.fingerprint != fingerprint:
+            raise Conflict(
+                f"Idempotency-Key {key!r} was used for a different {operation} request: a key names "
+                "one request and its retries; send a new key for a new request"
+            )
         if row.status is None:
             raise Conflict(f"a request with Idempotency-Key {key!r} is still running; retry later")
         return row

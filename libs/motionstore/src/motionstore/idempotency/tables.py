@@ -17,7 +17,9 @@ class IdempotencyKey(Base):
     """A creating request seen under a key: which operation, and once done, its response.
 
     ``status`` is None while the first request is still running, so a concurrent retry can be
-    told to wait instead of doing the work twice.
+    told to wait instead of doing the work twice. ``fingerprint`` is the SHA-256 of what the
+    first request asked for (None for keys stored before it was kept), so the same key sent with
+    another request is refused instead of answered with the first one's response.
     """
 
     __tablename__ = "idempotency_keys"
@@ -27,6 +29,7 @@ class IdempotencyKey(Base):
     )
     key: Mapped[str] = mapped_column(String(200), primary_key=True)
     operation: Mapped[str] = mapped_column(String(200))
+    fingerprint: Mapped[str | None] = mapped_column(String(64), nullable=True)
     status: Mapped[int | None] = mapped_column(Integer, nullable=True)
     body: Mapped[dict[str, Any] | None] = mapped_column(JSONType, nullable=True)
     location: Mapped[str | None] = mapped_column(Text, nullable=True)

@@ -34,6 +34,7 @@ def create_model_set(
     session: SessionDep,
     queue: QueueDep,
     tenant: TenantDep,
+    fingerprint: idempotency.FingerprintDep,
     settings: SettingsDep,
     idempotency_key: idempotency.KeyHeader = None,
 ) -> JobOut:
@@ -47,6 +48,7 @@ def create_model_set(
         session=session,
         tenant=tenant,
         key=idempotency_key,
+        fingerprint=fingerprint,
         operation="POST /v1/model-sets",
         response=response,
         start=lambda: service.start_training(

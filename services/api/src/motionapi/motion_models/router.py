@@ -83,6 +83,7 @@ def start_training(
     session: SessionDep,
     queue: QueueDep,
     tenant: TenantDep,
+    fingerprint: idempotency.FingerprintDep,
     settings: SettingsDep,
     idempotency_key: idempotency.KeyHeader = None,
 ) -> JobOut:
@@ -97,6 +98,7 @@ def start_training(
         session=session,
         tenant=tenant,
         key=idempotency_key,
+        fingerprint=fingerprint,
         operation="POST /v1/models",
         response=response,
         start=lambda: service.start_training(

@@ -41,6 +41,7 @@ def upload_trajectories(
     session: SessionDep,
     blobs: BlobsDep,
     tenant: TenantDep,
+    fingerprint: idempotency.FingerprintDep,
     settings: SettingsDep,
     file: Annotated[
         UploadFile, File(description="an ETH obsmat.txt, a UCY .vsp, frame-id-x-y text or MOT text")
@@ -76,6 +77,7 @@ def upload_trajectories(
         session=session,
         tenant=tenant,
         key=idempotency_key,
+        fingerprint=fingerprint,
         operation="POST /v1/trajectories",
         response=response,
         status=201,

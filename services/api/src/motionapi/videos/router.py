@@ -58,6 +58,7 @@ def upload_video(
     blobs: BlobsDep,
     queue: QueueDep,
     tenant: TenantDep,
+    fingerprint: idempotency.FingerprintDep,
     settings: SettingsDep,
     file: Annotated[UploadFile, File(description="a fixed-camera video (any container OpenCV decodes)")],
     homography: Annotated[
@@ -119,6 +120,7 @@ def upload_video(
         session=session,
         tenant=tenant,
         key=idempotency_key,
+        fingerprint=fingerprint,
         operation="POST /v1/videos",
         response=response,
         status=202,
