@@ -9,7 +9,7 @@ VENV := .venv
 RUN := $(VENV)/bin
 export MOTIONMODEL_DATA_DIR ?= $(abspath ../shared/data)
 
-.PHONY: setup test lint format client bench bench-peers fuzz run figures clean
+.PHONY: setup test lint format client bench bench-peers fuzz schemathesis-long run figures clean
 
 $(UV):
 	$(PY) -m venv $(TOOLS)
@@ -54,6 +54,14 @@ FUZZ_RUNS ?= 20000
 fuzz: setup
 	$(RUN)/python benchmarks/fuzz_parsers.py mutate --target all --runs $(FUZZ_RUNS)
 	$(RUN)/python benchmarks/fuzz_parsers.py atheris --target bvh --runs $(FUZZ_RUNS) --seconds 600
+
+# The suite's schemathesis test at a larger budget (the suite runs 15 cases per operation and
+# mode): SCHEMATHESIS_ONLY picks operations by a part of their label, e.g. "POST /v1/videos".
+SCHEMATHESIS_EXAMPLES ?= 500
+SCHEMATHESIS_ONLY ?=
+schemathesis-long: setup
+	MOTIONMODEL_SCHEMATHESIS_EXAMPLES=$(SCHEMATHESIS_EXAMPLES) MOTIONMODEL_SCHEMATHESIS_ONLY="$(SCHEMATHESIS_ONLY)" \
+		$(RUN)/pytest -q -p no:cacheprovider tests/api/test_schemathesis.py
 
 figures: setup
 	$(RUN)/python scripts/figures.py --out benchmarks/results/figures

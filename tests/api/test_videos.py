@@ -107,6 +107,18 @@ def test_wrong_content_type_and_bad_options(api: Api, walkers: SyntheticVideo) -
     assert api.stored_blobs() == []
 
 
+def test_empty_form_values_are_refused_not_read_as_defaults(api: Api, walkers: SyntheticVideo) -> None:
+    # FastAPI reads an empty form value as absent; a field that cannot be empty says so instead.
+    for field in ("homography_order", "fps", "stride", "image_scale"):
+        r = _upload(api, walkers.path, **{field: ""})
+        assert r.status_code == 422, (field, r.text)
+        assert [error["field"] for error in r.json()["errors"]] == [f"body.{field}"]
+    assert api.stored_blobs() == [] and api.queue.sent == []
+    # A text field may be empty: no callback, as when it is left out.
+    r = _upload(api, walkers.path, detector="bgsub", callback_url="")
+    assert r.status_code == 202, r.text
+
+
 def test_degenerate_homography_is_refused(api: Api, walkers: SyntheticVideo) -> None:
     r = _upload(api, walkers.path, files={"homography": ("H.txt", b"1 2 3\n2 4 6\n0 0 1\n", "text/plain")})
     assert r.status_code == 422 and "degenerate" in r.json()["detail"]

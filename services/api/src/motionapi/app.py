@@ -11,7 +11,7 @@ from fastapi import Depends, FastAPI
 
 from motionapi import docs, openapi, problems, viewer
 from motionapi.balance import BalanceMiddleware, LoadBoard
-from motionapi.deps import reject_unknown_query
+from motionapi.deps import reject_empty_form_values, reject_unknown_query
 from motionapi.limits import BodyLimitMiddleware
 from motionapi.metrics import Metrics, MetricsMiddleware
 from motionapi.routes import ROUTERS, TAGS
@@ -98,7 +98,7 @@ def create_app(settings: ApiSettings, *, queue: TaskQueue | None = None) -> Fast
         docs_url=None,
         redoc_url=None,
         lifespan=lifespan,
-        dependencies=[Depends(reject_unknown_query)],
+        dependencies=[Depends(reject_unknown_query), Depends(reject_empty_form_values)],
     )
     app.state.runtime = runtime
 

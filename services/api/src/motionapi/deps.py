@@ -178,6 +178,29 @@ async def reject_unknown_query(request: Request) -> None:
         raise RequestValidationError(errors)
 
 
+async def reject_empty_form_values(request: Request) -> None:
+    """422 for an empty form value the field cannot take (``homography_order=`` or ``fps=``):
+    FastAPI reads an empty form value as absent and gives the default, so a client that meant
+    something and sent nothing got a job run with settings it did not ask for. An empty value a
+    field can take (a text such as ``name=``) keeps FastAPI's reading: the default."""
+    route = request.scope.get("route")
+    dependant = getattr(route, "dependant", None)
+    if dependant is None or not dependant.body_params:
+        return
+    content_type = request.headers.get("content-type", "")
+    if not content_type.startswith(("multipart/form-data", "application/x-www-form-urlencoded")):
+        return
+    form = await request.form()  # parsed once: Starlette keeps it for the operation's own read
+    errors: list[Any] = []
+    for field in dependant.body_params:
+        if field_annotation_is_sequence(field.field_info.annotation):
+            continue  # an empty item of a list reaches the field's own validation
+        if "" in form.getlist(field.alias):
+            errors += field.validate("", loc=("body", field.alias))[1]
+    if errors:
+        raise RequestValidationError(errors)
+
+
 # An operation's query parameters by alias, found once per operation rather than by walking its
 # dependency tree on every request (keyed by id, the dependant kept to tell a reused id apart).
 _PARAMS_BY_ALIAS: dict[int, tuple[Any, dict[str, Any]]] = {}
