@@ -56,12 +56,13 @@ fuzz: setup
 	$(RUN)/python benchmarks/fuzz_parsers.py atheris --target bvh --runs $(FUZZ_RUNS) --seconds 600
 
 # The suite's schemathesis test at a larger budget (the suite runs 15 cases per operation and
-# mode): SCHEMATHESIS_ONLY picks operations by a part of their label, e.g. "POST /v1/videos".
+# mode), without the suite's 600 s limit: SCHEMATHESIS_ONLY picks operations by a part of their
+# label, e.g. "POST /v1/videos".
 SCHEMATHESIS_EXAMPLES ?= 500
 SCHEMATHESIS_ONLY ?=
 schemathesis-long: setup
 	MOTIONMODEL_SCHEMATHESIS_EXAMPLES=$(SCHEMATHESIS_EXAMPLES) MOTIONMODEL_SCHEMATHESIS_ONLY="$(SCHEMATHESIS_ONLY)" \
-		$(RUN)/pytest -q -p no:cacheprovider tests/api/test_schemathesis.py
+		$(RUN)/pytest -q -p no:cacheprovider --timeout=0 tests/api/test_schemathesis.py
 
 figures: setup
 	$(RUN)/python scripts/figures.py --out benchmarks/results/figures

@@ -91,13 +91,16 @@ def test_the_chained_script_plays_every_segment_in_order_ends_at_b_and_is_natura
     # The bow is done where the run ended: the pelvis stays within a step of B.
     assert np.hypot(*(pos[-1, [0, 2]] - POINTS["B"])) < 0.3
     assert all(e.quality is not None and e.quality.natural for e in timeline)
-    # It starts to walk from standing, and the run walks its last two steps before the bow.
+    # It starts to walk from standing; the walk stops (its closing step onto the idle) before
+    # the wave, and the run walks its last two steps and stops before the bow.
     assert [(j.before, j.after) for j in character.joins] == [
         ("start to walk", "walk to A"),
-        ("walk to A", "wave with the right hand"),
+        ("walk to A", "stand"),
+        ("stand", "wave with the right hand"),
         ("wave with the right hand", "run to B"),
         ("run to B", "run to B: walking the last steps"),
-        ("run to B: walking the last steps", "bow"),
+        ("run to B: walking the last steps", "stand"),
+        ("stand", "bow"),
     ]
     assert {e.start_frame for e in timeline[1:]} <= {j.frame for j in character.joins}
     for j in character.joins:
@@ -183,7 +186,7 @@ def test_the_cli_acts_out_the_chain_from_model_files_and_reports_every_join(
     args = ["do", *files, CHAIN_ZH, "--point", "A=0,3", "--point", "B=4,9", "-o", str(out)]
     assert main(args) == 0
     printed = capsys.readouterr().out
-    assert printed.count("join at frame") == 5
+    assert printed.count("join at frame") == 7
     assert "wave with the right hand -> run to B" in printed
     # A walk, a wave, a run and a bow have no one speed to judge the whole by: no verdict on it.
     assert "the whole motion: not judged as one" in printed and "NOT natural" not in printed

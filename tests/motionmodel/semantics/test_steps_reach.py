@@ -126,3 +126,24 @@ def test_a_place_to_the_side_out_of_reach_after_the_turn_is_refused_with_the_rea
         r"\d\.\d\d-\d\.\d\d m from where the turn ends \(this place is \d\.\d\d m away\)",
         info.value.message,
     ), info.value.message
+
+
+@pytest.mark.parametrize("then", ["bow", "wave with the right hand", "turn left"])
+def test_steps_before_an_action_done_standing_close_standing_and_keep_their_reach(
+    then: str, everything: ModelSet
+) -> None:
+    # The walk stops where the bow (or the wave, or the turn on the spot) begins: its fourth
+    # step closes it, as at the end of a script, so four steps land four feet, not four and a
+    # closing one, and a place four steps cannot reach from standing is refused the same way.
+    reach = reach_of(everything, 4)
+    a = (0.0, 0.5 * (reach.near + reach.far))
+    character = play(f"walk four steps to A, then {then}", everything, {"A": a}).characters[0]
+    walk = character.timeline[0]
+    assert walk.steps == 4
+    assert measure(character.motion[: walk.end_frame + 1]).step_count == 4
+    pelvis, _ = ops.pelvis_transforms(character.motion)
+    assert np.hypot(*(pelvis[walk.end_frame, [0, 2]] - a)) < 0.02
+    far = reach.far + 0.3
+    with pytest.raises(CommandError) as info:
+        play(f"walk four steps to A, then {then}", everything, {"A": (0.0, far)})
+    assert re.search(REACH.format(n=4, d=far), info.value.message), info.value.message

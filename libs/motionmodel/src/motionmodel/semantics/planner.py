@@ -79,6 +79,8 @@ CHARACTER_SPACING_M = 1.5
 """Where characters without a given start stand: along +X, this far apart."""
 JOIN_WINDOW_SECONDS = 1.0
 """How much motion either side of a join its own quality report measures."""
+BEGINS_STANDING = ("turn", "gesture", "stand")
+"""Kinds of action whose units begin from a standing pose: a gait before one closes standing."""
 JOIN_LOOKBACK_SECONDS = 2.0
 """How much of the previous motion a join looks at for its own largest acceleration."""
 
@@ -865,11 +867,12 @@ def _play_character(
     # ends: "start" opens a first gait with its start model, "stand" with the standing idle,
     # "none" plays gaits from and to mid-stride (``standing_ends``)
     can_close = ends != "none" and closing_model(models.models) is not None
-    # A gait closes standing where the character then stands: at the end, or before turning on the spot.
+    # A gait closes standing where the character then stands: at the end, or before an action
+    # done standing (turning on the spot, a gesture), whose unit begins from a standing pose.
     closing_at = {
         i
         for i, k in enumerate(kinds)
-        if can_close and k == "locomotion" and (i == len(kinds) - 1 or kinds[i + 1] == "turn")
+        if can_close and k == "locomotion" and (i == len(kinds) - 1 or kinds[i + 1] in BEGINS_STANDING)
     }
     already = 0  # steps the opening played of the first segment's
     single: QualityReport | None = None  # the last segment's own report
@@ -1227,14 +1230,17 @@ def plan_motion(
 
 
 def _plain_steps_to(plan: Plan, c: int, models: ModelSet, points: Mapping[str, Point]) -> Segment | None:
-    """The character's one segment when its script is a plain "walk N steps to A" (no manner,
-    duration or facing) of a gait in the set to a known place, else None: the scripts whose
-    steps from standing to standing have a reach (``steps_reach``)."""
+    """The character's first segment when it is a plain "walk N steps to A" (no manner,
+    duration or facing) of a gait in the set to a known place, and the character stands after
+    it (the script ends there, or goes on with an action done standing), else None: the
+    scripts whose steps from standing to standing have a reach (``steps_reach``)."""
     segments = plan.characters[c].segments
-    if len(segments) != 1:
+    vocabulary = default_vocabulary()
+    after = vocabulary.actions.get(segments[1].action) if len(segments) > 1 else None
+    if len(segments) > 1 and (after is None or after.kind not in BEGINS_STANDING):
         return None
     segment = segments[0]
-    words = default_vocabulary().actions.get(segment.action)
+    words = vocabulary.actions.get(segment.action)
     plain = not segment.knobs and segment.duration is None and segment.facing is None
     if words is None or words.kind != "locomotion" or segment.steps is None or not plain:
         return None
