@@ -112,17 +112,3 @@ def test_the_cli_refuses_a_place_out_of_reach_with_the_reach(
     assert main(["do", *files, "走四步到达点A", "--point", "A=0,4", "-o", str(out)]) == 2
     assert re.search(REACH.format(n=4, d=4.0), capsys.readouterr().err)
     assert not out.exists()
-
-
-def test_a_place_to_the_side_out_of_reach_after_the_turn_is_refused_with_the_reach_left(
-    everything: ModelSet,
-) -> None:
-    # 90 degrees to the left: the character turns toward it on the spot first (steps_behind),
-    # and the steps the turn leaves reach no more than a start and a close.
-    with pytest.raises(CommandError) as info:
-        play("walk four steps to A", everything, {"A": (-4.0, 0.0)})
-    assert re.search(
-        r"turning toward the place on the spot takes (\d) of the 4 steps; \d steps? reach(es)? "
-        r"\d\.\d\d-\d\.\d\d m from where the turn ends \(this place is \d\.\d\d m away\)",
-        info.value.message,
-    ), info.value.message

@@ -26,7 +26,9 @@ Turns ("turn left", "face B"): a turn between two gaits becomes the first one's 
 set every other turn turns on the spot (``turn_in_place``; a gait before it stops first), and
 a first gait to a place behind starts to walk turning toward it (``turning_start``), or where
 that does not play, turns toward it on the spot, then starts; given exactly N steps, the turn's
-landings count among them (``steps_behind``).
+landings count among them (``steps_behind``); one or two steps there step round on the
+standing foot (``turning_start.first_step_turned``). A place off to the side that no way plays
+is refused with the reach straight on where it lies outside it.
 Without them a turn before any gait sets the character's start heading, a turn after a gait
 its end heading, and a turn after a gesture is refused. Only actions with a model in the
 `ModelSet` play; the rest are refused with the vocabulary of what the set can play.
@@ -69,8 +71,8 @@ from motionmodel.semantics.standing_ends import (
 )
 from motionmodel.semantics.steps_behind import split_steps, turn_landings
 from motionmodel.semantics.turn_in_place import TurnPiece, turn_models, turn_on_the_spot
-from motionmodel.semantics.turning_start import start_toward, steps_walkable
-from motionmodel.semantics.two_steps import first_step_to, two_step_models
+from motionmodel.semantics.turning_start import first_step_turned, start_toward, steps_walkable
+from motionmodel.semantics.two_steps import first_step, first_step_to, two_step_models
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 from motionmodel.semantics.wave_cycles import STROKE_ACTIONS, wave_for
 
@@ -640,10 +642,14 @@ straight on, so a place behind is walked to from the standing idle (measured: to
 from the origin facing +Z, 15 steps with the start and its U-turn)."""
 
 
+def _off_heading(start: Point, heading: float, target: Point) -> float:
+    """Radians (positive left) from ``heading`` to the bearing of ``target`` from ``start``."""
+    return math.remainder(_heading_toward(start, target) - heading, 2.0 * math.pi)
+
+
 def _ahead(start: Point, heading: float, target: Point) -> bool:
     """Whether ``target`` lies within ``START_CONE_DEG`` of the heading from ``start``."""
-    off = math.remainder(_heading_toward(start, target) - heading, 2.0 * math.pi)
-    return abs(math.degrees(off)) <= START_CONE_DEG
+    return abs(math.degrees(_off_heading(start, heading, target))) <= START_CONE_DEG
 
 
 def _one_kind_unnatural(quality: QualityReport | None, used: Sequence[DeformableModel]) -> bool:
@@ -785,7 +791,6 @@ def _play_two_steps(
         or job.has_end_heading
         or start_model is None
         or closing is None
-        or not _ahead(start, heading, _place(segment.target, points))
     ):
         raise _segment_error(
             plan, c, job.index, f"{segment.steps} step(s) without a start model cannot start and stop"
@@ -794,7 +799,15 @@ def _play_two_steps(
         settle = short_walks.settle_for(segment.steps, SETTLE_SECONDS)
         what = "one step" if segment.steps == 1 else "two steps"
         place = _place(segment.target, points)
-        step = first_step_to(start_model, start, place, heading, settle=settle, what=what)
+        if _ahead(start, heading, place):
+            step = first_step_to(start_model, start, place, heading, settle=settle, what=what)
+        else:
+            # Off to the side or behind: a step-turn on the standing toe (``turning_start``).
+            placed = generate(
+                start_model, start=start, start_heading_deg=math.degrees(heading), allow_unnatural=True
+            ).motions[0]
+            step = placed[: first_step(start_model, settle).n_frames]
+            step = first_step_turned(step, start_model, place, int(segment.steps))
     except ModelError as exc:
         raise _segment_error(plan, c, job.index, str(exc)) from exc
     stop = standing_after(step, closing)
@@ -851,10 +864,14 @@ def _play_character(
         if target is not None
         else 0.0
     )
-    first = jobs[0].segment
+    # One or two steps, also to a place behind (the turn toward it is the step's own).
+    walk = jobs[1] if len(jobs) == 2 and jobs[0].implicit and turning_start else jobs[0]
+    first = walk.segment
     short = first.steps in short_walks.STEPS  # played from the start model alone
-    if len(jobs) == 1 and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
-        return _play_two_steps(plan, c, jobs[0], models, points, start, heading, ends, allow_unnatural)
+    alone = len(jobs) == 1 or walk is not jobs[0]
+    if alone and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
+        return _play_two_steps(plan, c, walk, models, points, start, heading, ends, allow_unnatural)
+    first = jobs[0].segment
     motion: Motion | None = None
     previous: Generated | None = None
     timeline: list[TimelineEntry] = []
@@ -1184,12 +1201,18 @@ def plan_motion(
         segments = plan.characters[c].segments
         tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
         plain = _plain_steps_to(plan, c, models, scene)
+        side_reach: steps_reach.StepsReach | None = None
         if plain is not None and steps_reach.standing_reach(models.models, plain.action, 1) is not None:
             # N steps to a place start and end standing, or are refused with their reach: from
             # and to mid-stride is no answer to "walk N steps" (``steps_reach``).
             tries = [e for e in tries if e != "none"]
             place = _place(plain.target, scene)  # type: ignore[arg-type]
             reach = steps_reach.standing_reach(models.models, plain.action, int(plain.steps or 0))
+            if reach is not None and abs(math.degrees(_off_heading(point, h, place))) <= SIDE_DEG:
+                # Off to the side, turning toward the place changes the reach (the start's
+                # pivot, or a turn on the spot, ends elsewhere): every way is tried, and the
+                # refusal states the reach straight on where the place lies outside it.
+                side_reach = reach
             if reach is not None and _ahead(point, h, place):
                 far = steps_reach.distance(point, place)
                 if not reach.covers(far):
@@ -1215,12 +1238,14 @@ def plan_motion(
                 # A start walks two steps straight on, a closing takes one step and moves no
                 # further: a target behind, or one step or two to A, may be reachable only with
                 # less of them (``standing_ends``). When none plays, the preferred way's reason
-                # is the one to give (the last resort's is about playing mid-stride); for a place
-                # to the side the turn on the spot's (the reach from where it ends, ``_reach_after_turn``).
-                side = off is not None and abs(math.degrees(off)) <= SIDE_DEG
-                refusal = exc if side and ends == "start" and not turning else (refusal or exc)
+                # is the one to give (the last resort's is about playing mid-stride).
+                refusal = refusal or exc
         else:
             assert refusal is not None
+            target = plain.target if plain is not None else None
+            far = steps_reach.distance(point, _place(target, scene)) if target is not None else 0.0
+            if side_reach is not None and not side_reach.covers(far):
+                raise _segment_error(plan, c, 0, side_reach.refusal_off_heading(far, refusal.message))
             raise refusal
         out.append(replace(played, ends=ends))
     return PlannedMotion(plan, tuple(out))

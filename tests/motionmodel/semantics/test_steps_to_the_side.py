@@ -1,0 +1,107 @@
+""" "Walk N steps to A" with A off to the side, and one or two steps behind: the start turns toward
+A as it steps off (``turning_start``) within the N steps, standing still first as the real start
+take does; a place out of reach is refused with the reach straight on."""
+
+from __future__ import annotations
+
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from motionmodel.analysis.contacts import detect_contacts
+from motionmodel.analysis.keyframes import foot_plants
+from motionmodel.core import ops
+from motionmodel.core.kinematics import forward_kinematics
+from motionmodel.core.motion import Motion
+from motionmodel.errors import CommandError
+from motionmodel.io.bvh import read_bvh
+from motionmodel.model.generate import generate
+from motionmodel.semantics.planner import ModelSet
+from motionmodel.semantics.steps_reach import standing_reach
+from motionmodel.semantics.turning_start import turning_start
+from tests.motionmodel.semantics.test_steps_behind import assert_n_steps_to, play
+
+START_TAKE = "walk/bandai2/dataset-2_walk_normal_001.bvh"
+"""The one walk take that starts standing."""
+STILL_SECONDS = 0.3
+STILL_RATIO = 1.2
+"""The grid's bound (benchmarks/steps_reach_grid.py): the fastest joint over the first 0.3 s at
+most this times the start take's."""
+
+
+def fastest_at_first(motion: Motion) -> float:
+    """The fastest joint speed over the first ``STILL_SECONDS``, m/s, from world positions."""
+    n = max(2, int(STILL_SECONDS * motion.fps))
+    p = forward_kinematics(motion[: n + 1])
+    return float((np.linalg.norm(np.diff(p, axis=0), axis=-1) * motion.fps).max())
+
+
+@pytest.fixture(scope="module")
+def still_limit(mocap_dir: Path) -> float:
+    return STILL_RATIO * fastest_at_first(read_bvh(mocap_dir / START_TAKE))
+
+
+def side(d: float, degrees: float = -90.0) -> tuple[float, float]:
+    """A place ``d`` metres away, ``degrees`` off the heading (+Z; positive toward +X)."""
+    return (d * math.sin(math.radians(degrees)), d * math.cos(math.radians(degrees)))
+
+
+def test_a_quarter_turning_start_to_the_right_stands_still_first_as_the_start_take_does(
+    everything: ModelSet, still_limit: float
+) -> None:
+    # To the left (the right foot crossing over) it is at the bound: 0.48 m/s against 0.475.
+    model = everything["walk_start"]
+    start = generate(model, allow_unnatural=True).motions[0]
+    turned = turning_start(start, model, math.radians(-90.0))
+    assert fastest_at_first(turned) <= still_limit
+
+
+@pytest.mark.parametrize(("n", "d"), [(4, 1.5), (6, 2.5), (8, 3.0), (10, 4.0)])
+def test_n_steps_to_the_side_play_within_the_reach_standing_still_first(
+    n: int, d: float, everything: ModelSet, still_limit: float
+) -> None:
+    reach = standing_reach(everything.models, "walk", n)
+    assert reach is not None and reach.covers(d)
+    (character,) = play(f"walk {n} steps to A", everything, {"A": side(d)}).characters
+    assert_n_steps_to(character, n, side(d))
+    assert character.ends == "start" and character.joins[0].before == "start to walk"
+    assert fastest_at_first(character.motion) <= still_limit
+
+
+@pytest.mark.parametrize("script", ["walk four steps to A", "走四步到达点A"])
+def test_a_place_to_the_side_out_of_reach_is_refused_with_the_reach_straight_on(
+    script: str, everything: ModelSet
+) -> None:
+    reach = standing_reach(everything.models, "walk", 4)
+    assert reach is not None
+    with pytest.raises(CommandError) as info:
+        play(script, everything, {"A": side(4.0)})
+    assert info.value.message.startswith(
+        f"4 steps reach {reach.near:.2f}-{reach.far:.2f} m straight on from where the character stands; "
+        "this place, off to the side, is 4.00 m away"
+    )
+
+
+@pytest.mark.parametrize(("n", "degrees"), [(1, 90.0), (2, 90.0), (2, 135.0)])
+def test_one_or_two_steps_to_the_side_or_behind_step_round_on_the_standing_foot(
+    n: int, degrees: float, everything: ModelSet
+) -> None:
+    place = side(0.5, degrees)
+    (character,) = play(f"walk {n} steps to A", everything, {"A": place}).characters
+    motion = character.motion
+    assert len(foot_plants(detect_contacts(motion))) == n
+    pelvis, _ = ops.pelvis_transforms(motion)
+    assert np.hypot(*(pelvis[-1, [0, 2]] - place)) < 0.02
+    assert character.quality is not None and character.quality.natural, character.quality.problems
+    for j in character.joins:
+        assert j.quality is not None and j.quality.natural, (j.before, j.after, j.quality.problems)
+
+
+def test_one_step_beyond_the_standing_foot_is_refused_with_its_reach_that_way(everything: ModelSet) -> None:
+    # To the right the left foot stands: the pelvis ends no farther from it than a step.
+    with pytest.raises(CommandError) as info:
+        play("walk one step to A", everything, {"A": side(0.6)})
+    assert re.search(r"1 step reaches \d\.\d\d-\d\.\d\d m toward this place", info.value.message)
