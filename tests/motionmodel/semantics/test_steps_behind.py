@@ -73,9 +73,12 @@ def test_n_steps_behind_turn_as_the_walk_starts_end_at_a_and_start_and_end_stand
 def test_too_few_steps_behind_are_refused_with_the_steps_the_turning_start_takes(
     everything: ModelSet,
 ) -> None:
-    with pytest.raises(CommandError, match=r"turning toward the place, takes 2 of the 3 steps") as info:
+    # Three steps step round on the standing foot and close: 2 m is beyond them.
+    with pytest.raises(CommandError, match=r"3 steps reach \d\.\d\d-\d\.\d\d m toward this place") as info:
         play("walk three steps to A", everything, {"A": BEHIND})
-    assert info.value.offset == 0 and "at least 4 steps" in info.value.message
+    assert info.value.offset == 0
+    with pytest.raises(CommandError, match=r"2 steps reach \d\.\d\d-\d\.\d\d m toward this place"):
+        play("walk two steps to A", everything, {"A": BEHIND})
 
 
 def test_without_a_start_model_the_turn_is_on_the_spot_and_its_landings_count(everything: ModelSet) -> None:

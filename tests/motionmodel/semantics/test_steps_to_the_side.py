@@ -1,6 +1,6 @@
-""" "Walk N steps to A" with A off to the side, and one or two steps behind: the start turns toward
-A as it steps off (``turning_start``) within the N steps, standing still first as the real start
-take does; a place out of reach is refused with the reach straight on."""
+""" "Walk N steps to A" with A off to the side, and one to three steps behind: the start turns
+toward A as it steps off (``turning_start``) within the N steps, standing still first as the
+real start take does; a place out of reach is refused with the reach straight on."""
 
 from __future__ import annotations
 
@@ -79,17 +79,16 @@ def test_a_place_to_the_side_out_of_reach_is_refused_with_the_reach_straight_on(
     assert reach is not None
     with pytest.raises(CommandError) as info:
         play(script, everything, {"A": side(4.0)})
-    assert info.value.message.startswith(
-        f"4 steps reach {reach.near:.2f}-{reach.far:.2f} m straight on from where the character stands; "
-        "this place, off to the side, is 4.00 m away"
-    )
+    assert info.value.message == reach.refusal(4.0)
 
 
-@pytest.mark.parametrize(("n", "degrees"), [(1, 90.0), (2, 90.0), (2, 135.0)])
-def test_one_or_two_steps_to_the_side_or_behind_step_round_on_the_standing_foot(
-    n: int, degrees: float, everything: ModelSet
+@pytest.mark.parametrize(
+    ("n", "d", "degrees"), [(1, 0.5, 90.0), (2, 0.5, 90.0), (2, 0.5, 135.0), (3, 1.0, 135.0), (3, 1.0, -90.0)]
+)
+def test_one_to_three_steps_to_the_side_or_behind_step_round_on_the_standing_foot(
+    n: int, d: float, degrees: float, everything: ModelSet
 ) -> None:
-    place = side(0.5, degrees)
+    place = side(d, degrees)
     (character,) = play(f"walk {n} steps to A", everything, {"A": place}).characters
     motion = character.motion
     assert len(foot_plants(detect_contacts(motion))) == n

@@ -27,8 +27,8 @@ set every other turn turns on the spot (``turn_in_place``; a gait before it stop
 a first gait to a place behind starts to walk turning toward it (``turning_start``), or where
 that does not play, turns toward it on the spot, then starts; given exactly N steps, the turn's
 landings count among them (``steps_behind``); one or two steps there step round on the
-standing foot (``turning_start.first_step_turned``). A place off to the side that no way plays
-is refused with the reach straight on where it lies outside it.
+standing foot (``turning_start.first_step_turned``), and three there the turning start and the
+close. A place up to the side is refused outside the reach straight on (``steps_reach``).
 Without them a turn before any gait sets the character's start heading, a turn after a gait
 its end heading, and a turn after a gesture is refused. Only actions with a model in the
 `ModelSet` play; the rest are refused with the vocabulary of what the set can play.
@@ -71,7 +71,7 @@ from motionmodel.semantics.standing_ends import (
 )
 from motionmodel.semantics.steps_behind import split_steps, turn_landings
 from motionmodel.semantics.turn_in_place import TurnPiece, turn_models, turn_on_the_spot
-from motionmodel.semantics.turning_start import first_step_turned, start_toward, steps_walkable
+from motionmodel.semantics.turning_start import first_step_turned, standing_foot, start_toward, steps_walkable
 from motionmodel.semantics.two_steps import first_step, first_step_to, two_step_models
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 from motionmodel.semantics.wave_cycles import STROKE_ACTIONS, wave_for
@@ -636,6 +636,9 @@ def _wave_pieces(
         raise _segment_error(plan, c, job.index, str(exc)) from exc
 
 
+TURNED_START_STEPS = 3
+"""Steps to a place off the heading played by the start turning toward it (its two landings)
+and the close onto the idle, without a gait cycle between (``_play_two_steps``)."""
 START_CONE_DEG = 45.0
 """A start-to-walk opens a walk to a place within this of straight ahead; its two steps go
 straight on, so a place behind is walked to from the standing idle (measured: to (-2, -3)
@@ -763,6 +766,47 @@ def _turn_quality(motion: Motion | None, begin: int, pieces: Sequence[TurnPiece]
     return quality_report([motion[begin:]], reference) if reference is not None else None
 
 
+CLOSE_AIM_ROUNDS = 4
+"""Times a turning start closed onto the idle is re-aimed from where the idle ends."""
+
+
+def _turned_start_and_close(
+    placed: Motion, start_model: DeformableModel, closing: DeformableModel, place: Point
+) -> tuple[Motion, Motion]:
+    """The whole start ``placed`` (standing in the world) turned toward ``place`` as it steps off
+    (``first_step_turned``), and the idle that closes it with its pelvis on ``place``. The start
+    ends on its last landing with the weight still behind the front foot: the idle stands on
+    that foot (``_idle_on_front_foot``; placed at the pelvis, the front foot stepped back 20 cm,
+    a fourth landing), so the start is aimed short of ``place`` and the join's blend carries
+    the pelvis over the foot. (Eased to rest first, as one or two steps are, the blend then
+    pushed the pelvis on from rest: 2.1x the takes' pelvis acceleration.)"""
+    aim = np.asarray(place, dtype=np.float64)
+    front = standing_foot(placed)  # it stands first, then steps last
+    for _ in range(CLOSE_AIM_ROUNDS):
+        step = first_step_turned(placed, start_model, (aim[0], aim[1]), TURNED_START_STEPS)
+        stop = _idle_on_front_foot(step, closing, front)
+        end, _ = ops.pelvis_transforms(stop[stop.n_frames - 1 :])
+        miss = np.asarray(place) - end[0, [0, 2]]
+        if float(np.hypot(*miss)) < 0.005:
+            break
+        aim = aim + miss
+    return step, stop
+
+
+def _idle_on_front_foot(step: Motion, closing: DeformableModel, side: str) -> Motion:
+    """The idle placed where ``step`` ends (``standing_after``), moved over the ground so its
+    ``side`` toe stands where the step's is at its last frame."""
+    from motionmodel.core.kinematics import forward_kinematics
+
+    stop = standing_after(step, closing)
+    toe = closing.feet.toes[side] if closing.feet is not None else None
+    if toe is None:
+        return stop
+    shift = forward_kinematics(step[step.n_frames - 1 :])[0, toe] - forward_kinematics(stop[:1])[0, toe]
+    shift[1] = 0.0
+    return ops.transform_motion(stop, 0.0, np.zeros(3), shift)
+
+
 def _play_two_steps(
     plan: Plan,
     c: int,
@@ -784,9 +828,11 @@ def _play_two_steps(
     segment = job.segment
     start_model = two_step_models(models.models, segment.action)
     closing = closing_model(models.models)
+    turned = segment.target is not None and not _ahead(start, heading, _place(segment.target, points))
     if (
         ends != "start"
-        or segment.steps not in short_walks.STEPS
+        or segment.steps is None
+        or segment.steps not in (*short_walks.STEPS, *((TURNED_START_STEPS,) if turned else ()))
         or segment.target is None
         or job.has_end_heading
         or start_model is None
@@ -806,15 +852,22 @@ def _play_two_steps(
             placed = generate(
                 start_model, start=start, start_heading_deg=math.degrees(heading), allow_unnatural=True
             ).motions[0]
-            step = placed[: first_step(start_model, settle).n_frames]
-            step = first_step_turned(step, start_model, place, int(segment.steps))
+            if segment.steps != TURNED_START_STEPS:
+                placed = placed[: first_step(start_model, settle).n_frames]
+                step = first_step_turned(placed, start_model, place, int(segment.steps))
+            else:
+                step, stop = _turned_start_and_close(placed, start_model, closing, place)
     except ModelError as exc:
         raise _segment_error(plan, c, job.index, str(exc)) from exc
-    stop = standing_after(step, closing)
-    # The steps come to rest before the idle takes over (``short_walks.eased_out``); one step
-    # stands in its split stance: a close would land the other foot too.
-    step = short_walks.eased_out(step)
-    motion = join(step, stop if short_walks.closes(segment.steps) else short_walks.held(step), closing)
+    if segment.steps == TURNED_START_STEPS:
+        # The whole start's two landings, and the close onto the idle the third.
+        motion = join(step, stop, closing)
+    else:
+        stop = standing_after(step, closing)
+        # The steps come to rest before the idle takes over (``short_walks.eased_out``); one
+        # step stands in its split stance: a close would land the other foot too.
+        step = short_walks.eased_out(step)
+        motion = join(step, stop if short_walks.closes(segment.steps) else short_walks.held(step), closing)
     # Judged against the walk takes the start comes from: two steps average 0.35 m/s, and
     # the nearest in speed of the idle's takes are gestures standing still (9x calmer).
     reference = start_model.quality_reference
@@ -864,10 +917,12 @@ def _play_character(
         if target is not None
         else 0.0
     )
-    # One or two steps, also to a place behind (the turn toward it is the step's own).
+    # One or two steps, also to a place behind (the turn toward it is the step's own), and
+    # three there (the turning start and the close).
     walk = jobs[1] if len(jobs) == 2 and jobs[0].implicit and turning_start else jobs[0]
     first = walk.segment
-    short = first.steps in short_walks.STEPS  # played from the start model alone
+    turned_three = walk is not jobs[0] and first.steps == TURNED_START_STEPS
+    short = first.steps in short_walks.STEPS or turned_three  # played from the start model alone
     alone = len(jobs) == 1 or walk is not jobs[0]
     if alone and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
         return _play_two_steps(plan, c, walk, models, points, start, heading, ends, allow_unnatural)
@@ -1201,22 +1256,21 @@ def plan_motion(
         segments = plan.characters[c].segments
         tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
         plain = _plain_steps_to(plan, c, models, scene)
-        side_reach: steps_reach.StepsReach | None = None
         if plain is not None and steps_reach.standing_reach(models.models, plain.action, 1) is not None:
             # N steps to a place start and end standing, or are refused with their reach: from
             # and to mid-stride is no answer to "walk N steps" (``steps_reach``).
             tries = [e for e in tries if e != "none"]
             place = _place(plain.target, scene)  # type: ignore[arg-type]
             reach = steps_reach.standing_reach(models.models, plain.action, int(plain.steps or 0))
+            # Up to the side the steps reach as far as straight on: a place there is walked to
+            # by the start turning toward it as it steps off (``turning_start``). Behind, the
+            # turn takes some of them (``steps_behind``).
             if reach is not None and abs(math.degrees(_off_heading(point, h, place))) <= SIDE_DEG:
-                # Off to the side, turning toward the place changes the reach (the start's
-                # pivot, or a turn on the spot, ends elsewhere): every way is tried, and the
-                # refusal states the reach straight on where the place lies outside it.
-                side_reach = reach
-            if reach is not None and _ahead(point, h, place):
                 far = steps_reach.distance(point, place)
                 if not reach.covers(far):
                     raise _segment_error(plan, c, 0, reach.refusal(far))
+            if reach is not None and _ahead(point, h, place):
+                far = steps_reach.distance(point, place)
                 # Each way plays its own band: the idle's steps start from rest, so it never
                 # walks as far as the start does (``StepsReach.ends_for``).
                 way = reach.ends_for(far)
@@ -1242,10 +1296,6 @@ def plan_motion(
                 refusal = refusal or exc
         else:
             assert refusal is not None
-            target = plain.target if plain is not None else None
-            far = steps_reach.distance(point, _place(target, scene)) if target is not None else 0.0
-            if side_reach is not None and not side_reach.covers(far):
-                raise _segment_error(plan, c, 0, side_reach.refusal_off_heading(far, refusal.message))
             raise refusal
         out.append(replace(played, ends=ends))
     return PlannedMotion(plan, tuple(out))

@@ -73,16 +73,6 @@ class StepsReach:
             f"(this place is {distance:.2f} m away)"
         )
 
-    def refusal_off_heading(self, distance: float, why: str) -> str:
-        """Why a place off to the side ``distance`` metres away, outside the reach straight
-        on, is refused: that reach, and ``why`` the ways of turning toward it did not play."""
-        steps = "1 step reaches" if self.steps == 1 else f"{self.steps} steps reach"
-        return (
-            f"{steps} {self.near:.2f}-{self.far:.2f} m straight on from where the character stands; "
-            f"this place, off to the side, is {distance:.2f} m away and turning toward it does not "
-            f"play: {why}"
-        )
-
 
 def _drift(motion: Motion) -> float:
     """Ground distance the pelvis moves from the first frame to the last."""
