@@ -780,10 +780,15 @@ def _turned_start_and_close(
     a fourth landing), so the start is aimed short of ``place`` and the join's blend carries
     the pelvis over the foot. (Eased to rest first, as one or two steps are, the blend then
     pushed the pelvis on from rest: 2.1x the takes' pelvis acceleration.)"""
-    aim = np.asarray(place, dtype=np.float64)
     front = standing_foot(placed)  # it stands first, then steps last
+    # How far the close carries the pelvis on (as the unturned start closes): aim that short.
+    pelvis, _ = ops.pelvis_transforms(placed)
+    closed, _ = ops.pelvis_transforms(_idle_on_front_foot(placed, closing, front)[-1:])
+    carried = float(np.hypot(*(closed[0, [0, 2]] - pelvis[-1, [0, 2]])))
+    away = np.asarray(place) - pelvis[0, [0, 2]]
+    aim = np.asarray(place) - carried * away / max(float(np.hypot(*away)), 1e-9)
     for _ in range(CLOSE_AIM_ROUNDS):
-        step = first_step_turned(placed, start_model, (aim[0], aim[1]), TURNED_START_STEPS)
+        step = first_step_turned(placed, start_model, (aim[0], aim[1]), TURNED_START_STEPS, carried)
         stop = _idle_on_front_foot(step, closing, front)
         end, _ = ops.pelvis_transforms(stop[stop.n_frames - 1 :])
         miss = np.asarray(place) - end[0, [0, 2]]

@@ -180,13 +180,17 @@ def steps_walkable(model: DeformableModel, steps: int) -> tuple[float, float]:
     return steps * lo * WALKABLE_SHARE[0], steps * hi * WALKABLE_SHARE[1]
 
 
-def first_step_turned(step: Motion, model: DeformableModel, target: Point, steps: int) -> Motion:
+def first_step_turned(
+    step: Motion, model: DeformableModel, target: Point, steps: int, carried: float = 0.0
+) -> Motion:
     """``step`` (the start's first step and stance, ``two_steps.first_step``, placed standing in
     the world) as a step-turn ending with the pelvis on ``target`` (x, z): turned about the
     standing toe (``turning_start``) by the angle, and its drift scaled by the factor, that put
     its last pelvis position there. For a place off to the side or behind, where the straight
     step's turn through its swing about the pelvis (``two_steps.first_step_to``) would snap.
-    ``steps`` (1 or 2) names the walk in the refusal.
+    ``steps`` names the walk in the refusal, and ``carried`` (metres) is how much further toward
+    the place the pelvis goes after ``step`` (a close onto the idle), added to the distances it
+    states.
 
     Raises
     ------
@@ -207,11 +211,11 @@ def first_step_turned(step: Motion, model: DeformableModel, target: Point, steps
         away = np.asarray(target) - pelvis[0, [0, 2]]
         u = away / max(float(np.hypot(*away)), 1e-9)
         ends = [a + k * d for k in REACH_SCALE]
-        lo, hi = (_root(float(a @ u), 1.0, float(a @ a) - float(e @ e)) for e in ends)
+        lo, hi = (carried + _root(float(a @ u), 1.0, float(a @ a) - float(e @ e)) for e in ends)
         reach = "1 step reaches" if steps == 1 else f"{steps} steps reach"
         raise ModelError(
             f"{reach} {lo:.2f}-{hi:.2f} m toward this place from where the character stands, stepping "
-            f"round on the standing foot (this place is {float(np.hypot(*away)):.2f} m away)"
+            f"round on the standing foot (this place is {carried + float(np.hypot(*away)):.2f} m away)"
         )
     angle = math.remainder(_bearing(pivot, target) - _bearing(pivot, pivot + a + scale * d), 2.0 * math.pi)
     return turning_start(step, model, angle, scale)
