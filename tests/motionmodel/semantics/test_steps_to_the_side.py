@@ -59,6 +59,19 @@ def test_a_quarter_turning_start_to_the_right_stands_still_first_as_the_start_ta
     assert fastest_at_first(turned) <= still_limit
 
 
+@pytest.mark.parametrize("degrees", [135.0, 180.0, -135.0, -180.0])
+def test_a_turn_beyond_a_quarter_split_over_the_starts_two_steps_is_calmer_at_first(
+    degrees: float, everything: ModelSet, still_limit: float
+) -> None:
+    model = everything["walk_start"]
+    start = generate(model, allow_unnatural=True).motions[0]
+    single = turning_start(start, model, math.radians(degrees))
+    split = turning_start(start, model, math.radians(degrees), split=True)
+    assert fastest_at_first(split) < fastest_at_first(single)
+    if degrees < 0:  # to the right, the stepping foot's side: within the start take's stillness
+        assert fastest_at_first(split) <= still_limit
+
+
 @pytest.mark.parametrize(("n", "d"), [(4, 1.5), (6, 2.5), (8, 3.0), (10, 4.0)])
 def test_n_steps_to_the_side_play_within_the_reach_standing_still_first(
     n: int, d: float, everything: ModelSet, still_limit: float

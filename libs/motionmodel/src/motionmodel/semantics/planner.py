@@ -910,6 +910,7 @@ def _play_character(
     heights: Mapping[str, float] | None = None,
     *,
     turning_start: bool = True,
+    split_turn: bool = False,
 ) -> CharacterMotion:
     from motionmodel.semantics.describe import describe_segment
 
@@ -1049,7 +1050,7 @@ def _play_character(
                 # The start reaches as far as leaves the gait's own steps what they can walk.
                 place = _place(job.segment.target, points)
                 rest = steps_walkable(model, split.counted - (CLOSING_STEPS if i in closing_at else 0))
-                first_steps = start_toward(first_steps, start_model, yaw, place, rest)
+                first_steps = start_toward(first_steps, start_model, yaw, place, rest, split=split_turn)
             add(first_steps, start_model, "start to " + job.segment.action)
             previous, turn_lead = played, None
         lead = turn_lead if previous is None and turn_lead is not None else _lead_after(previous)
@@ -1283,14 +1284,24 @@ def plan_motion(
         # A place behind: the start turning as it steps off, else the turn on the spot before it.
         off = _turn_toward_first_place(plan, c, models, scene, point, h)
         behind = off is not None
-        attempts = [
-            (e, turning) for e in tries for turning in ((True, False) if e == "start" and behind else (True,))
-        ]
+        # Behind, the turning start first turns over both its steps (calmer), then over its first.
+        ways = ((True, True), (True, False), (False, False))
+        attempts = [(e, *way) for e in tries for way in (ways if e == "start" and behind else ways[1:2])]
         refusal: CommandError | None = None
-        for ends, turning in attempts:
+        for ends, turning, split in attempts:
             try:
                 played = _play_character(
-                    plan, c, models, scene, point, h, allow_unnatural, ends, heights, turning_start=turning
+                    plan,
+                    c,
+                    models,
+                    scene,
+                    point,
+                    h,
+                    allow_unnatural,
+                    ends,
+                    heights,
+                    turning_start=turning,
+                    split_turn=split,
                 )
                 break
             except CommandError as exc:

@@ -22,10 +22,17 @@ walk-turn-right_normal_004, 145 degrees pivoting on the left foot in 0.6 s: 314)
 the pelvis instead of the toe, the standing foot swivels about its heel (its toe slid 11 cm over
 a 120-degree turn; a normal-style Bandai turning walk's toe at most 1.9 cm). Turning on to the
 start's last frame instead of the landing, the stepping foot, down but not yet held, was swept
-round with the body. Split over the start's two steps (half about each landed toe) the turn
-was calmer still (0.38-0.48 m/s over the first 0.3 s up to half a turn), but the start then
-ended facing up to 80 degrees off the line to the place and the walk after it could not
-turn there: not kept.
+round with the body.
+
+Beyond a quarter turn, turned by the first landing alone, the turn is either restless at first or
+too fast later. With ``split`` the share beyond a quarter turn (``second_share``: half at half a
+turn) is made on the start's second step instead, about the landed foot's toe while the standing
+foot swings (from its lift-off to the start's last frame, with the clock): the fastest joint
+over the first 0.3 s is then 0.39 / 0.53 at 135 degrees right / left and 0.38 / 0.48 for half a
+turn. The start then ends off the line to the place (the second pivot swings its end round), so
+it is aimed to face the place from where it ends instead, and it walks less far toward it: 4
+steps to (-0.6, -2.0) left the walk 1.67 m for its one step. The planner tries it first and the
+turn by the first landing after it.
 
 ``start_toward`` aims it: the turn that ends the start on the line to the place (its pivot
 and its own drift move that end), and its ground drift scaled within
@@ -43,10 +50,12 @@ from motionmodel.analysis.keyframes import foot_plants
 from motionmodel.core import ops
 from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.motion import Motion
+from motionmodel.core.rotations import heading_angles
 from motionmodel.errors import ModelError
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.feasibility import gait_range
 from motionmodel.model.footplant import pinned_where_planted
+from motionmodel.model.units import foot_events
 from motionmodel.semantics.turn_in_place import ground_drift_scaled
 from motionmodel.semantics.two_steps import REACH_SCALE
 
@@ -102,12 +111,15 @@ def _toe_on_ground(motion: Motion, toe: int, frame: int) -> np.ndarray:
     return at
 
 
-def turning_start(motion: Motion, model: DeformableModel, angle: float, reach: float = 1.0) -> Motion:
+def turning_start(
+    motion: Motion, model: DeformableModel, angle: float, reach: float = 1.0, split: bool = False
+) -> Motion:
     """``motion`` (a start from standing, world frame) turned progressively by ``angle``
     radians (positive left), from its first frame to the stepping foot's landing as the pelvis
     travels (``_eased_share``, ``travel_weight``), about the vertical through its standing
     foot's toe at the first frame, its feet held where ``motion`` plants them; its pelvis's
-    ground drift first scaled by ``reach``.
+    ground drift first scaled by ``reach``. With ``split`` the ``second_share`` of it is made
+    on the second step instead, about the first landed toe (the module docstring).
 
     Raises
     ------
@@ -123,10 +135,33 @@ def turning_start(motion: Motion, model: DeformableModel, angle: float, reach: f
         raise ModelError(f"the {model.action} model's feet have no toe joints to pivot on")
     plants = foot_plants(detect_contacts(motion))
     landing = plants[0][0] if plants else motion.n_frames - 1
-    yaw = angle * _eased_share(motion, 0, landing, travel_weight(angle))
+    later = second_share(angle) if split else 0.0
+    first = (1.0 - later) * angle
+    yaw = first * _eased_share(motion, 0, landing, travel_weight(first))
     scaled = ground_drift_scaled(motion, reach)
     pivot = _toe_on_ground(scaled, toe, 0)
-    return pinned_where_planted(ops.transform_motion(scaled, yaw, pivot, pivot), motion, model)
+    turned = ops.transform_motion(scaled, yaw, pivot, pivot)
+    stepping = "right" if standing_foot(motion) == "left" else "left"
+    landed_toe = model.feet.toes[stepping]
+    if later > 0.0 and landed_toe is not None:
+        events = foot_events(detect_contacts(motion))
+        last = motion.n_frames - 1
+        lift = next((k.frame for k in events if k.label.endswith("_foot_off") and k.frame > landing), last)
+        more = later * angle * _eased_share(motion, lift, last, 0.0)
+        landed = _toe_on_ground(turned, landed_toe, landing)
+        turned = ops.transform_motion(turned, more, landed, landed)
+    return pinned_where_planted(turned, motion, model)
+
+
+SECOND_SHARE_HALF_TURN = 0.5
+"""``second_share`` at half a turn."""
+
+
+def second_share(angle: float) -> float:
+    """The share of a turn of ``angle`` radians made on the start's second step, about the
+    landed foot's toe: none up to a quarter turn, ``SECOND_SHARE_HALF_TURN`` at half a turn."""
+    beyond = min(1.0, max(0.0, (abs(angle) - math.pi / 2.0) / (math.pi / 2.0)))
+    return beyond * SECOND_SHARE_HALF_TURN
 
 
 def _bearing(frm: np.ndarray | Point, to: Point | np.ndarray) -> float:
@@ -135,10 +170,16 @@ def _bearing(frm: np.ndarray | Point, to: Point | np.ndarray) -> float:
 
 
 def start_toward(
-    motion: Motion, model: DeformableModel, heading: float, target: Point, rest_m: tuple[float, float]
+    motion: Motion,
+    model: DeformableModel,
+    heading: float,
+    target: Point,
+    rest_m: tuple[float, float],
+    split: bool = False,
 ) -> Motion:
     """The start ``motion`` (standing facing ``heading``, radians, world frame) turned by up
-    to half a turn so it ends on the line from where it starts to ``target`` (x, z). Its drift
+    to half a turn so it ends on the line from where it starts to ``target`` (x, z), or with
+    ``split`` (``turning_start``) facing ``target`` from where it ends. Its drift
     is kept unless the steps after it would then walk less or more than ``rest_m`` (low, high)
     metres; then it is scaled toward that range, within ``REACH_SCALE``.
 
@@ -152,14 +193,21 @@ def start_toward(
     rest = min(rest_m[1], max(rest_m[0], distance - travel))
     reach = min(REACH_SCALE[1], max(REACH_SCALE[0], (distance - rest) / travel)) if travel > 0 else 1.0
     angle = math.remainder(_bearing(at, target) - heading, 2.0 * math.pi)
-    turned = turning_start(motion, model, angle, reach)
+    turned = turning_start(motion, model, angle, reach, split)
+    forward = model.layout.characters[0].forward_axis
     for _ in range(AIM_ROUNDS):
-        end, _ = ops.pelvis_transforms(turned[turned.n_frames - 1 :])
-        off = math.remainder(_bearing(at, target) - _bearing(at, end[0, [0, 2]]), 2.0 * math.pi)
+        end, quat = ops.pelvis_transforms(turned[turned.n_frames - 1 :])
+        if split and second_share(angle) > 0.0:
+            # Turning on its second step about the other toe, the start ends off the line:
+            # aim it to face the place from where it ends.
+            facing = float(heading_angles(quat, forward)[0])
+            off = math.remainder(_bearing(end[0, [0, 2]], target) - facing, 2.0 * math.pi)
+        else:
+            off = math.remainder(_bearing(at, target) - _bearing(at, end[0, [0, 2]]), 2.0 * math.pi)
         aimed = max(-math.pi, min(math.pi, angle + off))
         if abs(aimed - angle) < math.radians(0.5):
             break
-        angle, turned = aimed, turning_start(motion, model, aimed, reach)
+        angle, turned = aimed, turning_start(motion, model, aimed, reach, split)
     return turned
 
 
