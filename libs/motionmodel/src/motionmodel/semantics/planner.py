@@ -638,7 +638,7 @@ def _wave_pieces(
 
 TURNED_START_STEPS = 3
 """Steps to a place off the heading played by the start turning toward it (its two landings)
-and the close onto the idle, without a gait cycle between (``_play_two_steps``)."""
+and the close onto the idle, without a gait cycle between (``_play_short_walk``)."""
 START_CONE_DEG = 45.0
 """A start-to-walk opens a walk to a place within this of straight ahead; its two steps go
 straight on, so a place behind is walked to from the standing idle (measured: to (-2, -3)
@@ -812,7 +812,7 @@ def _idle_on_front_foot(step: Motion, closing: DeformableModel, side: str) -> Mo
     return ops.transform_motion(stop, 0.0, np.zeros(3), shift)
 
 
-def _play_two_steps(
+def _play_short_walk(
     plan: Plan,
     c: int,
     job: _Job,
@@ -823,11 +823,13 @@ def _play_two_steps(
     ends: str,
     allow_unnatural: bool,
 ) -> CharacterMotion:
-    """A whole script of one or two steps to a place, standing to standing (``short_walks``,
-    ``two_steps``). CommandError where it cannot be (no start model, a facing at the end, a
-    place beyond ``START_CONE_DEG`` of the heading or out of reach): the caller then plays it
-    another way (``standing_ends.ENDS``). The step starts facing ``heading`` and turns toward
-    the place through the step (``first_step_to``)."""
+    """A whole script of one or two steps to a place, or three to a place beyond
+    ``START_CONE_DEG`` of the heading, standing to standing (``short_walks``, ``two_steps``).
+    CommandError where it cannot be (no start model, a facing at the end, out of reach): the
+    caller then plays it another way (``standing_ends.ENDS``). Within ``START_CONE_DEG`` the
+    step starts facing ``heading`` and turns toward the place through the step
+    (``first_step_to``); beyond it the steps step round on the standing toe
+    (``first_step_turned``; three: the whole start and the close, ``_turned_start_and_close``)."""
     from motionmodel.semantics.describe import describe_segment
 
     segment = job.segment
@@ -931,7 +933,7 @@ def _play_character(
     short = first.steps in short_walks.STEPS or turned_three  # played from the start model alone
     alone = len(jobs) == 1 or walk is not jobs[0]
     if alone and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
-        return _play_two_steps(plan, c, walk, models, points, start, heading, ends, allow_unnatural)
+        return _play_short_walk(plan, c, walk, models, points, start, heading, ends, allow_unnatural)
     first = jobs[0].segment
     motion: Motion | None = None
     previous: Generated | None = None
