@@ -26,7 +26,9 @@ Turns ("turn left", "face B"): a turn between two gaits becomes the first one's 
 set every other turn turns on the spot (``turn_in_place``; a gait before it stops first), and
 a first gait to a place behind starts to walk turning toward it (``turning_start``), or where
 that does not play, turns toward it on the spot, then starts; given exactly N steps, the turn's
-landings count among them (``steps_behind``).
+landings count among them (``steps_behind``); one or two steps there step round on the
+standing foot (``turning_start.first_step_turned``), and three there the turning start and the
+close. A place up to the side is refused outside the reach straight on (``steps_reach``).
 Without them a turn before any gait sets the character's start heading, a turn after a gait
 its end heading, and a turn after a gesture is refused. Only actions with a model in the
 `ModelSet` play; the rest are refused with the vocabulary of what the set can play.
@@ -69,8 +71,8 @@ from motionmodel.semantics.standing_ends import (
 )
 from motionmodel.semantics.steps_behind import split_steps, turn_landings
 from motionmodel.semantics.turn_in_place import TurnPiece, turn_models, turn_on_the_spot
-from motionmodel.semantics.turning_start import start_toward, steps_walkable
-from motionmodel.semantics.two_steps import first_step_to, two_step_models
+from motionmodel.semantics.turning_start import first_step_turned, standing_foot, start_toward, steps_walkable
+from motionmodel.semantics.two_steps import first_step, first_step_to, two_step_models
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 from motionmodel.semantics.wave_cycles import STROKE_ACTIONS, wave_for
 
@@ -636,16 +638,23 @@ def _wave_pieces(
         raise _segment_error(plan, c, job.index, str(exc)) from exc
 
 
+TURNED_START_STEPS = 3
+"""Steps to a place off the heading played by the start turning toward it (its two landings)
+and the close onto the idle, without a gait cycle between (``_play_short_walk``)."""
 START_CONE_DEG = 45.0
 """A start-to-walk opens a walk to a place within this of straight ahead; its two steps go
 straight on, so a place behind is walked to from the standing idle (measured: to (-2, -3)
 from the origin facing +Z, 15 steps with the start and its U-turn)."""
 
 
+def _off_heading(start: Point, heading: float, target: Point) -> float:
+    """Radians (positive left) from ``heading`` to the bearing of ``target`` from ``start``."""
+    return math.remainder(_heading_toward(start, target) - heading, 2.0 * math.pi)
+
+
 def _ahead(start: Point, heading: float, target: Point) -> bool:
     """Whether ``target`` lies within ``START_CONE_DEG`` of the heading from ``start``."""
-    off = math.remainder(_heading_toward(start, target) - heading, 2.0 * math.pi)
-    return abs(math.degrees(off)) <= START_CONE_DEG
+    return abs(math.degrees(_off_heading(start, heading, target))) <= START_CONE_DEG
 
 
 def _one_kind_unnatural(quality: QualityReport | None, used: Sequence[DeformableModel]) -> bool:
@@ -759,7 +768,53 @@ def _turn_quality(motion: Motion | None, begin: int, pieces: Sequence[TurnPiece]
     return quality_report([motion[begin:]], reference) if reference is not None else None
 
 
-def _play_two_steps(
+CLOSE_AIM_ROUNDS = 4
+"""Times a turning start closed onto the idle is re-aimed from where the idle ends."""
+
+
+def _turned_start_and_close(
+    placed: Motion, start_model: DeformableModel, closing: DeformableModel, place: Point
+) -> tuple[Motion, Motion]:
+    """The whole start ``placed`` (standing in the world) turned toward ``place`` as it steps off
+    (``first_step_turned``), and the idle that closes it with its pelvis on ``place``. The start
+    ends on its last landing with the weight still behind the front foot: the idle stands on
+    that foot (``_idle_on_front_foot``; placed at the pelvis, the front foot stepped back 20 cm,
+    a fourth landing), so the start is aimed short of ``place`` and the join's blend carries
+    the pelvis over the foot. (Eased to rest first, as one or two steps are, the blend then
+    pushed the pelvis on from rest: 2.1x the takes' pelvis acceleration.)"""
+    front = standing_foot(placed)  # it stands first, then steps last
+    # How far the close carries the pelvis on (as the unturned start closes): aim that short.
+    pelvis, _ = ops.pelvis_transforms(placed)
+    closed, _ = ops.pelvis_transforms(_idle_on_front_foot(placed, closing, front)[-1:])
+    carried = float(np.hypot(*(closed[0, [0, 2]] - pelvis[-1, [0, 2]])))
+    away = np.asarray(place) - pelvis[0, [0, 2]]
+    aim = np.asarray(place) - carried * away / max(float(np.hypot(*away)), 1e-9)
+    for _ in range(CLOSE_AIM_ROUNDS):
+        step = first_step_turned(placed, start_model, (aim[0], aim[1]), TURNED_START_STEPS, carried)
+        stop = _idle_on_front_foot(step, closing, front)
+        end, _ = ops.pelvis_transforms(stop[stop.n_frames - 1 :])
+        miss = np.asarray(place) - end[0, [0, 2]]
+        if float(np.hypot(*miss)) < 0.005:
+            break
+        aim = aim + miss
+    return step, stop
+
+
+def _idle_on_front_foot(step: Motion, closing: DeformableModel, side: str) -> Motion:
+    """The idle placed where ``step`` ends (``standing_after``), moved over the ground so its
+    ``side`` toe stands where the step's is at its last frame."""
+    from motionmodel.core.kinematics import forward_kinematics
+
+    stop = standing_after(step, closing)
+    toe = closing.feet.toes[side] if closing.feet is not None else None
+    if toe is None:
+        return stop
+    shift = forward_kinematics(step[step.n_frames - 1 :])[0, toe] - forward_kinematics(stop[:1])[0, toe]
+    shift[1] = 0.0
+    return ops.transform_motion(stop, 0.0, np.zeros(3), shift)
+
+
+def _play_short_walk(
     plan: Plan,
     c: int,
     job: _Job,
@@ -770,24 +825,27 @@ def _play_two_steps(
     ends: str,
     allow_unnatural: bool,
 ) -> CharacterMotion:
-    """A whole script of one or two steps to a place, standing to standing (``short_walks``,
-    ``two_steps``). CommandError where it cannot be (no start model, a facing at the end, a
-    place beyond ``START_CONE_DEG`` of the heading or out of reach): the caller then plays it
-    another way (``standing_ends.ENDS``). The step starts facing ``heading`` and turns toward
-    the place through the step (``first_step_to``)."""
+    """A whole script of one or two steps to a place, or three to a place beyond
+    ``START_CONE_DEG`` of the heading, standing to standing (``short_walks``, ``two_steps``).
+    CommandError where it cannot be (no start model, a facing at the end, out of reach): the
+    caller then plays it another way (``standing_ends.ENDS``). Within ``START_CONE_DEG`` the
+    step starts facing ``heading`` and turns toward the place through the step
+    (``first_step_to``); beyond it the steps step round on the standing toe
+    (``first_step_turned``; three: the whole start and the close, ``_turned_start_and_close``)."""
     from motionmodel.semantics.describe import describe_segment
 
     segment = job.segment
     start_model = two_step_models(models.models, segment.action)
     closing = closing_model(models.models)
+    turned = segment.target is not None and not _ahead(start, heading, _place(segment.target, points))
     if (
         ends != "start"
-        or segment.steps not in short_walks.STEPS
+        or segment.steps is None
+        or segment.steps not in (*short_walks.STEPS, *((TURNED_START_STEPS,) if turned else ()))
         or segment.target is None
         or job.has_end_heading
         or start_model is None
         or closing is None
-        or not _ahead(start, heading, _place(segment.target, points))
     ):
         raise _segment_error(
             plan, c, job.index, f"{segment.steps} step(s) without a start model cannot start and stop"
@@ -796,14 +854,29 @@ def _play_two_steps(
         settle = short_walks.settle_for(segment.steps, SETTLE_SECONDS)
         what = "one step" if segment.steps == 1 else "two steps"
         place = _place(segment.target, points)
-        step = first_step_to(start_model, start, place, heading, settle=settle, what=what)
+        if _ahead(start, heading, place):
+            step = first_step_to(start_model, start, place, heading, settle=settle, what=what)
+        else:
+            # Off to the side or behind: a step-turn on the standing toe (``turning_start``).
+            placed = generate(
+                start_model, start=start, start_heading_deg=math.degrees(heading), allow_unnatural=True
+            ).motions[0]
+            if segment.steps != TURNED_START_STEPS:
+                placed = placed[: first_step(start_model, settle).n_frames]
+                step = first_step_turned(placed, start_model, place, int(segment.steps))
+            else:
+                step, stop = _turned_start_and_close(placed, start_model, closing, place)
     except ModelError as exc:
         raise _segment_error(plan, c, job.index, str(exc)) from exc
-    stop = standing_after(step, closing)
-    # The steps come to rest before the idle takes over (``short_walks.eased_out``); one step
-    # stands in its split stance: a close would land the other foot too.
-    step = short_walks.eased_out(step)
-    motion = join(step, stop if short_walks.closes(segment.steps) else short_walks.held(step), closing)
+    if segment.steps == TURNED_START_STEPS:
+        # The whole start's two landings, and the close onto the idle the third.
+        motion = join(step, stop, closing)
+    else:
+        stop = standing_after(step, closing)
+        # The steps come to rest before the idle takes over (``short_walks.eased_out``); one
+        # step stands in its split stance: a close would land the other foot too.
+        step = short_walks.eased_out(step)
+        motion = join(step, stop if short_walks.closes(segment.steps) else short_walks.held(step), closing)
     # Judged against the walk takes the start comes from: two steps average 0.35 m/s, and
     # the nearest in speed of the idle's takes are gestures standing still (9x calmer).
     reference = start_model.quality_reference
@@ -841,6 +914,7 @@ def _play_character(
     heights: Mapping[str, float] | None = None,
     *,
     turning_start: bool = True,
+    split_turn: bool = False,
 ) -> CharacterMotion:
     from motionmodel.semantics.describe import describe_segment
 
@@ -853,10 +927,16 @@ def _play_character(
         if target is not None
         else 0.0
     )
+    # One or two steps, also to a place behind (the turn toward it is the step's own), and
+    # three there (the turning start and the close).
+    walk = jobs[1] if len(jobs) == 2 and jobs[0].implicit and turning_start else jobs[0]
+    first = walk.segment
+    turned_three = walk is not jobs[0] and first.steps == TURNED_START_STEPS
+    short = first.steps in short_walks.STEPS or turned_three  # played from the start model alone
+    alone = len(jobs) == 1 or walk is not jobs[0]
+    if alone and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
+        return _play_short_walk(plan, c, walk, models, points, start, heading, ends, allow_unnatural)
     first = jobs[0].segment
-    short = first.steps in short_walks.STEPS  # played from the start model alone
-    if len(jobs) == 1 and short and ends != "none" and vocabulary.actions[first.action].kind == "locomotion":
-        return _play_two_steps(plan, c, jobs[0], models, points, start, heading, ends, allow_unnatural)
     motion: Motion | None = None
     previous: Generated | None = None
     timeline: list[TimelineEntry] = []
@@ -975,7 +1055,7 @@ def _play_character(
                 # The start reaches as far as leaves the gait's own steps what they can walk.
                 place = _place(job.segment.target, points)
                 rest = steps_walkable(model, split.counted - (CLOSING_STEPS if i in closing_at else 0))
-                first_steps = start_toward(first_steps, start_model, yaw, place, rest)
+                first_steps = start_toward(first_steps, start_model, yaw, place, rest, split=split_turn)
             add(first_steps, start_model, "start to " + job.segment.action)
             previous, turn_lead = played, None
         lead = turn_lead if previous is None and turn_lead is not None else _lead_after(previous)
@@ -1193,10 +1273,15 @@ def plan_motion(
             tries = [e for e in tries if e != "none"]
             place = _place(plain.target, scene)  # type: ignore[arg-type]
             reach = steps_reach.standing_reach(models.models, plain.action, int(plain.steps or 0))
-            if reach is not None and _ahead(point, h, place):
+            # Up to the side the steps reach as far as straight on: a place there is walked to
+            # by the start turning toward it as it steps off (``turning_start``). Behind, the
+            # turn takes some of them (``steps_behind``).
+            if reach is not None and abs(math.degrees(_off_heading(point, h, place))) <= SIDE_DEG:
                 far = steps_reach.distance(point, place)
                 if not reach.covers(far):
                     raise _segment_error(plan, c, 0, reach.refusal(far))
+            if reach is not None and _ahead(point, h, place):
+                far = steps_reach.distance(point, place)
                 # Each way plays its own band: the idle's steps start from rest, so it never
                 # walks as far as the start does (``StepsReach.ends_for``).
                 way = reach.ends_for(far)
@@ -1204,24 +1289,32 @@ def plan_motion(
         # A place behind: the start turning as it steps off, else the turn on the spot before it.
         off = _turn_toward_first_place(plan, c, models, scene, point, h)
         behind = off is not None
-        attempts = [
-            (e, turning) for e in tries for turning in ((True, False) if e == "start" and behind else (True,))
-        ]
+        # Behind, the turning start first turns over both its steps (calmer), then over its first.
+        ways = ((True, True), (True, False), (False, False))
+        attempts = [(e, *way) for e in tries for way in (ways if e == "start" and behind else ways[1:2])]
         refusal: CommandError | None = None
-        for ends, turning in attempts:
+        for ends, turning, split in attempts:
             try:
                 played = _play_character(
-                    plan, c, models, scene, point, h, allow_unnatural, ends, heights, turning_start=turning
+                    plan,
+                    c,
+                    models,
+                    scene,
+                    point,
+                    h,
+                    allow_unnatural,
+                    ends,
+                    heights,
+                    turning_start=turning,
+                    split_turn=split,
                 )
                 break
             except CommandError as exc:
                 # A start walks two steps straight on, a closing takes one step and moves no
                 # further: a target behind, or one step or two to A, may be reachable only with
                 # less of them (``standing_ends``). When none plays, the preferred way's reason
-                # is the one to give (the last resort's is about playing mid-stride); for a place
-                # to the side the turn on the spot's (the reach from where it ends, ``_reach_after_turn``).
-                side = off is not None and abs(math.degrees(off)) <= SIDE_DEG
-                refusal = exc if side and ends == "start" and not turning else (refusal or exc)
+                # is the one to give (the last resort's is about playing mid-stride).
+                refusal = refusal or exc
         else:
             assert refusal is not None
             raise refusal
