@@ -9,7 +9,12 @@ answer BVH, and the bytes are checked identical. Medians, p90 and the median of 
 are printed; parse alone and parse + plan_motion (no HTTP, database or encoding) are timed
 alternately in this process.
 
-    python benchmarks/bench_commands.py [--repeats 60] [--takes N]
+``--standing`` adds the start-to-walk and the standing idle to the set (as a game's full set
+has them): the command then starts and ends standing, checks the four steps' reach and closes
+onto the idle, so it is no longer the raw synthesis's motion (that row stays as the peer: the
+same four steps mid-stride to mid-stride), and A is put inside the reach, (0.6, 1.8).
+
+    python benchmarks/bench_commands.py [--repeats 60] [--takes N] [--standing]
 """
 
 from __future__ import annotations
@@ -29,6 +34,7 @@ from bench_api import DATA, embedded_env, free_port, serve
 from motionapi.migrate import upgrade_head
 from motionapi.tenants import service as tenants
 from motionmodel.io.bvh import read_bvh
+from motionmodel.model.actions import train_action
 from motionmodel.model.deformable import FORMAT_VERSION, DeformableModel
 from motionmodel.model.storage import model_to_bytes
 from motionmodel.model.training import collect_units, train_units
@@ -41,6 +47,12 @@ from motionstore.motion_models.tables import MotionModelRow
 
 SCRIPT = "walk four steps to A"
 POINTS = {"A": (0.8, 2.2)}
+STANDING_POINTS = {"A": (0.6, 1.8)}
+STANDING_TAKES = {
+    "walk_start": "walk/bandai2/dataset-2_walk_normal_*.bvh",
+    "stand": "misc/[bgcs]*/dataset-1_*.bvh",
+}
+"""The takes of the start and the idle (the CLI's ``train --action``, as command_naturalness trains them)."""
 
 
 def _train(action: str, folder: Path, takes: int | None) -> DeformableModel:
@@ -93,20 +105,26 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=60)
     parser.add_argument("--takes", type=int, default=None, help="clips per action (default all)")
+    parser.add_argument("--standing", action="store_true", help="start and end standing (see above)")
     args = parser.parse_args()
     mocap = DATA / "mocap"
     models = {
         "walk": _train("walk", mocap / "walk" / "bandai2", args.takes),
         "run": _train("run", mocap / "run" / "bandai2", args.takes),
     }
+    points = POINTS
+    if args.standing:
+        for action, pattern in STANDING_TAKES.items():
+            models[action] = train_action([read_bvh(f) for f in sorted(mocap.glob(pattern))], action)
+        points = STANDING_POINTS
     gaits = ModelSet(models)
     key = "mmk_bench_" + secrets.token_hex(8)
     with tempfile.TemporaryDirectory(prefix="bench-commands-") as tmp:
         env = embedded_env(tmp, free_port(), key)
         ids = _store(env["MOTIONMODEL_DATABASE_URL"], key, models)
         port = int(env["MOTIONMODEL_PORT"])
-        command = {"scene": POINTS, "characters": [{"script": SCRIPT}], "model_set": "gaits"}
-        raw = {"steps": 4, "to": list(POINTS["A"])}
+        command = {"scene": points, "characters": [{"script": SCRIPT}], "model_set": "gaits"}
+        raw = {"steps": 4, "to": list(points["A"])}
         with (
             serve([sys.executable, "-m", "motionapi"], env, port) as base,
             httpx.Client(base_url=base, headers={"Authorization": f"Bearer {key}"}, timeout=60) as client,
@@ -130,10 +148,10 @@ def main() -> None:
                 rows["synthesis"].append(_timed(via_synthesis))
 
     def parsed() -> None:
-        parse(SCRIPT, actions=gaits.playable, points=POINTS)
+        parse(SCRIPT, actions=gaits.playable, points=points)
 
     def planned() -> None:
-        plan_motion(parse(SCRIPT, actions=gaits.playable, points=POINTS), gaits, points=POINTS)
+        plan_motion(parse(SCRIPT, actions=gaits.playable, points=points), gaits, points=points)
 
     planned()
     local: dict[str, list[float]] = {"parse": [], "plan": []}
