@@ -524,11 +524,16 @@ def main() -> int:
         stop = Body.read(mocap / "walk/cmu_3dsmax/131_01.bvh", 0.0254 / 0.45, ("LeftToe", "RightToe"))
         if not args.no_sweep and args.only not in ("grid", "behind"):
             lines += step_sweep(models, work, real["walk"], stop, Path(args.steps_plot), args.distance)
-    text = "\n".join(lines) + "\n"
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(text, encoding="utf-8")
-    print(text)
+    write_report(Path(args.out), lines)
     return 0
+
+
+def write_report(path: Path, lines: list[str]) -> None:
+    """The report's lines into ``path`` (its folder made) and on stdout."""
+    text = "\n".join(lines) + "\n"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text, encoding="utf-8")
+    print(text)
 
 
 if __name__ == "__main__":

@@ -60,6 +60,7 @@ from motionmodel.semantics import short_walks, start_bend, steps_reach
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
 from motionmodel.semantics.chain_reference import chain_reference, join_reference
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
+from motionmodel.semantics.slowing_stop import slowed_stop
 from motionmodel.semantics.standing_ends import (
     CLOSING_STEPS,
     ENDS,
@@ -1129,7 +1130,12 @@ def _play_character(
         closing = closing_model(models.models) if i in closing_at else None
         if closing is not None:
             assert motion is not None
-            add(standing_after(motion, closing), closing, "stand")
+            joined_at = add(standing_after(motion, closing), closing, "stand")
+            # Slow the last stride and the closing step into the stand (``slowing_stop``),
+            # never into a segment already on the timeline.
+            motion, to_output = slowed_stop(motion, joined_at, timeline[-1].end_frame if timeline else 0)
+            join_frames[:] = [(to_output(f), k) for f, k in join_frames]
+            begin = to_output(begin)
         assert motion is not None
         entry_frames = (begin, motion.n_frames - 1)
         asked = job.segment.steps if i == 1 and jobs[0].implicit else None
