@@ -6,7 +6,8 @@ its stretch, which starts walking; a synthesised walk's: the median of its movin
 time from the last frame at 90% and at 70% of it to the first under 0.1 m/s (70%:
 ``Body.stop_seconds``'s convention), the feet coming down from the 90% frame to 0.5 s after rest
 (``Body.strikes``), the peak deceleration of the 0.1 s-averaged pelvis ground speed, and the
-closing stance (toe to toe on the ground 0.5 s after rest).
+closing stance (toe to toe on the ground 0.5 s after rest) and how far a toe skates in the
+plants that begin from the 90% frame on.
 
     python benchmarks/real_stops.py [--out benchmarks/results/real_stops.md]
         [--plot benchmarks/results/figures/stop_speed.png] [--models DIR]
@@ -106,6 +107,7 @@ class Stop:
     steps: int
     peak_decel: float
     stance_m: float
+    closing_slide_m: float
 
 
 def measure_stop(body: Body, steady: float | None = None) -> Stop:
@@ -128,7 +130,20 @@ def measure_stop(body: Body, steady: float | None = None) -> Stop:
         len(strikes),
         float(decel[cruising : rest + 1].max()),
         float(np.linalg.norm(left - right)),
+        closing_slide(body, cruising),
     )
+
+
+def closing_slide(body: Body, after: int) -> float:
+    """The farthest a toe skates over the ground in a plant that begins after frame ``after``
+    (``Body.plants``), metres: the closing steps' foot slide."""
+    worst = 0.0
+    for j in body.feet:
+        p = body.pos[:, j][:, [0, 2]]
+        for a, b in body.plants(j):
+            if a >= after:
+                worst = max(worst, float(np.linalg.norm(p[a:b] - p[a], axis=1).max()))
+    return worst
 
 
 def read_take(take: Take) -> Body:
@@ -145,13 +160,14 @@ def steady_of(body: Body) -> float:
 def table(rows: dict[str, Stop]) -> list[str]:
     lines = [
         "| stop | steady (m/s) | 90% to < 0.1 m/s (s) | 70% to < 0.1 m/s (s) "
-        "| feet down from 90% to rest + 0.5 s | peak decel (m/s2) | stance 0.5 s after rest (m) |",
-        "|---|---|---|---|---|---|---|",
+        "| feet down from 90% to rest + 0.5 s | peak decel (m/s2) | stance 0.5 s after rest (m) "
+        "| toe slide in the closing plants (cm) |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for name, s in rows.items():
         lines.append(
             f"| {name} | {s.steady_mps:.2f} | {s.from_steady_s:.2f} | {s.seconds:.2f} | {s.steps} "
-            f"| {s.peak_decel:.1f} | {s.stance_m:.2f} |"
+            f"| {s.peak_decel:.1f} | {s.stance_m:.2f} | {100 * s.closing_slide_m:.1f} |"
         )
     return lines
 

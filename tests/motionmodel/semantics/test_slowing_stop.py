@@ -103,3 +103,20 @@ def test_a_walk_that_never_comes_to_rest_is_left_as_it_is(walk_clips: list[Motio
     walk = walk_clips[0]
     slowed, to_output = slowed_stop(walk, walk.n_frames // 2)
     assert slowed is walk and to_output(walk.n_frames - 1) == walk.n_frames - 1
+
+
+@pytest.mark.parametrize("distance", [4.0, 6.0])
+def test_six_running_steps_stop_no_harder_than_the_real_walks_stop(
+    distance: float, everything: ModelSet, real_stops: list[tuple[float, float]]
+) -> None:
+    # Exactly six running steps play no walking steps to slow down with: their own closing
+    # step brakes, from 2-3 m/s.
+    (character,) = play("run six steps to A", everything, {"A": (0.0, distance)}).characters
+    assert character.ends != "none"
+    motion = character.motion
+    v = ground_speed(motion)
+    seconds, peak = stop_figures(motion, float(np.median(v[v > 0.3])))
+    assert seconds >= min(s for s, _ in real_stops), (seconds, real_stops)
+    assert peak <= max(p for _, p in real_stops), (peak, real_stops)
+    assert measure(motion).step_count == 6
+    assert np.hypot(*(ops.pelvis_transforms(motion)[0][-1, [0, 2]] - (0.0, distance))) < 0.02

@@ -987,6 +987,20 @@ def _play_character(
         labels.append(label)
         return begin
 
+    def slow_the_stop(begin: int, joined_at: int | None = None) -> int:
+        """Slow the stop into standing that joins at ``joined_at`` (default ``begin``) over the
+        last stride (``slowing_stop``), moving the joins and the timeline with it; ``begin``
+        in the output's frames."""
+        nonlocal motion
+        assert motion is not None
+        motion, to_output = slowed_stop(motion, begin if joined_at is None else joined_at)
+        join_frames[:] = [(to_output(f), k) for f, k in join_frames]
+        timeline[:] = [
+            replace(e, start_frame=to_output(e.start_frame), end_frame=to_output(e.end_frame))
+            for e in timeline
+        ]
+        return to_output(begin)
+
     turned_from: int | None = None  # where an implicit turn began: its gait's entry starts there
     turned_steps = 0  # the implicit turn's landings, among its gait's steps (``steps_behind``)
     turn_lead: str | None = None  # the foot a gait after a turn swings first
@@ -1071,6 +1085,7 @@ def _play_character(
             job = placed
         steps: int | None = None
         label = describe_segment(job.segment, vocabulary, "en")
+        object_taken = vocabulary.actions[job.segment.action].takes_object and job.segment.target is not None
         stops = i == len(jobs) - 1 or kinds[i + 1] != "locomotion"
         slowing = _slowing_model(
             job, models, stops, closing_model(models.models) is not None or i < len(jobs) - 1
@@ -1118,9 +1133,11 @@ def _play_character(
         else:
             result = _play_action(plan, c, job, model, start, heading, allow_unnatural)
             begin = add(result.motions[0], model, label)
-            if vocabulary.actions[job.segment.action].takes_object and job.segment.target is not None:
+            if object_taken:
                 assert motion is not None
                 motion = reach_for_object(plan, c, job, model, motion, begin, points, heights)
+        if i > 0 and kinds[i - 1] == "locomotion" and kinds[i] != "locomotion" and not object_taken:
+            begin = slow_the_stop(begin)  # a gait stops into this gesture's standing start
         if i == 0:
             begin = 0  # the opening belongs to the first segment
         elif turned_from is not None:
@@ -1130,12 +1147,7 @@ def _play_character(
         closing = closing_model(models.models) if i in closing_at else None
         if closing is not None:
             assert motion is not None
-            joined_at = add(standing_after(motion, closing), closing, "stand")
-            # Slow the last stride and the closing step into the stand (``slowing_stop``),
-            # never into a segment already on the timeline.
-            motion, to_output = slowed_stop(motion, joined_at, timeline[-1].end_frame if timeline else 0)
-            join_frames[:] = [(to_output(f), k) for f, k in join_frames]
-            begin = to_output(begin)
+            begin = slow_the_stop(begin, add(standing_after(motion, closing), closing, "stand"))
         assert motion is not None
         entry_frames = (begin, motion.n_frames - 1)
         asked = job.segment.steps if i == 1 and jobs[0].implicit else None
