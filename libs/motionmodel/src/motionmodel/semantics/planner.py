@@ -1136,8 +1136,11 @@ def _play_character(
             if object_taken:
                 assert motion is not None
                 motion = reach_for_object(plan, c, job, model, motion, begin, points, heights)
-        if i > 0 and kinds[i - 1] == "locomotion" and kinds[i] != "locomotion" and not object_taken:
-            begin = slow_the_stop(begin)  # a gait stops into this gesture's standing start
+        # A gait stops into this gesture's standing start, slowed; not a gesture given a
+        # duration (slowing would lengthen it: its join stops the gait as before).
+        after_gait = i > 0 and kinds[i - 1] == "locomotion" and kinds[i] != "locomotion"
+        if after_gait and not object_taken and job.segment.duration is None:
+            begin = slow_the_stop(begin)
         if i == 0:
             begin = 0  # the opening belongs to the first segment
         elif turned_from is not None:
