@@ -10,11 +10,12 @@ closing stance (toe to toe on the ground 0.5 s after rest) and how far a toe ska
 plants that begin from the 90% frame on.
 
     python benchmarks/real_stops.py [--out benchmarks/results/real_stops.md]
-        [--plot benchmarks/results/figures/stop_speed.png] [--models DIR]
+        [--plot benchmarks/results/figures/stop_speed.png] [--models DIR] [--before BVH]
 
 With ``--plot`` it also performs "walk six steps to A" (A 6 x 0.62 m ahead) with the CLI
 (models trained as ``command_naturalness`` trains them, kept in ``--models``), measures its
-stop the same way and plots its pelvis speed beside the real stops', aligned at rest.
+stop the same way and plots its pelvis speed beside the real stops', aligned at rest (and
+``--before``'s, the same command performed by another version).
 """
 
 from __future__ import annotations
@@ -201,6 +202,8 @@ def plot_stops(path: Path, bodies: dict[str, Body], synthesised: str) -> None:
         t = (np.arange(len(v)) - rest_index(body)) / body.fps
         if name == synthesised:
             ax.plot(t, v, label=name, lw=2.2, color="k")
+        elif name.startswith("before: "):
+            ax.plot(t, v, label=name, lw=1.4, color="grey")
         else:
             ax.plot(t, v, label=name, lw=1.1, ls="--")
     ax.axhline(REST_MPS, color="grey", lw=0.6)
@@ -219,6 +222,9 @@ def main() -> int:
     parser.add_argument("--out", default=str(Path(__file__).parent / "results" / "real_stops.md"))
     parser.add_argument("--plot", help="also perform walk six steps to A and plot it beside the real stops")
     parser.add_argument("--models", help="train the models into this directory, or reuse those there")
+    parser.add_argument(
+        "--before", help="a BVH of the same command from another version, measured and plotted too"
+    )
     args = parser.parse_args()
     bodies = {t.name: read_take(t) for t in TAKES}
     rows = {name: measure_stop(body, steady_of(body)) for name, body in bodies.items()}
@@ -229,6 +235,12 @@ def main() -> int:
             six = synthesised_six_steps(models_dir, Path(tmp) / "six.bvh")
         name = "synthesised: walk six steps to A"
         rows[name], bodies[name] = measure_stop(six), six
+        if args.before:
+            before = Body.read(Path(args.before))
+            rows["before: " + Path(args.before).name], bodies["before: " + Path(args.before).name] = (
+                measure_stop(before),
+                before,
+            )
         plot_stops(Path(args.plot), bodies, name)
     notes = [f"- {t.name} ({t.path}, {t.span_s[0]:g}-{t.span_s[1]:g} s): {t.note}" for t in TAKES]
     title = "# Real stops: walking to standing (bvhio; pelvis ground speed, 0.1 s average)"
