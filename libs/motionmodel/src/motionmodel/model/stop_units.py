@@ -16,7 +16,8 @@ does but CMU 131_01 ("start, walk, stop", Michael-Jackson-styled). Retargeted on
 skeleton (``motionmodel retarget --twists-like``) it stops in 0.80 s, but its closing right
 foot kicks 0.50 m up and lands 0.74 m to the side of the left (a pose of its style), so
 ``train_action("walk_stop", ...)`` refuses it with that reason; the planner has no stop model
-to close a walk with and closes with the standing idle (``standing_ends``).
+to close a walk with and closes with the standing idle (``standing_ends``), slowed into it
+(``semantics.slowing_stop``).
 """
 
 from __future__ import annotations

@@ -13,7 +13,8 @@ repetitions chain units, a duration sets their count and tempo; a wave given a d
 its stroke cycles instead, ``wave_cycles``). A first or last gait begins or ends standing when
 the set has the models for it (``standing_ends``; a start toward a place up to 45 degrees off
 bends toward it, ``start_bend``; a whole script of one or two steps to a place, ``short_walks``),
-and a run followed by standing walks its last two steps.
+and a run followed by standing walks its last two steps. A gait that stops (into the idle, or
+into a gesture's standing start) slows over its last stride (``slowing_stop``).
 
 "pick up the object at B" (B on the ground, or (x, y, z) for an object y metres above it)
 walks to where the take's hand lands on B (``semantics.pickup``:

@@ -4,7 +4,8 @@ A gesture begins and ends standing by itself (its units run standing pose to sta
 A gait does not: its cycles are mid-stride. Before a first gait segment the set's
 ``{gait}_start`` model plays (standing to the first left landing: the walk takes' opening
 steps), else its standing idle (``stand``) and the join's blend starts the gait; after a last
-gait segment the standing idle plays and the join's blend stops it (the Bandai walks and runs
+gait segment the standing idle plays and the join's blend stops it, played slower over the
+last stride so the walk brakes as real stops do (``slowing_stop``; the Bandai walks and runs
 here all end in mid-stride, so there are no stopping steps to learn from; the one other take
 that stops, CMU 131_01, stops with a kick: ``model.stop_units``). A set with neither
 model plays the gait as before, from and to mid-stride.
