@@ -14,7 +14,7 @@ its stroke cycles instead, ``wave_cycles``). A first or last gait begins or ends
 the set has the models for it (``standing_ends``; a start toward a place up to 45 degrees off
 bends toward it, ``start_bend``; a whole script of one or two steps to a place, ``short_walks``),
 and a run followed by standing walks its last two steps. A gait that stops (into the idle, or
-into a gesture's standing start) slows over its last stride (``slowing_stop``).
+without one into a gesture's standing start) slows over its last stride (``slowing_stop``).
 
 "pick up the object at B" (B on the ground, or (x, y, z) for an object y metres above it)
 walks to where the take's hand lands on B (``semantics.pickup``:
@@ -1137,10 +1137,10 @@ def _play_character(
             if object_taken:
                 assert motion is not None
                 motion = reach_for_object(plan, c, job, model, motion, begin, points, heights)
-        # A gait stops into this gesture's standing start, slowed; not a gesture given a
-        # duration (slowing would lengthen it: its join stops the gait as before).
-        after_gait = i > 0 and kinds[i - 1] == "locomotion" and kinds[i] != "locomotion"
-        if after_gait and not object_taken and job.segment.duration is None:
+        # A gait that did not close standing stops into this gesture's standing start, slowed;
+        # not a gesture given a duration (slowing would lengthen it: its join stops the gait).
+        unclosed = i > 0 and kinds[i - 1] == "locomotion" and i - 1 not in closing_at
+        if unclosed and kinds[i] != "locomotion" and not object_taken and job.segment.duration is None:
             begin = slow_the_stop(begin)
         if i == 0:
             begin = 0  # the opening belongs to the first segment
