@@ -13,7 +13,8 @@ repetitions chain units, a duration sets their count and tempo; a wave given a d
 its stroke cycles instead, ``wave_cycles``). A first or last gait begins or ends standing when
 the set has the models for it (``standing_ends``; a start toward a place up to 45 degrees off
 bends toward it, ``start_bend``; a whole script of one or two steps to a place, ``short_walks``),
-and a run followed by standing walks its last two steps.
+and a run followed by standing walks its last two steps. A gait that stops (into the idle, or
+without one into a gesture's standing start) slows over its last stride (``slowing_stop``).
 
 "pick up the object at B" (B on the ground, or (x, y, z) for an object y metres above it)
 walks to where the take's hand lands on B (``semantics.pickup``:
@@ -60,6 +61,7 @@ from motionmodel.semantics import short_walks, start_bend, steps_reach
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
 from motionmodel.semantics.chain_reference import chain_reference, join_reference
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
+from motionmodel.semantics.slowing_stop import slowed_stop
 from motionmodel.semantics.standing_ends import (
     CLOSING_STEPS,
     ENDS,
@@ -986,6 +988,20 @@ def _play_character(
         labels.append(label)
         return begin
 
+    def slow_the_stop(begin: int, joined_at: int | None = None) -> int:
+        """Slow the stop into standing that joins at ``joined_at`` (default ``begin``) over the
+        last stride (``slowing_stop``), moving the joins and the timeline with it; ``begin``
+        in the output's frames."""
+        nonlocal motion
+        assert motion is not None
+        motion, to_output = slowed_stop(motion, begin if joined_at is None else joined_at)
+        join_frames[:] = [(to_output(f), k) for f, k in join_frames]
+        timeline[:] = [
+            replace(e, start_frame=to_output(e.start_frame), end_frame=to_output(e.end_frame))
+            for e in timeline
+        ]
+        return to_output(begin)
+
     turned_from: int | None = None  # where an implicit turn began: its gait's entry starts there
     turned_steps = 0  # the implicit turn's landings, among its gait's steps (``steps_behind``)
     turn_lead: str | None = None  # the foot a gait after a turn swings first
@@ -1070,6 +1086,7 @@ def _play_character(
             job = placed
         steps: int | None = None
         label = describe_segment(job.segment, vocabulary, "en")
+        object_taken = vocabulary.actions[job.segment.action].takes_object and job.segment.target is not None
         stops = i == len(jobs) - 1 or kinds[i + 1] != "locomotion"
         slowing = _slowing_model(
             job, models, stops, closing_model(models.models) is not None or i < len(jobs) - 1
@@ -1117,9 +1134,14 @@ def _play_character(
         else:
             result = _play_action(plan, c, job, model, start, heading, allow_unnatural)
             begin = add(result.motions[0], model, label)
-            if vocabulary.actions[job.segment.action].takes_object and job.segment.target is not None:
+            if object_taken:
                 assert motion is not None
                 motion = reach_for_object(plan, c, job, model, motion, begin, points, heights)
+        # A gait that did not close standing stops into this gesture's standing start, slowed;
+        # not a gesture given a duration (slowing would lengthen it: its join stops the gait).
+        unclosed = i > 0 and kinds[i - 1] == "locomotion" and i - 1 not in closing_at
+        if unclosed and kinds[i] != "locomotion" and not object_taken and job.segment.duration is None:
+            begin = slow_the_stop(begin)
         if i == 0:
             begin = 0  # the opening belongs to the first segment
         elif turned_from is not None:
@@ -1129,7 +1151,7 @@ def _play_character(
         closing = closing_model(models.models) if i in closing_at else None
         if closing is not None:
             assert motion is not None
-            add(standing_after(motion, closing), closing, "stand")
+            begin = slow_the_stop(begin, add(standing_after(motion, closing), closing, "stand"))
         assert motion is not None
         entry_frames = (begin, motion.n_frames - 1)
         asked = job.segment.steps if i == 1 and jobs[0].implicit else None
