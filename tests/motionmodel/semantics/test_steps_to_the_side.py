@@ -117,3 +117,20 @@ def test_one_step_beyond_the_standing_foot_is_refused_with_its_reach_that_way(ev
     with pytest.raises(CommandError) as info:
         play("walk one step to A", everything, {"A": side(0.6)})
     assert re.search(r"1 step reaches \d\.\d\d-\d\.\d\d m toward this place", info.value.message)
+
+
+@pytest.mark.parametrize(("n", "d"), [(1, 0.6), (1, 1.0), (2, 0.75), (2, 1.5)])
+def test_one_or_two_steps_to_the_side_state_one_reach_that_way_at_every_distance(
+    n: int, d: float, everything: ModelSet
+) -> None:
+    # Stepping round the standing foot is the only way one or two steps go to the side: beyond
+    # the straight-on reach too the refusal states the reach toward the place, not a second one.
+    messages = []
+    for script in (f"walk {n} steps to A", f"走{'一两'[n - 1]}步到达点A"):
+        with pytest.raises(CommandError) as info:
+            play(script, everything, {"A": side(d, -90.0)})
+        messages.append(info.value.message)
+    assert messages[0] == messages[1]
+    assert re.search(rf"{n} steps? reach(es)? \d\.\d\d-\d\.\d\d m toward this place", messages[0]), messages[
+        0
+    ]

@@ -1297,8 +1297,14 @@ def plan_motion(
             reach = steps_reach.standing_reach(models.models, plain.action, int(plain.steps or 0))
             # Up to the side the steps reach as far as straight on: a place there is walked to
             # by the start turning toward it as it steps off (``turning_start``). Behind, the
-            # turn takes some of them (``steps_behind``).
-            if reach is not None and abs(math.degrees(_off_heading(point, h, place))) <= SIDE_DEG:
+            # turn takes some of them (``steps_behind``). One or two steps off the heading step
+            # round on the standing foot instead and state their reach toward the place
+            # (``_play_short_walk``), nearer than this one. (Three there also would: their reach
+            # toward it, 0.85-1.46 m with the benchmark's models, is wider than straight on,
+            # 0.79-1.10, but at 1.37 m the pelvis jerks 1.31x the takes: held to straight on.)
+            round_the_foot = not _ahead(point, h, place) and plain.steps in short_walks.STEPS
+            side = abs(math.degrees(_off_heading(point, h, place))) <= SIDE_DEG
+            if reach is not None and side and not round_the_foot:
                 far = steps_reach.distance(point, place)
                 if not reach.covers(far):
                     raise _segment_error(plan, c, 0, reach.refusal(far))
