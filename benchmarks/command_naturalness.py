@@ -124,15 +124,20 @@ class Body:
                 last = where
         return sorted(out)
 
-    def foot_slide(self) -> float:
-        """The farthest a toe moves over the ground while planted (``plants``), from where that
-        plant began, in metres: a planted foot that skates."""
-        worst = 0.0
+    def plant_slides(self) -> list[tuple[int, int, int, float]]:
+        """Every plant of both toes (``plants``) as (toe, first frame, end frame, slide): the
+        farthest the toe moves over the ground from where the plant began, in metres."""
+        out = []
         for j in self.feet:
             p = self.pos[:, j, :]
             for a, b in self.plants(j):
-                worst = max(worst, float(np.linalg.norm(p[a:b, [0, 2]] - p[a, [0, 2]], axis=1).max()))
-        return worst
+                out.append((j, a, b, float(np.linalg.norm(p[a:b, [0, 2]] - p[a, [0, 2]], axis=1).max())))
+        return out
+
+    def foot_slide(self) -> float:
+        """The farthest a toe moves over the ground while planted (``plant_slides``), in metres:
+        a planted foot that skates."""
+        return max((s for *_, s in self.plant_slides()), default=0.0)
 
     def first_lift(self) -> tuple[float, float]:
         """The first step's toe: its highest above the floor and its ground distance moved, metres."""
@@ -410,6 +415,14 @@ def plot_speed(path: Path, body: Body, timeline: list[dict], takes: dict[str, Bo
     _save_speed_plot(fig, ax, path, 3.2)
 
 
+def write_report(lines: list[str], out: Path) -> None:
+    """The report's lines written to ``out`` (its folder made) and printed."""
+    text = "\n".join(lines) + "\n"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(text, encoding="utf-8")
+    print(text)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     here = Path(__file__).parent / "results"
@@ -524,10 +537,7 @@ def main() -> int:
         stop = Body.read(mocap / "walk/cmu_3dsmax/131_01.bvh", 0.0254 / 0.45, ("LeftToe", "RightToe"))
         if not args.no_sweep and args.only not in ("grid", "behind"):
             lines += step_sweep(models, work, real["walk"], stop, Path(args.steps_plot), args.distance)
-    text = "\n".join(lines) + "\n"
-    Path(args.out).parent.mkdir(parents=True, exist_ok=True)
-    Path(args.out).write_text(text, encoding="utf-8")
-    print(text)
+    write_report(lines, Path(args.out))
     return 0
 
 

@@ -14,6 +14,8 @@ back and ``command_naturalness.Body`` measures it. A played cell passes when all
 - acceleration p99 (pelvis, all joints) over the whole output at most ``LIMIT`` times the
   takes' largest, and in the 1 s window around every join at most ``LIMIT`` times the jerkiest
   such window of the walk and standing takes.
+- toe slide (``Body.foot_slide``: the farthest a planted toe moves over the ground) at most
+  ``LIMIT`` times the normal walk takes' farthest by the same measure.
 
 A refused cell must say its reach ("N steps reach a-b m ..."); one refused without it, or
 refused at a distance inside the reach it states for other cells, is a failure too. The same
@@ -51,6 +53,7 @@ class Real:
     joint_acc: float
     join_window: tuple[float, float]
     still_start: float
+    toe_slide: float
 
     @classmethod
     def of(cls, walks: list[Body], standing: list[Body], window: int) -> Real:
@@ -63,6 +66,7 @@ class Real:
             joint_acc=max(p99(b.accel()) for b in walks),
             join_window=(max(lp for lp, _ in limits), max(lj for _, lj in limits)),
             still_start=walks[0].still_at_ends()[0],
+            toe_slide=max(b.foot_slide() for b in walks),
         )
 
 
@@ -94,6 +98,7 @@ def cell_failures(body: Body, n: int, goal: np.ndarray, joins: list[int], real: 
         "joint speed": p99(speed) / real.joint_speed,
         "pelvis p99": p99(acc[:, body.pelvis]) / real.pelvis_acc,
         "joints p99": p99(acc) / real.joint_acc,
+        "toe slide": body.foot_slide() / real.toe_slide,
     }
     half = round(0.5 * body.fps)
     for f in joins:
@@ -121,15 +126,15 @@ def sweep(model_files: list[str], work: Path, real_walks: list[Body]) -> list[st
         f"Held to (x{LIMIT}): the normal walks' fastest pelvis {real.peak_speed:.2f} m/s, joint speed p99 "
         f"{real.joint_speed:.2f} m/s, pelvis / joints acceleration p99 {real.pelvis_acc:.1f} / "
         f"{real.joint_acc:.1f} m/s2, jerkiest 1 s window {real.join_window[0]:.1f} / "
-        f"{real.join_window[1]:.0f}; "
+        f"{real.join_window[1]:.0f}, planted toe slide {100 * real.toe_slide:.1f} cm; "
         f"standing: fastest joint {real.still_start:.2f} m/s over walk_normal_001's first 0.3 s. The first "
         f"step's toe height and travel are shown, not judged (walk_normal_001's: {100 * first_up:.0f} cm up, "
         f"{100 * first_on:.0f} cm on).",
         "",
         "| N | direction | m | answer | feet | cm from A | still at start / end (m/s) "
-        "| first step up / on (cm) | pelvis speed | joint speed | pelvis / joints p99 "
+        "| first step up / on (cm) | toe slide (cm) | pelvis speed | joint speed | pelvis / joints p99 "
         "| joins (pelvis / joints p99, worst) | verdict |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     played = passed = refused = bad_refusals = 0
     reaches: dict[int, tuple[float, float]] = {}
@@ -161,7 +166,7 @@ def sweep(model_files: list[str], work: Path, real_walks: list[Body]) -> list[st
                     cells.append((n, angle, d, "refused"))
                     bad_refusals += not ok
                     verdict = "refused" if ok else "FAIL: refused without its reach, or not as in Chinese"
-                    lines.append(f"{row} refused: {exc.message} | | | | | | | | | {verdict} |")
+                    lines.append(f"{row} refused: {exc.message} | | | | | | | | | | {verdict} |")
                     continue
                 character = result.characters[0]
                 out = work / f"grid_{n}_{angle:g}_{d:g}.bvh"
@@ -190,6 +195,7 @@ def sweep(model_files: list[str], work: Path, real_walks: list[Body]) -> list[st
                 lines.append(
                     f"{row} played ({character.ends}) | {len(body.strikes())} | {100 * end:.1f} | "
                     f"{still[0]:.2f} / {still[1]:.2f} | {100 * lift[0]:.0f} / {100 * lift[1]:.0f} | "
+                    f"{100 * body.foot_slide():.1f} | "
                     f"{float(body.smoothed_speed().max()) / real.peak_speed:.2f}x | "
                     f"{p99(speed) / real.joint_speed:.2f}x | "
                     f"{p99(acc[:, body.pelvis]):.1f} / {p99(acc):.0f} | "

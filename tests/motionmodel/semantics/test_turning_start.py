@@ -13,9 +13,9 @@ from motionmodel.core.kinematics import forward_kinematics
 from motionmodel.core.motion import Motion
 from motionmodel.core.rotations import heading_angles
 from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.footplant import pinned_where_planted
 from motionmodel.model.generate import generate
 from motionmodel.semantics.planner import ModelSet
-from motionmodel.semantics.start_bend import bent_start
 from motionmodel.semantics.turning_start import standing_foot, start_toward, steps_walkable, turning_start
 
 
@@ -29,6 +29,17 @@ def _first_plant_toe_slide(motion: Motion, model: DeformableModel, side: str) ->
     end = int(np.flatnonzero(~planted)[0])
     p = forward_kinematics(motion)[:end, toe][:, [0, 2]]
     return float(np.linalg.norm(p - p[0], axis=1).max())
+
+
+def _swivelled_about_the_pelvis(start: Motion, model: DeformableModel, angle: float) -> Motion:
+    """``start`` turned progressively about the vertical through its first pelvis position, its
+    feet held where ``start`` plants them on whichever point moves least (the heel while it is
+    down), so the turned foot swings its toe round the heel: a bent start's way before it held
+    the toe (``start_bend``)."""
+    t = np.linspace(0.0, 1.0, start.n_frames)
+    pelvis, _ = ops.pelvis_transforms(start[:1])
+    turned = ops.transform_motion(start, angle * t * t * (3.0 - 2.0 * t), pelvis[0], pelvis[0])
+    return pinned_where_planted(turned, start, model)
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +64,9 @@ def test_turning_pivots_on_the_standing_toe_where_turning_about_the_pelvis_swive
     )
     assert abs(math.remainder(change - degrees, 360.0)) < 1.0
     pivoted = _first_plant_toe_slide(turned, model, "left")
-    swivelled = _first_plant_toe_slide(bent_start(start, model, math.radians(degrees)), model, "left")
+    swivelled = _first_plant_toe_slide(
+        _swivelled_about_the_pelvis(start, model, math.radians(degrees)), model, "left"
+    )
     # Measured: 1-2 cm on the toe (the Bandai turning walks' toes 1.4-1.9 cm), 11-16 cm about the pelvis.
     assert pivoted < 0.03 and swivelled > 3 * pivoted
 

@@ -374,6 +374,7 @@ def pin_feet(
     window: float = STANCE_WINDOW,
     clearance: float = CLEARANCE,
     rig: LegRig | None = None,
+    pivot_on_toe: bool = False,
 ) -> Motion:
     """The motion with each planted foot held still on the ground plane.
 
@@ -390,6 +391,11 @@ def pin_feet(
         array (T, 2), the left and right columns
     rig : ``LegRig.build(motion.skeleton, legs, toes)``, built here when not given (pass it
         when pinning many motions of one skeleton)
+    pivot_on_toe : hold the toe whenever it is down, the heel only before it comes down: for
+        a motion turned about the vertical while a foot is planted. The foot keeps its turned
+        world orientation, so a held heel swings the toe round it (a start bent 45 degrees
+        slid its standing toe 5.3 cm); a held toe lets the heel swing, a pivot on the ball of
+        the foot as the real turning walks do
 
     Returns
     -------
@@ -416,7 +422,7 @@ def pin_feet(
     down = _held(low & (speed < RELEASE_SPEED), speed < ENTRY_SPEED)
     # Hold whichever point is down and moving least: the heel from heel strike, the toe
     # once the heel starts to peel off (while it may still be under the clearance).
-    on_toe = down & toe_low & (~heel_low | (toe_v < heel_v))
+    on_toe = down & toe_low & (pivot_on_toe | ~heel_low | (toe_v < heel_v))
     corr = _corrections(positions[:, rig.points[:2]], positions[:, rig.points[toe_cols]], down, on_toe)
     corr = _smoothed(corr, SMOOTHING * motion.fps)
     moved = dot(corr, corr) > 1e-12
@@ -437,12 +443,17 @@ def pin_feet(
     return motion.with_arrays(rotations=rotations)
 
 
-def pinned_where_planted(moved: Motion, planted_in: Motion, model: DeformableModel) -> Motion:
+def pinned_where_planted(
+    moved: Motion, planted_in: Motion, model: DeformableModel, *, pivot_on_toe: bool = False
+) -> Motion:
     """``moved`` with each foot held still where ``planted_in`` (the same frames before they were
     moved: turned, bent, blended) has it planted by the project's contact detector; ``moved``
-    itself for a model that knows no feet."""
+    itself for a model that knows no feet. ``pivot_on_toe``: as ``pin_feet``'s, for a body
+    turned over its planted feet."""
     if model.feet is None or model.leg_rigs is None:
         return moved
     contacts = detect_contacts(planted_in)
     stance = np.stack([contacts["left"].planted, contacts["right"].planted], axis=1)
-    return pin_feet(moved, model.feet.legs, model.feet.toes, stance, rig=model.leg_rigs[0])
+    return pin_feet(
+        moved, model.feet.legs, model.feet.toes, stance, rig=model.leg_rigs[0], pivot_on_toe=pivot_on_toe
+    )

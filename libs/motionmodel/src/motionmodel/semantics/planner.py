@@ -395,8 +395,11 @@ def join(previous: Motion, following: Motion, model: DeformableModel) -> Motion:
         return joined
     # The blend moves the feet the segments had pinned: pin them again where the unblended
     # segments have them planted (the project's contact detector), from a second before the join.
+    # The blend turns the body over a planted foot too: held on the toe, the heel swings (held on
+    # the heel, a walk closing onto the idle swung its toe 3.3 cm round it; now 0.9, bvhio).
     lo = max(0, previous.n_frames - 1 - round(model.fps))
-    repinned = pinned_where_planted(joined[lo:], _concatenated(previous, following[1:])[lo:], model)
+    unblended = _concatenated(previous, following[1:])[lo:]
+    repinned = pinned_where_planted(joined[lo:], unblended, model, pivot_on_toe=True)
     return _concatenated(joined[:lo], repinned) if lo > 0 else repinned
 
 

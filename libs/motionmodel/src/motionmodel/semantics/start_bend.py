@@ -57,4 +57,5 @@ def bent_start(motion: Motion, model: DeformableModel, angle: float) -> Motion:
     t = np.linspace(0.0, 1.0, motion.n_frames)
     yaw = angle * t * t * (3.0 - 2.0 * t)
     pelvis, _ = ops.pelvis_transforms(motion[:1])
-    return pinned_where_planted(ops.transform_motion(motion, yaw, pelvis[0], pelvis[0]), motion, model)
+    turned = ops.transform_motion(motion, yaw, pelvis[0], pelvis[0])
+    return pinned_where_planted(turned, motion, model, pivot_on_toe=True)

@@ -81,7 +81,7 @@ def scaled_pivot(unit: Motion, model: DeformableModel, scale: float) -> Motion:
     extra = (scale - 1.0) * (yaw - yaw[0])
     pelvis, _ = ops.pelvis_transforms(unit[:1])
     turned = ops.transform_motion(unit, extra, pelvis[0], pelvis[0])
-    return pinned_where_planted(ground_drift_scaled(turned, min(1.0, scale)), unit, model)
+    return pinned_where_planted(ground_drift_scaled(turned, min(1.0, scale)), unit, model, pivot_on_toe=True)
 
 
 def ground_drift_scaled(motion: Motion, factor: float) -> Motion:

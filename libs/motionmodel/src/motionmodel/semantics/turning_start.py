@@ -150,7 +150,7 @@ def turning_start(
         more = later * angle * _eased_share(motion, lift, last, 0.0)
         landed = _toe_on_ground(turned, landed_toe, landing)
         turned = ops.transform_motion(turned, more, landed, landed)
-    return pinned_where_planted(turned, motion, model)
+    return pinned_where_planted(turned, motion, model, pivot_on_toe=True)
 
 
 SECOND_SHARE_HALF_TURN = 0.5

@@ -121,4 +121,4 @@ def first_step_to(
         plants = foot_plants(detect_contacts(step))
         turn = first + (yaw - first) * turn_weights(step, plants[0][0])
     placed = ops.transform_motion(scaled, turn, pelvis[0], np.array([start[0], pelvis[0, 1], start[1]]))
-    return pinned_where_planted(placed, step, start_model)
+    return pinned_where_planted(placed, step, start_model, pivot_on_toe=True)
