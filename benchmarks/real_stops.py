@@ -244,7 +244,7 @@ def main() -> int:
         plot_stops(Path(args.plot), bodies, name)
     notes = [f"- {t.name} ({t.path}, {t.span_s[0]:g}-{t.span_s[1]:g} s): {t.note}" for t in TAKES]
     title = "# Real stops: walking to standing (bvhio; pelvis ground speed, 0.1 s average)"
-    write_report(Path(args.out), [title, "", *table(rows), "", *notes])
+    write_report([title, "", *table(rows), "", *notes], Path(args.out))
     return 0
 
 
