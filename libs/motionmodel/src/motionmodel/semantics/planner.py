@@ -61,7 +61,7 @@ from motionmodel.semantics import short_walks, start_bend, steps_reach
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
 from motionmodel.semantics.chain_reference import chain_reference, join_reference
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
-from motionmodel.semantics.slowing_stop import slowed_stop
+from motionmodel.semantics.slowing_stop import LEAD_SECONDS, slowed_stop
 from motionmodel.semantics.standing_ends import (
     CLOSING_STEPS,
     ENDS,
@@ -997,7 +997,17 @@ def _play_character(
         in the output's frames."""
         nonlocal motion
         assert motion is not None
-        motion, to_output = slowed_stop(motion, begin if joined_at is None else joined_at)
+        joined = begin if joined_at is None else joined_at
+        motion, to_output = slowed_stop(motion, joined)
+        # Played slower, the closing foot glides the last centimetres onto its place under a
+        # planted foot's speed (2.1-2.5 cm, then the next join's re-pin followed the glide: 3.2
+        # cm in the chained script's run -> bow, bvhio): hold each foot where the slowed motion
+        # itself has it planted, from the slowing on.
+        # Frames before the slowing begins are unwarped (it begins at most LEAD_SECONDS before
+        # the join): pin from there.
+        lo = max(0, joined - round(LEAD_SECONDS * motion.fps) - 1)
+        pinned = pinned_where_planted(motion[lo:], motion[lo:], model, pivot_on_toe=True)
+        motion = _concatenated(motion[:lo], pinned) if lo > 0 else pinned
         join_frames[:] = [(to_output(f), k) for f, k in join_frames]
         timeline[:] = [
             replace(e, start_frame=to_output(e.start_frame), end_frame=to_output(e.end_frame))
