@@ -68,8 +68,11 @@ def assert_same_as_numpy(motion: Motion, feet: dict[str, FootJoints] | None = No
     old = _feet_figures_numpy(motion, feet, pos)
     assert fast.figures.skating == pytest.approx(old.skating, abs=1e-12)
     assert fast.figures.drift == pytest.approx(old.drift, abs=1e-12)
-    assert fast.figures.speed == old.speed
-    assert fast.figures.cycle_speeds == old.cycle_speeds
+    # Sums in another order: numpy's reductions pick their SIMD kernels by CPU (bit-identical on
+    # the machines this passed on before, an ulp apart on an AVX-512 one), the compiled loop adds
+    # in frame order.
+    assert fast.figures.speed == pytest.approx(old.speed, rel=1e-12)
+    assert fast.figures.cycle_speeds == pytest.approx(old.cycle_speeds, rel=1e-12)
     if motion.n_frames >= 3:
         assert acceleration_p99(motion, pos) == pytest.approx(_numpy_acceleration_p99(motion, pos), rel=1e-12)
 
