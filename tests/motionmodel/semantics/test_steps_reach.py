@@ -133,3 +133,21 @@ def test_steps_before_an_action_done_standing_close_standing_and_keep_their_reac
     with pytest.raises(CommandError) as info:
         play(f"walk four steps to A, then {then}", everything, {"A": (0.0, far)})
     assert re.search(REACH.format(n=4, d=far), info.value.message), info.value.message
+
+
+def test_a_set_that_can_stand_never_starts_or_ends_mid_stride(everything: ModelSet) -> None:
+    # The set has the idle but no run start: runs start from the idle and stop onto it, or are
+    # refused; before, a run the idle could not start played from and to mid-stride.
+    played = []
+    for d in (3.0, 5.0, 7.0, 9.0):
+        try:
+            (character,) = play("run six steps to A", everything, {"A": (0.0, d)}).characters
+        except CommandError as exc:
+            assert exc.offset == 0 and exc.message
+            continue
+        played.append(d)
+        assert character.ends == "stand"
+        pelvis, _ = ops.pelvis_transforms(character.motion)
+        ground = np.linalg.norm(np.diff(pelvis[:, [0, 2]], axis=0), axis=1) * character.motion.fps
+        assert ground[:3].max() < 0.2 and ground[-3:].max() < 0.2
+    assert played

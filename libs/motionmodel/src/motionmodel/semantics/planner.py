@@ -1301,6 +1301,11 @@ def plan_motion(
         h = math.radians(float(h0))
         segments = plan.characters[c].segments
         tries = [e for e in ENDS if e == "none" or standing_ends_apply(segments, models.models, e)]
+        if "stand" in tries:
+            # A set that can stand begins and ends its characters standing, or refuses with the
+            # standing way's reason: "run six steps to A" 7 m away played mid-stride from the
+            # first frame, the character already running where it appeared.
+            tries = [e for e in tries if e != "none"]
         plain = _plain_steps_to(plan, c, models, scene)
         if plain is not None and steps_reach.standing_reach(models.models, plain.action, 1) is not None:
             # N steps to a place start and end standing, or are refused with their reach: from
