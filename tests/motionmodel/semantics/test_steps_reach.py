@@ -151,3 +151,21 @@ def test_a_set_that_can_stand_never_starts_or_ends_mid_stride(everything: ModelS
         ground = np.linalg.norm(np.diff(pelvis[:, [0, 2]], axis=0), axis=1) * character.motion.fps
         assert ground[:3].max() < 0.2 and ground[-3:].max() < 0.2
     assert played
+
+
+def test_the_reach_keeps_no_model_alive(everything: ModelSet) -> None:
+    # Measured once per model and kept as long as the model is: a model the API's model cache
+    # drops is freed, not held by the reach's memo.
+    import gc
+    import weakref
+
+    from motionmodel.model.storage import model_from_bytes, model_to_bytes
+
+    walk = model_from_bytes(model_to_bytes(everything["walk"]))
+    models = {**everything.models, "walk": walk}
+    reach = standing_reach(models, "walk", 6)
+    assert reach is not None and reach == standing_reach(models, "walk", 6)
+    gone = weakref.ref(walk)
+    del walk, models
+    gc.collect()
+    assert gone() is None

@@ -20,9 +20,9 @@ the start's (it is there for the places too near for the start).
 
 from __future__ import annotations
 
-import functools
 import math
-from collections.abc import Mapping
+import weakref
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -80,17 +80,33 @@ def _drift(motion: Motion) -> float:
     return float(np.hypot(*(pelvis[-1, [0, 2]] - pelvis[0, [0, 2]])))
 
 
-@functools.lru_cache(maxsize=256)
+# What the reach measures on a model's own output, kept as long as the model is: keyed weakly,
+# so a model the API's model cache lets go is not held here (an lru_cache kept up to 256).
+_MEASURED: weakref.WeakKeyDictionary[DeformableModel, dict[tuple[object, ...], float]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _measured(model: DeformableModel, key: tuple[object, ...], measure: Callable[[], float]) -> float:
+    table = _MEASURED.setdefault(model, {})
+    if key not in table:
+        table[key] = measure()
+    return table[key]
+
+
 def _gait_distance(model: DeformableModel, steps: int, stride: float) -> float:
     """Metres ``steps`` steps of ``model`` at ``stride`` metres a cycle cover, settle included
     (the right foot first, as after a start or from standing)."""
-    played = generate(model, knobs={STRIDE_KNOB: stride}, steps=steps, lead="right", allow_unnatural=True)
-    return _drift(played.motions[0])
+
+    def measure() -> float:
+        played = generate(model, knobs={STRIDE_KNOB: stride}, steps=steps, lead="right", allow_unnatural=True)
+        return _drift(played.motions[0])
+
+    return _measured(model, ("gait", steps, stride), measure)
 
 
-@functools.lru_cache(maxsize=32)
 def _start_distance(model: DeformableModel) -> float:
-    return _drift(generate(model, allow_unnatural=True).motions[0])
+    return _measured(model, ("start",), lambda: _drift(generate(model, allow_unnatural=True).motions[0]))
 
 
 def standing_reach(models: Mapping[str, DeformableModel], gait: str, steps: int) -> StepsReach | None:
@@ -118,8 +134,16 @@ def standing_reach(models: Mapping[str, DeformableModel], gait: str, steps: int)
     return StepsReach(steps, min(near, started + lo), started + hi, started + lo)
 
 
-@functools.lru_cache(maxsize=32)
 def _closing_stride(gait: DeformableModel, idle: DeformableModel, shortest: float, longest: float) -> float:
+    """``_closing_stride_of``, measured once per gait model (1.6 s of CPU on the Bandai walk)."""
+    return _measured(
+        gait, ("closing", idle, shortest, longest), lambda: _closing_stride_of(gait, idle, shortest, longest)
+    )
+
+
+def _closing_stride_of(
+    gait: DeformableModel, idle: DeformableModel, shortest: float, longest: float
+) -> float:
     """The longest stride (m per cycle, within the takes' ``shortest``-``longest``) below which
     a cycle closed onto the standing idle passes the planner's own join report at every stride
     tried (``STRIDE_SAMPLE_M`` apart, from the takes' mean up): no take here stops, so how fast
