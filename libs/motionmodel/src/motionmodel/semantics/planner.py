@@ -2,7 +2,7 @@
 
 A character's segments play in order, each starting where the previous one ended (pelvis
 ground position and heading of its last frame) and, for a gait, leading with the foot that did
-not just land. Joins are inertialised exactly as ``synthesis.play`` joins pieces (the same
+not just land. Joins (``joins.join``) are inertialised exactly as ``synthesis.play`` joins pieces (the same
 ``synthesis.inertialisation``): the pose and velocity difference at the join decays over
 ``BLEND_SECONDS`` (longer where the pelvis changes speed), so root and joints continue in
 position and velocity; every join gets its own quality report (``JoinQuality``).
@@ -50,16 +50,24 @@ from motionmodel.analysis.quality import QualityReport, quality_report
 from motionmodel.core import ops
 from motionmodel.core.framerate import same_rate
 from motionmodel.core.motion import Motion
-from motionmodel.core.rotations import heading_angles
 from motionmodel.errors import CommandError, ModelError, UnnaturalMotionError
 from motionmodel.model.actions import START_SUFFIX
 from motionmodel.model.deformable import DeformableModel
 from motionmodel.model.footplant import pinned_where_planted
 from motionmodel.model.generate import Generated, generate
-from motionmodel.model.synthesis import BLEND_SECONDS, SETTLE_SECONDS, inertialisation, span_range
+from motionmodel.model.synthesis import SETTLE_SECONDS
 from motionmodel.semantics import short_walks, start_bend, steps_reach
 from motionmodel.semantics.action_segments import model_for, playable_actions, repetitions_and_duration
 from motionmodel.semantics.chain_reference import chain_reference, join_reference
+from motionmodel.semantics.joins import (
+    JOIN_WINDOW_SECONDS,
+    Point,
+    concatenated,
+    end_state,
+    first_frame_sway,
+    join,
+    standing_after,
+)
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
 from motionmodel.semantics.slowing_stop import LEAD_SECONDS, slowed_stop
 from motionmodel.semantics.standing_ends import (
@@ -78,15 +86,10 @@ from motionmodel.semantics.two_steps import first_step, first_step_to, two_step_
 from motionmodel.semantics.vocabulary import Vocabulary, default_vocabulary
 from motionmodel.semantics.wave_cycles import STROKE_ACTIONS, wave_for
 
-Point = tuple[float, float]
 CHARACTER_SPACING_M = 1.5
 """Where characters without a given start stand: along +X, this far apart."""
-JOIN_WINDOW_SECONDS = 1.0
-"""How much motion either side of a join its own quality report measures."""
 BEGINS_STANDING = ("turn", "gesture", "stand")
 """Kinds of action whose units begin from a standing pose: a gait before one closes standing."""
-JOIN_LOOKBACK_SECONDS = 2.0
-"""How much of the previous motion a join looks at for its own largest acceleration."""
 
 
 @dataclass(frozen=True)
@@ -300,13 +303,6 @@ def _heading_toward(frm: Point, to: Point) -> float:
     return math.atan2(to[0] - frm[0], to[1] - frm[1])
 
 
-def _end_state(motion: Motion, model: DeformableModel) -> tuple[Point, float]:
-    """Pelvis ground position (x, z) and heading (radians) at the last frame."""
-    pos, quat = ops.pelvis_transforms(motion[motion.n_frames - 1 :])
-    yaw = heading_angles(quat, model.layout.characters[0].forward_axis)
-    return (float(pos[0, 0]), float(pos[0, 2])), float(yaw[0])
-
-
 def _knobs(segment: Segment, model: DeformableModel) -> dict[str, float] | None:
     """The segment's knobs in the model's units: a scale multiplies the takes' mean."""
     if not segment.knobs:
@@ -344,83 +340,6 @@ def _steps_for(
     if segment.duration is not None:
         return max(1, round(2.0 * segment.duration / model.duration()))
     return 2
-
-
-def _first_frame_sway(model: DeformableModel, lead: str) -> float:
-    """The mean shape's heading at the first frame of a chain led by ``lead``, relative to the
-    piece's mean heading: ``generate`` takes the mean heading, a join needs the first frame's."""
-    lo = 0 if model.split_frame is None else span_range(model, "cycle" if lead == "right" else "second")[0]
-    return float(model.shape(np.zeros(model.m))[lo, 3])
-
-
-def _blend_frames(tail: np.ndarray, head: np.ndarray, base: float) -> float:
-    """How long a join's blend lasts, in frames: ``BLEND_SECONDS``, or longer when the pelvis
-    changes ground speed across it (a walk ending at 1 m/s, a run starting at 2.4).
-
-    The offset's velocity term ``v0 s (1 - s/T)^3`` accelerates the pelvis by ``6 v0 / T`` at the
-    join; T is chosen so that stays within the largest ground-plane acceleration of the two
-    motions' own frames (``tail``: the end of the previous, ``head``: the following), so the
-    join is never where the pelvis jerks most. ``inertialisation`` caps T at half the following.
-    """
-    dv = float(np.linalg.norm((tail[-1, :2] - tail[-2, :2]) - (head[1, :2] - head[0, :2])))
-    own = max(
-        float(np.linalg.norm(np.diff(tail[:, :2], 2, axis=0), axis=1).max(initial=0.0)),
-        float(np.linalg.norm(np.diff(head[:, :2], 2, axis=0), axis=1).max(initial=0.0)),
-    )
-    return max(base, 6.0 * dv / own) if own > 0 else base
-
-
-def join(previous: Motion, following: Motion, model: DeformableModel) -> Motion:
-    """``previous`` then ``following`` (which starts where ``previous`` ends), inertialised.
-
-    The following motion's first frame is dropped: after the offset it repeats the previous
-    motion's last pose. The offsets are ``synthesis.inertialisation``'s on the world-frame pose
-    vectors of ``model`` (the following segment's), so position and velocity continue.
-    """
-    if previous.n_frames < 2 or following.n_frames < 3:
-        raise ModelError("a join needs at least two frames before it and three after")
-    layout = model.layout.characters[0]
-    window = min(previous.n_frames, round(JOIN_LOOKBACK_SECONDS * model.fps))
-    tail = layout.encode(previous[previous.n_frames - window :], np.zeros(2), 0.0)
-    head = layout.encode(following, np.zeros(2), 0.0)
-    # Headings are unwrapped per motion: bring the following one within half a turn of the tail.
-    head[:, 3] += 2.0 * math.pi * round((tail[-1, 3] - head[0, 3]) / (2.0 * math.pi))
-    frames = np.arange(len(head), dtype=np.float64)
-    offset = inertialisation(
-        (tail[-2:], np.array([-1.0, 0.0])),
-        (head, frames),
-        _blend_frames(tail, head, BLEND_SECONDS * model.fps),
-    )
-    blended = layout.decode((head + offset)[1:], np.zeros(2), 0.0, model.fps)
-    joined = _concatenated(previous, blended)
-    if model.feet is None or model.leg_rigs is None:
-        return joined
-    # The blend moves the feet the segments had pinned: pin them again where the unblended
-    # segments have them planted (the project's contact detector), from a second before the join.
-    # The blend turns the body over a planted foot too: held on the toe, the heel swings (held on
-    # the heel, a walk closing onto the idle swung its toe 3.3 cm round it; now 0.9, bvhio).
-    lo = max(0, previous.n_frames - 1 - round(model.fps))
-    unblended = _concatenated(previous, following[1:])[lo:]
-    repinned = pinned_where_planted(joined[lo:], unblended, model, pivot_on_toe=True)
-    return _concatenated(joined[:lo], repinned) if lo > 0 else repinned
-
-
-def standing_after(motion: Motion, closing: DeformableModel) -> Motion:
-    """The ``closing`` model (the standing idle) placed where ``motion`` ends, to join on."""
-    at, yaw = _end_state(motion, closing)
-    heading = math.degrees(yaw - _first_frame_sway(closing, "right"))
-    return generate(closing, start=at, start_heading_deg=heading).motions[0]
-
-
-def _concatenated(first: Motion, second: Motion) -> Motion:
-    """``first``'s frames then ``second``'s (same skeleton)."""
-    return first.with_arrays(
-        root_pos=np.concatenate([first.root_pos, second.root_pos]),
-        rotations=np.concatenate([first.rotations, second.rotations]),
-        joint_translations={
-            j: np.concatenate([v, second.joint_translations[j]]) for j, v in first.joint_translations.items()
-        },
-    )
 
 
 def _check(
@@ -586,7 +505,7 @@ def _play_locomotion(
     if job.has_end_heading and end_heading is None:
         # The end heading depends on where or how this segment ends: play it once to see.
         trial = _generate(plan, c, job, model, replace(request, allow_unnatural=True))
-        end_at, end_yaw = _end_state(trial.motions[0], model)
+        end_at, end_yaw = end_state(trial.motions[0], model)
         base = _heading_toward(end_at, _place(job.face, points)) if job.face is not None else end_yaw
         end_heading = base + job.turn
     request = replace(request, end_heading=end_heading)
@@ -719,11 +638,11 @@ def _play_run_then_walk(
     waypoint = (target[0] - dx / distance * short, target[1] - dz / distance * short)
     shortened = replace(job, segment=replace(job.segment, target=Target(position=waypoint)))
     ran, steps = _play_locomotion(plan, c, shortened, run, points, lead, start, heading, allow_unnatural)
-    at, yaw = _end_state(ran.motions[0], walk)
+    at, yaw = end_state(ran.motions[0], walk)
     last = replace(job, segment=replace(job.segment, action="walk", steps=SLOWING_STEPS, knobs=()))
     walk_lead = _lead_after(ran)
     walked, _ = _play_locomotion(
-        plan, c, last, walk, points, walk_lead, at, yaw - _first_frame_sway(walk, walk_lead), allow_unnatural
+        plan, c, last, walk, points, walk_lead, at, yaw - first_frame_sway(walk, walk_lead), allow_unnatural
     )
     return ran, steps + SLOWING_STEPS, walked
 
@@ -744,7 +663,7 @@ def _turn_toward(
     for _ in range(TURN_AIM_ROUNDS if place is not None else 0):
         if not pieces or place is None:
             break
-        end, _ = _end_state(pieces[-1].motion, pieces[-1].model)
+        end, _ = end_state(pieces[-1].motion, pieces[-1].model)
         aimed = math.remainder(_heading_toward(end, _place(place, points)) - yaw, 2.0 * math.pi)
         if abs(aimed - angle) < math.radians(0.2):
             break
@@ -1007,7 +926,7 @@ def _play_character(
         # the join): pin from there.
         lo = max(0, joined - round(LEAD_SECONDS * motion.fps) - 1)
         pinned = pinned_where_planted(motion[lo:], motion[lo:], model, pivot_on_toe=True)
-        motion = _concatenated(motion[:lo], pinned) if lo > 0 else pinned
+        motion = concatenated(motion[:lo], pinned) if lo > 0 else pinned
         join_frames[:] = [(to_output(f), k) for f, k in join_frames]
         timeline[:] = [
             replace(e, start_frame=to_output(e.start_frame), end_frame=to_output(e.end_frame))
@@ -1031,7 +950,7 @@ def _play_character(
             continue
         if kinds[i] == "turn":
             some_turn = next(iter(turn_models(models.models).values()))
-            at, yaw = (start, heading) if motion is None else _end_state(motion, some_turn)
+            at, yaw = (start, heading) if motion is None else end_state(motion, some_turn)
             try:
                 angle, pieces = _turn_toward(job, models, points, at, yaw, allow_unnatural)
             except ModelError as exc:  # UnnaturalMotionError too
@@ -1066,7 +985,7 @@ def _play_character(
             except ModelError as exc:
                 raise _segment_error(plan, c, job.index, str(exc)) from exc
             if motion is not None:  # turned on the spot (a turning start reaches as it walks off)
-                turned_at, _ = _end_state(motion, model)
+                turned_at, _ = end_state(motion, model)
                 _reach_after_turn(plan, c, job, models, points, turned_at, turned_steps, ends, facing_off)
         if after_turn and ends == "start" and start_model is not None and (split is None or split.started):
             # Facing the place now (or turning the rest of the way toward it as it starts, when
@@ -1074,8 +993,8 @@ def _play_character(
             if motion is None:
                 at, yaw, sway = start, heading, 0.0
             else:
-                at, yaw = _end_state(motion, start_model)
-                sway = _first_frame_sway(start_model, "right")
+                at, yaw = end_state(motion, start_model)
+                sway = first_frame_sway(start_model, "right")
             played = generate(
                 start_model, start=at, start_heading_deg=math.degrees(yaw - sway), allow_unnatural=True
             )
@@ -1090,8 +1009,8 @@ def _play_character(
         lead = turn_lead if previous is None and turn_lead is not None else _lead_after(previous)
         turn_lead = None
         if motion is not None:
-            start, last_yaw = _end_state(motion, model)
-            heading = last_yaw - _first_frame_sway(model, lead)
+            start, last_yaw = end_state(motion, model)
+            heading = last_yaw - first_frame_sway(model, lead)
         if job.approach is not None:
             placed = place_approach(plan, c, job, jobs[i + 1], models, points, start, heading)
             if placed is None:

@@ -35,6 +35,7 @@ from motionmodel.model.feasibility import covered_range
 from motionmodel.model.generate import generate
 from motionmodel.model.synthesis import SETTLE_SECONDS
 from motionmodel.semantics import short_walks
+from motionmodel.semantics.joins import JOIN_WINDOW_SECONDS, join, standing_after
 from motionmodel.semantics.standing_ends import CLOSING_STEPS, start_strikes
 from motionmodel.semantics.two_steps import first_step_reach
 
@@ -150,7 +151,6 @@ def _closing_stride_of(
     a walk may stop in one closing step is only what the quality report accepts."""
     from motionmodel.analysis.quality import quality_report
     from motionmodel.semantics.chain_reference import chain_reference
-    from motionmodel.semantics.planner import JOIN_WINDOW_SECONDS, join, standing_after
 
     reference = chain_reference([gait, idle])
     if reference is None:
