@@ -121,6 +121,10 @@ STATE = "document.getElementById('viewer-state')?.textContent ?? null"
 SETTLED = ("error", "needs-key")
 
 
+PLAYED_SAMPLES = 10
+"""Bounds samples (one each 0.1 s of the page's clock) a playing page has written before it is read."""
+
+
 def viewer_state(url: str, *, frames: int = 8, screenshot: Path | None = None) -> dict[str, Any]:
     """The page's ``#viewer-state`` once it rendered ``frames`` frames (or failed); optionally a PNG."""
 
@@ -128,7 +132,11 @@ def viewer_state(url: str, *, frames: int = 8, screenshot: Path | None = None) -
         if not text:
             return False
         state = json.loads(text)
-        return state["status"] in SETTLED or state.get("frames_rendered", 0) >= frames
+        # Rendered enough, and played a second (the page samples bounds every 0.1 s): a take
+        # that opens standing moves its bounds less than 5 cm in the first eight frames, so on a
+        # fast machine "eight frames" alone read a playing walker as still.
+        played = len(state.get("samples", ())) > PLAYED_SAMPLES
+        return state["status"] in SETTLED or (state.get("frames_rendered", 0) >= frames and played)
 
     with chromium_page() as page:
         page.goto(url)
