@@ -53,7 +53,6 @@ from motionmodel.core.motion import Motion
 from motionmodel.errors import CommandError, ModelError, UnnaturalMotionError
 from motionmodel.model.actions import START_SUFFIX
 from motionmodel.model.deformable import DeformableModel
-from motionmodel.model.footplant import pinned_where_planted
 from motionmodel.model.generate import Generated, generate
 from motionmodel.model.synthesis import SETTLE_SECONDS
 from motionmodel.semantics import short_walks, start_bend, steps_reach
@@ -62,14 +61,13 @@ from motionmodel.semantics.chain_reference import chain_reference, join_referenc
 from motionmodel.semantics.joins import (
     JOIN_WINDOW_SECONDS,
     Point,
-    concatenated,
     end_state,
     first_frame_sway,
     join,
     standing_after,
 )
 from motionmodel.semantics.plan import Facing, Plan, Segment, SegmentProblem, Target, check_segment
-from motionmodel.semantics.slowing_stop import LEAD_SECONDS, slowed_stop
+from motionmodel.semantics.slowing_stop import slowed_stop
 from motionmodel.semantics.standing_ends import (
     CLOSING_STEPS,
     ENDS,
@@ -916,17 +914,7 @@ def _play_character(
         in the output's frames."""
         nonlocal motion
         assert motion is not None
-        joined = begin if joined_at is None else joined_at
-        motion, to_output = slowed_stop(motion, joined)
-        # Played slower, the closing foot glides the last centimetres onto its place under a
-        # planted foot's speed (2.1-2.5 cm, then the next join's re-pin followed the glide: 3.2
-        # cm in the chained script's run -> bow, bvhio): hold each foot where the slowed motion
-        # itself has it planted, from the slowing on.
-        # Frames before the slowing begins are unwarped (it begins at most LEAD_SECONDS before
-        # the join): pin from there.
-        lo = max(0, joined - round(LEAD_SECONDS * motion.fps) - 1)
-        pinned = pinned_where_planted(motion[lo:], motion[lo:], model, pivot_on_toe=True)
-        motion = concatenated(motion[:lo], pinned) if lo > 0 else pinned
+        motion, to_output = slowed_stop(motion, begin if joined_at is None else joined_at, model)
         join_frames[:] = [(to_output(f), k) for f, k in join_frames]
         timeline[:] = [
             replace(e, start_frame=to_output(e.start_frame), end_frame=to_output(e.end_frame))
@@ -1227,11 +1215,12 @@ def plan_motion(
             tries = [e for e in tries if e != "none"]
         plain = _plain_steps_to(plan, c, models, scene)
         if plain is not None and steps_reach.standing_reach(models.models, plain.action, 1) is not None:
-            # N steps to a place start and end standing, or are refused with their reach: from
-            # and to mid-stride is no answer to "walk N steps" (``steps_reach``).
-            tries = [e for e in tries if e != "none"]
+            # N steps to a place start and end standing (the set can stand: no mid-stride way
+            # above), or are refused with their reach (``steps_reach``).
             place = _place(plain.target, scene)  # type: ignore[arg-type]
             reach = steps_reach.standing_reach(models.models, plain.action, int(plain.steps or 0))
+            far = steps_reach.distance(point, place)
+            off_deg = abs(math.degrees(_off_heading(point, h, place)))
             # Up to the side the steps reach as far as straight on: a place there is walked to
             # by the start turning toward it as it steps off (``turning_start``). Behind, the
             # turn takes some of them (``steps_behind``). One or two steps off the heading step
@@ -1239,14 +1228,10 @@ def plan_motion(
             # (``_play_short_walk``), nearer than this one. (Three there also would: their reach
             # toward it, 0.85-1.46 m with the benchmark's models, is wider than straight on,
             # 0.79-1.10, but at 1.37 m the pelvis jerks 1.31x the takes: held to straight on.)
-            round_the_foot = not _ahead(point, h, place) and plain.steps in short_walks.STEPS
-            side = abs(math.degrees(_off_heading(point, h, place))) <= SIDE_DEG
-            if reach is not None and side and not round_the_foot:
-                far = steps_reach.distance(point, place)
-                if not reach.covers(far):
-                    raise _segment_error(plan, c, 0, reach.refusal(far))
-            if reach is not None and _ahead(point, h, place):
-                far = steps_reach.distance(point, place)
+            round_the_foot = off_deg > START_CONE_DEG and plain.steps in short_walks.STEPS
+            if reach is not None and off_deg <= SIDE_DEG and not round_the_foot and not reach.covers(far):
+                raise _segment_error(plan, c, 0, reach.refusal(far))
+            if reach is not None and off_deg <= START_CONE_DEG:
                 # Each way plays its own band: the idle's steps start from rest, so it never
                 # walks as far as the start does (``StepsReach.ends_for``).
                 way = reach.ends_for(far)

@@ -27,6 +27,9 @@ from scipy.ndimage import uniform_filter1d
 
 from motionmodel.core import ops
 from motionmodel.core.motion import Motion
+from motionmodel.model.deformable import DeformableModel
+from motionmodel.model.footplant import pinned_where_planted
+from motionmodel.semantics.joins import concatenated
 
 LEAD_SECONDS = 0.9
 """How long before the pelvis has braked (source time) the slowing begins: about the last stride (a Bandai
@@ -62,10 +65,17 @@ def braked_frame(motion: Motion, after: int) -> int | None:
     return after + int(slow[0]) if slow.size else None
 
 
-def slowed_stop(motion: Motion, join: int) -> tuple[Motion, Callable[[int], int]]:
+def slowed_stop(
+    motion: Motion, join: int, feet_of: DeformableModel | None = None
+) -> tuple[Motion, Callable[[int], int]]:
     """``motion`` with its stop after ``join`` (the frame the standing idle joins on) played
     slower, and the map from its frames to the output's (identity up to where the slowing
-    begins). Unchanged when the pelvis never brakes (``braked_frame``)."""
+    begins). Unchanged when the pelvis never brakes (``braked_frame``).
+
+    With ``feet_of`` (a model of the skeleton, for its legs) each foot of the slowed frames is
+    held where the slowed motion has it planted: played slower, the closing foot glides its last
+    centimetres onto its place under a planted foot's speed (2.1-2.5 cm, and the next join's
+    re-pin followed the glide: 3.2 cm in the chained script's run -> bow, bvhio)."""
     braked = braked_frame(motion, join)
     if braked is None:
         return motion, lambda frame: frame
@@ -83,4 +93,8 @@ def slowed_stop(motion: Motion, join: int) -> tuple[Motion, Callable[[int], int]
     def to_output(frame: int) -> int:
         return round(float(out_time[min(max(frame, 0), motion.n_frames - 1)]))
 
-    return ops.sampled_at(motion, source), to_output
+    slowed = ops.sampled_at(motion, source)
+    if feet_of is not None:
+        pinned = pinned_where_planted(slowed[start:], slowed[start:], feet_of, pivot_on_toe=True)
+        slowed = concatenated(slowed[:start], pinned) if start > 0 else pinned
+    return slowed, to_output
